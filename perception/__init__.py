@@ -1,0 +1,1 @@
+"""Perception: camera model, eye-to-hand calibration, oriented-box detection, cutting points."""

@@ -1,0 +1,9 @@
+"""Skill leaves. Importing this package registers every shipped skill (see `skills.base`)."""
+
+from importlib import import_module
+
+# One module per skill; add a module here when you add a skill.
+_SKILL_MODULES: tuple[str, ...] = ()
+
+for _module in _SKILL_MODULES:
+    import_module(_module)

@@ -1,0 +1,169 @@
+"""Skill leaves: the base class, declared parameters, the registry and the context a skill receives.
+
+A skill is the unit of behaviour a tree leaf runs (detect, approach, slice, ...). It never writes
+torques: it writes an `ImpedanceReference` to the shared controller hosted by the robot backend.
+The executive discovers skills here by name, validates YAML parameters against `Skill.params`
+(declared once, also used for docs and `hybridtree show`) and wraps each skill into a py_trees
+behaviour that ticks it.
+
+Lifecycle (the same as a py_trees behaviour):
+    initialise()  once when the leaf starts running (first tick after not RUNNING)
+    update()      every tick while running; returns Status.RUNNING / SUCCESS / FAILURE
+    terminate(s)  once when the leaf stops: finished (s = SUCCESS/FAILURE) or halted (s = INVALID).
+                  A halted skill must leave the controller safe (`ctx.controller.hold()`).
+A skill that fails sets `self.reason` to a short sentence saying why; the trace records it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any, Protocol, runtime_checkable
+
+from py_trees.common import Status
+
+__all__ = [
+    "REQUIRED",
+    "Clock",
+    "Param",
+    "Skill",
+    "SkillContext",
+    "Status",
+    "get_skill",
+    "register_skill",
+    "registered_skills",
+]
+
+
+class _Required:
+    def __repr__(self) -> str:
+        return "REQUIRED"
+
+
+REQUIRED: Any = _Required()
+"""Default of a parameter that the YAML must give."""
+
+PARAM_TYPES = ("float", "int", "bool", "str", "vec3", "quat", "floats", "strs", "model", "key", "mapping")
+"""Parameter types a skill may declare.
+
+float/int/bool/str: scalars. vec3: 3 floats. quat: 4 floats, w x y z. floats/strs: lists.
+model: a trained model name such as "cutting/slice". key: a blackboard key this skill *writes*
+(e.g. `out: target`). mapping: a free-form dict. Any parameter with `ref=True` also accepts a
+blackboard reference string such as "target.cut_point", resolved when the skill starts.
+"""
+
+
+@dataclass(frozen=True)
+class Param:
+    """One declared parameter of a skill (name, type, default, unit, bounds, doc)."""
+
+    name: str
+    type: str
+    default: Any = REQUIRED
+    doc: str = ""
+    unit: str = ""
+    min: float | None = None
+    max: float | None = None
+    choices: tuple[Any, ...] | None = None
+    ref: bool = False
+
+    def __post_init__(self) -> None:
+        if self.type not in PARAM_TYPES:
+            raise ValueError(f"parameter {self.name!r}: unknown type {self.type!r}; use one of {PARAM_TYPES}")
+
+    @property
+    def required(self) -> bool:
+        return self.default is REQUIRED
+
+
+@runtime_checkable
+class Clock(Protocol):
+    """The run's clock: simulated time on the simulator, the robot's clock on hardware."""
+
+    def now_s(self) -> float: ...
+
+
+@dataclass
+class SkillContext:
+    """What a skill may use while it runs. Anything absent is None (e.g. no camera in a reach run).
+
+    blackboard: a mapping-like store with get(key, default) / set(key, value); values are plain
+        Python / numpy objects, keys are dotted names ("target", "target.cut_point" reads a field).
+    robot: a `skills.control.backend.RobotBackend` (joint states, estimated wrench, its controller).
+    camera: a `perception.camera.Camera`.
+    models: a callable that loads a trained model by name ("cutting/slice").
+    params: the run's merged per-object parameters (from trees/objects/<name>.yaml).
+    """
+
+    clock: Clock
+    blackboard: Any
+    robot: Any = None
+    camera: Any = None
+    models: Callable[[str], Any] | None = None
+    params: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def controller(self) -> Any:
+        """The shared impedance controller hosted by the robot backend (None without a robot)."""
+        return None if self.robot is None else self.robot.controller
+
+
+class Skill:
+    """Base class of skill leaves. Subclasses set `name`, `doc`, `params` and override the lifecycle.
+
+    `self.p` holds the parameter values for this leaf, defaults filled in and blackboard references
+    resolved when the leaf starts (the executive does this before `initialise`).
+    """
+
+    name: str = ""
+    doc: str = ""
+    params: tuple[Param, ...] = ()
+    writes: tuple[str, ...] = ()
+    """Names of `key`-typed parameters whose value is a blackboard key this skill writes."""
+
+    def __init__(self, ctx: SkillContext, p: Mapping[str, Any]) -> None:
+        self.ctx = ctx
+        self.p = dict(p)
+        self.reason = ""
+
+    def initialise(self) -> None:
+        """Called once when the leaf starts running."""
+
+    def update(self) -> Status:
+        """Called every tick while running."""
+        raise NotImplementedError
+
+    def terminate(self, new_status: Status) -> None:
+        """Called once when the leaf stops (finished or halted). Default: hold the controller safe."""
+        if new_status == Status.INVALID and self.ctx.controller is not None:
+            self.ctx.controller.hold()
+
+
+_REGISTRY: dict[str, type[Skill]] = {}
+
+
+def register_skill(cls: type[Skill]) -> type[Skill]:
+    """Class decorator: make a skill available to trees under `cls.name`."""
+    if not cls.name:
+        raise ValueError(f"{cls.__qualname__} has no name")
+    if cls.name in _REGISTRY and _REGISTRY[cls.name] is not cls:
+        raise ValueError(f"skill name {cls.name!r} is registered twice ({_REGISTRY[cls.name].__module__})")
+    names = [p.name for p in cls.params]
+    if len(names) != len(set(names)):
+        raise ValueError(f"skill {cls.name!r} declares a parameter twice: {names}")
+    _REGISTRY[cls.name] = cls
+    return cls
+
+
+def registered_skills() -> dict[str, type[Skill]]:
+    """All registered skills by name (imports the shipped skill modules first)."""
+    import skills  # noqa: F401  (importing the package registers the shipped skills)
+
+    return dict(_REGISTRY)
+
+
+def get_skill(name: str) -> type[Skill]:
+    skills_by_name = registered_skills()
+    if name not in skills_by_name:
+        raise KeyError(name)
+    return skills_by_name[name]

@@ -1,0 +1,1 @@
+"""The shared impedance controller, its reference contract and the robot backend interface."""

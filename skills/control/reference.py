@@ -1,0 +1,42 @@
+"""`ImpedanceReference`: the contract between skills and the shared controller.
+
+A skill writes one of these (at the tree rate); the controller turns the latest one into torques at
+the control rate. Frames: everything in the robot base frame unless a name says otherwise.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+def _zeros(n: int) -> np.ndarray:
+    return np.zeros(n)
+
+
+@dataclass
+class ImpedanceReference:
+    """Desired tool pose/twist and the impedance to hold it with.
+
+    position_m, orientation_wxyz: desired tool-centre-point pose in the base frame.
+    linear_velocity_m_s, angular_velocity_rad_s: desired twist (feeds the damping term).
+    stiffness_translational_N_m: 3x3 SPD; stiffness_rotational_Nm_rad: 3x3 SPD.
+    damping_ratio: damping designed critical (1.0) for the actual task-space inertia.
+    feedforward_wrench: 6 (force N, torque N m) added to the impedance wrench.
+    selection_lambda, selection_frame_R: optional hybrid force/position weighting (paper 003 Eq. 7):
+        per-axis lambda in [0, 1] expressed in frame R (3x3, columns = axes in base frame).
+    nullspace_posture_q: optional 7 joint angles the null space is pulled towards.
+    """
+
+    position_m: np.ndarray
+    orientation_wxyz: np.ndarray
+    linear_velocity_m_s: np.ndarray = field(default_factory=lambda: _zeros(3))
+    angular_velocity_rad_s: np.ndarray = field(default_factory=lambda: _zeros(3))
+    stiffness_translational_N_m: np.ndarray = field(default_factory=lambda: np.diag([1000.0] * 3))
+    stiffness_rotational_Nm_rad: np.ndarray = field(default_factory=lambda: np.diag([50.0] * 3))
+    damping_ratio: float = 1.0
+    feedforward_wrench: np.ndarray = field(default_factory=lambda: _zeros(6))
+    selection_lambda: np.ndarray | None = None
+    selection_frame_R: np.ndarray | None = None
+    nullspace_posture_q: np.ndarray | None = None
