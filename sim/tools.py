@@ -1,0 +1,116 @@
+"""Tools mounted at the Panda flange (knife now; roller and gripper later).
+
+A tool is rigid and welded to the flange: its mass and inertia enter both the pinocchio dynamics
+model and the MuJoCo physics model, its geoms collide with the scene, and its tool-centre point (TCP)
+is the frame the impedance controller regulates. The tool frame is the flange frame (panda_link8:
+z along the last joint axis, pointing away from the arm) turned by `mount_yaw_rad` about z, like the
+Franka hand (-45 deg), so the Panda's usual ready pose has the tool axes aligned with the base axes.
+Geoms, centre of mass, inertia and TCP are given in the tool frame.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ToolGeom:
+    """One collision/visual primitive of a tool, in the tool frame."""
+
+    name: str
+    type: str
+    """"box" (size = half extents, 3), "capsule" or "cylinder" (size = radius, half length)."""
+    size: tuple[float, ...]
+    pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rgba: tuple[float, float, float, float] = (0.6, 0.6, 0.6, 1.0)
+
+
+@dataclass(frozen=True)
+class Tool:
+    """A rigid tool: inertia (about its centre of mass, tool axes), geoms and TCP offset."""
+
+    name: str
+    mass_kg: float
+    com_m: tuple[float, float, float]
+    inertia_diag_kg_m2: tuple[float, float, float]
+    tcp_pos_m: tuple[float, float, float]
+    """TCP position in the tool frame; the TCP axes are the tool axes."""
+    mount_yaw_rad: float = -np.pi / 4
+    geoms: tuple[ToolGeom, ...] = field(default_factory=tuple)
+    doc: str = ""
+
+    def __post_init__(self) -> None:
+        if self.mass_kg <= 0.0:
+            raise ValueError(f"tool {self.name!r}: mass_kg must be > 0, got {self.mass_kg}")
+        if min(self.inertia_diag_kg_m2) <= 0.0:
+            raise ValueError(f"tool {self.name!r}: inertia_diag_kg_m2 must be positive")
+
+    @property
+    def mount_rotation(self) -> np.ndarray:
+        """Rotation of the tool frame in the flange frame."""
+        c, s = np.cos(self.mount_yaw_rad), np.sin(self.mount_yaw_rad)
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+    @property
+    def inertia_matrix(self) -> np.ndarray:
+        return np.diag(self.inertia_diag_kg_m2)
+
+
+def _box_inertia(mass_kg: float, half: tuple[float, float, float]) -> np.ndarray:
+    a, b, c = (2.0 * h for h in half)
+    return mass_kg / 12.0 * np.array([b * b + c * c, a * a + c * c, a * a + b * b])
+
+
+def _knife() -> Tool:
+    """A kitchen knife in a holder: holder along flange z, blade in the flange x-z plane.
+
+    The cutting edge is the blade's lower (+z) edge, parallel to tool x, so a vertical tool
+    (tool z pointing down) saws along x and slices down along z. TCP = middle of the edge.
+    """
+    holder_half = (0.02, 0.02, 0.04)  # 8 cm holder
+    blade_half = (0.08, 0.001, 0.025)  # 16 cm long, 2 mm thick, 5 cm tall blade
+    holder_pos = (0.0, 0.0, 0.04)
+    blade_pos = (0.0, 0.0, 0.08 + 0.025)
+    m_holder, m_blade = 0.15, 0.10
+    mass = m_holder + m_blade
+    com = (m_holder * np.array(holder_pos) + m_blade * np.array(blade_pos)) / mass
+    inertia = np.zeros(3)
+    for m, half, pos in ((m_holder, holder_half, holder_pos), (m_blade, blade_half, blade_pos)):
+        d = np.array(pos) - com
+        inertia += _box_inertia(m, half) + m * (d @ d - d * d)  # parallel axis, diagonal part
+    return Tool(
+        name="knife",
+        mass_kg=mass,
+        com_m=tuple(float(c) for c in com),
+        inertia_diag_kg_m2=tuple(float(i) for i in inertia),
+        tcp_pos_m=(0.0, 0.0, 0.13),
+        geoms=(
+            ToolGeom("knife_holder", "box", holder_half, holder_pos, (0.15, 0.15, 0.15, 1.0)),
+            ToolGeom("knife_blade", "box", blade_half, blade_pos, (0.8, 0.8, 0.85, 1.0)),
+        ),
+        doc="kitchen knife, edge parallel to tool x, TCP at the middle of the edge",
+    )
+
+
+_TOOL_BUILDERS: dict[str, Callable[[], Tool]] = {"knife": _knife}
+
+
+def register_tool(name: str, builder: Callable[[], Tool]) -> None:
+    """Make a tool available to scene presets under `name` (one line per tool module)."""
+    if name in _TOOL_BUILDERS and _TOOL_BUILDERS[name] is not builder:
+        raise ValueError(f"tool {name!r} is registered twice")
+    _TOOL_BUILDERS[name] = builder
+
+
+def tool_names() -> list[str]:
+    return sorted(_TOOL_BUILDERS)
+
+
+def get_tool(name: str) -> Tool:
+    """The tool called `name`; ValueError listing the known tools otherwise."""
+    if name not in _TOOL_BUILDERS:
+        raise ValueError(f"unknown tool {name!r}; known tools: {', '.join(tool_names())}")
+    return _TOOL_BUILDERS[name]()
