@@ -1,0 +1,200 @@
+"""Scenes from YAML presets in `sim/scenes/<name>.yaml`: robot + tool, objects, a fixed RGB-D camera.
+
+Preset keys (all but `objects` optional):
+
+    name: cutting_board
+    doc: one line
+    robot: {tool: knife, q0: [7 joint angles, rad]}
+    wrench_sensor: {force_noise_N: 0.1, torque_noise_Nm: 0.005}   # flange F/T sensor noise (std dev)
+    camera: {name: scene_camera, pos_m: [x, y, z], look_at_m: [x, y, z],
+             width_px: 640, height_px: 480, fx_px: 615.0, fy_px: 615.0}   # or `camera: null`
+    objects: [{type: table, ...}, {type: board, ...}]            # types: see sim.objects
+
+The robot base is the world origin. Errors name the preset file and the offending key.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+import yaml
+
+from sim.objects import BuildContext, build_object
+from sim.robot_model import robot_spec
+from sim.tools import get_tool
+
+SCENES_DIR = Path(__file__).resolve().parent / "scenes"
+READY_Q = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785)
+
+
+def scene_names() -> list[str]:
+    """Names of the shipped scene presets."""
+    return sorted(p.stem for p in SCENES_DIR.glob("*.yaml"))
+
+
+@dataclass(frozen=True)
+class RobotPreset:
+    tool: str = "knife"
+    q0: tuple[float, ...] = READY_Q
+
+
+@dataclass(frozen=True)
+class WrenchSensorPreset:
+    """Noise (standard deviation) of the modelled wrist force/torque sensor."""
+
+    force_noise_N: float = 0.1
+    torque_noise_Nm: float = 0.005
+
+
+@dataclass(frozen=True)
+class CameraPreset:
+    """A fixed pinhole RGB-D camera looking from `pos_m` at `look_at_m` (square pixels, centred)."""
+
+    name: str = "scene_camera"
+    pos_m: tuple[float, float, float] = (1.15, 0.0, 0.75)
+    look_at_m: tuple[float, float, float] = (0.5, 0.0, 0.02)
+    width_px: int = 640
+    height_px: int = 480
+    fx_px: float = 615.0
+    fy_px: float = 615.0
+    depth_near_m: float = 0.05
+    depth_far_m: float = 5.0
+
+    def __post_init__(self) -> None:
+        if abs(self.fx_px - self.fy_px) > 1e-9:
+            raise ValueError(f"camera {self.name!r}: fx_px must equal fy_px (square pixels), got "
+                             f"{self.fx_px} and {self.fy_px}")
+        if np.linalg.norm(np.subtract(self.look_at_m, self.pos_m)) < 1e-6:
+            raise ValueError(f"camera {self.name!r}: look_at_m must differ from pos_m")
+
+    @property
+    def fovy_deg(self) -> float:
+        return float(np.degrees(2.0 * np.arctan(0.5 * self.height_px / self.fy_px)))
+
+    def rotation_base_camera_cv(self) -> np.ndarray:
+        """Camera axes in the base frame, OpenCV convention (x right, y down, z forward)."""
+        z = np.subtract(self.look_at_m, self.pos_m)
+        z = z / np.linalg.norm(z)
+        up = np.array([0.0, 0.0, 1.0])
+        if abs(z @ up) > 0.999:
+            up = np.array([1.0, 0.0, 0.0])
+        x = np.cross(z, up)
+        x /= np.linalg.norm(x)
+        y = np.cross(z, x)
+        return np.column_stack([x, y, z])
+
+
+@dataclass
+class ScenePreset:
+    name: str
+    doc: str = ""
+    robot: RobotPreset = field(default_factory=RobotPreset)
+    wrench_sensor: WrenchSensorPreset = field(default_factory=WrenchSensorPreset)
+    camera: CameraPreset | None = None
+    objects: list[dict[str, Any]] = field(default_factory=list)
+    path: Path | None = None
+
+
+def _section(cls: type, values: Any, where: str):
+    if values is None:
+        values = {}
+    if not isinstance(values, dict):
+        raise ValueError(f"{where}: expected a mapping, got {type(values).__name__}")
+    allowed = {f.name for f in fields(cls)}
+    unknown = sorted(set(values) - allowed)
+    if unknown:
+        raise ValueError(f"{where}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+    try:
+        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in values.items()})
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{where}: {exc}") from exc
+
+
+def load_preset(name: str) -> ScenePreset:
+    """Read and check `sim/scenes/<name>.yaml`; ValueError listing known scenes if absent."""
+    path = SCENES_DIR / f"{name}.yaml"
+    if not path.is_file():
+        raise ValueError(f"unknown scene {name!r}; known scenes: {', '.join(scene_names())}")
+    with path.open() as f:
+        raw = yaml.safe_load(f) or {}
+    where = f"sim/scenes/{path.name}"
+    if not isinstance(raw, dict):
+        raise ValueError(f"{where}: a scene preset must be a mapping")
+    allowed = {"name", "doc", "robot", "wrench_sensor", "camera", "objects"}
+    unknown = sorted(set(raw) - allowed)
+    if unknown:
+        raise ValueError(f"{where}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+    objects = raw.get("objects") or []
+    if not isinstance(objects, list):
+        raise ValueError(f"{where}: `objects` must be a list of mappings")
+    preset = ScenePreset(
+        name=raw.get("name", name),
+        doc=raw.get("doc", ""),
+        robot=_section(RobotPreset, raw.get("robot"), f"{where}: robot"),
+        wrench_sensor=_section(WrenchSensorPreset, raw.get("wrench_sensor"), f"{where}: wrench_sensor"),
+        camera=None if raw.get("camera", None) is None else _section(CameraPreset, raw["camera"],
+                                                                     f"{where}: camera"),
+        objects=objects,
+        path=path,
+    )
+    if len(preset.robot.q0) != 7:
+        raise ValueError(f"{where}: robot.q0 needs 7 joint angles, got {len(preset.robot.q0)}")
+    return preset
+
+
+@dataclass
+class Scene:
+    """A compiled scene: the MuJoCo model plus what the backend and camera need to know."""
+
+    preset: ScenePreset
+    model: mujoco.MjModel
+    build: BuildContext
+
+    @property
+    def info(self) -> dict[str, Any]:
+        return self.build.info
+
+
+def _add_environment(spec: mujoco.MjSpec) -> None:
+    spec.visual.global_.offwidth = 1280
+    spec.visual.global_.offheight = 960
+    spec.stat.extent = 2.0
+    spec.stat.center = [0.4, 0.0, 0.2]
+    spec.visual.map.znear = 0.01
+    spec.visual.map.zfar = 5.0
+    spec.worldbody.add_light(name="key_light", pos=[0.6, -0.6, 2.0], dir=[-0.1, 0.3, -1.0],
+                             diffuse=[0.7, 0.7, 0.7])
+    spec.worldbody.add_light(name="fill_light", pos=[1.5, 0.8, 1.5], dir=[-0.6, -0.4, -0.7],
+                             diffuse=[0.4, 0.4, 0.4])
+    floor = spec.worldbody.add_geom(name="floor", pos=[0.0, 0.0, -0.75], size=[3.0, 3.0, 0.05],
+                                    rgba=[0.35, 0.37, 0.4, 1.0])
+    floor.type = mujoco.mjtGeom.mjGEOM_PLANE
+    floor.contype = 2
+    floor.conaffinity = 3
+
+
+def _add_camera(spec: mujoco.MjSpec, cam: CameraPreset) -> None:
+    R_cv = cam.rotation_base_camera_cv()
+    R_mj = R_cv @ np.diag([1.0, -1.0, -1.0])  # MuJoCo cameras look along -z with y up
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, R_mj.flatten())
+    spec.worldbody.add_camera(name=cam.name, pos=list(cam.pos_m), quat=list(quat), fovy=cam.fovy_deg)
+
+
+def build_scene(name: str, *, object_name: str | None = None, seed: int = 0) -> Scene:
+    """Build and compile the scene preset `name` (objects may depend on `object_name` and `seed`)."""
+    preset = load_preset(name)
+    spec = robot_spec(get_tool(preset.robot.tool))
+    _add_environment(spec)
+    ctx = BuildContext(spec=spec, object_name=object_name, rng=np.random.default_rng(seed))
+    where = f"sim/scenes/{preset.path.name}"
+    for i, entry in enumerate(preset.objects):
+        build_object(ctx, entry, f"{where}: objects[{i}]")
+    if preset.camera is not None:
+        _add_camera(spec, preset.camera)
+    model = spec.compile()
+    return Scene(preset=preset, model=model, build=ctx)
