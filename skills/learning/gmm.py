@@ -1,0 +1,202 @@
+"""Gaussian mixture model fitted by expectation-maximisation.
+
+Robust numerics: responsibilities in the log domain (log-sum-exp), Cholesky factors and triangular
+solves instead of inverses, covariances regularised relative to each feature's variance (so the fit
+is invariant to feature scaling), convergence on the mean log-likelihood, seeded initialisation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy.special import logsumexp
+
+from skills.learning._checks import as_samples, check_positive_int
+from skills.learning.gaussian import LOG_2PI, lower_factor_inverse
+from skills.learning.io import data_hash
+
+INIT_METHODS = ("kmeans++", "time", "random")
+
+
+@dataclass(frozen=True)
+class EMParams:
+    """Hyper-parameters of the EM fit.
+
+    init: "kmeans++" (seeded k-means++ then Lloyd iterations, on standardised data), "time" (equal
+    slices of the first column, e.g. time) or "random" (random responsibilities).
+    reg_covar: added to each covariance diagonal, relative to that feature's variance in the data.
+    tol: stop when the mean log-likelihood per sample improves by less than this.
+    """
+
+    n_components: int
+    init: str = "kmeans++"
+    max_iter: int = 200
+    tol: float = 1e-6
+    reg_covar: float = 1e-6
+    seed: int = 0
+
+    def __post_init__(self):
+        check_positive_int(self.n_components, "n_components")
+        check_positive_int(self.max_iter, "max_iter")
+        if self.init not in INIT_METHODS:
+            raise ValueError(f"init must be one of {INIT_METHODS}; got {self.init!r}")
+        if not self.reg_covar >= 0.0:
+            raise ValueError(f"reg_covar must be >= 0; got {self.reg_covar}")
+
+
+def component_log_densities(X: np.ndarray, means: np.ndarray, covariances: np.ndarray) -> np.ndarray:
+    """(n_samples, n_components) array of log N(x_n | mu_k, S_k), via Cholesky factors."""
+    n, d = X.shape
+    out = np.empty((n, means.shape[0]))
+    for k, (mu, S) in enumerate(zip(means, covariances, strict=True)):
+        L, L_inv = lower_factor_inverse(S)
+        Z = (X - mu) @ L_inv.T  # whitened residuals: one matrix product per component
+        out[:, k] = -0.5 * (np.einsum("ij,ij->i", Z, Z) + d * LOG_2PI) - np.log(np.diag(L)).sum()
+    return out
+
+
+def kmeans_plus_plus(X: np.ndarray, n_components: int, rng: np.random.Generator, n_lloyd: int = 20):
+    """Seeded k-means++ centres refined by Lloyd iterations; returns hard labels (n_samples,)."""
+    n = X.shape[0]
+    centres = [X[rng.integers(n)]]
+    d2 = ((X - centres[0]) ** 2).sum(1)
+    for _ in range(1, n_components):
+        total = d2.sum()
+        idx = rng.integers(n) if total <= 0 else rng.choice(n, p=d2 / total)
+        centres.append(X[idx])
+        d2 = np.minimum(d2, ((X - X[idx]) ** 2).sum(1))
+    C = np.array(centres)
+    sq = (X**2).sum(1)[:, None]
+    labels = np.zeros(n, dtype=int)
+    for it in range(n_lloyd):
+        dist = sq - 2.0 * X @ C.T + (C**2).sum(1)[None, :]
+        new_labels = dist.argmin(1)
+        if it > 0 and np.array_equal(new_labels, labels):
+            break
+        labels = new_labels
+        for k in range(n_components):
+            members = labels == k
+            if members.any():
+                C[k] = X[members].mean(0)
+    return labels
+
+
+class GMM:
+    """Gaussian mixture: priors (K,), means (K, d), covariances (K, d, d)."""
+
+    model_type = "gmm"
+
+    def __init__(self, priors, means, covariances):
+        self.priors = np.asarray(priors, float)
+        self.means = np.atleast_2d(np.asarray(means, float))
+        self.covariances = np.asarray(covariances, float).reshape(self.means.shape + self.means.shape[-1:])
+        self.n_iter_ = 0
+        self.converged_ = False
+        self.log_likelihood_ = np.nan
+        self.em_params: EMParams | None = None
+        self.training_data_hash: str | None = None
+
+    @property
+    def n_components(self) -> int:
+        return self.means.shape[0]
+
+    @property
+    def n_features(self) -> int:
+        return self.means.shape[1]
+
+    # ----- fitting -------------------------------------------------------------------------------
+    @classmethod
+    def fit(cls, X, params: EMParams | int, **kwargs) -> GMM:
+        """Fit a GMM to samples X (n_samples, n_features) by EM; `params` may be an int n_components."""
+        if not isinstance(params, EMParams):
+            params = EMParams(n_components=params, **kwargs)
+        K = params.n_components
+        X = as_samples(X, "X", min_samples=max(2 * K, K + 1))
+        resp = initial_responsibilities(X, params)
+        scale = X.var(0)
+        scale = np.where(scale > 0, scale, 1.0)
+        reg = params.reg_covar * scale + 1e-12 * scale.max()
+        model = cls(*_m_step(X, resp, reg))
+        model.em_params = params
+        model.training_data_hash = data_hash(X)
+        prev = -np.inf
+        for it in range(1, params.max_iter + 1):
+            log_resp, ll = model._e_step(X)
+            model.n_iter_ = it
+            model.log_likelihood_ = ll
+            if ll - prev < params.tol:
+                model.converged_ = True
+                break
+            prev = ll
+            model.priors, model.means, model.covariances = _m_step(X, np.exp(log_resp), reg)
+        return model
+
+    def _e_step(self, X):
+        weighted = component_log_densities(X, self.means, self.covariances) + np.log(
+            np.maximum(self.priors, 1e-300))
+        norm = logsumexp(weighted, axis=1, keepdims=True)
+        return weighted - norm, float(norm.mean())
+
+    # ----- evaluation ----------------------------------------------------------------------------
+    def score_samples(self, X) -> np.ndarray:
+        """log p(x) for each row of X."""
+        X = as_samples(X, "X", n_features=self.n_features)
+        return logsumexp(component_log_densities(X, self.means, self.covariances) + np.log(self.priors), 1)
+
+    def responsibilities(self, X) -> np.ndarray:
+        """Posterior p(k | x) for each row of X, shape (n_samples, K)."""
+        X = as_samples(X, "X", n_features=self.n_features)
+        return np.exp(self._e_step(X)[0])
+
+    def sample(self, n_samples: int, seed: int = 0) -> np.ndarray:
+        """Draw samples (deterministic for a given seed)."""
+        rng = np.random.default_rng(seed)
+        counts = rng.multinomial(n_samples, self.priors / self.priors.sum())
+        parts = [
+            rng.multivariate_normal(mu, S, size=c, method="cholesky")
+            for mu, S, c in zip(self.means, self.covariances, counts, strict=True)
+        ]
+        return np.concatenate(parts)[rng.permutation(n_samples)]
+
+    # ----- serialisation (see skills.learning.io) -----------------------------------------------
+    def to_arrays(self) -> tuple[dict, dict]:
+        hyper = None if self.em_params is None else asdict(self.em_params)
+        return {"n_components": self.n_components, "n_features": self.n_features, "em": hyper}, {
+            "priors": self.priors, "means": self.means, "covariances": self.covariances}
+
+    @classmethod
+    def from_arrays(cls, header: dict, arrays: dict) -> GMM:
+        return cls(arrays["priors"], arrays["means"], arrays["covariances"])
+
+
+def initial_responsibilities(X: np.ndarray, params: EMParams) -> np.ndarray:
+    """Hard (or random) initial responsibilities (n_samples, K) for the chosen init method."""
+    n, K = X.shape[0], params.n_components
+    rng = np.random.default_rng(params.seed)
+    if params.init == "random":
+        resp = rng.random((n, K))
+        return resp / resp.sum(1, keepdims=True)
+    if params.init == "time":
+        t = X[:, 0]
+        edges = np.linspace(t.min(), t.max(), K + 1)
+        labels = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, K - 1)
+    else:
+        std = X.std(0)
+        labels = kmeans_plus_plus((X - X.mean(0)) / np.where(std > 0, std, 1.0), K, rng)
+    resp = np.zeros((n, K))
+    resp[np.arange(n), labels] = 1.0
+    return resp
+
+
+def _m_step(X: np.ndarray, resp: np.ndarray, reg: np.ndarray):
+    """Maximisation step: weighted priors, means and regularised covariances."""
+    Nk = resp.sum(0) + 10 * np.finfo(float).eps
+    means = (resp.T @ X) / Nk[:, None]
+    K, d = means.shape
+    covs = np.empty((K, d, d))
+    for k in range(K):
+        Xc = X - means[k]
+        S = (resp[:, k, None] * Xc).T @ Xc / Nk[k]
+        covs[k] = 0.5 * (S + S.T) + np.diag(reg)
+    return Nk / Nk.sum(), means, covs
