@@ -1,0 +1,108 @@
+"""The run's blackboard: a plain key-value store that skills, conditions and the trace share.
+
+Keys are names ("target"); dotted reads ("target.cut_point") return a field of a dict or an attribute
+of an object stored at "target". Every `set` is remembered until the trace collects it, so the trace
+shows exactly which keys changed on which tick.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+_MISSING = object()
+
+
+def read_path(value: Any, fields: list[str], default: Any = None) -> Any:
+    """Follow dotted `fields` into dicts (by key) or objects (by attribute)."""
+    for field in fields:
+        if isinstance(value, dict):
+            if field not in value:
+                return default
+            value = value[field]
+        else:
+            value = getattr(value, field, _MISSING)
+            if value is _MISSING:
+                return default
+    return value
+
+
+class Blackboard:
+    """Key-value store with dotted reads and a change log for the trace."""
+
+    def __init__(self, initial: dict[str, Any] | None = None) -> None:
+        self._data: dict[str, Any] = {}
+        self._changed: dict[str, Any] = {}
+        for key, value in (initial or {}).items():
+            self.set(key, value)
+
+    def get(self, key: str, default: Any = None) -> Any:
+        """Value at `key`; dotted keys read fields ("target.cut_point"); `default` if absent."""
+        if key in self._data:
+            return self._data[key]
+        head, _, rest = key.partition(".")
+        if not rest or head not in self._data:
+            return default
+        return read_path(self._data[head], rest.split("."), default)
+
+    def exists(self, key: str) -> bool:
+        return self.get(key, _MISSING) is not _MISSING
+
+    def set(self, key: str, value: Any) -> None:
+        """Store `value` at `key` (a plain name; dotted keys set a field of a stored dict)."""
+        head, _, rest = key.partition(".")
+        if rest and isinstance(self._data.get(head), dict):
+            container = self._data[head]
+            *parents, last = rest.split(".")
+            for part in parents:
+                container = container.setdefault(part, {})
+            container[last] = value
+            self._changed[head] = self._data[head]
+            return
+        self._data[key] = value
+        self._changed[key] = value
+
+    def keys(self) -> list[str]:
+        return list(self._data)
+
+    def as_dict(self) -> dict[str, Any]:
+        return dict(self._data)
+
+    def take_changes(self) -> dict[str, Any]:
+        """Keys set since the last call, with their current values (for the trace)."""
+        changed, self._changed = self._changed, {}
+        return changed
+
+    def __contains__(self, key: str) -> bool:
+        return self.exists(key)
+
+    def __repr__(self) -> str:
+        return f"Blackboard({sorted(self._data)})"
+
+
+KEY_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_]+)*$"
+
+
+class Ref:
+    """A parameter value read from the blackboard when the node starts, e.g. "target.cut_point"."""
+
+    __slots__ = ("key",)
+
+    def __init__(self, key: str) -> None:
+        self.key = key
+
+    def resolve(self, blackboard: Blackboard) -> Any:
+        return blackboard.get(self.key)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Ref) and other.key == self.key
+
+    def __hash__(self) -> int:
+        return hash(("Ref", self.key))
+
+    def __repr__(self) -> str:
+        return f"Ref({self.key!r})"
+
+
+def resolve(value: Any, blackboard: Blackboard) -> Any:
+    """`value` itself, or the blackboard value it refers to."""
+    return value.resolve(blackboard) if isinstance(value, Ref) else value

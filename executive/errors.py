@@ -1,0 +1,74 @@
+"""Validation problems with their source location, collected rather than raised one at a time.
+
+Every problem prints as `FILE:LINE:COL: error: message (hint: ...)`, the format compilers and editors
+understand, so a user can jump straight to the offending line.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Location:
+    """A position in a source file; line and column are 1-based."""
+
+    file: str
+    line: int = 1
+    col: int = 1
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.col}"
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One thing wrong with a tree or object file."""
+
+    loc: Location
+    message: str
+    hint: str = ""
+
+    def __str__(self) -> str:
+        text = f"{self.loc}: error: {self.message}"
+        return f"{text} (hint: {self.hint})" if self.hint else text
+
+
+class ValidationError(Exception):
+    """Raised once, after loading, with every problem found."""
+
+    def __init__(self, problems: list[Problem]) -> None:
+        self.problems = sorted(problems, key=lambda p: (p.loc.file, p.loc.line, p.loc.col, p.message))
+        super().__init__("\n".join(str(p) for p in self.problems))
+
+
+class Problems:
+    """Collects problems while a file is checked; `raise_if_any` ends validation."""
+
+    def __init__(self) -> None:
+        self.items: list[Problem] = []
+
+    def add(self, loc: Location, message: str, hint: str = "") -> None:
+        problem = Problem(loc, message, hint)
+        if problem not in self.items:
+            self.items.append(problem)
+
+    def __bool__(self) -> bool:
+        return bool(self.items)
+
+    def raise_if_any(self) -> None:
+        if self.items:
+            raise ValidationError(self.items)
+
+
+def did_you_mean(word: str, options) -> str:
+    """A hint naming the closest option ("did you mean 'selector'?") or listing the options."""
+    import difflib
+
+    options = sorted(str(o) for o in options)
+    close = difflib.get_close_matches(str(word), options, n=1, cutoff=0.6)
+    if close:
+        return f"did you mean '{close[0]}'?"
+    if len(options) <= 12:
+        return "expected one of: " + ", ".join(options)
+    return f"{len(options)} names are known; see `hybridtree show --help` and the README tree-language table"

@@ -1,0 +1,29 @@
+"""Events that nodes report while they tick (strategy decisions, monitor verdicts, FSM transitions,
+skill failures). The trace drains them once per tick; strategy selectors ask for the latest reason."""
+
+from __future__ import annotations
+
+from typing import Any
+
+
+class Events:
+    """Per-tick event buffer shared by all nodes of one tree."""
+
+    def __init__(self) -> None:
+        self.pending: list[dict[str, Any]] = []
+
+    def emit(self, kind: str, node: str, **data: Any) -> None:
+        self.pending.append({"kind": kind, "node": node, **data})
+
+    def take(self) -> list[dict[str, Any]]:
+        events, self.pending = self.pending, []
+        return events
+
+    def last_reason_under(self, path: str) -> str:
+        """The most recent reason reported by a node at or below `path` in this tick ("" if none)."""
+        prefix = path + "/"
+        for event in reversed(self.pending):
+            node = event["node"]
+            if event.get("reason") and (node == path or node.startswith(prefix)):
+                return str(event["reason"])
+        return ""

@@ -1,0 +1,920 @@
+"""The tree language: node types, their declared fields, and parsing YAML into checked `NodeSpec`s.
+
+A node is a one-key mapping `{TYPE: BODY}`. TYPE is a built-in node type (below) or the name of a
+registered skill (`skills.base.register_skill`). BODY is a mapping of the type's fields; a few types
+accept a shorthand (a list of children for composites, a number for `wait`, a file for `include`).
+Every node may carry `name:`; names are unique among siblings and make the node's path
+(`sequence/strategy_selector/slice/approach`) used by the trace, `show` and the test harness.
+
+Parsing never raises on bad input: problems are collected with their file:line:col and a hint.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from executive.blackboard import KEY_PATTERN, Ref
+from executive.conditions import Condition, _is_number, _show, parse_condition
+from executive.decision import feature_reads, parse_decision, rankings
+from executive.errors import Location, Problems, did_you_mean
+from executive.source import SourceMap, location_of
+from skills.base import REQUIRED, Param, Skill, registered_skills
+
+__all__ = [
+    "FIELD_KINDS",
+    "NODE_TYPES",
+    "Field",
+    "NodeSpec",
+    "NodeType",
+    "StateSpec",
+    "Transition",
+    "TreeParser",
+]
+
+
+@dataclass(frozen=True)
+class Field:
+    """A declared field of a built-in node type (used for validation, the README table and `show`)."""
+
+    name: str
+    kind: str
+    default: Any = REQUIRED
+    doc: str = ""
+    min: float | None = None
+    choices: tuple[Any, ...] | None = None
+
+
+FIELD_KINDS = {
+    "node": "one child node",
+    "nodes": "list of child nodes",
+    "int": "integer",
+    "float": "number",
+    "bool": "true/false",
+    "str": "text",
+    "strs": "list of names",
+    "any": "any YAML value",
+    "key": "blackboard key",
+    "condition": "a condition",
+    "conditions": "list of conditions",
+    "decision": "decision tree",
+    "strategies": "mapping name -> node",
+    "states": "mapping name -> state",
+}
+
+
+@dataclass(frozen=True)
+class NodeType:
+    """A built-in node type: its name, category, what it does and its fields."""
+
+    name: str
+    category: str
+    doc: str
+    fields: tuple[Field, ...] = ()
+    shorthand: str | None = None
+    """Field that a non-mapping body fills (e.g. `sequence: [a, b]` fills `children`)."""
+
+
+_CHILDREN = Field("children", "nodes", doc="child nodes, ticked in order")
+_CHILD = Field("child", "node", doc="the decorated child node")
+_MEMORY = Field(
+    "memory",
+    "bool",
+    True,
+    "true: resume at the running child; false: reactive, re-check earlier children every tick",
+)
+
+NODE_TYPES: dict[str, NodeType] = {
+    t.name: t
+    for t in (
+        NodeType(
+            "sequence",
+            "composite",
+            "Ticks children in order; SUCCESS when all succeed, FAILURE as soon as "
+            "one fails, RUNNING while one runs.",
+            (_CHILDREN, _MEMORY),
+            "children",
+        ),
+        NodeType(
+            "selector",
+            "composite",
+            "Fallback: ticks children in order; SUCCESS as soon as one succeeds, FAILURE when all fail.",
+            (_CHILDREN, _MEMORY),
+            "children",
+        ),
+        NodeType(
+            "parallel",
+            "composite",
+            "Ticks every child every tick; FAILURE if any fails, SUCCESS by policy.",
+            (
+                _CHILDREN,
+                Field(
+                    "policy",
+                    "str",
+                    "all",
+                    "success policy: all children, one child, or the selected ones",
+                    choices=("all", "one", "selected"),
+                ),
+                Field("selected", "strs", None, "names of the children that must succeed (policy: selected)"),
+                Field(
+                    "synchronise",
+                    "bool",
+                    False,
+                    "all/selected: do not re-tick children that already succeeded",
+                ),
+            ),
+            "children",
+        ),
+        NodeType(
+            "retry",
+            "decorator",
+            "Restarts the child after FAILURE, up to `attempts` attempts in total; "
+            "FAILURE after the last failed attempt.",
+            (_CHILD, Field("attempts", "int", REQUIRED, "total attempts (>= 1)", min=1)),
+        ),
+        NodeType(
+            "repeat",
+            "decorator",
+            "Restarts the child after SUCCESS until it succeeded `times` times "
+            "(-1: forever); FAILURE as soon as it fails.",
+            (_CHILD, Field("times", "int", REQUIRED, "successes needed (-1 = repeat forever)", min=-1)),
+        ),
+        NodeType("inverter", "decorator", "Swaps SUCCESS and FAILURE of the child.", (_CHILD,), "child"),
+        NodeType(
+            "timeout",
+            "decorator",
+            "FAILURE (halting the child) if the child still runs after `seconds` "
+            "of run-clock (simulated) time.",
+            (_CHILD, Field("seconds", "float", REQUIRED, "limit in s of run time", min=0.0)),
+        ),
+        NodeType(
+            "guard",
+            "decorator",
+            "Ticks the child only while the condition holds; halts it and returns "
+            "FAILURE when the condition is false at the start of a tick.",
+            (Field("if", "condition", REQUIRED, "condition checked every tick before the child"), _CHILD),
+        ),
+        NodeType(
+            "monitor",
+            "decorator",
+            "Condition monitor around a subtree: before every tick of the child, "
+            "`abort_if` conditions (any holds -> halt child, FAILURE with the condition as reason) and "
+            "`succeed_if` conditions (any holds -> halt child, SUCCESS) are checked.",
+            (
+                _CHILD,
+                Field("abort_if", "conditions", (), "conditions that abort the child (FAILURE)"),
+                Field("succeed_if", "conditions", (), "conditions that end the child successfully"),
+            ),
+        ),
+        NodeType(
+            "wait",
+            "leaf",
+            "RUNNING until `seconds` of run time have passed since it started, then SUCCESS.",
+            (Field("seconds", "float", REQUIRED, "duration in s of run time", min=0.0),),
+            "seconds",
+        ),
+        NodeType(
+            "condition",
+            "leaf",
+            "SUCCESS if the condition holds, FAILURE otherwise (one tick).",
+            (Field("check", "condition", REQUIRED, "the condition"),),
+            "check",
+        ),
+        NodeType(
+            "set",
+            "leaf",
+            "Writes a value to a blackboard key; SUCCESS.",
+            (
+                Field("key", "key", REQUIRED, "blackboard key written"),
+                Field("value", "any", REQUIRED, "value stored (any YAML value)"),
+            ),
+        ),
+        NodeType("succeed", "leaf", "Always SUCCESS.", ()),
+        NodeType("fail", "leaf", "Always FAILURE.", ()),
+        NodeType("running", "leaf", "Always RUNNING.", ()),
+        NodeType(
+            "include",
+            "special",
+            "Inserts the root node of another tree file (path relative to this file).",
+            (Field("file", "str", REQUIRED, "tree file to include"),),
+            "file",
+        ),
+        NodeType(
+            "strategy_selector",
+            "special",
+            "Task-oriented decision tree -> ranked strategies; runs the "
+            "best one, and after a FAILURE the next ranked one; FAILURE only when all ranked strategies "
+            "failed. Decisions, reasons and attempts go to the trace and report.",
+            (
+                Field("decide", "decision", REQUIRED, "decision tree over blackboard features (see below)"),
+                Field("strategies", "strategies", REQUIRED, "named strategy subtrees"),
+            ),
+        ),
+        NodeType(
+            "fsm",
+            "special",
+            "Finite-state machine: each state runs a node (usually one skill leaf); "
+            "transitions fire on conditions or on the state's node result; a final state ends the FSM.",
+            (
+                Field("initial", "str", REQUIRED, "name of the first state"),
+                Field("states", "states", REQUIRED, "named states (see below)"),
+            ),
+        ),
+    )
+}
+
+CHILD_FIELDS = {"child", "children"}
+_NAME_PATTERN = r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$"
+
+
+@dataclass
+class Transition:
+    """One FSM transition: taken when `on` (success/failure of the state's node) and/or `condition` hold."""
+
+    to: str
+    on: str | None
+    condition: Condition | None
+    loc: Location
+
+
+@dataclass
+class StateSpec:
+    name: str
+    loc: Location
+    node: NodeSpec | None = None
+    transitions: list[Transition] = field(default_factory=list)
+    final: str | None = None
+    """"success" or "failure" for a final state."""
+
+
+@dataclass
+class NodeSpec:
+    """A checked node: its type, unique name among siblings, location, field values and children."""
+
+    type: str
+    name: str
+    loc: Location
+    values: dict[str, Any] = field(default_factory=dict)
+    children: list[NodeSpec] = field(default_factory=list)
+    skill: type[Skill] | None = None
+    path: str = ""
+    writes: list[str] = field(default_factory=list)
+    reads: list[tuple[str, Location]] = field(default_factory=list)
+    explicit_name: bool = False
+
+    def walk(self):
+        yield self
+        for child in self.children:
+            yield from child.walk()
+
+
+IncludeResolver = Callable[[str, Location, str], "NodeSpec | None"]
+
+
+class TreeParser:
+    """Parses node YAML into NodeSpecs, collecting problems. `include` is delegated to `resolve_include`."""
+
+    def __init__(
+        self,
+        problems: Problems,
+        resolve_include: IncludeResolver | None = None,
+        model_exists: Callable[[str], bool] | None = None,
+    ) -> None:
+        self.problems = problems
+        self.resolve_include = resolve_include
+        self.model_exists = model_exists
+        self.skills = registered_skills()
+
+    # -- nodes -------------------------------------------------------------------------------------------
+    def node(self, data: Any, loc: Location, default_name: str | None = None) -> NodeSpec | None:
+        loc = location_of(data, loc)
+        if isinstance(data, str) and (data in NODE_TYPES or data in self.skills):
+            data = {data: None}  # a bare type name, e.g. `- succeed`
+        if not isinstance(data, dict) or len(data) != 1:
+            keys = list(data) if isinstance(data, dict) else None
+            hint = (
+                "a node is a one-key mapping {TYPE: {fields}}; this one has keys " + ", ".join(map(str, keys))
+                if keys
+                else "write e.g. `sequence: {children: [...]}` or `approach: {to: target.cut_point}`"
+            )
+            self.problems.add(loc, f"expected a node (one-key mapping TYPE: BODY), got {_show(data)}", hint)
+            return None
+        ((type_name, body),) = data.items()
+        type_loc = data.where_key(type_name) if isinstance(data, SourceMap) else loc
+        body_loc = data.where(type_name) if isinstance(data, SourceMap) else loc
+        if type_name in NODE_TYPES:
+            return self._builtin(NODE_TYPES[type_name], body, type_loc, body_loc, default_name)
+        if type_name in self.skills:
+            return self._skill(self.skills[type_name], body, type_loc, body_loc, default_name)
+        self.problems.add(
+            type_loc, f"unknown node type '{type_name}'", did_you_mean(type_name, [*NODE_TYPES, *self.skills])
+        )
+        return None
+
+    def _body_mapping(self, node_type: NodeType, body: Any, body_loc: Location) -> dict | None:
+        if body is None:
+            return SourceMap()
+        if isinstance(body, dict):
+            if "check" not in body and node_type.name == "condition":
+                return {"check": body}  # `condition: {exists: target}`
+            return body
+        if node_type.shorthand is not None:
+            return {node_type.shorthand: body}
+        self.problems.add(
+            body_loc,
+            f"'{node_type.name}' needs a mapping of fields, got {_show(body)}",
+            "fields: " + ", ".join(f.name for f in node_type.fields)
+            if node_type.fields
+            else f"write `{node_type.name}: {{}}`",
+        )
+        return None
+
+    def _name(self, body: dict, loc: Location, default: str) -> str:
+        name = body.get("name", default)
+        if not isinstance(name, str) or not re.match(_NAME_PATTERN, name):
+            self.problems.add(
+                _where(body, "name", loc),
+                f"node name must be a word (letters, digits, _ - .), got {_show(name)}",
+                "e.g. name: approach_board",
+            )
+            return default
+        return name
+
+    def _builtin(
+        self, node_type: NodeType, body: Any, type_loc: Location, body_loc: Location, default_name: str | None
+    ) -> NodeSpec | None:
+        fields = self._body_mapping(node_type, body, body_loc)
+        if fields is None:
+            return None
+        body_loc = location_of(fields, body_loc) if fields else type_loc
+        spec = NodeSpec(
+            node_type.name, self._name(fields, body_loc, default_name or node_type.name), type_loc
+        )
+        spec.explicit_name = "name" in fields
+        if node_type.name == "include":
+            return self._include(fields, spec, body_loc)
+        declared = {f.name: f for f in node_type.fields}
+        for key in fields:
+            if key != "name" and key not in declared:
+                self.problems.add(
+                    _where_key(fields, key, body_loc),
+                    f"unknown field '{key}' for '{node_type.name}'",
+                    did_you_mean(key, [*declared, "name"]),
+                )
+        ok = True
+        for f in node_type.fields:
+            where = _where(fields, f.name, body_loc)
+            if f.name not in fields:
+                if f.default is REQUIRED:
+                    self.problems.add(
+                        body_loc if fields else type_loc,
+                        f"'{node_type.name}' is missing required field '{f.name}' ({f.doc})",
+                        f"add `{f.name}:` ({FIELD_KINDS[f.kind]})",
+                    )
+                    ok = False
+                else:
+                    spec.values[f.name] = f.default
+                continue
+            value = self._field(node_type.name, f, fields[f.name], where, spec)
+            if value is _INVALID:
+                ok = False
+            else:
+                spec.values[f.name] = value
+        if not ok:
+            return None
+        return self._finish_builtin(spec, body_loc)
+
+    def _field(self, type_name: str, f: Field, value: Any, where: Location, spec: NodeSpec) -> Any:
+        kind = f.kind
+        if kind == "node":
+            child = self.node(value, where)
+            if child is None:
+                return _INVALID
+            spec.children.append(child)
+            return child
+        if kind == "nodes":
+            if not isinstance(value, list):
+                self.problems.add(
+                    where,
+                    f"'{f.name}' must be a list of nodes, got {_show(value)}",
+                    "start each child with `- `",
+                )
+                return _INVALID
+            if not value:
+                self.problems.add(where, f"'{type_name}' has no children", "add at least one child node")
+                return _INVALID
+            children = [
+                self.node(item, value.where(i) if hasattr(value, "where") else where)
+                for i, item in enumerate(value)
+            ]
+            if any(c is None for c in children):
+                return _INVALID
+            spec.children.extend(children)
+            return children
+        if kind == "condition":
+            condition = parse_condition(value, where, self.problems)
+            return _INVALID if condition is None else condition
+        if kind == "conditions":
+            items = value if isinstance(value, list) else [value]
+            conditions = [
+                parse_condition(item, value.where(i) if hasattr(value, "where") else where, self.problems)
+                for i, item in enumerate(items)
+            ]
+            return _INVALID if any(c is None for c in conditions) else conditions
+        if kind == "decision":
+            decision = parse_decision(value, where, self.problems)
+            return _INVALID if decision is None else decision
+        if kind == "strategies":
+            return self._strategies(value, where, spec)
+        if kind == "states":
+            return self._states(value, where, spec)
+        if kind == "any":
+            return _plain(value)
+        if kind == "key":
+            if not isinstance(value, str) or not re.match(KEY_PATTERN, value):
+                self.problems.add(
+                    where, f"'{f.name}' must be a blackboard key name, got {_show(value)}", "e.g. key: target"
+                )
+                return _INVALID
+            return value
+        return self._scalar(f"'{f.name}' of '{type_name}'", kind, value, where, f.min, None, f.choices)
+
+    def _scalar(
+        self,
+        what: str,
+        kind: str,
+        value: Any,
+        where: Location,
+        low: float | None,
+        high: float | None,
+        choices: tuple[Any, ...] | None,
+        unit: str = "",
+    ) -> Any:
+        """Check a scalar/list value of a declared type; returns the value or _INVALID."""
+        unit_text = f" {unit}" if unit else ""
+        if value is None and kind == "strs":
+            return None
+        if kind == "bool":
+            if not isinstance(value, bool):
+                self.problems.add(where, f"{what} must be true or false, got {_show(value)}")
+                return _INVALID
+        elif kind in ("int", "float"):
+            if kind == "int" and not (isinstance(value, int) and not isinstance(value, bool)):
+                self.problems.add(where, f"{what} must be an integer, got {_show(value)}")
+                return _INVALID
+            if not _is_number(value):
+                self.problems.add(
+                    where,
+                    f"{what} must be a number{unit_text}, got {_show(value)}",
+                    "write a plain number; units are fixed by the parameter name/doc",
+                )
+                return _INVALID
+            if low is not None and value < low:
+                self.problems.add(
+                    where, f"{what} = {value}{unit_text} is below the minimum {low:g}{unit_text}"
+                )
+                return _INVALID
+            if high is not None and value > high:
+                self.problems.add(
+                    where, f"{what} = {value}{unit_text} is above the maximum {high:g}{unit_text}"
+                )
+                return _INVALID
+            value = float(value) if kind == "float" else value
+        elif kind in ("str", "model", "key"):
+            if not isinstance(value, str) or not value:
+                self.problems.add(where, f"{what} must be text, got {_show(value)}")
+                return _INVALID
+        elif kind in ("vec3", "quat", "floats"):
+            size = {"vec3": 3, "quat": 4}.get(kind)
+            if (
+                not isinstance(value, list)
+                or not all(_is_number(v) for v in value)
+                or (size and len(value) != size)
+            ):
+                shape = f"a list of {size} numbers" if size else "a list of numbers"
+                self.problems.add(
+                    where,
+                    f"{what} must be {shape}{unit_text}, got {_show(value)}",
+                    "e.g. [0.0, 0.0, 0.05]" if kind == "vec3" else "",
+                )
+                return _INVALID
+            if kind == "quat" and np.linalg.norm(value) < 1e-9:
+                self.problems.add(where, f"{what} is a zero quaternion", "write w x y z, e.g. [1, 0, 0, 0]")
+                return _INVALID
+            value = [float(v) for v in value]
+        elif kind == "strs":
+            if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+                self.problems.add(where, f"{what} must be a list of names, got {_show(value)}")
+                return _INVALID
+            value = list(value)
+        elif kind == "mapping":
+            if not isinstance(value, dict):
+                self.problems.add(where, f"{what} must be a mapping, got {_show(value)}")
+                return _INVALID
+            value = _plain(value)
+        if choices is not None and value not in choices:
+            self.problems.add(where, f"{what} = {_show(value)} is not allowed", did_you_mean(value, choices))
+            return _INVALID
+        return value
+
+    # -- built-in specifics ------------------------------------------------------------------------------
+    def _finish_builtin(self, spec: NodeSpec, loc: Location) -> NodeSpec | None:
+        v = spec.values
+        if spec.type == "parallel":
+            if v["policy"] == "selected":
+                if not v["selected"]:
+                    self.problems.add(loc, "parallel policy 'selected' needs `selected: [child names]`")
+                    return None
+            elif v["selected"]:
+                self.problems.add(
+                    loc, "`selected` is only used with policy: selected", "remove it or set policy"
+                )
+                return None
+            if v["synchronise"] and v["policy"] == "one":
+                self.problems.add(loc, "synchronise only applies to the policies all and selected")
+                return None
+        if spec.type == "monitor" and not v["abort_if"] and not v["succeed_if"]:
+            self.problems.add(
+                loc,
+                "monitor has neither abort_if nor succeed_if conditions",
+                "add e.g. abort_if: [{force_above: 60}]",
+            )
+            return None
+        if spec.type == "set":
+            spec.writes.append(v["key"])
+        if spec.type == "strategy_selector":
+            decision_strategy_check(spec, self.problems)
+        if spec.type == "fsm" and v["initial"] not in v["states"]:
+            self.problems.add(
+                loc, f"initial state '{v['initial']}' is not defined", did_you_mean(v["initial"], v["states"])
+            )
+            return None
+        for f in ("if", "check", "abort_if", "succeed_if"):
+            items = v.get(f)
+            for condition in (
+                items if isinstance(items, list | tuple) else [items] if items is not None else []
+            ):
+                spec.reads.extend(condition.reads())
+        self._unique_child_names(spec)
+        if spec.type == "parallel" and v["policy"] == "selected":
+            names = {c.name for c in spec.children}
+            for name in v["selected"]:
+                if name not in names:
+                    self.problems.add(
+                        loc,
+                        f"parallel selects '{name}', which is not one of its children",
+                        did_you_mean(name, names),
+                    )
+        return spec
+
+    def _unique_child_names(self, spec: NodeSpec) -> None:
+        """Default names get _2, _3 suffixes; two explicit equal names among siblings are a problem."""
+        seen: dict[str, NodeSpec] = {}
+        for child in spec.children:
+            if child.name in seen:
+                if child.explicit_name:
+                    self.problems.add(
+                        child.loc,
+                        f"duplicate node name '{child.name}' among the children of "
+                        f"'{spec.name}' (first at line {seen[child.name].loc.line})",
+                        "give each sibling a distinct `name:`",
+                    )
+                    continue
+                n = 2
+                while f"{child.name}_{n}" in seen:
+                    n += 1
+                child.name = f"{child.name}_{n}"
+            seen[child.name] = child
+
+    def _include(self, fields: dict, spec: NodeSpec, loc: Location) -> NodeSpec | None:
+        unknown = [k for k in fields if k not in ("file", "name")]
+        for key in unknown:
+            self.problems.add(
+                _where_key(fields, key, loc),
+                f"unknown field '{key}' for 'include'",
+                did_you_mean(key, ["file", "name"]),
+            )
+        file = fields.get("file")
+        if not isinstance(file, str) or not file:
+            self.problems.add(
+                loc, f"include needs a file name, got {_show(file)}", "write `include: other.yaml`"
+            )
+            return None
+        if self.resolve_include is None or unknown:
+            return None
+        included = self.resolve_include(
+            file, _where(fields, "file", loc), spec.name if "name" in fields else ""
+        )
+        return included
+
+    def _strategies(self, value: Any, where: Location, spec: NodeSpec) -> Any:
+        if not isinstance(value, dict) or not value:
+            self.problems.add(
+                where,
+                f"strategies must map strategy names to subtrees, got {_show(value)}",
+                "e.g. strategies: {slice: {sequence: [...]}, saw: {...}}",
+            )
+            return _INVALID
+        names = []
+        for name, sub in value.items():
+            sub_loc = value.where(name) if isinstance(value, SourceMap) else where
+            if not isinstance(name, str) or not re.match(_NAME_PATTERN, name):
+                self.problems.add(sub_loc, f"strategy name must be a word, got {_show(name)}")
+                continue
+            child = self.node(sub, sub_loc, default_name=name)
+            if child is not None:
+                child.name = name  # the strategy's subtree is addressed by the strategy name
+                spec.children.append(child)
+                names.append(name)
+        return names if len(names) == len(value) else _INVALID
+
+    def _states(self, value: Any, where: Location, spec: NodeSpec) -> Any:
+        if not isinstance(value, dict) or not value:
+            self.problems.add(
+                where,
+                f"states must map state names to states, got {_show(value)}",
+                "e.g. states: {reach: {do: {approach: {...}}, transitions: [{on: success, to: done}]}}",
+            )
+            return _INVALID
+        states: dict[str, StateSpec] = {}
+        ok = True
+        for name, body in value.items():
+            loc = value.where(name) if isinstance(value, SourceMap) else where
+            state = self._state(str(name), body, loc, spec)
+            if state is None:
+                ok = False
+            else:
+                states[str(name)] = state
+        if not ok:
+            return _INVALID
+        for state in states.values():
+            for transition in state.transitions:
+                if transition.to not in states:
+                    self.problems.add(
+                        transition.loc,
+                        f"transition to unknown state '{transition.to}'",
+                        did_you_mean(transition.to, states),
+                    )
+                    ok = False
+        return states if ok else _INVALID
+
+    def _state(self, name: str, body: Any, loc: Location, spec: NodeSpec) -> StateSpec | None:
+        if not re.match(_NAME_PATTERN, name):
+            self.problems.add(loc, f"state name must be a word, got {_show(name)}")
+            return None
+        if not isinstance(body, dict):
+            self.problems.add(
+                loc,
+                f"state '{name}' must be a mapping with `do` and `transitions`, or "
+                f"`final: success|failure`, got {_show(body)}",
+            )
+            return None
+        allowed = ("do", "transitions", "final")
+        for key in body:
+            if key not in allowed:
+                self.problems.add(
+                    _where_key(body, key, loc),
+                    f"unknown field '{key}' in state '{name}'",
+                    did_you_mean(key, allowed),
+                )
+                return None
+        state = StateSpec(name, loc)
+        if "final" in body:
+            if body["final"] not in ("success", "failure"):
+                self.problems.add(
+                    _where(body, "final", loc),
+                    f"final must be success or failure, got {_show(body['final'])}",
+                )
+                return None
+            if "do" in body or "transitions" in body:
+                self.problems.add(
+                    loc,
+                    f"final state '{name}' cannot have `do` or `transitions`",
+                    "a final state ends the FSM",
+                )
+                return None
+            state.final = body["final"]
+            return state
+        if "do" not in body:
+            self.problems.add(
+                loc,
+                f"state '{name}' has no `do` node",
+                "add `do: {SKILL: {params}}` or make it `final: success`",
+            )
+            return None
+        state.node = self.node(body["do"], _where(body, "do", loc), default_name=name)
+        if state.node is None:
+            return None
+        spec.children.append(state.node)
+        transitions = body.get("transitions", [])
+        if not isinstance(transitions, list) or not transitions:
+            self.problems.add(
+                _where(body, "transitions", loc),
+                f"state '{name}' needs a list of transitions",
+                "e.g. transitions: [{on: success, to: next_state}]",
+            )
+            return None
+        for i, item in enumerate(transitions):
+            transition = self._transition(
+                item, transitions.where(i) if hasattr(transitions, "where") else loc
+            )
+            if transition is None:
+                return None
+            state.transitions.append(transition)
+            if transition.condition is not None:
+                spec.reads.extend(transition.condition.reads())
+        return state
+
+    def _transition(self, item: Any, loc: Location) -> Transition | None:
+        if not isinstance(item, dict) or "to" not in item:
+            self.problems.add(
+                loc,
+                f"a transition is a mapping with `to` and `on` and/or `if`, got {_show(item)}",
+                "e.g. {on: success, to: grate} or {if: {force_above: 30}, to: retreat}",
+            )
+            return None
+        for key in item:
+            if key not in ("to", "on", "if"):
+                self.problems.add(
+                    _where_key(item, key, loc),
+                    f"unknown field '{key}' in a transition",
+                    did_you_mean(key, ("to", "on", "if")),
+                )
+                return None
+        on = item.get("on")
+        if on is not None and on not in ("success", "failure"):
+            self.problems.add(
+                _where(item, "on", loc),
+                f"`on` must be success or failure, got {_show(on)}",
+                "use `if:` for conditions",
+            )
+            return None
+        if on is None and "if" not in item:
+            self.problems.add(loc, "a transition needs `on: success|failure` and/or `if: CONDITION`")
+            return None
+        condition = (
+            parse_condition(item["if"], _where(item, "if", loc), self.problems) if "if" in item else None
+        )
+        if "if" in item and condition is None:
+            return None
+        if not isinstance(item["to"], str):
+            self.problems.add(_where(item, "to", loc), f"`to` must name a state, got {_show(item['to'])}")
+            return None
+        return Transition(item["to"], on, condition, _where(item, "to", loc))
+
+    # -- skills ------------------------------------------------------------------------------------------
+    def _skill(
+        self, skill: type[Skill], body: Any, type_loc: Location, body_loc: Location, default_name: str | None
+    ) -> NodeSpec | None:
+        if body is None:
+            body = SourceMap()
+        if not isinstance(body, dict):
+            self.problems.add(
+                body_loc,
+                f"skill '{skill.name}' needs a mapping of parameters, got {_show(body)}",
+                "parameters: " + ", ".join(p.name for p in skill.params)
+                if skill.params
+                else f"write `{skill.name}: {{}}`",
+            )
+            return None
+        body_loc = location_of(body, body_loc)
+        spec = NodeSpec(
+            skill.name, self._name(body, body_loc, default_name or skill.name), type_loc, skill=skill
+        )
+        spec.explicit_name = "name" in body
+        declared = {p.name: p for p in skill.params}
+        ok = True
+        for key in body:
+            if key != "name" and key not in declared:
+                self.problems.add(
+                    _where_key(body, key, body_loc),
+                    f"unknown parameter '{key}' for skill '{skill.name}'",
+                    did_you_mean(key, [*declared, "name"]),
+                )
+                ok = False
+        for param in skill.params:
+            if param.name not in body:
+                if param.required:
+                    self.problems.add(
+                        body_loc if body else type_loc,
+                        f"skill '{skill.name}' is missing required "
+                        f"parameter '{param.name}' ({param.doc or param.type})",
+                        f"add `{param.name}:` ({_param_text(param)})",
+                    )
+                    ok = False
+                else:
+                    spec.values[param.name] = param.default
+                continue
+            value = self._param(skill, param, body[param.name], _where(body, param.name, body_loc), spec)
+            if value is _INVALID:
+                ok = False
+            else:
+                spec.values[param.name] = value
+        for name in skill.writes:
+            value = spec.values.get(name)
+            if isinstance(value, str) and value not in spec.writes:
+                spec.writes.append(value)
+        return spec if ok else None
+
+    def _param(self, skill: type[Skill], param: Param, value: Any, where: Location, spec: NodeSpec) -> Any:
+        what = f"parameter '{param.name}' of '{skill.name}'"
+        if param.ref:
+            key = None
+            if isinstance(value, dict) and set(value) == {"ref"}:
+                key = value["ref"]
+            elif isinstance(value, str) and param.type not in ("str", "strs", "key", "model"):
+                key = value
+            if key is not None:
+                if not isinstance(key, str) or not re.match(KEY_PATTERN, key):
+                    self.problems.add(
+                        where,
+                        f"{what}: {_show(key)} is not a blackboard key",
+                        "write a key such as target.cut_point",
+                    )
+                    return _INVALID
+                spec.reads.append((key, where))
+                return Ref(key)
+        value = self._scalar(what, param.type, value, where, param.min, param.max, param.choices, param.unit)
+        if value is _INVALID:
+            return value
+        if param.type == "key":
+            if not re.match(KEY_PATTERN, value):
+                self.problems.add(where, f"{what} must be a blackboard key name, got {_show(value)}")
+                return _INVALID
+            if value not in spec.writes:
+                spec.writes.append(value)
+        if param.type == "model":
+            if not re.match(r"^[\w\-]+/[\w\-]+$", value):
+                self.problems.add(
+                    where,
+                    f"{what}: model names are TASK/NAME, got {_show(value)}",
+                    "e.g. cutting/slice (the file skills/models/cutting/slice.npz)",
+                )
+                return _INVALID
+            if self.model_exists is not None and not self.model_exists(value):
+                self.problems.add(
+                    where,
+                    f"{what}: unknown model '{value}'",
+                    "train it first, or check the name against skills/models/",
+                )
+                return _INVALID
+        return value
+
+
+class _Invalid:
+    def __repr__(self) -> str:
+        return "INVALID"
+
+
+_INVALID: Any = _Invalid()
+
+
+def _where(mapping: Any, key: str, default: Location) -> Location:
+    return mapping.where(key) if isinstance(mapping, SourceMap) and key in mapping else default
+
+
+def _where_key(mapping: Any, key: str, default: Location) -> Location:
+    return mapping.where_key(key) if isinstance(mapping, SourceMap) else default
+
+
+def _plain(value: Any) -> Any:
+    """Strip location wrappers so values stored at run time are plain dicts/lists."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    return value
+
+
+def _param_text(param: Param) -> str:
+    parts = [param.type + (f" in {param.unit}" if param.unit else "")]
+    if param.min is not None or param.max is not None:
+        parts.append(
+            f"range [{param.min if param.min is not None else '-inf'}, "
+            f"{param.max if param.max is not None else 'inf'}]"
+        )
+    if param.choices:
+        parts.append("one of " + ", ".join(map(str, param.choices)))
+    if param.ref:
+        parts.append("or a blackboard key")
+    return "; ".join(parts)
+
+
+def decision_strategy_check(spec: NodeSpec, problems: Problems) -> None:
+    """Every strategy a decision names must be defined under `strategies`."""
+    defined = set(spec.values["strategies"])
+    for ranking in rankings(spec.values["decide"]):
+        for name, loc in zip(
+            ranking.strategies, ranking.name_locs or [ranking.loc] * len(ranking.strategies), strict=False
+        ):
+            if name not in defined:
+                problems.add(
+                    loc,
+                    f"decision names strategy '{name}', which is not defined under strategies",
+                    did_you_mean(name, defined),
+                )
+    spec.reads.extend(feature_reads(spec.values["decide"]))

@@ -1,0 +1,371 @@
+"""Loading a tree file: top-level fields, includes, per-object parameter files, and whole-tree checks.
+
+`load_tree(path, object_name)` returns a `TreeDoc` or raises one `ValidationError` listing every
+problem found (YAML syntax, unknown types/fields/parameters, wrong types and ranges, strategies that
+a decision names but nobody defines, missing includes/object files, duplicate names, blackboard keys
+that are read but never written).
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from executive.conditions import _is_number, _show
+from executive.errors import Location, Problems, ValidationError, did_you_mean
+from executive.language import NodeSpec, TreeParser, _plain
+from executive.source import SourceMap, load_yaml_file
+
+TOP_LEVEL_FIELDS = {
+    "name": "tree name (defaults to the file name)",
+    "description": "free text",
+    "scene": "simulation scene preset (sim/scenes/NAME.yaml)",
+    "tick_hz": "tree tick rate in Hz on the run clock (default 100)",
+    "max_time_s": "run time limit in s of simulated time (default 60)",
+    "controller": "controller settings: {mode: NAME, ...}; `--mode` overrides the mode",
+    "inputs": "blackboard keys provided from outside the tree (e.g. by perception or by a test)",
+    "blackboard": "initial blackboard values",
+    "params": "tree parameters with defaults; object files override them; read as params.NAME",
+    "root": "the root node",
+}
+OBJECT_FIELDS = {
+    "description": "free text",
+    "params": "overrides of the tree's params",
+    "blackboard": "initial blackboard values for this object (e.g. its class and size)",
+    "strategy_order": "per strategy_selector name, a ranked list that replaces its decision",
+}
+
+
+@dataclass
+class TreeDoc:
+    """A loaded, validated tree file (and object file, if any)."""
+
+    file: str
+    name: str
+    root: NodeSpec
+    scene: str | None = None
+    tick_hz: float = 100.0
+    max_time_s: float = 60.0
+    controller: dict[str, Any] = field(default_factory=dict)
+    inputs: list[str] = field(default_factory=list)
+    blackboard: dict[str, Any] = field(default_factory=dict)
+    params: dict[str, Any] = field(default_factory=dict)
+    object_name: str | None = None
+    strategy_order: dict[str, list[str]] = field(default_factory=dict)
+
+    def nodes(self) -> list[NodeSpec]:
+        return list(self.root.walk())
+
+
+@functools.lru_cache(maxsize=1)
+def controller_modes() -> tuple[str, ...] | None:
+    """Valid controller modes (skills.control.modes.CONTROLLER_MODES), or None while it does not exist."""
+    try:
+        from skills.control.modes import CONTROLLER_MODES
+    except ImportError:
+        return None
+    return tuple(CONTROLLER_MODES)
+
+
+@functools.lru_cache(maxsize=1)
+def scene_names() -> tuple[str, ...] | None:
+    """Known simulation scenes (sim.session.scene_names()), or None if the simulator is unavailable."""
+    try:
+        from sim.session import scene_names as names
+
+        return tuple(names())
+    except Exception:  # noqa: BLE001 (any import problem means: cannot check scenes)
+        return None
+
+
+def model_exists(name: str) -> bool:
+    import skills
+
+    return (Path(skills.__file__).parent / "models" / f"{name}.npz").is_file()
+
+
+def object_file(tree_file: str, object_name: str) -> str:
+    """`--object NAME` -> objects/NAME.yaml next to the tree (a path ending in .yaml is used as given)."""
+    if object_name.endswith((".yaml", ".yml")):
+        return object_name
+    return os.path.join(os.path.dirname(tree_file), "objects", f"{object_name}.yaml")
+
+
+class _Loader:
+    def __init__(self, problems: Problems) -> None:
+        self.problems = problems
+        self.stack: list[str] = []
+        self.extra_inputs: list[str] = []
+        self.extra_blackboard: dict[str, Any] = {}
+        self.extra_params: dict[str, Any] = {}
+
+    def parser(self) -> TreeParser:
+        return TreeParser(self.problems, resolve_include=self.include, model_exists=model_exists)
+
+    def include(self, file: str, loc: Location, name: str) -> NodeSpec | None:
+        path = os.path.normpath(os.path.join(os.path.dirname(loc.file), file))
+        if path in self.stack:
+            chain = " -> ".join([*self.stack, path])
+            self.problems.add(loc, f"include cycle: {chain}", "a file cannot include itself, directly or not")
+            return None
+        data = load_yaml_file(path, self.problems, loc)
+        if data is None:
+            return None
+        self.stack.append(path)
+        try:
+            if isinstance(data, dict) and "root" in data:
+                header = self.header(data, path)
+                self.extra_inputs += header.get("inputs", [])
+                for key, value in header.get("blackboard", {}).items():
+                    self.extra_blackboard.setdefault(key, value)
+                for key, value in header.get("params", {}).items():
+                    self.extra_params.setdefault(key, value)
+                node = self.parser().node(data["root"], data.where("root"))
+            else:
+                node = self.parser().node(data, Location(path))
+        finally:
+            self.stack.pop()
+        if node is not None and name:
+            node.name = name
+            node.explicit_name = True
+        return node
+
+    def header(self, data: SourceMap, path: str) -> dict[str, Any]:
+        """Check the top-level fields of a tree file; returns the plain values."""
+        out: dict[str, Any] = {}
+        for key in data:
+            if key not in TOP_LEVEL_FIELDS:
+                self.problems.add(
+                    data.where_key(key),
+                    f"unknown top-level field '{key}'",
+                    did_you_mean(key, TOP_LEVEL_FIELDS),
+                )
+        for key in ("name", "description", "scene"):
+            if key in data and not isinstance(data[key], str):
+                self.problems.add(data.where(key), f"'{key}' must be text, got {_show(data[key])}")
+            elif key in data:
+                out[key] = data[key]
+        for key, low in (("tick_hz", 0.0), ("max_time_s", 0.0)):
+            if key in data:
+                value = data[key]
+                if not _is_number(value) or value <= low:
+                    self.problems.add(
+                        data.where(key),
+                        f"'{key}' must be a positive number, got {_show(value)}",
+                        "e.g. tick_hz: 100" if key == "tick_hz" else "e.g. max_time_s: 30",
+                    )
+                elif key == "tick_hz" and value > 1000:
+                    self.problems.add(
+                        data.where(key),
+                        f"tick_hz = {value} exceeds the 1000 Hz control rate",
+                        "the tree ticks at most once per control step",
+                    )
+                else:
+                    out[key] = float(value)
+        if "inputs" in data:
+            inputs = data["inputs"]
+            if not isinstance(inputs, list) or not all(
+                isinstance(k, str) and re.match(r"^\w+$", k) for k in inputs
+            ):
+                self.problems.add(
+                    data.where("inputs"),
+                    f"'inputs' must be a list of key names, got {_show(inputs)}",
+                    "e.g. inputs: [target]",
+                )
+            else:
+                out["inputs"] = list(inputs)
+        for key in ("blackboard", "params", "controller"):
+            if key in data:
+                if not isinstance(data[key], dict):
+                    self.problems.add(data.where(key), f"'{key}' must be a mapping, got {_show(data[key])}")
+                else:
+                    out[key] = _plain(data[key])
+        if "controller" in out:
+            self.check_controller(data["controller"])
+        if "scene" in out:
+            known = scene_names()
+            if known is not None and out["scene"] not in known:
+                self.problems.add(
+                    data.where("scene"), f"unknown scene '{out['scene']}'", did_you_mean(out["scene"], known)
+                )
+        return out
+
+    def check_controller(self, controller: SourceMap) -> None:
+        if "mode" not in controller:
+            self.problems.add(
+                controller.loc, "controller settings need `mode:`", "e.g. controller: {mode: cartesian}"
+            )
+            return
+        mode = controller["mode"]
+        modes = controller_modes()
+        if not isinstance(mode, str):
+            self.problems.add(controller.where("mode"), f"controller mode must be a name, got {_show(mode)}")
+        elif modes is not None and mode not in modes:
+            self.problems.add(
+                controller.where("mode"), f"unknown controller mode '{mode}'", did_you_mean(mode, modes)
+            )
+
+
+def load_tree(path: str | os.PathLike, object_name: str | None = None) -> TreeDoc:
+    """Load and validate a tree file (and `objects/<object_name>.yaml`); raises ValidationError."""
+    path = str(path)
+    problems = Problems()
+    loader = _Loader(problems)
+    data = load_yaml_file(path, problems)
+    if data is None:
+        problems.raise_if_any()
+        problems.add(Location(path), "the file is empty", "a tree file needs at least `root:`")
+        problems.raise_if_any()
+    if not isinstance(data, SourceMap):
+        problems.add(
+            Location(path),
+            f"a tree file is a mapping with `root:` and settings, got {_show(data)}",
+            "start with `name: ...` and `root:`",
+        )
+        problems.raise_if_any()
+    header = loader.header(data, path)
+    if "root" not in data:
+        problems.add(data.loc, "the tree has no `root:` node", "add `root:` with the top node")
+        problems.raise_if_any()
+    loader.stack.append(os.path.normpath(path))
+    root = loader.parser().node(data["root"], data.where("root"))
+    if root is None:
+        problems.raise_if_any()
+    name = header.get("name") or Path(path).stem
+    doc = TreeDoc(
+        file=path,
+        name=name,
+        root=root,
+        scene=header.get("scene"),
+        tick_hz=header.get("tick_hz", 100.0),
+        max_time_s=header.get("max_time_s", 60.0),
+        controller=header.get("controller", {}),
+        inputs=header.get("inputs", []) + loader.extra_inputs,
+        blackboard={**loader.extra_blackboard, **header.get("blackboard", {})},
+        params={**loader.extra_params, **header.get("params", {})},
+    )
+    if object_name is not None:
+        _merge_object(doc, object_name, data, problems)
+    _assign_paths(root, root.name)
+    _check_keys(doc, problems)
+    problems.raise_if_any()
+    return doc
+
+
+def _merge_object(doc: TreeDoc, object_name: str, tree_data: SourceMap, problems: Problems) -> None:
+    file = object_file(doc.file, object_name)
+    if not os.path.isfile(file):
+        folder = os.path.dirname(file)
+        known = (
+            sorted(Path(f).stem for f in os.listdir(folder) if f.endswith(".yaml"))
+            if os.path.isdir(folder)
+            else []
+        )
+        problems.add(
+            Location(doc.file, 1, 1),
+            f"object file not found for --object {object_name}: {file}",
+            did_you_mean(object_name, known) if known else f"create {file}",
+        )
+        return
+    data = load_yaml_file(file, problems)
+    if data is None:
+        return
+    if not isinstance(data, SourceMap):
+        problems.add(
+            Location(file),
+            f"an object file is a mapping (params, blackboard, strategy_order), got {_show(data)}",
+        )
+        return
+    doc.object_name = Path(file).stem
+    for key in data:
+        if key not in OBJECT_FIELDS:
+            problems.add(
+                data.where_key(key), f"unknown object-file field '{key}'", did_you_mean(key, OBJECT_FIELDS)
+            )
+    params = data.get("params", {})
+    if isinstance(params, SourceMap):
+        for key, value in params.items():
+            if key not in doc.params:
+                problems.add(
+                    params.where_key(key),
+                    f"object parameter '{key}' is not declared in the tree's params",
+                    did_you_mean(key, doc.params)
+                    if doc.params
+                    else "declare it with a default under `params:` in the tree",
+                )
+            else:
+                doc.params[key] = _plain(value)
+    elif "params" in data:
+        problems.add(data.where("params"), "'params' must be a mapping")
+    blackboard = data.get("blackboard", {})
+    if isinstance(blackboard, dict):
+        doc.blackboard.update(_plain(blackboard))
+    else:
+        problems.add(data.where("blackboard"), "'blackboard' must be a mapping")
+    order = data.get("strategy_order", SourceMap())
+    if "strategy_order" not in data:
+        return
+    if not isinstance(order, SourceMap):
+        problems.add(data.where("strategy_order"), "'strategy_order' must map selector names to ranked lists")
+        return
+    selectors = {n.name: n for n in doc.root.walk() if n.type == "strategy_selector"}
+    for selector_name, ranked in order.items():
+        where = order.where(selector_name)
+        if selector_name not in selectors:
+            problems.add(
+                order.where_key(selector_name),
+                f"no strategy_selector named '{selector_name}'",
+                did_you_mean(selector_name, selectors) if selectors else "the tree has no strategy_selector",
+            )
+            continue
+        ranked = [ranked] if isinstance(ranked, str) else ranked
+        defined = selectors[selector_name].values["strategies"]
+        if not isinstance(ranked, list) or not ranked or not all(isinstance(s, str) for s in ranked):
+            problems.add(where, f"strategy order must be a list of strategy names, got {_show(ranked)}")
+            continue
+        for i, strategy in enumerate(ranked):
+            if strategy not in defined:
+                problems.add(
+                    ranked.where(i) if hasattr(ranked, "where") else where,
+                    f"strategy '{strategy}' is not defined in selector '{selector_name}'",
+                    did_you_mean(strategy, defined),
+                )
+        doc.strategy_order[selector_name] = list(ranked)
+
+
+def _assign_paths(node: NodeSpec, path: str) -> None:
+    node.path = path
+    for child in node.children:
+        _assign_paths(child, f"{path}/{child.name}")
+
+
+def _check_keys(doc: TreeDoc, problems: Problems) -> None:
+    """Every blackboard key read somewhere must be written by a node, set initially, or be an input."""
+    written = set(doc.inputs) | set(doc.blackboard) | {"params"}
+    for node in doc.root.walk():
+        written.update(key.split(".")[0] for key in node.writes)
+    for node in doc.root.walk():
+        for key, loc in node.reads:
+            head, _, rest = key.partition(".")
+            if head == "params":
+                param = rest.split(".")[0]
+                if param not in doc.params:
+                    problems.add(
+                        loc,
+                        f"'{key}' reads tree parameter '{param}', which is not declared",
+                        did_you_mean(param, doc.params) if doc.params else "declare it under `params:`",
+                    )
+            elif head not in written:
+                problems.add(
+                    loc,
+                    f"blackboard key '{key}' is read here but no node writes it",
+                    (did_you_mean(head, written - {"params"}) + " Or " if len(written) > 1 else "")
+                    + f"list '{head}' under `inputs:` if it is provided from outside the tree",
+                )
+
+
+__all__ = ["TreeDoc", "ValidationError", "load_tree", "object_file"]

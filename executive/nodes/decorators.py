@@ -1,0 +1,125 @@
+"""Decorators that check before the child ticks: run-clock timeout, guard, condition monitor.
+
+Each checks at the start of every tick; when it ends the child early it halts the child first
+(terminate with INVALID: a skill leaves the controller in a safe hold), then returns its verdict,
+so no other branch can start while the child is still active.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+from py_trees.behaviour import Behaviour
+from py_trees.common import Status
+from py_trees.decorators import Decorator
+
+from executive.conditions import Condition
+from executive.events import Events
+from skills.base import SkillContext
+
+
+class PreCheckDecorator(Decorator):
+    """Base: `verdict()` runs before the child each tick; a non-None verdict halts the child and ends."""
+
+    def __init__(self, name: str, child: Behaviour, ctx: SkillContext, events: Events, path: str) -> None:
+        super().__init__(name=name, child=child)
+        self.ctx, self.events, self.path = ctx, events, path
+
+    def verdict(self) -> Status | None:
+        raise NotImplementedError
+
+    def tick(self) -> Iterator[Behaviour]:
+        if self.status != Status.RUNNING:
+            self.initialise()
+        verdict = self.verdict()
+        if verdict is not None:
+            if self.decorated.status == Status.RUNNING:
+                self.decorated.stop(Status.INVALID)
+            self.stop(verdict)
+            yield self
+            return
+        yield from self.decorated.tick()
+        new_status = self.decorated.status
+        if new_status != Status.RUNNING:
+            self.stop(new_status)
+        self.status = new_status
+        yield self
+
+    def update(self) -> Status:
+        return self.decorated.status
+
+
+class RunClockTimeout(PreCheckDecorator):
+    """FAILURE (child halted) once the child has run `seconds` of run-clock time; else the child's status."""
+
+    def __init__(
+        self, name: str, child: Behaviour, seconds: float, ctx: SkillContext, events: Events, path: str
+    ) -> None:
+        super().__init__(name, child, ctx, events, path)
+        self.seconds = seconds
+        self.start_s = 0.0
+
+    def initialise(self) -> None:
+        self.start_s = self.ctx.clock.now_s()
+
+    def verdict(self) -> Status | None:
+        elapsed = self.ctx.clock.now_s() - self.start_s
+        if elapsed >= self.seconds - 1e-9:
+            self.events.emit(
+                "timeout", self.path, reason=f"timed out after {elapsed:.3f} s (limit {self.seconds:g} s)"
+            )
+            return Status.FAILURE
+        return None
+
+
+class Guard(PreCheckDecorator):
+    """Ticks the child while the condition holds; FAILURE (child halted) when it does not."""
+
+    def __init__(
+        self, name: str, child: Behaviour, condition: Condition, ctx: SkillContext, events: Events, path: str
+    ) -> None:
+        super().__init__(name, child, ctx, events, path)
+        self.condition = condition
+
+    def verdict(self) -> Status | None:
+        if self.condition.holds(self.ctx):
+            return None
+        self.events.emit("guard", self.path, reason=f"guard condition false: {self.condition.describe()}")
+        return Status.FAILURE
+
+
+class Monitor(PreCheckDecorator):
+    """Condition monitor (paper 000, Sec. 3.2): abort_if -> FAILURE, succeed_if -> SUCCESS, else the child.
+
+    Conditions are checked before every tick of the child, in order, abort_if first. The verdict and
+    the condition's reason (with measured values) go to the trace.
+    """
+
+    def __init__(
+        self,
+        name: str,
+        child: Behaviour,
+        abort_if: list[Condition],
+        succeed_if: list[Condition],
+        ctx: SkillContext,
+        events: Events,
+        path: str,
+    ) -> None:
+        super().__init__(name, child, ctx, events, path)
+        self.abort_if, self.succeed_if = abort_if, succeed_if
+        self.last_verdict = ""
+
+    def verdict(self) -> Status | None:
+        for verdict, conditions, status in (
+            ("abort", self.abort_if, Status.FAILURE),
+            ("succeed", self.succeed_if, Status.SUCCESS),
+        ):
+            for condition in conditions:
+                if condition.holds(self.ctx):
+                    reason = condition.reason(self.ctx)
+                    self.last_verdict = f"{verdict}: {reason}"
+                    self.events.emit(
+                        "monitor", self.path, verdict=verdict, condition=condition.describe(), reason=reason
+                    )
+                    return status
+        return None

@@ -1,0 +1,112 @@
+"""The strategy selector (paper 000, Sec. 3.2): a decision tree ranks strategies, which run in turn.
+
+On start it evaluates the decision tree on the blackboard (or takes the object's strategy order) and
+reports the ranking and the reason for each decision step. It runs the best strategy; when that one
+fails, the next ranked strategy gets the next attempt (in the same tick). SUCCESS as soon as one
+strategy succeeds; FAILURE only when every ranked strategy failed (or none was ranked).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Any
+
+from py_trees.behaviour import Behaviour
+from py_trees.common import Status
+from py_trees.composites import Composite
+
+from executive.decision import DecisionNode, decide
+from executive.events import Events
+from skills.base import SkillContext
+
+
+class StrategySelector(Composite):
+    def __init__(
+        self,
+        name: str,
+        strategies: dict[str, Behaviour],
+        decision: DecisionNode,
+        order_override: list[str] | None,
+        ctx: SkillContext,
+        events: Events,
+        path: str,
+    ) -> None:
+        super().__init__(name, list(strategies.values()))
+        self.strategies, self.decision, self.order_override = strategies, decision, order_override
+        self.ctx, self.events, self.path = ctx, events, path
+        self.ranked: list[str] = []
+        self.index = 0
+        self.active: str | None = None
+        self.attempts: list[dict[str, Any]] = []
+        """Every attempt of this selector in the run: strategy, status, reason."""
+
+    def _start(self) -> None:
+        for child in self.children:
+            if child.status != Status.INVALID:
+                child.stop(Status.INVALID)
+        if self.order_override is not None:
+            self.ranked, reasons = list(self.order_override), ["strategy order given by the object file"]
+        else:
+            self.ranked, reasons = decide(self.decision, self.ctx.blackboard)
+        self.index = 0
+        self.active = self.ranked[0] if self.ranked else None
+        self.events.emit(
+            "strategy_decision",
+            self.path,
+            ranked=list(self.ranked),
+            reasons=reasons,
+            **({} if self.ranked else {"reason": "no strategy ranked: " + "; ".join(reasons)}),
+        )
+        if self.active:
+            self.events.emit("strategy_attempt", self.path, strategy=self.active, attempt=1)
+
+    def tick(self) -> Iterator[Behaviour]:
+        if self.status != Status.RUNNING:
+            self._start()
+            self.initialise()
+        while self.active is not None:
+            child = self.strategies[self.active]
+            self.current_child = child
+            yield from child.tick()
+            if child.status == Status.RUNNING:
+                self.status = Status.RUNNING
+                yield self
+                return
+            reason = self.events.last_reason_under(child.path) if child.status == Status.FAILURE else ""
+            self.attempts.append(
+                {
+                    "selector": self.path,
+                    "strategy": self.active,
+                    "status": child.status.name,
+                    "reason": reason,
+                }
+            )
+            self.events.emit(
+                "strategy_result",
+                self.path,
+                strategy=self.active,
+                status=child.status.name,
+                **({"why": reason} if reason else {}),
+            )
+            if child.status == Status.SUCCESS:
+                self.stop(Status.SUCCESS)
+                yield self
+                return
+            self.index += 1
+            if self.index >= len(self.ranked):
+                self.events.emit(
+                    "strategies_exhausted",
+                    self.path,
+                    reason=f"all ranked strategies failed: {', '.join(self.ranked)}",
+                )
+                break
+            failed, self.active = self.active, self.ranked[self.index]
+            self.events.emit(
+                "strategy_attempt",
+                self.path,
+                strategy=self.active,
+                attempt=self.index + 1,
+                after=f"{failed} failed",
+            )
+        self.stop(Status.FAILURE)
+        yield self
