@@ -245,7 +245,8 @@ class _ForceThreshold(Condition):
         return f"force ({self.axis}) {self.force_N(ctx):.1f} N {self.symbol} {self._threshold(ctx):g} N"
 
     def describe(self) -> str:
-        return f"{self.kind}: {self.threshold_N}"
+        threshold = self.threshold_N.key if isinstance(self.threshold_N, Ref) else f"{self.threshold_N:g} N"
+        return f"{self.kind} {threshold}" + ("" if self.axis == "norm" else f" ({self.axis})")
 
     def reads(self) -> list[tuple[str, Location]]:
         return [(self.threshold_N.key, self.loc)] if isinstance(self.threshold_N, Ref) else []
@@ -334,6 +335,11 @@ class LeftWorkspace(Condition):
     def reads(self) -> list[tuple[str, Location]]:
         return [(self.box.key, self.loc)] if isinstance(self.box, Ref) else []
 
+    def describe(self) -> str:
+        if isinstance(self.box, Ref):
+            return f"left_workspace {self.box.key}"
+        return f"left_workspace [{self.box[0].tolist()}, {self.box[1].tolist()}]"
+
 
 _OPERATORS: dict[str, Callable[[Any, Any], bool]] = {
     "<": operator.lt,
@@ -421,6 +427,9 @@ class Equals(_KeyCondition):
     def reason(self, ctx: Any) -> str:
         return f"{self.key} == {self.value!r}"
 
+    def describe(self) -> str:
+        return f"{self.key} == {self.value!r}"
+
 
 @register_condition
 class InSet(_KeyCondition):
@@ -452,6 +461,9 @@ class InSet(_KeyCondition):
     def reason(self, ctx: Any) -> str:
         return f"{self.key} = {ctx.blackboard.get(self.key)!r} is in {self.values}"
 
+    def describe(self) -> str:
+        return f"{self.key} in {self.values}"
+
 
 @register_condition
 class Exists(_KeyCondition):
@@ -473,6 +485,9 @@ class Exists(_KeyCondition):
     def reason(self, ctx: Any) -> str:
         return f"{self.key} exists"
 
+    def describe(self) -> str:
+        return f"exists {self.key}"
+
 
 @register_condition
 class Not(Condition):
@@ -492,6 +507,9 @@ class Not(Condition):
         return not self.inner.holds(ctx)
 
     def reason(self, ctx: Any) -> str:
+        return f"not ({self.inner.describe()})"
+
+    def describe(self) -> str:
         return f"not ({self.inner.describe()})"
 
     def reads(self) -> list[tuple[str, Location]]:
@@ -533,6 +551,9 @@ class AllOf(_Combination):
     def reason(self, ctx: Any) -> str:
         return " and ".join(c.reason(ctx) for c in self.inner)
 
+    def describe(self) -> str:
+        return "all(" + "; ".join(c.describe() for c in self.inner) + ")"
+
 
 @register_condition
 class AnyOf(_Combination):
@@ -545,3 +566,6 @@ class AnyOf(_Combination):
 
     def reason(self, ctx: Any) -> str:
         return next(c.reason(ctx) for c in self.inner if c.holds(ctx))
+
+    def describe(self) -> str:
+        return "any(" + "; ".join(c.describe() for c in self.inner) + ")"

@@ -1,0 +1,29 @@
+"""Benchmarks, one module per target (`executive/bench/<target>.py` exposing `main(argv) -> int`).
+
+Modules are imported only when their target runs, so a missing optional dependency or a target whose
+module is not written yet gives a clear message instead of a traceback.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+TARGETS: tuple[str, ...] = ("executive", "control", "learning")
+
+
+def run_target(target: str, argv: list[str]) -> int:
+    module_name = f"executive.bench.{target}"
+    try:
+        module = importlib.import_module(module_name)
+    except ModuleNotFoundError as exc:
+        if exc.name == module_name:
+            print(f"error: benchmark '{target}' is not available (no module {module_name})", file=sys.stderr)
+        else:
+            print(
+                f"error: benchmark '{target}' needs the package '{exc.name}', which is not installed "
+                f"(install the test extra: pip install -e '.[test]')",
+                file=sys.stderr,
+            )
+        return 3
+    return int(module.main(argv) or 0)

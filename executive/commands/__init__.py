@@ -1,0 +1,9 @@
+"""CLI commands, one module each exposing `add_parser(subparsers)` and `run(args) -> int`.
+Add a module's dotted name here to make its command available."""
+
+COMMAND_MODULES: tuple[str, ...] = (
+    "executive.commands.validate",
+    "executive.commands.show",
+    "executive.commands.run",
+    "executive.commands.bench",
+)

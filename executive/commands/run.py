@@ -1,0 +1,131 @@
+"""`hybridtree run TREE`: validate, open a simulation session, run the tree, write the output folder."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+from executive.commands.validate import load_or_report
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "run",
+        help="run a tree in simulation and write report, trace, timeseries and plots",
+        description="Validate TREE, open a MuJoCo simulation session of its scene, tick the tree on "
+        "the simulated clock until the root finishes or --max-time, then write OUT/report.json, trace.jsonl, "
+        "timeseries.npz "
+        "and PNG plots (written atomically: nothing is left half-written). Exit 0 when the tree succeeded.",
+    )
+    p.add_argument("tree", metavar="TREE", help="tree YAML file, e.g. trees/reach.yaml")
+    p.add_argument(
+        "--object",
+        metavar="NAME",
+        help="object to run on: merges objects/NAME.yaml and places it in the scene",
+    )
+    p.add_argument(
+        "--mode",
+        metavar="MODE",
+        help="controller mode, overriding the tree's controller.mode (e.g. cartesian, aic, hic, lic)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="random seed of the simulation (default 0)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default runs/TREE_NAME[-OBJECT])")
+    p.add_argument("--viewer", action="store_true", help="open the interactive MuJoCo viewer")
+    p.add_argument(
+        "--max-time",
+        type=float,
+        metavar="S",
+        help="limit in s of simulated time (default: the tree's max_time_s, else 60)",
+    )
+    p.add_argument(
+        "--tick-hz", type=float, metavar="HZ", help="tree tick rate (default: the tree's tick_hz, else 100)"
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    p.set_defaults(run=run)
+
+
+def _progress(progress) -> None:
+    strategy = f"  strategy {progress.strategy}" if progress.strategy else ""
+    print(f"  t = {progress.t_s:7.2f} s  {progress.active}{strategy}", file=sys.stderr, flush=True)
+
+
+def run(args: argparse.Namespace) -> int:
+    doc = load_or_report(args.tree, args.object)
+    if doc is None:
+        return 1
+    for name, value in (("--max-time", args.max_time), ("--tick-hz", args.tick_hz)):
+        if value is not None and not value > 0:
+            print(f"error: {name} must be positive, got {value}", file=sys.stderr)
+            return 2
+    controller = dict(doc.controller)
+    if args.mode:
+        from executive.loader import controller_modes
+
+        modes = controller_modes()
+        if modes is not None and args.mode not in modes:
+            print(
+                f"error: unknown controller mode '{args.mode}' (known: {', '.join(modes)})", file=sys.stderr
+            )
+            return 2
+        controller["mode"] = args.mode
+    if not doc.scene:
+        print(
+            f"{doc.file}:1:1: error: the tree names no scene (hint: add `scene: NAME` at the top level)",
+            file=sys.stderr,
+        )
+        return 1
+    try:
+        from sim.session import open_session
+    except ImportError as exc:
+        print(
+            f"error: the simulation backend is unavailable: cannot import sim.session ({exc}). "
+            "`hybridtree validate` and `hybridtree show` work without it.",
+            file=sys.stderr,
+        )
+        return 3
+    from executive.execute import execute
+
+    out = args.out or os.path.join("runs", doc.name + (f"-{doc.object_name}" if doc.object_name else ""))
+    try:
+        session = open_session(
+            doc.scene,
+            seed=args.seed,
+            controller=controller or None,
+            object_name=doc.object_name,
+            viewer=args.viewer,
+        )
+    except ValueError as exc:
+        print(f"error: cannot open scene '{doc.scene}': {exc}", file=sys.stderr)
+        return 1
+    if not args.quiet:
+        print(
+            f"running {doc.file} in scene {doc.scene} "
+            f"(mode {controller.get('mode', 'default')}, seed {args.seed})",
+            file=sys.stderr,
+        )
+    try:
+        report = execute(
+            doc,
+            robot=session.robot,
+            camera=getattr(session, "camera", None),
+            out_dir=out,
+            mode=controller.get("mode"),
+            seed=args.seed,
+            max_time_s=args.max_time,
+            tick_hz=args.tick_hz,
+            ground_truth=getattr(session, "ground_truth", None),
+            progress=None if args.quiet else _progress,
+        )
+    finally:
+        session.close()
+    strategy = f", strategy {report['strategy']}" if report.get("strategy") else ""
+    reason = f" ({report['reason']})" if report.get("reason") else ""
+    print(
+        f"{report['status']}{reason} after {report['sim_time_s']:.2f} s simulated, "
+        f"{report['wall_time_s']:.1f} s wall"
+        f"{strategy}; wrote {out}/"
+    )
+    if report.get("error"):
+        print(report["error"], file=sys.stderr)
+    return 0 if report["status"] == "SUCCESS" else 1

@@ -1,0 +1,48 @@
+"""`hybridtree validate TREE [--object NAME]`: check a tree before anything runs."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from executive.errors import ValidationError
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "validate",
+        help="check a tree file (and object file) without running it",
+        description="Check a tree file without running anything. Exit 0 if valid; otherwise print "
+        "one line per "
+        "problem as FILE:LINE:COL: error: MESSAGE (hint: ...) and exit 1.",
+    )
+    p.add_argument("tree", metavar="TREE", help="tree YAML file, e.g. trees/cutting.yaml")
+    p.add_argument(
+        "--object", metavar="NAME", help="merge objects/NAME.yaml (next to the tree) into the tree"
+    )
+    p.set_defaults(run=run)
+
+
+def load_or_report(tree: str, object_name: str | None):
+    """The loaded TreeDoc, or None after printing every problem to stderr."""
+    from executive.loader import load_tree
+
+    try:
+        return load_tree(tree, object_name)
+    except ValidationError as exc:
+        for problem in exc.problems:
+            print(problem, file=sys.stderr)
+        count = len(exc.problems)
+        print(f"{tree}: {count} problem{'s' if count != 1 else ''} found", file=sys.stderr)
+        return None
+
+
+def run(args: argparse.Namespace) -> int:
+    doc = load_or_report(args.tree, args.object)
+    if doc is None:
+        return 1
+    print(
+        f"{args.tree}: valid ({len(doc.nodes())} nodes)"
+        + (f", object {doc.object_name}" if doc.object_name else "")
+    )
+    return 0
