@@ -24,8 +24,8 @@ MODEL_TYPES = {
     "gmm": "skills.learning.gmm:GMM",
     "gmr": "skills.learning.gmr:GMR",
     "tpgmm": "skills.learning.tpgmm:TPGMM",
-    "spd_gmm": "skills.learning.spd_gmm:SPDGMM",
-    "tp_spd_gmm": "skills.learning.spd_gmm:TPSPDGMM",
+    "spd_gmm": "skills.learning.spd_gmm:ManifoldGMM",
+    "tp_spd_gmm": "skills.learning.tp_spd_gmm:TPSPDGMM",
     "dmp": "skills.learning.dmp:DMP",
     "lpv_ds": "skills.learning.stable_ds:LPVDS",
 }

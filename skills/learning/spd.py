@@ -1,0 +1,173 @@
+"""The manifold of symmetric positive-definite (SPD) matrices with the affine-invariant metric.
+
+Paper 000 Eq. 3-6 and 10. Matrix functions use symmetric eigendecompositions (`numpy.linalg.eigh`)
+and every result is re-symmetrised. All functions are batched over leading axes.
+
+Mandel vectorisation (Eq. 10), ordering used throughout the project: the l diagonal entries first,
+then the off-diagonal entries of the upper triangle row by row, each multiplied by sqrt(2).
+For 3x3: [K00, K11, K22, sqrt2 K01, sqrt2 K02, sqrt2 K12]. It preserves the Frobenius inner product.
+
+Tangent vectors are handled in two forms: ambient symmetric matrices V at a point X (Eq. 5-6), and
+"normal coordinates" u = mandel(X^-1/2 V X^-1/2), in which the metric of Eq. 3 is the Euclidean one,
+so Gaussians on the manifold are ordinary Gaussians on u (Eq. 9).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+SQRT2 = float(np.sqrt(2.0))
+
+
+def mandel_indices(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column index of each Mandel component (diagonal first, then upper triangle)."""
+    iu, ju = np.triu_indices(n, k=1)
+    return np.concatenate([np.arange(n), iu]), np.concatenate([np.arange(n), ju])
+
+
+def mandel_dim(n: int) -> int:
+    return n * (n + 1) // 2
+
+
+def matrix_dim(m: int) -> int:
+    n = int(round((np.sqrt(8 * m + 1) - 1) / 2))
+    if mandel_dim(n) != m:
+        raise ValueError(f"{m} is not a Mandel vector length n(n+1)/2")
+    return n
+
+
+def mandel(S: np.ndarray) -> np.ndarray:
+    """Symmetric (..., n, n) -> Mandel vectors (..., n(n+1)/2)."""
+    S = np.asarray(S, float)
+    n = S.shape[-1]
+    i, j = mandel_indices(n)
+    v = S[..., i, j].copy()
+    v[..., n:] *= SQRT2
+    return v
+
+
+def unmandel(v: np.ndarray) -> np.ndarray:
+    """Mandel vectors (..., m) -> symmetric matrices (..., n, n)."""
+    v = np.asarray(v, float)
+    n = matrix_dim(v.shape[-1])
+    i, j = mandel_indices(n)
+    S = np.empty(v.shape[:-1] + (n, n))
+    S[..., i, j] = v
+    S[..., j[n:], i[n:]] = v[..., n:]
+    S[..., i[n:], j[n:]] /= SQRT2
+    S[..., j[n:], i[n:]] /= SQRT2
+    return S
+
+
+def symmetrise(S: np.ndarray) -> np.ndarray:
+    return 0.5 * (S + np.swapaxes(S, -1, -2))
+
+
+def eig_apply(S: np.ndarray, fn) -> np.ndarray:
+    """V fn(w) V^T for the symmetric eigendecomposition S = V diag(w) V^T."""
+    w, V = np.linalg.eigh(symmetrise(S))
+    return symmetrise((V * fn(w)[..., None, :]) @ np.swapaxes(V, -1, -2))
+
+
+def _positive(w):
+    if np.any(w <= 0):
+        raise ValueError(f"matrix is not positive definite (smallest eigenvalue {w.min():.3g})")
+    return w
+
+
+def sqrtm(S):
+    return eig_apply(S, lambda w: np.sqrt(_positive(w)))
+
+
+def invsqrtm(S):
+    return eig_apply(S, lambda w: 1.0 / np.sqrt(_positive(w)))
+
+
+def logm(S):
+    return eig_apply(S, lambda w: np.log(_positive(w)))
+
+
+def expm(S):
+    return eig_apply(S, np.exp)
+
+
+def sqrt_pair(X) -> tuple[np.ndarray, np.ndarray]:
+    """(X^1/2, X^-1/2) from one eigendecomposition."""
+    w, V = np.linalg.eigh(symmetrise(X))
+    s = np.sqrt(_positive(w))
+    Vt = np.swapaxes(V, -1, -2)
+    return symmetrise((V * s[..., None, :]) @ Vt), symmetrise((V / s[..., None, :]) @ Vt)
+
+
+def log_map(X, Y) -> np.ndarray:
+    """Log_X(Y) = X^1/2 log(X^-1/2 Y X^-1/2) X^1/2 (Eq. 5): ambient tangent vector at X."""
+    Xs, Xis = sqrt_pair(X)
+    return symmetrise(Xs @ logm(Xis @ Y @ Xis) @ Xs)
+
+
+def exp_map(X, V) -> np.ndarray:
+    """Exp_X(V) = X^1/2 exp(X^-1/2 V X^-1/2) X^1/2 (Eq. 6)."""
+    Xs, Xis = sqrt_pair(X)
+    return symmetrise(Xs @ expm(Xis @ V @ Xis) @ Xs)
+
+
+def log_coords(X, Y) -> np.ndarray:
+    """Normal coordinates of Log_X(Y): mandel(log(X^-1/2 Y X^-1/2))."""
+    _, Xis = sqrt_pair(X)
+    return mandel(logm(Xis @ Y @ Xis))
+
+
+def exp_coords(X, u) -> np.ndarray:
+    """Point reached from X along the tangent vector with normal coordinates u."""
+    Xs, _ = sqrt_pair(X)
+    return symmetrise(Xs @ expm(unmandel(u)) @ Xs)
+
+
+def distance(X, Y) -> np.ndarray:
+    """Affine-invariant distance ||log(X^-1/2 Y X^-1/2)||_F (Eq. 4)."""
+    _, Xis = sqrt_pair(X)
+    w = np.linalg.eigvalsh(symmetrise(Xis @ Y @ Xis))
+    return np.sqrt((np.log(_positive(w)) ** 2).sum(-1))
+
+
+def transport_matrix(X, Y) -> np.ndarray:
+    """E = (Y X^-1)^1/2 = X^1/2 (X^-1/2 Y X^-1/2)^1/2 X^-1/2: parallel transport is V -> E V E^T."""
+    Xs, Xis = sqrt_pair(X)
+    return Xs @ sqrtm(Xis @ Y @ Xis) @ Xis
+
+
+def parallel_transport(X, Y, V) -> np.ndarray:
+    """Parallel transport of the ambient tangent vector V from X to Y along their geodesic."""
+    E = transport_matrix(X, Y)
+    return symmetrise(E @ V @ np.swapaxes(E, -1, -2))
+
+
+def coords_transport(X, Y) -> np.ndarray:
+    """Linear map (m x m) taking normal coordinates at X to the transported normal coordinates at Y.
+
+    It is orthogonal (transport is an isometry); covariances in normal coordinates move as T S T^T.
+    """
+    Xs, _ = sqrt_pair(X)
+    _, Yis = sqrt_pair(Y)
+    R = Yis @ transport_matrix(X, Y) @ Xs  # u -> R U R^T in matrix form
+    n = R.shape[-1]
+    basis = unmandel(np.eye(mandel_dim(n)))
+    return mandel(R @ basis @ R.T).T
+
+
+def karcher_mean(S, weights=None, *, tol: float = 1e-10, max_iter: int = 100, init=None) -> np.ndarray:
+    """Weighted Fréchet (Karcher) mean of SPD matrices S (N, n, n) by Riemannian gradient steps
+    (from `init`, or from the log-Euclidean mean)."""
+    S = np.asarray(S, float)
+    w = np.full(S.shape[0], 1.0 / S.shape[0]) if weights is None else np.asarray(weights, float)
+    if w.shape != S.shape[:1] or np.any(w < 0) or w.sum() <= 0:
+        raise ValueError(f"weights must be {S.shape[0]} non-negative numbers with a positive sum")
+    w = w / w.sum()
+    M = expm(np.einsum("n,nij->ij", w, logm(S))) if init is None else np.asarray(init, float)
+    for _ in range(max_iter):
+        Ms, Mis = sqrt_pair(M)
+        step = np.einsum("n,nij->ij", w, logm(Mis @ S @ Mis))
+        M = symmetrise(Ms @ expm(step) @ Ms)
+        if np.linalg.norm(step) < tol:
+            break
+    return M

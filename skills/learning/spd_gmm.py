@@ -1,0 +1,300 @@
+"""GMM and GMR with a Euclidean input (e.g. time) and an output on a manifold (SPD stiffness).
+
+Paper 000 Eq. 8-10 and 15-20. Each component k has an input mean mu_I,k, an output mean M_k on the
+manifold and one covariance over [input, normal coordinates of Log_{M_k}(output)] (Eq. 9).
+
+GMR with an SPD output is iterative (Eq. 19-20, with the standard conditioning sign, see below):
+starting from an estimate X, each component proposes the tangent vector
+    Phi_k = Log_X(M_k) + T_k S_OI,k S_II,k^-1 (t - mu_I,k)
+where T_k transports coordinates from M_k to X; then X <- Exp_X(sum_k h_k(t) Phi_k) until the update
+vanishes. (Paper 000 prints Log_t(mu_I), i.e. the sign of (mu_I - t); conditioning a Gaussian gives
+(t - mu_I). With a Euclidean output this is exactly ordinary GMR, which the tests check.)
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+
+import numpy as np
+from scipy.special import logsumexp
+
+from skills.learning import spd
+from skills.learning._checks import as_samples
+from skills.learning.gaussian import LOG_2PI, lower_factor_inverse, spd_solve
+from skills.learning.gmm import EMParams, initial_responsibilities
+from skills.learning.io import data_hash
+from skills.learning.manifolds import EuclideanSpace, SPDSpace
+
+
+def make_space(name: str, dim: int):
+    if name == "spd":
+        return SPDSpace(dim)
+    if name == "euclidean":
+        return EuclideanSpace(dim)
+    raise ValueError(f"unknown output space {name!r}; use 'spd' or 'euclidean'")
+
+
+class ManifoldGMM:
+    """Mixture over (Euclidean input, manifold output) pairs, fitted by EM in tangent coordinates."""
+
+    model_type = "spd_gmm"
+
+    def __init__(self, space, priors, mu_in, mu_out, covariances):
+        self.space = space
+        self.priors = np.asarray(priors, float)
+        self.mu_in = np.asarray(mu_in, float).reshape(self.priors.size, -1)
+        self.mu_out = np.asarray(mu_out, float)
+        self.covariances = np.asarray(covariances, float)
+        self.em_params: EMParams | None = None
+        self.training_data_hash: str | None = None
+        self.n_iter_ = 0
+        self.log_likelihood_ = np.nan
+
+    @property
+    def n_components(self) -> int:
+        return self.priors.size
+
+    @property
+    def n_inputs(self) -> int:
+        return self.mu_in.shape[1]
+
+    # ----- fitting -------------------------------------------------------------------------------
+    @classmethod
+    def fit(cls, inputs, outputs, params: EMParams | int, space=None, **kwargs) -> ManifoldGMM:
+        """Fit to inputs (N, d_in) and outputs (N, n, n) SPD (or (N, m) with an EuclideanSpace)."""
+        if not isinstance(params, EMParams):
+            params = EMParams(n_components=params, **kwargs)
+        K = params.n_components
+        T = as_samples(inputs, "inputs", min_samples=max(2 * K, K + 1))
+        outputs = np.asarray(outputs, float)
+        if space is None:
+            space = SPDSpace(outputs.shape[-1]) if outputs.ndim == 3 else EuclideanSpace(outputs.shape[-1])
+        if outputs.shape[0] != T.shape[0]:
+            raise ValueError(f"inputs have {T.shape[0]} samples but outputs have {outputs.shape[0]}")
+        Y = space.check(outputs)
+        d_in = T.shape[1]
+        features = np.hstack([T, space.to_coords_world(Y)])
+        resp = initial_responsibilities(features, params)
+        scale = features.var(0)
+        scale = np.where(scale > 0, scale, 1.0)
+        reg = params.reg_covar * scale + 1e-12 * scale.max()
+        model = cls(space, *_m_step(space, T, Y, resp, reg, d_in))
+        model.em_params = params
+        model.training_data_hash = data_hash(T, Y)
+        prev = -np.inf
+        for it in range(1, params.max_iter + 1):
+            log_resp, ll = model._e_step(T, Y)
+            model.n_iter_, model.log_likelihood_ = it, ll
+            if ll - prev < params.tol:
+                break
+            prev = ll
+            model.priors, model.mu_in, model.mu_out, model.covariances = _m_step(
+                space, T, Y, np.exp(log_resp), reg, d_in, model.mu_out)
+        return model
+
+    def tangent_residuals(self, T, Y) -> np.ndarray:
+        """(K, N, d_in + m): [t - mu_I,k, coordinates of Log_{M_k}(y)] for every component."""
+        return np.stack([
+            np.hstack([T - self.mu_in[k], self.space.log_coords(self.mu_out[k], Y)])
+            for k in range(self.n_components)])
+
+    def component_log_densities(self, T, Y) -> np.ndarray:
+        U = self.tangent_residuals(T, Y)
+        L, L_inv = lower_factor_inverse(self.covariances)
+        Z = U @ np.swapaxes(L_inv, -1, -2)
+        d = U.shape[-1]
+        log_det = np.log(np.diagonal(L, axis1=1, axis2=2)).sum(1)
+        return (-0.5 * ((Z * Z).sum(-1) + d * LOG_2PI) - log_det[:, None]).T
+
+    def _e_step(self, T, Y):
+        weighted = self.component_log_densities(T, Y) + np.log(np.maximum(self.priors, 1e-300))
+        norm = logsumexp(weighted, axis=1, keepdims=True)
+        return weighted - norm, float(norm.mean())
+
+    # ----- serialisation -------------------------------------------------------------------------
+    def to_arrays(self):
+        hyper = None if self.em_params is None else asdict(self.em_params)
+        return {"space": self.space.name, "output_dim": self.space.dim, "n_components": self.n_components,
+                "n_inputs": self.n_inputs, "em": hyper}, {
+            "priors": self.priors, "mu_in": self.mu_in, "mu_out": self.mu_out,
+            "covariances": self.covariances}
+
+    @classmethod
+    def from_arrays(cls, header, arrays):
+        return cls(make_space(header["space"], header["output_dim"]), arrays["priors"], arrays["mu_in"],
+                   arrays["mu_out"], arrays["covariances"])
+
+
+def _m_step(space, T, Y, resp, reg, d_in, previous_means=None):
+    Nk = resp.sum(0) + 10 * np.finfo(float).eps
+    K = resp.shape[1]
+    mu_in = (resp.T @ T) / Nk[:, None]
+    mu_out = np.stack([
+        space.mean(Y, resp[:, k] + 1e-300, None if previous_means is None else previous_means[k])
+        for k in range(K)])
+    d = d_in + space.coord_dim
+    covs = np.empty((K, d, d))
+    for k in range(K):
+        U = np.hstack([T - mu_in[k], space.log_coords(mu_out[k], Y)])
+        S = (resp[:, k, None] * U).T @ U / Nk[k]
+        covs[k] = 0.5 * (S + S.T) + np.diag(reg)
+    return Nk / Nk.sum(), mu_in, mu_out, covs
+
+
+class ManifoldGMR:
+    """E[output | input] for a ManifoldGMM, with the output covariance in normal coordinates."""
+
+    def __init__(self, model: ManifoldGMM, *, tol: float = 1e-9, max_iter: int = 30):
+        self.model = model
+        self.space = model.space
+        self.tol, self.max_iter = tol, max_iter
+        d_in = model.n_inputs
+        S = model.covariances
+        S_II, S_OI = S[:, :d_in, :d_in], S[:, d_in:, :d_in]
+        L, self.L_inv = lower_factor_inverse(S_II)
+        gain_T = spd_solve(S_II, np.swapaxes(S_OI, 1, 2))
+        self.gain = np.swapaxes(gain_T, 1, 2)  # (K, m, d_in)
+        C = S[:, d_in:, d_in:] - S_OI @ gain_T
+        self.cond_cov = 0.5 * (C + np.swapaxes(C, 1, 2))
+        self.log_norm = (np.log(np.maximum(model.priors, 1e-300))
+                         - np.log(np.diagonal(L, axis1=1, axis2=2)).sum(1) - 0.5 * d_in * LOG_2PI)
+        self.training_data_hash = model.training_data_hash
+        # single-query SPD fast path (scalar input)
+        if isinstance(self.space, SPDSpace):
+            self._M = model.mu_out
+            self._M_sqrt = spd.sqrt_pair(model.mu_out)[0]
+            self._shift_mats = spd.unmandel(self.gain[:, :, 0]) if d_in == 1 else None
+            self._log_M = spd.logm(model.mu_out)
+            self._half_prec = -0.5 * self.L_inv[:, 0, 0] ** 2
+            self._log_shift = self.log_norm - self.log_norm.max()
+            if d_in == 1:
+                self._W_unit = self._M_sqrt @ self._shift_mats @ self._M_sqrt
+                self._eye = np.eye(model.mu_out.shape[-1])
+
+    def weights(self, T) -> np.ndarray:
+        T = as_samples(T, "inputs", n_features=self.model.n_inputs)
+        D = T[:, None, :] - self.model.mu_in[None]
+        Z = np.einsum("kij,nkj->nki", self.L_inv, D)
+        log_w = self.log_norm - 0.5 * (Z * Z).sum(-1)
+        return np.exp(log_w - logsumexp(log_w, axis=1, keepdims=True))
+
+    def predict(self, T, return_covariance: bool = False):
+        """Outputs for inputs T (N, d_in): (N, n, n) SPD (or (N, m)); optionally covariances (N, m, m)
+        in normal coordinates at each output.
+
+        Far outside the training inputs the linear tangent-space extrapolation can be so large that
+        the fixed-point iteration diverges; such points (update growing or non-finite) get the
+        weighted Frechet mean of the component predictions Exp_{M_k}(shift_k) instead, which is the
+        same estimate to first order and always SPD (`self.fallback_count_` counts them).
+        """
+        T = as_samples(T, "inputs", n_features=self.model.n_inputs)
+        h = self.weights(T)  # (N, K)
+        D = T[:, None, :] - self.model.mu_in[None]
+        shift = np.einsum("kmi,nki->nkm", self.gain, D)  # in coordinates at M_k
+        X = self._initial(h, shift)
+        active = np.ones(len(T), dtype=bool)
+        failed = np.zeros(len(T), dtype=bool)
+        last = np.full(len(T), np.inf)
+        for _ in range(self.max_iter):
+            idx = np.flatnonzero(active)
+            if idx.size == 0:
+                break
+            with np.errstate(all="ignore"):
+                log_M, R = self.space.log_and_transport(X[idx], self.model.mu_out)
+                step = np.einsum("nk,nkm->nm", h[idx], log_M + self.space.transport_vectors(R, shift[idx]))
+                size = np.abs(step).max(1)
+                bad = ~np.isfinite(size) | ((size > last[idx]) & (size > 1e-3))
+                good = idx[~bad]
+                X[good] = self.space.exp_coords(X[good], step[~bad])
+            failed[idx[bad]] = True
+            last[idx] = size
+            active[idx[bad | (size < self.tol)]] = False
+        failed |= active & (last > 1e-6)
+        self.fallback_count_ = int(failed.sum())
+        for i in np.flatnonzero(failed):
+            X[i] = self._frechet_fallback(h[i], shift[i])
+        if not return_covariance:
+            return X
+        log_M, R = self.space.log_and_transport(X, self.model.mu_out)
+        Phi = log_M + self.space.transport_vectors(R, shift)
+        C = self.space.transport_covariances(R, self.cond_cov[None])
+        mean_phi = np.einsum("nk,nkm->nm", h, Phi)
+        cov = (np.einsum("nk,nkab->nab", h, C) + np.einsum("nk,nka,nkb->nab", h, Phi, Phi)
+               - mean_phi[:, :, None] * mean_phi[:, None, :])
+        return X, 0.5 * (cov + np.swapaxes(cov, 1, 2))
+
+    def _frechet_fallback(self, h, shift):
+        Y = self.space.exp_coords(self.model.mu_out, shift)
+        return self.space.mean(Y, h + 1e-300)
+
+    def _initial(self, h, shift):
+        """Log-Euclidean combination of the component predictions (exact when they commute)."""
+        if isinstance(self.space, EuclideanSpace):
+            return h @ self.model.mu_out
+        return spd.expm(np.einsum("nk,nkij->nij", h, spd.logm(self.model.mu_out)[None] + spd.unmandel(shift)))
+
+    def predict_one(self, t: float, tol: float = 1e-7) -> np.ndarray:
+        """SPD output for one scalar input: the per-tick fast path.
+
+        Same iteration as `predict`, written for one query: the estimate is kept as a square-root
+        factor X = G G^T (normal coordinates taken with G instead of X^1/2 differ by a rotation, which
+        the update undoes), so each iteration costs one batched eigendecomposition of the K matrices
+        G^-1 M_k G^-T and one of the update. Stops when the update's largest eigenvalue is below tol.
+        """
+        if self._shift_mats is None:
+            return self.predict(np.atleast_2d(t))[0]
+        d = t - self.model.mu_in[:, 0]
+        w = np.exp(d * d * self._half_prec + self._log_shift)
+        s = w.sum()
+        if not s > 1e-200:
+            return self.predict(np.array([[t]]))[0]
+        h = w / s
+        K, n = self._M.shape[0], self._M.shape[1]
+        # start from the log-Euclidean combination of the component predictions log M_k + d_k B_k
+        # (exact when they commute); the iteration then corrects it
+        log_pred = (self._log_M + self._shift_mats * d[:, None, None]).reshape(K, n * n)
+        ws, P = _eigh((h @ log_pred).reshape(n, n))
+        G = P * np.exp(0.5 * ws)
+        G_inv = (P * np.exp(-0.5 * ws)).T
+        # ambient shift at M_k: M_k^1/2 (d_k B_k) M_k^1/2, stacked under M_k to whiten both at once
+        stack = np.concatenate([self._M, self._W_unit * d[:, None, None]])
+        last = np.inf
+        for _ in range(self.max_iter):
+            CY = G_inv @ stack @ G_inv.T
+            wc, Q = _eigh(CY[:K])
+            Qt = np.swapaxes(Q, 1, 2)
+            r = 1.0 / np.sqrt(wc)
+            inner = (Qt @ CY[K:] @ Q) * (r[:, :, None] * r[:, None, :]) + self._eye * np.log(wc)[:, None, :]
+            S = (h @ (Q @ inner @ Qt).reshape(K, n * n)).reshape(n, n)
+            ws, P = _eigh(S)
+            size = max(ws.max(), -ws.min())
+            if not size <= last or size > 1e3:  # growing or non-finite update: see `predict`
+                if size > 1e-3:
+                    return self.predict(np.array([[t]]))[0]
+            last = size
+            G = G @ (P * np.exp(0.5 * ws))
+            G_inv = (P * np.exp(-0.5 * ws)).T @ G_inv
+            if size < tol:
+                break
+        X = G @ G.T
+        return 0.5 * (X + X.T)
+
+
+def _eigh(A):
+    """Symmetric eigendecomposition without numpy.linalg's per-call error-state set-up.
+
+    The single-query path calls it a few times per tick; for tiny matrices the set-up of
+    `numpy.linalg.eigh` costs as much as the decomposition. Falls back to the public function.
+    """
+    try:
+        return _EIGH_LO(A)
+    except Exception:  # noqa: BLE001 - any failure: use the checked public routine
+        return np.linalg.eigh(A)
+
+
+try:
+    from numpy.linalg import _umath_linalg
+
+    _EIGH_LO = _umath_linalg.eigh_lo
+except (ImportError, AttributeError):  # pragma: no cover - other numpy builds
+    _EIGH_LO = np.linalg.eigh

@@ -1,0 +1,101 @@
+"""GMM/GMR with an SPD output: Euclidean equivalence, a stiffness profile, the single-query path."""
+
+import numpy as np
+import pytest
+
+from skills.learning import spd
+from skills.learning.gmm import GMM, EMParams
+from skills.learning.gmr import GMR
+from skills.learning.manifolds import EuclideanSpace
+from skills.learning.spd_gmm import ManifoldGMM, ManifoldGMR
+
+
+def stiffness_profile(t):
+    """Time-varying 3x3 stiffness (N/m): rotating principal axes and changing eigenvalues."""
+    ang = 1.2 * np.sin(2 * np.pi * t)
+    c, s, z, o = np.cos(ang), np.sin(ang), np.zeros_like(t), np.ones_like(t)
+    R = np.array([[c, -s, z], [s, c, z], [z, z, o]]).transpose(2, 0, 1)
+    eig = np.stack([300 + 250 * np.sin(np.pi * t), 80 + 60 * np.cos(3 * t), 500 + 0 * t], -1)
+    return R @ (eig[..., None] * np.swapaxes(R, 1, 2))
+
+
+def _demos(n_demos=4, n=120, seed=0):
+    rng = np.random.default_rng(seed)
+    t = np.tile(np.linspace(0, 1, n), n_demos)
+    K = stiffness_profile(t)
+    half = spd.sqrtm(K)
+    K = spd.exp_map(K, half @ spd.symmetrise(0.05 * rng.normal(size=K.shape)) @ half)
+    return t, K
+
+
+@pytest.fixture(scope="module")
+def fitted():
+    t, K = _demos()
+    return ManifoldGMM.fit(t[:, None], K, EMParams(6, init="time")), t, K
+
+
+def test_manifold_gmr_with_euclidean_output_equals_plain_gmr():
+    rng = np.random.default_rng(3)
+    t = np.linspace(0, 1, 400)
+    Y = np.c_[np.sin(5 * t), t**2] + 0.02 * rng.normal(size=(400, 2))
+    params = EMParams(5, init="time")
+    manifold = ManifoldGMM.fit(t[:, None], Y, params, space=EuclideanSpace(2))
+    plain = GMM.fit(np.c_[t, Y], params)
+    np.testing.assert_allclose(manifold.mu_out, plain.means[:, 1:], atol=1e-8)
+    q = np.linspace(-0.1, 1.1, 37)[:, None]
+    m1, c1 = ManifoldGMR(manifold).predict(q, return_covariance=True)
+    m2, c2 = GMR(plain, [0]).predict(q, return_covariance=True)
+    np.testing.assert_allclose(m1, m2, atol=1e-8)
+    np.testing.assert_allclose(c1, c2, atol=1e-8)
+
+
+def test_spd_gmr_reproduces_stiffness_better_than_euclidean_gmr(fitted):
+    model, t, K = fitted
+    tq = np.linspace(0, 1, 101)
+    true = stiffness_profile(tq)
+    K_spd, cov = ManifoldGMR(model).predict(tq[:, None], return_covariance=True)
+    assert np.linalg.eigvalsh(K_spd).min() > 0
+    assert np.linalg.eigvalsh(cov).min() > 0
+    err_spd = spd.distance(true, K_spd).mean()
+    euclid = GMR(GMM.fit(np.c_[t, spd.mandel(K)], EMParams(6, init="time")), [0])
+    K_euc = spd.unmandel(euclid.predict(tq[:, None]))
+    w_euc = np.linalg.eigvalsh(K_euc)
+    # Euclidean GMR on the entries may leave the cone; its error is infinite there, so compare where SPD
+    ok = w_euc.min(1) > 0
+    err_euc = spd.distance(true[ok], K_euc[ok]).mean()
+    err_spd_ok = spd.distance(true[ok], K_spd[ok]).mean()
+    print(f"affine-invariant error: SPD-GMR {err_spd:.4f} (all points), {err_spd_ok:.4f} vs Euclidean GMR "
+          f"{err_euc:.4f} where Euclidean outputs are SPD ({(~ok).sum()} of {ok.size} are not)")
+    assert err_spd < 0.25
+    assert err_spd_ok < err_euc
+
+
+def test_single_query_path_matches_batch(fitted):
+    model = fitted[0]
+    reg = ManifoldGMR(model)
+    for t in (0.0, 0.37, 0.81, 1.3):
+        ref = reg.predict(np.array([[t]]))[0]
+        assert np.linalg.eigvalsh(ref).min() > 0
+        assert spd.distance(reg.predict_one(t, tol=1e-10), ref) < 1e-8
+        assert spd.distance(reg.predict_one(t), ref) < 1e-6
+
+
+def test_save_and_load(fitted, tmp_path):
+    from skills.learning.io import load_model, save_model
+    model = fitted[0]
+    loaded = load_model(save_model(model, tmp_path / "k"), expected_type="spd_gmm")
+    q = np.array([[0.2], [0.7]])
+    np.testing.assert_allclose(ManifoldGMR(loaded).predict(q), ManifoldGMR(model).predict(q))
+
+
+def test_bad_spd_training_data_is_refused():
+    t = np.linspace(0, 1, 50)
+    K = np.tile(np.eye(3), (50, 1, 1))
+    with pytest.raises(ValueError, match="positive definite"):
+        ManifoldGMM.fit(t[:, None], K * np.array([1.0, 1.0, -1.0]), 2)
+    with pytest.raises(ValueError, match="samples but outputs"):
+        ManifoldGMM.fit(t[:, None], K[:40], 2)
+    K_nan = K.copy()
+    K_nan[3, 0, 0] = np.nan
+    with pytest.raises(ValueError, match="non-finite"):
+        ManifoldGMM.fit(t[:, None], K_nan, 2)
