@@ -17,8 +17,10 @@
 # thickness, about 1-2 mm, and the elastic tissue pushes back); it is set so that a fully embedded
 # kitchen blade feels a few newtons of drag, as one feels when a knife "sticks" in a potato.
 # lateral_stiffness_N_m3: resistance of the cut walls to moving the blade out of its cut plane, per
-# unit embedded face area and unit sideways offset (order of the tissue's Young's modulus, 1-10 MPa,
-# divided by the depth of tissue that bends, a few cm, and lowered for numerical stability at 1 kHz).
+# unit embedded face area and unit sideways offset. Elastic bending of the halves alone would give the
+# tissue's Young's modulus (1-10 MPa) over the depth that bends (a few cm), ~1e8 N/m^3; but the walls
+# give way (the tissue crushes locally at the edge and the cut widens), so the effective restraint is
+# far lower: set so that a fully embedded blade pushed 1 mm sideways feels a few newtons.
 #
 # Shapes: the object frame has its origin on the board surface under the centre of the object,
 # x along the object's long axis, z up; every cross-section across x is an ellipse resting on or
@@ -30,7 +32,7 @@ potato:
   toughness_J_m2: 250.0          # mid-range of tuber parenchyma work of fracture (0.1-0.4 kJ/m^2)
   friction_coefficient: 0.30     # starch-rich sap makes a sticky but lubricated contact
   face_pressure_Pa: 2000.0       # a potato grips the blade noticeably (dense, stiff flesh, E ~ 3-5 MPa)
-  lateral_stiffness_N_m3: 3.0e+7  # stiff flesh; see header
+  lateral_stiffness_N_m3: 3.0e+6  # stiff flesh; see header
   density_kg_m3: 1080.0          # potatoes sink in water; 1.06-1.10 g/cm^3 is the usual range
   shape:
     kind: ellipsoid
@@ -44,7 +46,7 @@ cucumber:
     thickness_m: 0.001           # ~1 mm rind
   friction_coefficient: 0.20     # very wet surface, low friction
   face_pressure_Pa: 1200.0       # soft flesh (E ~ 1-2 MPa) presses lightly on the blade
-  lateral_stiffness_N_m3: 2.0e+7  # softer flesh than potato
+  lateral_stiffness_N_m3: 2.0e+6  # softer flesh than potato
   density_kg_m3: 960.0           # ~95 % water with some gas space; floats just below the surface
   shape:
     kind: cylinder
@@ -60,7 +62,7 @@ carrot:
     radius_fraction: 0.5         # the core spans about half the root's radius
   friction_coefficient: 0.35     # firm tissue, less sap than potato
   face_pressure_Pa: 2500.0       # stiffest flesh of the four (E ~ 5-10 MPa)
-  lateral_stiffness_N_m3: 4.0e+7  # stiffest flesh of the four
+  lateral_stiffness_N_m3: 4.0e+6  # stiffest flesh of the four
   density_kg_m3: 1030.0          # carrots sink slowly; ~1.0-1.05 g/cm^3
   shape:
     kind: tapered_cylinder
@@ -77,7 +79,7 @@ eggplant:
     thickness_m: 0.0015          # 1-2 mm skin
   friction_coefficient: 0.40     # the spongy flesh grips the blade faces
   face_pressure_Pa: 800.0        # soft, compressible flesh (E < 1 MPa) presses only lightly
-  lateral_stiffness_N_m3: 1.0e+7  # soft, spongy flesh
+  lateral_stiffness_N_m3: 1.0e+6  # soft, spongy flesh
   density_kg_m3: 600.0           # eggplants float high: much of the flesh volume is air
   shape:
     kind: tapered_cylinder

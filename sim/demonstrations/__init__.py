@@ -1,0 +1,1 @@
+"""Synthetic demonstrators: human-like demonstrations generated from the task physics."""
