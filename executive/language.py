@@ -371,7 +371,7 @@ class TreeParser:
             if f.name not in fields:
                 if f.default is REQUIRED:
                     self.problems.add(
-                        body_loc if fields else type_loc,
+                        type_loc,
                         f"'{node_type.name}' is missing required field '{f.name}' ({f.doc})",
                         f"add `{f.name}:` ({FIELD_KINDS[f.kind]})",
                     )
@@ -498,7 +498,7 @@ class TreeParser:
                 shape = f"a list of {size} numbers" if size else "a list of numbers"
                 self.problems.add(
                     where,
-                    f"{what} must be {shape}{unit_text}, got {_show(value)}",
+                    f"{what} must be {shape}{' in' if unit else ''}{unit_text}, got {_show(value)}",
                     "e.g. [0.0, 0.0, 0.05]" if kind == "vec3" else "",
                 )
                 return _INVALID
@@ -800,7 +800,7 @@ class TreeParser:
             if param.name not in body:
                 if param.required:
                     self.problems.add(
-                        body_loc if body else type_loc,
+                        type_loc,
                         f"skill '{skill.name}' is missing required "
                         f"parameter '{param.name}' ({param.doc or param.type})",
                         f"add `{param.name}:` ({_param_text(param)})",

@@ -360,12 +360,18 @@ def _check_keys(doc: TreeDoc, problems: Problems) -> None:
                         did_you_mean(param, doc.params) if doc.params else "declare it under `params:`",
                     )
             elif head not in written:
-                problems.add(
-                    loc,
-                    f"blackboard key '{key}' is read here but no node writes it",
-                    (did_you_mean(head, written - {"params"}) + " Or " if len(written) > 1 else "")
-                    + f"list '{head}' under `inputs:` if it is provided from outside the tree",
+                close = did_you_mean(head, written - {"params"})
+                hint = (
+                    close
+                    if close.startswith("did you mean")
+                    else (
+                        "written keys: " + ", ".join(sorted(written - {"params"})) if len(written) > 1 else ""
+                    )
                 )
+                hint = (
+                    hint + "; or " if hint else ""
+                ) + f"list '{head}' under `inputs:` if it comes from outside"
+                problems.add(loc, f"blackboard key '{key}' is read here but no node writes it", hint)
 
 
 __all__ = ["TreeDoc", "ValidationError", "load_tree", "object_file"]

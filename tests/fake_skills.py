@@ -17,14 +17,18 @@ class FakeDetect(Skill):
     doc = "Test double: writes a fixed detection to the blackboard."
     params = (
         Param("out", "key", "target", "blackboard key written"),
-        Param("label", "str", "carrot", "class written", choices=("carrot", "potato", "cucumber", "eggplant")),
+        Param(
+            "label", "str", "carrot", "class written", choices=("carrot", "potato", "cucumber", "eggplant")
+        ),
         Param("width_m", "float", 0.03, "object width", unit="m", min=0.0, max=0.5),
     )
     writes = ("out",)
 
     def update(self) -> Status:
-        self.ctx.blackboard.set(self.p["out"], {"class": self.p["label"], "width_m": self.p["width_m"],
-                                                "cut_point": [0.5, 0.0, 0.1]})
+        self.ctx.blackboard.set(
+            self.p["out"],
+            {"class": self.p["label"], "width_m": self.p["width_m"], "cut_point": [0.5, 0.0, 0.1]},
+        )
         return Status.SUCCESS
 
 
@@ -80,3 +84,15 @@ class FakeCut(Skill):
     def terminate(self, new_status: Status) -> None:
         FakeCut.log.append(f"terminate:{new_status.name}")
         super().terminate(new_status)
+
+
+@register_skill
+class FakePress(Skill):
+    """Presses down to a required depth (declares a required parameter for validation tests)."""
+
+    name = "fake_press"
+    doc = "Test double: a skill with a required parameter."
+    params = (Param("depth_m", "float", doc="press depth", unit="m", min=0.0, max=0.1),)
+
+    def update(self) -> Status:
+        return Status.SUCCESS

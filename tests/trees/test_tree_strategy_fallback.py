@@ -36,7 +36,10 @@ def test_numeric_decision_on_width_and_exhaustion():
     h.tick()
     decision = h.assert_event("strategy_decision")
     assert decision["ranked"] == ["saw", "slice"]
-    assert decision["reasons"] == ["target.class = 'potato': case 'potato'", "target.width_m = 0.08 >= 0.05: above"]
+    assert decision["reasons"] == [
+        "target.class = 'potato': case 'potato'",
+        "target.width_m = 0.08 >= 0.05: above",
+    ]
     h.assert_status("cut", "FAILURE")  # both ranked strategies failed; chop was never ranked
     h.assert_event("strategies_exhausted", reason="all ranked strategies failed: saw, slice")
     assert h.tick_count("chop") == 0

@@ -1,0 +1,165 @@
+"""Validation: every broken tree under tests/broken_trees reports the right FILE:LINE:COL, the
+shipped trees validate, nothing runs or is written for an invalid tree, and random mutations of
+valid trees only ever produce validation errors (never tracebacks)."""
+
+from __future__ import annotations
+
+import glob
+import os
+import re
+from pathlib import Path
+
+import fake_skills  # noqa: F401  (registers fake_* skills used by some trees)
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from executive.cli import main
+from executive.errors import ValidationError
+from executive.loader import load_tree
+
+TESTS = Path(__file__).parent
+ROOT = TESTS.parent
+BROKEN = sorted(glob.glob(str(TESTS / "broken_trees" / "*.yaml")))
+EXAMPLES = sorted(glob.glob(str(TESTS / "trees" / "*.yaml")))
+SHIPPED = sorted(glob.glob(str(ROOT / "trees" / "*.yaml")))
+
+
+def _expectations(path: str) -> tuple[list[tuple[str, str]], list[str]]:
+    expected, extra = [], []
+    for line in Path(path).read_text().splitlines():
+        if match := re.match(r"# expect: (\d+:\d+) (.*)$", line):
+            expected.append((match.group(1), match.group(2)))
+        if match := re.match(r"# expect-object: (\S+)", line):
+            extra = ["--object", match.group(1)]
+    return expected, extra
+
+
+def test_every_error_kind_has_a_broken_tree():
+    names = {Path(p).stem for p in BROKEN}
+    assert {"yaml_syntax", "unknown_node_type", "unknown_parameter", "missing_parameter", "wrong_type",
+            "out_of_range", "undefined_strategy", "missing_object", "missing_include", "duplicate_names",
+            "unwritten_key"} <= names
+
+
+@pytest.mark.parametrize("path", BROKEN, ids=lambda p: Path(p).stem)
+def test_broken_tree_reports_file_line_col(path, capsys):
+    expected, extra = _expectations(path)
+    assert expected, f"{path} has no '# expect: LINE:COL message' line"
+    assert main(["validate", path, *extra]) == 1
+    err = capsys.readouterr().err
+    for position, message in expected:
+        prefix = f"{path}:{position}: error: "
+        assert any(line.startswith(prefix) and message in line for line in err.splitlines()), (
+            f"expected a line starting {prefix!r} containing {message!r}; got:\n{err}")
+    assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("path", BROKEN, ids=lambda p: Path(p).stem)
+def test_broken_tree_runs_nothing_and_writes_nothing(path, tmp_path, capsys):
+    _, extra = _expectations(path)
+    out = tmp_path / "run"
+    assert main(["run", path, *extra, "--out", str(out)]) == 1
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("path", SHIPPED + EXAMPLES, ids=lambda p: os.path.relpath(p, ROOT))
+def test_shipped_and_example_trees_validate(path, capsys):
+    assert main(["validate", path]) == 0, capsys.readouterr().err
+
+
+def test_object_files_validate(capsys):
+    assert main(["validate", str(TESTS / "trees" / "monitor_force.yaml"), "--object", "fragile"]) == 0
+
+
+def test_unknown_object_parameter_is_reported(tmp_path):
+    (tmp_path / "objects").mkdir()
+    (tmp_path / "tree.yaml").write_text("params: {force_limit_N: 60}\nroot: {succeed: {}}\n")
+    (tmp_path / "objects" / "pear.yaml").write_text("params:\n  force_limt_N: 30\n")
+    with pytest.raises(ValidationError) as info:
+        load_tree(tmp_path / "tree.yaml", "pear")
+    assert str(info.value).startswith(f"{tmp_path / 'objects' / 'pear.yaml'}:2:3: error: object parameter "
+                                      "'force_limt_N' is not declared")
+    assert "did you mean 'force_limit_N'?" in str(info.value)
+
+
+def test_include_inserts_the_other_file_and_detects_cycles(tmp_path):
+    (tmp_path / "part.yaml").write_text("sequence: [succeed, {set: {key: done, value: true}}]\n")
+    (tmp_path / "tree.yaml").write_text(
+        "root:\n  sequence:\n    - include: {file: part.yaml, name: part}\n    - condition: {exists: done}\n")
+    doc = load_tree(tmp_path / "tree.yaml")
+    assert [n.path for n in doc.nodes()] == ["sequence", "sequence/part", "sequence/part/succeed",
+                                             "sequence/part/set", "sequence/condition"]
+    (tmp_path / "loop.yaml").write_text("root: {include: loop.yaml}\n")
+    with pytest.raises(ValidationError, match="include cycle"):
+        load_tree(tmp_path / "loop.yaml")
+
+
+# -- property-based: mutations of valid trees never crash the loader ---------------------------------
+
+_VALID = [Path(p).read_text() for p in EXAMPLES]
+_WORDS = ["sequence", "selector", "children", "child", "name", "seconds", "fake_cut", "ticks", "monitor",
+          "abort_if", "force_above", "strategies", "decide", "on", "cases", "states", "do", "to", "final",
+          "include", "params.force_limit_N", "target.class", "x", ""]
+_VALUES = st.one_of(st.none(), st.booleans(), st.integers(-5, 5), st.floats(allow_nan=True), st.sampled_from(_WORDS),
+                    st.lists(st.sampled_from(_WORDS), max_size=3), st.dictionaries(st.sampled_from(_WORDS),
+                                                                                   st.integers(), max_size=2))
+
+
+def _paths(data, prefix=()):
+    yield prefix
+    if isinstance(data, dict):
+        for key, value in data.items():
+            yield from _paths(value, (*prefix, key))
+    elif isinstance(data, list):
+        for i, value in enumerate(data):
+            yield from _paths(value, (*prefix, i))
+
+
+def _mutate(data, path, action, value, word):
+    if not path:
+        return value if action == "replace" else data
+    parent = data
+    for step in path[:-1]:
+        parent = parent[step]
+    last = path[-1]
+    if action == "replace":
+        parent[last] = value
+    elif action == "delete":
+        del parent[last]
+    elif action == "rename" and isinstance(parent, dict):
+        parent[word] = parent.pop(last)
+    elif action == "duplicate" and isinstance(parent, list):
+        parent.append(parent[last])
+    return data
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(source=st.sampled_from(_VALID), choice=st.integers(0, 10_000), action=st.sampled_from(
+    ["replace", "delete", "rename", "duplicate"]), value=_VALUES, word=st.sampled_from(_WORDS))
+def test_mutated_trees_give_validation_errors_only(tmp_path_factory, source, choice, action, value, word):
+    data = yaml.safe_load(source)
+    paths = list(_paths(data))
+    mutated = _mutate(data, paths[choice % len(paths)], action, value, word)
+    folder = tmp_path_factory.mktemp("mutant")
+    (folder / "tree.yaml").write_text(yaml.safe_dump(mutated, sort_keys=False))
+    try:
+        load_tree(folder / "tree.yaml")
+    except ValidationError as exc:
+        assert exc.problems
+        for problem in exc.problems:
+            assert re.match(r".+:\d+:\d+: error: .+", str(problem))
+
+
+@settings(max_examples=100, deadline=None)
+@given(source=st.sampled_from(_VALID), position=st.integers(0, 10_000), junk=st.text(max_size=4))
+def test_text_corruption_gives_validation_errors_only(tmp_path_factory, source, position, junk):
+    position %= len(source)
+    folder = tmp_path_factory.mktemp("corrupt")
+    (folder / "tree.yaml").write_text(source[:position] + junk + source[position + len(junk):], encoding="utf-8")
+    try:
+        load_tree(folder / "tree.yaml")
+    except ValidationError as exc:
+        assert exc.problems
