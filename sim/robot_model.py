@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import importlib.metadata
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
@@ -19,6 +18,7 @@ import numpy as np
 import pinocchio as pin
 
 from sim.tools import Tool
+from skills.control.dynamics import ArmModel
 
 ARM_JOINTS: tuple[str, ...] = tuple(f"panda_joint{i}" for i in range(1, 8))
 FLANGE_LINK = "panda_link8"
@@ -69,19 +69,7 @@ def arm_urdf() -> str:
     return ET.tostring(root, encoding="unicode")
 
 
-@dataclass
-class PinocchioRobot:
-    """The pinocchio dynamics model of arm + tool and the frame ids the controller needs."""
-
-    model: pin.Model
-    tcp_frame_id: int
-    flange_frame_id: int
-    torque_limits_Nm: np.ndarray
-    q_min: np.ndarray
-    q_max: np.ndarray
-
-
-def build_pinocchio(tool: Tool) -> PinocchioRobot:
+def build_pinocchio(tool: Tool) -> ArmModel:
     """Pinocchio model of the arm with `tool` welded to the flange and a `tcp` frame."""
     model = pin.buildModelFromXML(arm_urdf())
     flange_id = model.getFrameId(FLANGE_LINK)
@@ -92,10 +80,9 @@ def build_pinocchio(tool: Tool) -> PinocchioRobot:
     model.appendBodyToJoint(joint_id, inertia, mount)
     tcp_placement = mount * pin.SE3(np.eye(3), np.array(tool.tcp_pos_m))
     tcp_id = model.addFrame(pin.Frame(TCP_FRAME, joint_id, flange_id, tcp_placement, pin.FrameType.OP_FRAME))
-    return PinocchioRobot(
+    return ArmModel(
         model=model,
         tcp_frame_id=tcp_id,
-        flange_frame_id=flange_id,
         torque_limits_Nm=TORQUE_LIMITS_NM.copy(),
         q_min=model.lowerPositionLimit.copy(),
         q_max=model.upperPositionLimit.copy(),

@@ -1,0 +1,212 @@
+"""`MujocoRobotBackend`: the simulated torque-controlled Panda hosting the shared controller.
+
+Each control period (1 ms): read joint encoders, let the controller compute torques, apply them to
+the motors, run scene step hooks (contact models), step the physics, record one row of the
+timeseries. `state()` offers what a real Panda offers: joint states, commanded torques, TCP pose and
+twist (from the robot model and the encoders) and the external wrench from a modelled wrist
+force/torque sensor (gravity of the tool removed, Gaussian noise added). The simulator's ground
+truth (contact forces on the tool, object state) is recorded for metrics only.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import mujoco
+import numpy as np
+
+from sim.robot_model import ARM_JOINTS
+from sim.tools import Tool
+from skills.control.backend import RobotBackend, RobotState
+from skills.control.controller import ImpedanceController
+
+
+class _Recorder:
+    """Growable preallocated arrays, one row per control step."""
+
+    def __init__(self, shapes: dict[str, tuple[int, ...]], capacity: int = 4096) -> None:
+        self._n = 0
+        self._bufs = {k: np.zeros((capacity, *s)) for k, s in shapes.items()}
+
+    def next_index(self) -> int:
+        """Index of the next row (grows the buffers when full)."""
+        if self._n == len(self._bufs["t"]):
+            self._bufs = {k: np.concatenate([b, np.zeros_like(b)]) for k, b in self._bufs.items()}
+        self._n += 1
+        return self._n - 1
+
+    @property
+    def buffers(self) -> dict[str, np.ndarray]:
+        return self._bufs
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {k: b[: self._n].copy() for k, b in self._bufs.items()}
+
+    def __len__(self) -> int:
+        return self._n
+
+
+class MujocoRobotBackend(RobotBackend):
+    """The simulated Panda (see module doc). Time is simulated time, starting at 0."""
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, controller: ImpedanceController,
+                 tool: Tool, *, rng: np.random.Generator, force_noise_N: float = 0.1,
+                 torque_noise_Nm: float = 0.005,
+                 step_hooks: list[Callable[[mujoco.MjModel, mujoco.MjData], None]] | None = None,
+                 record: bool = True) -> None:
+        self.model = model
+        self.data = data
+        self.dt_s = float(model.opt.timestep)
+        if abs(self.dt_s - controller.dt_s) > 1e-12:
+            raise ValueError(
+                f"physics timestep {self.dt_s} s differs from the controller period {controller.dt_s} s"
+            )
+        self._controller = controller
+        self.tool = tool
+        self.rng = rng
+        self.force_noise_N = force_noise_N
+        self.torque_noise_Nm = torque_noise_Nm
+        self.step_hooks = list(step_hooks or [])
+        self._qadr = np.array([model.jnt_qposadr[model.joint(j).id] for j in ARM_JOINTS])
+        self._dofadr = np.array([model.jnt_dofadr[model.joint(j).id] for j in ARM_JOINTS])
+        self._contiguous = bool(np.all(np.diff(self._qadr) == 1) and np.all(np.diff(self._dofadr) == 1))
+        self._q0, self._v0 = int(self._qadr[0]), int(self._dofadr[0])
+        self._actuators = np.array([model.actuator(f"motor{i}").id for i in range(1, 8)])
+        self._tool_body = model.body("tool").id
+        self._ft_site = model.site("ft_sensor").id
+        self._force_adr = model.sensor_adr[model.sensor("ft_force").id]
+        self._torque_adr = model.sensor_adr[model.sensor("ft_torque").id]
+        self._tool_geoms = {i for i in range(model.ngeom) if model.geom_bodyid[i] == self._tool_body}
+        self._contact_force = np.zeros(6)
+        self._gravity = np.array(model.opt.gravity)
+        self.record_enabled = record
+        self._rec = _Recorder({"t": (), "q": (7,), "dq": (7,), "tau": (7,), "x": (3,), "x_d": (3,),
+                               "K": (3, 3), "F_contact": (3,)})
+        self.steps = 0
+        mujoco.mj_forward(model, data)
+        controller.reset(self.now_s(), self._read_q(), self._read_dq())
+        self._apply(controller.tau)
+
+    # ------------------------------------------------------------------ RobotBackend
+    @property
+    def controller(self) -> ImpedanceController:
+        return self._controller
+
+    def now_s(self) -> float:
+        return float(self.data.time)
+
+    def advance(self, duration_s: float) -> None:
+        """Run controller + physics for `duration_s` (rounded to whole control periods)."""
+        if duration_s < 0:
+            raise ValueError(f"advance: duration_s must be >= 0, got {duration_s}")
+        for _ in range(int(round(duration_s / self.dt_s))):
+            self.step()
+
+    def step(self) -> None:
+        """One control period: controller, step hooks, physics, recording."""
+        m, d = self.model, self.data
+        t = d.time
+        q = self._read_q()
+        dq = self._read_dq()
+        tau = self._controller.compute(t, q, dq)
+        self._apply(tau)
+        for hook in self.step_hooks:
+            hook(m, d)
+        mujoco.mj_step(m, d)
+        self.steps += 1
+        if self.record_enabled:
+            self._record(t, q, dq, tau)
+
+    def state(self) -> RobotState:
+        d, c = self.data, self._controller
+        q, dq = self._read_q().copy(), self._read_dq().copy()
+        p, R = c.dyn.tool_pose(q)
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, R.flatten())
+        _, _, J = c.dyn.tool_pose_and_jacobian(q)
+        return RobotState(
+            t_s=float(d.time),
+            q=q,
+            dq=dq,
+            tau_commanded_Nm=np.array(c.tau, dtype=float),
+            tool_position_m=p,
+            tool_orientation_wxyz=quat,
+            tool_twist=J @ dq,
+            wrench_external=self.wrench_estimate(),
+        )
+
+    def timeseries(self) -> dict[str, np.ndarray]:
+        return self._rec.arrays()
+
+    # ------------------------------------------------------------------ sensing
+    def wrench_estimate(self) -> np.ndarray:
+        """External wrench on the tool (base frame, force at the TCP) from the wrist F/T sensor.
+
+        The sensor measures the force the flange exerts on the tool (site frame). In a static
+        state that is -(tool weight + external force), so F_ext = -F_sensor - m_tool g; torques are
+        moved to the TCP. Inertial forces of the tool are not removed (as on a real sensor without
+        an acceleration model); Gaussian noise is added.
+        """
+        d = self.data
+        R = d.site_xmat[self._ft_site].reshape(3, 3)
+        f_meas = R @ d.sensordata[self._force_adr:self._force_adr + 3]
+        t_meas = R @ d.sensordata[self._torque_adr:self._torque_adr + 3]
+        m = self.tool.mass_kg
+        site_pos = d.site_xpos[self._ft_site]
+        com = d.xipos[self._tool_body]
+        weight = m * self._gravity
+        f_ext = -f_meas - weight
+        # torque about the sensor origin: t_meas + r_com x weight + t_ext_about_site = 0 (static)
+        t_ext_site = -t_meas - np.cross(com - site_pos, weight)
+        tcp = d.site_xpos[self.model.site("tcp").id]
+        t_ext_tcp = t_ext_site - np.cross(tcp - site_pos, f_ext)
+        noise = self.rng.normal(0.0, 1.0, 6) * np.r_[[self.force_noise_N] * 3, [self.torque_noise_Nm] * 3]
+        return np.concatenate([f_ext, t_ext_tcp]) + noise
+
+    def contact_force_on_tool(self) -> np.ndarray:
+        """Ground truth: total contact force (N, base frame) the scene applies to the tool."""
+        d, m = self.data, self.model
+        total = np.zeros(3)
+        if d.ncon == 0 or not self._tool_geoms:
+            return total
+        con = d.contact
+        g1, g2 = con.geom1, con.geom2
+        f6 = self._contact_force
+        for i in range(d.ncon):
+            a, b = int(g1[i]), int(g2[i])
+            in_a, in_b = a in self._tool_geoms, b in self._tool_geoms
+            if in_a == in_b:
+                continue
+            mujoco.mj_contactForce(m, d, i, f6)
+            frame = con.frame[i].reshape(3, 3)
+            f_world = frame.T @ f6[:3]  # force on geom2 from geom1, in world axes
+            total += f_world if in_b else -f_world
+        return total
+
+    # ------------------------------------------------------------------ internals
+    def _read_q(self) -> np.ndarray:
+        if self._contiguous:
+            return self.data.qpos[self._q0:self._q0 + 7].copy()
+        return self.data.qpos[self._qadr].copy()
+
+    def _read_dq(self) -> np.ndarray:
+        if self._contiguous:
+            return self.data.qvel[self._v0:self._v0 + 7].copy()
+        return self.data.qvel[self._dofadr].copy()
+
+    def _apply(self, tau: np.ndarray) -> None:
+        self.data.ctrl[self._actuators] = tau
+
+    def _record(self, t: float, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> None:
+        i = self._rec.next_index()
+        b = self._rec.buffers
+        c = self._controller
+        b["t"][i] = t
+        b["q"][i] = q
+        b["dq"][i] = dq
+        b["tau"][i] = tau
+        b["x"][i] = c.dyn.position
+        b["x_d"][i] = c.smoother.p
+        b["K"][i] = c.smoother.K[:3, :3]
+        if self.data.ncon:
+            b["F_contact"][i] = self.contact_force_on_tool()

@@ -1,0 +1,325 @@
+"""The shared impedance controller: one object, several control laws (modes), always-on safety.
+
+Skills call `set_reference(ImpedanceReference)`, `hold()` and `release()`; the backend calls
+`reset(t, q, dq)` once and `compute(t, q, dq) -> tau` every control period (1 kHz).
+
+Cartesian laws (modes cartesian, aic, hic, lic, fixed; paper 001 Eq. 8-13, 19-31):
+
+    F   = K e + D (v_d - v) + F_ff + Lambda (a_d - J_dot dq)
+    tau = J^T F + N^T tau_n + C dq + g,   N^T = I - J^T Lambda J M^-1,
+    tau_n = M (K_o dQ/dq - 2 w_n dq),     Q = -1/2 sum ((q_i - q_mid,i) / (q_max,i - q_min,i))^2
+
+with e = (p_d - p, log(R_d R^T)) and Lambda = (J M^-1 J^T)^-1 the actual task-space inertia. The
+stiffness K acts on the pose error directly (no Lambda-scaling of gains), so a static force F
+deflects the tool by K^-1 F in every configuration. The inertia is shaped by feed-forward only
+(Lambda a_d), and D is designed critical for the actual Lambda (see `skills.control.damping`).
+aic uses the reference's (learned, varying) stiffness like cartesian; hic / lic / fixed replace it
+by a constant (high, low, configured) stiffness. The null-space posture gain K_o defaults to
+w_n^2 (q_max - q_min)^2 per joint, i.e. a posture spring of natural frequency w_n.
+
+Joint-space laws: joint_vs (paper 000 Eq. 22-24) tracks desired joints q_d integrated by
+closed-loop inverse kinematics of the smoothed reference (Eq. 24) with the joint stiffness K_j of
+Eq. 22 and damping critical for the joint inertia M; position is a stiff computed-torque joint
+position controller tracking the same q_d (baseline).
+
+Safety in every mode: reference smoothing (`ReferenceSmoother`), joint torque saturation and a
+torque-rate limit (`TorqueLimiter`), and `hold()` which moves the target smoothly to the measured
+pose with zero velocity and no feed-forward wrench.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+import eigenpy
+import numpy as np
+import pinocchio as pin
+
+from skills.control.damping import CriticalDamping
+from skills.control.dynamics import ArmDynamics, ArmModel
+from skills.control.kinematics import IkResult, solve_ik
+from skills.control.modes import CONTROLLER_MODES, DEFAULT_MODE
+from skills.control.reference import ImpedanceReference
+from skills.control.safety import ReferenceSmoother, TorqueLimiter
+from skills.control.stiffness_mapping import JointStiffnessMap
+
+_CARTESIAN_MODES = ("cartesian", "aic", "hic", "lic", "fixed")
+
+
+@dataclass
+class ControllerConfig:
+    """Controller parameters (the tree YAML's `controller:` mapping; `mode` picks the law)."""
+
+    mode: str = DEFAULT_MODE
+    hic_stiffness_N_m: float = 3000.0
+    hic_stiffness_rot_Nm_rad: float = 100.0
+    lic_stiffness_N_m: float = 300.0
+    lic_stiffness_rot_Nm_rad: float = 10.0
+    fixed_stiffness_N_m: float = 1000.0
+    fixed_stiffness_rot_Nm_rad: float = 50.0
+    damping_ratio: float | None = None
+    """None: the reference's damping_ratio; a number overrides it."""
+    nullspace_frequency_rad_s: float = 5.0
+    smoothing_bandwidth_rad_s: float = 20.0
+    smoothing_acceleration_max_m_s2: float = 5.0
+    """Bound on the smoothed reference's linear acceleration (angular: 4x this, rad/s^2)."""
+    stiffness_smoothing_time_s: float = 0.05
+    torque_rate_limit_Nm_s: float = 1000.0
+    joint_stiffness_min_Nm_rad: float = 5.0
+    joint_stiffness_max_Nm_rad: float = 1500.0
+    ik_gain_1_s: float = 200.0
+    position_frequency_rad_s: float = 30.0
+    acceleration_max_m_s2: float = 20.0
+    """Bound on the reference acceleration estimated from consecutive references."""
+
+    def __post_init__(self) -> None:
+        if self.mode not in CONTROLLER_MODES:
+            raise ValueError(
+                f"unknown controller mode {self.mode!r}; use one of {', '.join(CONTROLLER_MODES)}"
+            )
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if f.name in ("mode", "damping_ratio") or value is None:
+                continue
+            if not isinstance(value, int | float) or isinstance(value, bool) or not value > 0:
+                raise ValueError(f"controller.{f.name} must be a positive number, got {value!r}")
+        if self.damping_ratio is not None and not self.damping_ratio > 0:
+            raise ValueError(f"controller.damping_ratio must be positive, got {self.damping_ratio!r}")
+        if self.joint_stiffness_max_Nm_rad <= self.joint_stiffness_min_Nm_rad:
+            raise ValueError("controller.joint_stiffness_max_Nm_rad must exceed joint_stiffness_min_Nm_rad")
+
+    @classmethod
+    def from_mapping(cls, values: dict[str, Any] | None, where: str = "controller") -> ControllerConfig:
+        """Build from a YAML mapping; unknown keys are an error that lists the allowed ones."""
+        values = dict(values or {})
+        allowed = [f.name for f in dataclasses.fields(cls)]
+        unknown = sorted(set(values) - set(allowed))
+        if unknown:
+            raise ValueError(f"{where}: unknown key(s) {unknown}; allowed: {allowed}")
+        return cls(**values)
+
+
+def _block_stiffness(K_t: np.ndarray, K_r: np.ndarray) -> np.ndarray:
+    K = np.zeros((6, 6))
+    K[:3, :3] = K_t
+    K[3:, 3:] = K_r
+    return K
+
+
+def _rotation_from_wxyz(q: np.ndarray) -> np.ndarray:
+    w, x, y, z = (float(v) for v in q)
+    n = np.sqrt(w * w + x * x + y * y + z * z)
+    if not n > 1e-9:
+        raise ValueError(f"orientation quaternion {list(q)} has zero norm")
+    return pin.Quaternion(w / n, x / n, y / n, z / n).toRotationMatrix()
+
+
+def _check_spd(name: str, K: np.ndarray) -> np.ndarray:
+    K = np.asarray(K, dtype=float)
+    if K.shape != (3, 3) or not np.isfinite(K).all():
+        raise ValueError(f"{name} must be a finite 3x3 matrix, got shape {K.shape}")
+    K = 0.5 * (K + K.T)
+    if np.linalg.eigvalsh(K).min() < 0.0:
+        raise ValueError(f"{name} must be symmetric positive semi-definite")
+    return K
+
+
+class ImpedanceController:
+    """The shared controller hosted by a robot backend (see module doc for the laws)."""
+
+    def __init__(self, arm: ArmModel, config: ControllerConfig | None = None, dt_s: float = 0.001) -> None:
+        self.arm = arm
+        self.config = config = config or ControllerConfig()
+        self.dt_s = dt_s
+        self.dyn = ArmDynamics(arm)
+        n = arm.model.nv
+        self.n = n
+        self.smoother = ReferenceSmoother(dt_s, config.smoothing_bandwidth_rad_s,
+                                          config.stiffness_smoothing_time_s,
+                                          acceleration_max=config.smoothing_acceleration_max_m_s2)
+        self.limiter = TorqueLimiter(arm.torque_limits_Nm, config.torque_rate_limit_Nm_s, dt_s)
+        self._damping6 = CriticalDamping(6, floor_rad_s=1.0)
+        self._damping_n = CriticalDamping(n, floor_rad_s=1.0)
+        self._kj_map = JointStiffnessMap(n, config.joint_stiffness_min_Nm_rad,
+                                         config.joint_stiffness_max_Nm_rad)
+        q_range = arm.q_max - arm.q_min
+        self._q_mid = 0.5 * (arm.q_min + arm.q_max)
+        self._inv_range_sq = 1.0 / (q_range * q_range)
+        w_n = config.nullspace_frequency_rad_s
+        self.K_o = (w_n * w_n) * q_range * q_range
+        self._posture_gain = self.K_o * self._inv_range_sq  # K_o dQ/dq = posture_gain (q_post - q)
+        self._null_damping = 2.0 * w_n
+        self._posture = self._q_mid.copy()
+        self._zeta = 1.0
+        self._reference: ImpedanceReference | None = None
+        self._last_ref_t = -np.inf
+        self._last_ref_v = np.zeros(6)
+        self._e = np.zeros(6)
+        self._llt_ik = eigenpy.LLT(np.eye(6))
+        self._eye_n = np.eye(n)
+        self.t_s = 0.0
+        self.q_d = np.zeros(n)
+        self.dq_d = np.zeros(n)
+        self.tau = np.zeros(n)
+        self.mode = config.mode
+
+    # ----------------------------------------------------------------- skill-facing API
+    def set_reference(self, ref: ImpedanceReference) -> None:
+        """Adopt `ref` as the new target (smoothed; the mode may replace its stiffness)."""
+        p = np.asarray(ref.position_m, dtype=float).reshape(3).copy()
+        if not np.isfinite(p).all():
+            raise ValueError(f"reference position must be finite, got {p}")
+        R = _rotation_from_wxyz(np.asarray(ref.orientation_wxyz, dtype=float).reshape(4))
+        v = np.asarray(ref.linear_velocity_m_s, dtype=float).reshape(3).copy()
+        w = np.asarray(ref.angular_velocity_rad_s, dtype=float).reshape(3).copy()
+        K = self._mode_stiffness(ref)
+        F = np.asarray(ref.feedforward_wrench, dtype=float).reshape(6).copy()
+        if not (np.isfinite(v).all() and np.isfinite(w).all() and np.isfinite(F).all()):
+            raise ValueError("reference velocity and feed-forward wrench must be finite")
+        t = self.t_s + self.dt_s  # references are set between steps: they hold from the next step on
+        vw = np.concatenate([v, w])
+        dt_ref = t - self._last_ref_t
+        if 1e-9 < dt_ref <= 0.05:
+            acc = (vw - self._last_ref_v) / dt_ref
+            a_max = self.config.acceleration_max_m_s2
+            acc = np.clip(acc, -a_max, a_max)
+        else:
+            acc = np.zeros(6)
+        self._last_ref_t = t
+        self._last_ref_v = vw
+        zeta = float(ref.damping_ratio) if self.config.damping_ratio is None else self.config.damping_ratio
+        if not zeta > 0:
+            raise ValueError(f"reference damping_ratio must be positive, got {ref.damping_ratio}")
+        self._zeta = zeta
+        if ref.nullspace_posture_q is not None:
+            posture = np.asarray(ref.nullspace_posture_q, dtype=float).reshape(self.n)
+            self._posture = np.clip(posture, self.arm.q_min, self.arm.q_max)
+        else:
+            self._posture = self._q_mid.copy()
+        self.smoother.set_target(t, p, v, acc[:3], R, w, acc[3:], K, F)
+        self._reference = ref
+
+    def hold(self) -> None:
+        """Safe hold: target = the measured pose, zero velocity, no feed-forward wrench (smoothed)."""
+        sm = self.smoother
+        p = self.dyn.position.copy()
+        R = self.dyn.rotation.copy()
+        z = np.zeros(3)
+        sm.set_target(self.t_s + self.dt_s, p, z, z, R, z, z, sm.K_ref.copy(), np.zeros(6))
+        self._last_ref_t = -np.inf
+        self._last_ref_v = np.zeros(6)
+
+    def release(self) -> None:
+        """A skill lets go of the controller: same as `hold()`."""
+        self.hold()
+
+    @property
+    def reference(self) -> ImpedanceReference | None:
+        """The last reference a skill set (None before the first)."""
+        return self._reference
+
+    def solve_ik(self, position_m: np.ndarray, orientation_wxyz: np.ndarray, q0: np.ndarray | None = None,
+                 **kwargs) -> IkResult:
+        """IK of a TCP pose within joint limits (used for workspace checks)."""
+        R = _rotation_from_wxyz(np.asarray(orientation_wxyz, dtype=float))
+        start = self._q if q0 is None and hasattr(self, "_q") else (q0 if q0 is not None else self._q_mid)
+        return solve_ik(self.arm, np.asarray(position_m, dtype=float), R, start, **kwargs)
+
+    # ----------------------------------------------------------------- backend-facing API
+    def reset(self, t_s: float, q: np.ndarray, dq: np.ndarray) -> None:
+        """Start holding the current pose with gravity compensation already applied."""
+        self.t_s = t_s
+        self._q = np.array(q, dtype=float)
+        self.dyn.update(self._q, np.asarray(dq, dtype=float))
+        K = self._mode_stiffness(ImpedanceReference(position_m=self.dyn.position.copy(),
+                                                    orientation_wxyz=np.array([1.0, 0.0, 0.0, 0.0])))
+        self.smoother.reset(t_s, self.dyn.position.copy(), self.dyn.rotation.copy(), K)
+        self.limiter.reset(self.dyn.nle.copy())
+        self.tau = self.limiter.previous.copy()
+        self.q_d = self._q.copy()
+        self.dq_d = np.zeros(self.n)
+        self._last_ref_t = -np.inf
+        self._reference = None
+
+    def compute(self, t_s: float, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        """Joint torques (N m) for this control period, within torque and torque-rate limits."""
+        self.t_s = t_s
+        self._q = q
+        sm = self.smoother
+        sm.step(t_s)
+        mode = self.mode
+        if mode in _CARTESIAN_MODES:
+            tau = self._cartesian(q, dq)
+        elif mode == "joint_vs":
+            tau = self._joint_space(q, dq, variable_stiffness=True)
+        else:
+            tau = self._joint_space(q, dq, variable_stiffness=False)
+        self.tau = self.limiter(tau)
+        return self.tau
+
+    # ----------------------------------------------------------------- laws
+    def _mode_stiffness(self, ref: ImpedanceReference) -> np.ndarray:
+        c, mode, eye = self.config, self.mode, np.eye(3)
+        if mode == "hic":
+            return _block_stiffness(eye * c.hic_stiffness_N_m, eye * c.hic_stiffness_rot_Nm_rad)
+        if mode == "lic":
+            return _block_stiffness(eye * c.lic_stiffness_N_m, eye * c.lic_stiffness_rot_Nm_rad)
+        if mode == "fixed":
+            return _block_stiffness(eye * c.fixed_stiffness_N_m, eye * c.fixed_stiffness_rot_Nm_rad)
+        return _block_stiffness(_check_spd("stiffness_translational_N_m", ref.stiffness_translational_N_m),
+                                _check_spd("stiffness_rotational_Nm_rad", ref.stiffness_rotational_Nm_rad))
+
+    def _cartesian(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        dyn, sm = self.dyn, self.smoother
+        dyn.update(q, dq)
+        px, py, pz = sm.position_tuple
+        mx, my, mz = dyn.position.tolist()
+        e = self._e
+        e[:3] = (px - mx, py - my, pz - mz)
+        e[3:] = pin.log3(sm.R @ dyn.rotation.T)
+        vd = np.array(sm.twist)
+        Lam, K = dyn.Lambda, sm.K
+        D = self._damping6(K, Lam, self._zeta)
+        tau_n = dyn.M @ (self._posture_gain * (self._posture - q) - self._null_damping * dq)
+        # N^T tau_n = tau_n - J^T Lambda (J M^-1 tau_n), folded into the task wrench
+        F = K @ e + D @ (vd - dyn.twist) + sm.F + Lam @ (sm.a_ff - dyn.drift - dyn.MinvJt.T @ tau_n)
+        return dyn.J.T @ F + tau_n + dyn.nle
+
+    def _joint_space(self, q: np.ndarray, dq: np.ndarray, variable_stiffness: bool) -> np.ndarray:
+        dyn, sm, c = self.dyn, self.smoother, self.config
+        dyn.update(q, dq, task_inertia=False)
+        # Eq. 24: q_d integrates the damped pseudo-inverse of the pose error at q_d (CLIK)
+        p, R, Jd = dyn.tool_pose_and_jacobian(self.q_d)
+        e = self._e
+        e[:3] = sm.p - p
+        e[3:] = pin.log3(sm.R @ R.T)
+        vd = np.array(sm.twist)
+        self._llt_ik.compute(Jd @ Jd.T + 1e-4 * np.eye(6))
+        Jpinv = Jd.T @ self._llt_ik.solve(np.eye(6))
+        dq_d = Jpinv @ (vd + c.ik_gain_1_s * e)
+        dq_d += (self._eye_n - Jpinv @ Jd) @ (c.nullspace_frequency_rad_s * (self._posture - self.q_d))
+        self.dq_d = dq_d
+        self.q_d = np.clip(self.q_d + self.dt_s * dq_d, self.arm.q_min, self.arm.q_max)
+        eq = self.q_d - q
+        edq = dq_d - dq
+        if variable_stiffness:
+            K_j = self._kj_map(dyn.J, sm.K)  # Eq. 22 with K_jr = J^T K J
+            D_j = self._damping_n(K_j, dyn.M, self._zeta)
+            return K_j @ eq + D_j @ edq + dyn.nle + dyn.J.T @ sm.F  # Eq. 23 (+ feed-forward wrench)
+        w = c.position_frequency_rad_s
+        return dyn.M @ ((w * w) * eq + (2.0 * w) * edq) + dyn.nle
+
+    # ----------------------------------------------------------------- diagnostics
+    @property
+    def desired_position_m(self) -> np.ndarray:
+        return self.smoother.p
+
+    @property
+    def desired_rotation(self) -> np.ndarray:
+        return self.smoother.R
+
+    @property
+    def stiffness_translational_N_m(self) -> np.ndarray:
+        return self.smoother.K[:3, :3]

@@ -1,0 +1,39 @@
+"""Damping designed critical for the actual task-space (or joint-space) inertia.
+
+For the closed loop  Lambda e_ddot + D e_dot + K e = 0  with inertia Lambda and stiffness K (both
+symmetric, Lambda positive definite), solve the generalised eigenproblem K v = w Lambda v with
+V^T Lambda V = I. In modal coordinates the loop decouples into unit-mass oscillators with stiffness
+w_i, so the modal damping 2 zeta sqrt(w_i) makes every mode damped with ratio zeta exactly:
+
+    D = 2 zeta Lambda V diag(sqrt(w)) V^T Lambda
+
+("double diagonalisation"; Albu-Schaeffer et al. 2003). It changes the damping only: the stiffness
+the tool shows under a static force stays K (no operational-space gain scaling).
+"""
+
+from __future__ import annotations
+
+import eigenpy
+import numpy as np
+
+
+class CriticalDamping:
+    """Reusable solver for D(K, Lambda, zeta); `floor_rad_s` keeps zero-stiffness modes damped."""
+
+    def __init__(self, n: int, floor_rad_s: float = 0.0) -> None:
+        self._solver = eigenpy.GeneralizedSelfAdjointEigenSolver(np.eye(n), np.eye(n))
+        self._floor_sq = floor_rad_s * floor_rad_s
+
+    def __call__(self, K: np.ndarray, Lambda: np.ndarray, zeta: float) -> np.ndarray:
+        s = self._solver
+        s.compute(K, Lambda)
+        w = s.eigenvalues()
+        V = s.eigenvectors()
+        LV = Lambda @ V
+        sqrt_w = np.sqrt(np.maximum(w, self._floor_sq))
+        return (2.0 * zeta) * (LV * sqrt_w) @ LV.T
+
+
+def critical_damping(K: np.ndarray, Lambda: np.ndarray, zeta: float = 1.0) -> np.ndarray:
+    """One-off version of `CriticalDamping` (see module doc)."""
+    return CriticalDamping(K.shape[0])(K, Lambda, zeta)

@@ -1,0 +1,102 @@
+"""Rigid-body terms of the arm for one control step, computed once per step with pinocchio.
+
+`ArmModel` describes the arm (a pinocchio model with a tool-centre-point frame, torque and joint
+limits); the backend builds it (from the same URDF as its physics) and hands it to the controller.
+`ArmDynamics.update(q, dq)` fills every term the control laws use: the mass matrix M and its
+Cholesky factorisation, M^-1 J^T, the task-space inertia Lambda = (J M^-1 J^T)^-1, the non-linear
+effects (Coriolis + gravity), the TCP pose, the TCP Jacobian in the base frame, the TCP twist and
+its drift acceleration J_dot dq. Small dense solves use eigenpy (Eigen), which costs a few
+microseconds where numpy.linalg costs tens.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import eigenpy
+import numpy as np
+import pinocchio as pin
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+@dataclass
+class ArmModel:
+    """A torque-controlled arm: pinocchio model, TCP frame id, torque and joint limits."""
+
+    model: pin.Model
+    tcp_frame_id: int
+    torque_limits_Nm: np.ndarray
+    q_min: np.ndarray
+    q_max: np.ndarray
+
+    @property
+    def nq(self) -> int:
+        return self.model.nq
+
+
+class ArmDynamics:
+    """Pinocchio terms at the current (q, dq); call `update` once per control step."""
+
+    def __init__(self, arm: ArmModel) -> None:
+        self.arm = arm
+        self.model = arm.model
+        self.data = arm.model.createData()
+        self.frame = arm.tcp_frame_id
+        n = arm.model.nv
+        self.n = n
+        self._zero = np.zeros(n)
+        self._eye6 = np.eye(6)
+        self._llt_M = eigenpy.LLT(np.eye(n))
+        self._llt_L = eigenpy.LLT(np.eye(6))
+        self.M = np.eye(n)
+        self.nle = np.zeros(n)
+        self.J = np.zeros((6, n))
+        self.MinvJt = np.zeros((n, 6))
+        self.Lambda = np.eye(6)
+        self.position = np.zeros(3)
+        self.rotation = np.eye(3)
+        self.twist = np.zeros(6)
+        self.drift = np.zeros(6)
+        self._kin_data = arm.model.createData()
+
+    def update(self, q: np.ndarray, dq: np.ndarray, *, task_inertia: bool = True) -> None:
+        """All terms at (q, dq); `task_inertia=False` skips M^-1 J^T and Lambda (joint-space laws)."""
+        m, d, f = self.model, self.data, self.frame
+        pin.computeAllTerms(m, d, q, dq)  # M (full), nle, joint Jacobians, kinematics
+        pin.forwardKinematics(m, d, q, dq, self._zero)  # frame accelerations at ddq = 0: J_dot dq
+        pin.updateFramePlacement(m, d, f)
+        self.M = d.M
+        self.nle = d.nle
+        self.J = J = pin.getFrameJacobian(m, d, f, _LWA)
+        oMf = d.oMf[f]
+        self.position = oMf.translation
+        self.rotation = oMf.rotation
+        self.twist = J @ dq
+        self.drift = pin.getFrameClassicalAcceleration(m, d, f, _LWA).vector
+        self._llt_M.compute(d.M)
+        if task_inertia:
+            self.MinvJt = X = self._llt_M.solve(J.T)
+            self._llt_L.compute(J @ X)
+            self.Lambda = self._llt_L.solve(self._eye6)
+
+    def solve_M(self, rhs: np.ndarray) -> np.ndarray:
+        """M^-1 rhs with the factorisation of the last `update`."""
+        return self._llt_M.solve(rhs)
+
+    def gravity(self, q: np.ndarray) -> np.ndarray:
+        return pin.computeGeneralizedGravity(self.model, self._kin_data, q).copy()
+
+    def tool_pose(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """TCP position and rotation at `q` (does not touch the per-step terms)."""
+        pin.framesForwardKinematics(self.model, self._kin_data, q)
+        oMf = self._kin_data.oMf[self.frame]
+        return oMf.translation.copy(), oMf.rotation.copy()
+
+    def tool_pose_and_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """TCP position, rotation and base-frame Jacobian at `q` (separate scratch data)."""
+        d = self._kin_data
+        J = pin.computeFrameJacobian(self.model, d, q, self.frame, _LWA)
+        pin.updateFramePlacement(self.model, d, self.frame)
+        oMf = d.oMf[self.frame]
+        return oMf.translation.copy(), oMf.rotation.copy(), J

@@ -1,0 +1,241 @@
+"""Always-on safety of the shared controller: reference smoothing and torque limiting.
+
+`ReferenceSmoother` turns the latest (tree-rate, possibly stepping) reference into a smooth desired
+pose at the control rate: a critically damped second-order filter with the reference's own velocity
+and acceleration fed forward, so a smooth reference is followed without lag while a step in pose
+becomes a motion with continuous velocity and bounded acceleration (no torque step).
+`TorqueLimiter` saturates each joint torque and bounds its rate of change; non-finite torques are
+replaced by the last safe command.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+
+
+class TorqueLimiter:
+    """|tau_i| <= limit_i and |tau_i(k) - tau_i(k-1)| <= rate_limit * dt, every step."""
+
+    def __init__(self, limits_Nm: np.ndarray, rate_limit_Nm_s: float, dt_s: float) -> None:
+        if rate_limit_Nm_s <= 0.0 or dt_s <= 0.0:
+            raise ValueError("torque rate limit and control period must be positive")
+        self.limits_Nm = np.asarray(limits_Nm, dtype=float).copy()
+        self.step_Nm = rate_limit_Nm_s * dt_s
+        self.previous = np.zeros_like(self.limits_Nm)
+        self.nonfinite_count = 0
+        self._neg = -self.limits_Nm
+
+    def reset(self, tau_Nm: np.ndarray) -> None:
+        self.previous = np.minimum(np.maximum(np.asarray(tau_Nm, dtype=float), self._neg), self.limits_Nm)
+
+    def __call__(self, tau_Nm: np.ndarray) -> np.ndarray:
+        prev = self.previous
+        if not np.isfinite(tau_Nm).all():
+            self.nonfinite_count += 1
+            tau_Nm = prev
+        target = np.minimum(np.maximum(tau_Nm, self._neg), self.limits_Nm)
+        delta = np.minimum(np.maximum(target - prev, -self.step_Nm), self.step_Nm)
+        self.previous = out = prev + delta
+        return out
+
+
+def _quat_mul(a, b):
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw)
+
+
+def _quat_exp(rx: float, ry: float, rz: float):
+    """Unit quaternion (w, x, y, z) of the rotation vector r."""
+    angle = math.sqrt(rx * rx + ry * ry + rz * rz)
+    if angle < 1e-12:
+        return (1.0, 0.5 * rx, 0.5 * ry, 0.5 * rz)
+    s = math.sin(0.5 * angle) / angle
+    return (math.cos(0.5 * angle), s * rx, s * ry, s * rz)
+
+
+def _quat_log(q):
+    """Rotation vector of the unit quaternion q (shortest rotation)."""
+    w, x, y, z = q
+    if w < 0.0:
+        w, x, y, z = -w, -x, -y, -z
+    n = math.sqrt(x * x + y * y + z * z)
+    if n < 1e-12:
+        return (2.0 * x, 2.0 * y, 2.0 * z)
+    k = 2.0 * math.atan2(n, w) / n
+    return (k * x, k * y, k * z)
+
+
+def _quat_normalized(q):
+    w, x, y, z = q
+    n = 1.0 / math.sqrt(w * w + x * x + y * y + z * z)
+    return (w * n, x * n, y * n, z * n)
+
+
+def quat_to_matrix(q) -> np.ndarray:
+    w, x, y, z = q
+    return np.array([
+        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
+        [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
+        [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
+    ])
+
+
+def matrix_to_quat(R: np.ndarray):
+    """(w, x, y, z) of a rotation matrix."""
+    c = pin.Quaternion(np.asarray(R, dtype=float)).coeffs()  # x, y, z, w
+    return (float(c[3]), float(c[0]), float(c[1]), float(c[2]))
+
+
+class ReferenceSmoother:
+    """Second-order smoothing of pose, first-order smoothing of stiffness and feed-forward wrench.
+
+    Pose:  p'' = a_t + 2 w (v_t - p') + w^2 (p_t - p), the same on SO(3) with the error
+    log(R_t R^T), acceleration bounded. Between reference updates the target (p_t, v_t, a_t) is
+    extrapolated with the reference's velocity and acceleration (at most `extrapolate_max_s`), so a
+    reference sent at the tree rate gives a continuous target. The per-step arithmetic runs on
+    Python floats (3- and 4-vectors are cheaper that way than as numpy arrays).
+    """
+
+    def __init__(self, dt_s: float, bandwidth_rad_s: float, stiffness_time_s: float,
+                 extrapolate_max_s: float = 0.05, acceleration_max: float = 10.0) -> None:
+        self.dt = dt_s
+        self.w = bandwidth_rad_s
+        self.acc_max = acceleration_max
+        self.alpha_K = min(1.0, dt_s / stiffness_time_s)
+        self.extrapolate_max_s = extrapolate_max_s
+        self.reset(0.0, np.zeros(3), np.eye(3), np.eye(6))
+
+    def reset(self, t_s: float, p: np.ndarray, R: np.ndarray, K: np.ndarray) -> None:
+        zero = (0.0, 0.0, 0.0)
+        self.t_ref = t_s
+        self._t_state = t_s
+        self._p_ref = tuple(float(x) for x in p)
+        self._q_ref = matrix_to_quat(R)
+        self._v_ref = self._a_ref = self._w_ref = self._al_ref = zero
+        self._moving = False
+        self._p = self._p_ref
+        self._q = self._q_ref
+        self._v = self._om = zero
+        self.K_ref = np.array(K, dtype=float)
+        self.K = self.K_ref.copy()
+        self.F_ref = np.zeros(6)
+        self.F = np.zeros(6)
+        self._filtering = False
+        self.a_ff = np.zeros(6)
+        self.R = quat_to_matrix(self._q)
+
+    def set_target(self, t_s: float, p, v, a, R, w, alpha, K, F) -> None:
+        """New target: pose (p, R), twist (v, w), acceleration (a, alpha), stiffness K (6x6), wrench F."""
+        f = float
+        self.t_ref = t_s
+        self._p_ref = (f(p[0]), f(p[1]), f(p[2]))
+        self._v_ref = (f(v[0]), f(v[1]), f(v[2]))
+        self._a_ref = (f(a[0]), f(a[1]), f(a[2]))
+        self._q_ref = matrix_to_quat(R)
+        self._w_ref = (f(w[0]), f(w[1]), f(w[2]))
+        self._al_ref = (f(alpha[0]), f(alpha[1]), f(alpha[2]))
+        self._moving = any(self._v_ref) or any(self._a_ref) or any(self._w_ref) or any(self._al_ref)
+        self.a_ff = np.array(self._a_ref + self._al_ref)
+        self.K_ref = np.array(K, dtype=float)
+        self.F_ref = np.array(F, dtype=float)
+        self._filtering = True
+
+    @property
+    def p(self) -> np.ndarray:
+        """Smoothed desired position (m)."""
+        return np.array(self._p)
+
+    @property
+    def v(self) -> np.ndarray:
+        return np.array(self._v)
+
+    @property
+    def omega(self) -> np.ndarray:
+        return np.array(self._om)
+
+    @property
+    def twist(self) -> list[float]:
+        """Smoothed desired twist (v, omega) as 6 floats."""
+        return [*self._v, *self._om]
+
+    @property
+    def position_tuple(self) -> tuple[float, float, float]:
+        return self._p
+
+    @property
+    def quaternion_wxyz(self) -> tuple[float, float, float, float]:
+        return self._q
+
+    def step(self, t_s: float) -> None:
+        """Advance the smoothed reference to time `t_s` (one control period after the last call)."""
+        if t_s - self._t_state < 0.5 * self.dt:
+            return  # already at t_s (e.g. the first step after a reset)
+        self._t_state = t_s
+        dt, w = self.dt, self.w
+        w2, c1 = w * w, 2.0 * w
+        px, py, pz = self._p_ref
+        ax, ay, az = self._a_ref
+        bx, by, bz = self._al_ref
+        q_t = self._q_ref
+        if self._moving:
+            # the target at the time of the current state (t_s - dt); integrating one period then
+            # lands on the target at t_s (a consistent ramp is followed without lead or lag)
+            te = t_s - dt - self.t_ref
+            te = -dt if te < -dt else (self.extrapolate_max_s if te > self.extrapolate_max_s else te)
+            vx, vy, vz = self._v_ref
+            wx, wy, wz = self._w_ref
+            h = 0.5 * te
+            px += (vx + h * ax) * te
+            py += (vy + h * ay) * te
+            pz += (vz + h * az) * te
+            q_t = _quat_mul(_quat_exp((wx + h * bx) * te, (wy + h * by) * te, (wz + h * bz) * te), q_t)
+            vx += ax * te
+            vy += ay * te
+            vz += az * te
+            wx += bx * te
+            wy += by * te
+            wz += bz * te
+        else:
+            vx = vy = vz = wx = wy = wz = 0.0
+        sx, sy, sz = self._p
+        ux, uy, uz = self._v
+        gx = ax + c1 * (vx - ux) + w2 * (px - sx)
+        gy = ay + c1 * (vy - uy) + w2 * (py - sy)
+        gz = az + c1 * (vz - uz) + w2 * (pz - sz)
+        n = math.sqrt(gx * gx + gy * gy + gz * gz)
+        if n > self.acc_max:
+            k = self.acc_max / n
+            gx, gy, gz = gx * k, gy * k, gz * k
+        ux, uy, uz = ux + dt * gx, uy + dt * gy, uz + dt * gz
+        self._v = (ux, uy, uz)
+        self._p = (sx + dt * ux, sy + dt * uy, sz + dt * uz)
+        q = self._q
+        qc = (q[0], -q[1], -q[2], -q[3])
+        ex, ey, ez = _quat_log(_quat_mul(q_t, qc))  # log(R_t R^T), base frame
+        ox, oy, oz = self._om
+        gx = bx + c1 * (wx - ox) + w2 * ex
+        gy = by + c1 * (wy - oy) + w2 * ey
+        gz = bz + c1 * (wz - oz) + w2 * ez
+        n = math.sqrt(gx * gx + gy * gy + gz * gz)
+        if n > 4.0 * self.acc_max:
+            k = 4.0 * self.acc_max / n
+            gx, gy, gz = gx * k, gy * k, gz * k
+        ox, oy, oz = ox + dt * gx, oy + dt * gy, oz + dt * gz
+        self._om = (ox, oy, oz)
+        self._q = q = _quat_normalized(_quat_mul(_quat_exp(dt * ox, dt * oy, dt * oz), q))
+        self.R = quat_to_matrix(q)
+        if self._filtering:
+            self.K = self.K + self.alpha_K * (self.K_ref - self.K)
+            self.F = self.F + self.alpha_K * (self.F_ref - self.F)
+            settled = float(np.abs(self.K_ref - self.K).max()) < 1e-9
+            if settled and float(np.abs(self.F_ref - self.F).max()) < 1e-9:
+                self.K = self.K_ref.copy()
+                self.F = self.F_ref.copy()
+                self._filtering = False
