@@ -107,8 +107,13 @@ class GMM:
 
     # ----- fitting -------------------------------------------------------------------------------
     @classmethod
-    def fit(cls, X, params: EMParams | int, **kwargs) -> GMM:
-        """Fit a GMM to samples X (n_samples, n_features) by EM; `params` may be an int n_components."""
+    def fit(cls, X, params: EMParams | int, *, covariance_blocks=None, **kwargs) -> GMM:
+        """Fit a GMM to samples X (n_samples, n_features) by EM; `params` may be an int n_components.
+
+        covariance_blocks: optional sizes of consecutive feature blocks; covariances are then kept
+        block-diagonal (the task-parameterised GMM uses one block per frame, so the blocks share
+        one set of responsibilities).
+        """
         if not isinstance(params, EMParams):
             params = EMParams(n_components=params, **kwargs)
         K = params.n_components
@@ -117,7 +122,16 @@ class GMM:
         scale = X.var(0)
         scale = np.where(scale > 0, scale, 1.0)
         reg = params.reg_covar * scale + 1e-12 * scale.max()
-        model = cls(*_m_step(X, resp, reg))
+        mask = None
+        if covariance_blocks is not None:
+            if sum(covariance_blocks) != X.shape[1]:
+                raise ValueError(f"covariance_blocks {covariance_blocks} do not add up to {X.shape[1]} features")
+            mask = np.zeros((X.shape[1], X.shape[1]), dtype=bool)
+            start = 0
+            for size in covariance_blocks:
+                mask[start:start + size, start:start + size] = True
+                start += size
+        model = cls(*_m_step(X, resp, reg, mask))
         model.em_params = params
         model.training_data_hash = data_hash(X)
         prev = -np.inf
@@ -129,7 +143,7 @@ class GMM:
                 model.converged_ = True
                 break
             prev = ll
-            model.priors, model.means, model.covariances = _m_step(X, np.exp(log_resp), reg)
+            model.priors, model.means, model.covariances = _m_step(X, np.exp(log_resp), reg, mask)
         return model
 
     def _e_step(self, X):
@@ -189,7 +203,7 @@ def initial_responsibilities(X: np.ndarray, params: EMParams) -> np.ndarray:
     return resp
 
 
-def _m_step(X: np.ndarray, resp: np.ndarray, reg: np.ndarray):
+def _m_step(X: np.ndarray, resp: np.ndarray, reg: np.ndarray, mask=None):
     """Maximisation step: weighted priors, means and regularised covariances."""
     Nk = resp.sum(0) + 10 * np.finfo(float).eps
     means = (resp.T @ X) / Nk[:, None]
@@ -199,4 +213,6 @@ def _m_step(X: np.ndarray, resp: np.ndarray, reg: np.ndarray):
         Xc = X - means[k]
         S = (resp[:, k, None] * Xc).T @ Xc / Nk[k]
         covs[k] = 0.5 * (S + S.T) + np.diag(reg)
+    if mask is not None:
+        covs *= mask
     return Nk / Nk.sum(), means, covs

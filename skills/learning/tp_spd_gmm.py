@@ -1,0 +1,138 @@
+"""Task-parameterised GMM/GMR for stiffness on the SPD manifold (paper 000 Eq. 7, 20-21).
+
+Stiffness goes into frame r as K^(r) = R^T K R and comes back as R K R^T. One SPD-GMM per frame
+(time input, SPD output) is fitted with shared responsibilities (the E-step adds the frames' log
+densities); reproduction runs SPD-GMR in each new frame, maps each result and its covariance to
+the world, and fuses them by a product of Gaussians on the manifold.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import logsumexp
+
+from skills.learning import spd
+from skills.learning._checks import as_samples
+from skills.learning.gaussian import product_of_gaussians
+from skills.learning.gmm import EMParams, initial_responsibilities
+from skills.learning.io import data_hash
+from skills.learning.manifolds import SPDSpace
+from skills.learning.spd_gmm import ManifoldGMM, ManifoldGMR, _m_step
+
+
+def rotate_stiffness(K, R):
+    """K^(r) = R^T K R (world -> frame)."""
+    return spd.symmetrise(np.swapaxes(R, -1, -2) @ K @ R)
+
+
+def rotation_coords_map(R) -> np.ndarray:
+    """Linear map of normal coordinates under K -> R K R^T: u -> mandel(R U R^T) (orthogonal)."""
+    n = R.shape[-1]
+    basis = spd.unmandel(np.eye(spd.mandel_dim(n)))
+    return spd.mandel(R @ basis @ R.T).T
+
+
+def spd_product_of_gaussians(means, covariances, *, tol=1e-10, max_iter=50):
+    """Product of Gaussians on the SPD manifold: the point X with sum_j Lambda_j Log_X(K_j) = 0, where
+    Lambda_j are the precisions transported from K_j to X. Returns X and the fused covariance at X."""
+    X = spd.karcher_mean(means)
+    for _ in range(max_iter):
+        u = np.stack([spd.log_coords(X, K) for K in means])
+        T = np.stack([spd.coords_transport(K, X) for K in means])
+        covs = T @ covariances @ np.swapaxes(T, 1, 2)
+        step, cov = product_of_gaussians(u, covs)
+        X = spd.exp_coords(X, step)
+        if np.abs(step).max() < tol:
+            break
+    return X, cov
+
+
+class TPSPDGMM:
+    """Per-frame SPD-GMMs over (time, stiffness) with shared responsibilities."""
+
+    model_type = "tp_spd_gmm"
+
+    def __init__(self, frame_models: list[ManifoldGMM]):
+        self.frame_models = frame_models
+        self.frame_gmr = [ManifoldGMR(m) for m in frame_models]
+        self.training_data_hash = frame_models[0].training_data_hash
+
+    @property
+    def n_frames(self) -> int:
+        return len(self.frame_models)
+
+    @classmethod
+    def fit(cls, demos, rotations, params: EMParams | int) -> TPSPDGMM:
+        """demos: list of (t (N,), K (N, n, n)); rotations: per demo, a list of F frame rotations."""
+        if not isinstance(params, EMParams):
+            params = EMParams(n_components=params, init="time")
+        if len(demos) == 0 or len(demos) != len(rotations):
+            raise ValueError("need one list of frame rotations per demonstration")
+        n = np.asarray(demos[0][1]).shape[-1]
+        space = SPDSpace(n)
+        F = len(rotations[0])
+        T = np.concatenate([np.asarray(t, float).ravel() for t, _ in demos])[:, None]
+        Ks = space.check(np.concatenate([np.asarray(K, float) for _, K in demos]))
+        T = as_samples(T, "times", min_samples=2 * params.n_components)
+        local = []
+        for j in range(F):
+            parts = []
+            for i, ((t, K), Rs) in enumerate(zip(demos, rotations, strict=True)):
+                if len(Rs) != F:
+                    raise ValueError(f"demo {i}: expected {F} frame rotations, got {len(Rs)}")
+                parts.append(rotate_stiffness(np.asarray(K, float), np.asarray(Rs[j], float)))
+            local.append(np.concatenate(parts))
+        features = np.hstack([T] + [space.to_coords_world(Y) for Y in local])
+        resp = initial_responsibilities(features, params)
+        scale = features.var(0)
+        scale = np.where(scale > 0, scale, 1.0)
+        reg = params.reg_covar * scale[: 1 + space.coord_dim] + 1e-12 * scale.max()
+        models = [ManifoldGMM(space, *_m_step(space, T, Y, resp, reg, 1)) for Y in local]
+        prev = -np.inf
+        for _ in range(params.max_iter):
+            log_p = sum(m.component_log_densities(T, Y) for m, Y in zip(models, local, strict=True))
+            weighted = log_p + np.log(np.maximum(models[0].priors, 1e-300))
+            norm = logsumexp(weighted, axis=1, keepdims=True)
+            ll = float(norm.mean())
+            if ll - prev < params.tol:
+                break
+            prev = ll
+            resp = np.exp(weighted - norm)
+            models = [ManifoldGMM(space, *_m_step(space, T, Y, resp, reg, 1, m.mu_out))
+                      for m, Y in zip(models, local, strict=True)]
+        digest = data_hash(T, Ks, np.asarray(rotations, float))
+        for m in models:
+            m.em_params, m.training_data_hash = params, digest
+        return cls(models)
+
+    def predict(self, t, rotations):
+        """World stiffness (N, n, n) at times t for new frame rotations (one per frame)."""
+        if len(rotations) != self.n_frames:
+            raise ValueError(f"expected {self.n_frames} frame rotations, got {len(rotations)}")
+        Tq = np.asarray(t, float).reshape(-1, 1)
+        means, covs = [], []
+        for R, reg in zip(rotations, self.frame_gmr, strict=True):
+            R = np.asarray(R, float)
+            K_local, S_local = reg.predict(Tq, return_covariance=True)
+            A = rotation_coords_map(R)
+            means.append(spd.symmetrise(R @ K_local @ R.T))
+            covs.append(A @ S_local @ A.T)
+        means, covs = np.stack(means, 1), np.stack(covs, 1)
+        return np.stack([spd_product_of_gaussians(m, c)[0] for m, c in zip(means, covs, strict=True)])
+
+    def to_arrays(self):
+        header, arrays = {"n_frames": self.n_frames}, {}
+        for j, m in enumerate(self.frame_models):
+            h, a = m.to_arrays()
+            header[f"frame{j}"] = h
+            arrays.update({f"frame{j}_{k}": v for k, v in a.items()})
+        return header, arrays
+
+    @classmethod
+    def from_arrays(cls, header, arrays):
+        models = []
+        for j in range(header["n_frames"]):
+            prefix = f"frame{j}_"
+            sub = {k[len(prefix):]: v for k, v in arrays.items() if k.startswith(prefix)}
+            models.append(ManifoldGMM.from_arrays(header[f"frame{j}"], sub))
+        return cls(models)

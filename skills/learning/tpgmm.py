@@ -1,0 +1,123 @@
+"""Task-parameterised GMM/GMR (paper 000 Eq. 7-8, 15-18, 21; Calinon's TP-GMM).
+
+Each demonstration comes with candidate frames (rotation R, origin d). Positions are expressed in
+every frame, X^(r) = R^T (X - d), time passes through unchanged, and one GMM is fitted on the stacked
+per-frame data with block-diagonal covariances, so all frames share one set of responsibilities.
+Reproduction for new frames: GMR in each frame gives N(mu_r(t), S_r(t)), mapped to the world as
+N(R mu_r + d, R S_r R^T), and the frames are fused by a product of Gaussians.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from skills.learning._checks import as_samples
+from skills.learning.gaussian import product_of_gaussians
+from skills.learning.gmm import GMM, EMParams
+from skills.learning.gmr import GMR
+from skills.learning.io import data_hash
+
+
+@dataclass(frozen=True)
+class Frame:
+    """A candidate reference frame: rotation (d x d, columns are the frame axes in the world) and
+    origin (d,) in the world."""
+
+    rotation: np.ndarray
+    origin: np.ndarray
+
+    def __post_init__(self):
+        R = np.asarray(self.rotation, float)
+        d = np.asarray(self.origin, float).ravel()
+        if R.shape != (d.size, d.size):
+            raise ValueError(f"frame rotation {R.shape} does not match origin of size {d.size}")
+        if not np.allclose(R.T @ R, np.eye(d.size), atol=1e-6):
+            raise ValueError("frame rotation must be orthonormal (R^T R = I)")
+        object.__setattr__(self, "rotation", R)
+        object.__setattr__(self, "origin", d)
+
+    def to_local(self, X: np.ndarray) -> np.ndarray:
+        """World positions (N, d) -> frame coordinates R^T (X - d)."""
+        return (X - self.origin) @ self.rotation
+
+    def to_world(self, X: np.ndarray) -> np.ndarray:
+        return X @ self.rotation.T + self.origin
+
+
+def _check_frames(frames, n_frames: int | None, dim: int, where: str):
+    frames = list(frames)
+    if n_frames is not None and len(frames) != n_frames:
+        raise ValueError(f"{where}: expected {n_frames} frames, got {len(frames)}")
+    for f in frames:
+        if not isinstance(f, Frame) or f.origin.size != dim:
+            raise ValueError(f"{where}: frames must be Frame objects of dimension {dim}")
+    return frames
+
+
+class TPGMM:
+    """Task-parameterised GMM over [time, position] with F frames."""
+
+    model_type = "tpgmm"
+
+    def __init__(self, gmm: GMM, n_frames: int, dim: int):
+        self.gmm = gmm
+        self.n_frames = n_frames
+        self.dim = dim
+        self.training_data_hash = gmm.training_data_hash
+        block = 1 + dim
+        self.frame_gmr = [GMR(_block(gmm, j, block), [0]) for j in range(n_frames)]
+
+    @classmethod
+    def fit(cls, demos, frames, params: EMParams | int) -> TPGMM:
+        """demos: list of (t (N,), x (N, d)); frames: one list of F Frame objects per demo."""
+        if not isinstance(params, EMParams):
+            params = EMParams(n_components=params, init="time")
+        if len(demos) == 0 or len(demos) != len(frames):
+            raise ValueError(f"need one frame list per demonstration; got {len(demos)} demos, {len(frames)}")
+        dim = np.asarray(demos[0][1]).reshape(len(demos[0][0]), -1).shape[1]
+        n_frames = len(frames[0])
+        rows, raw = [], []
+        for i, ((t, x), fr) in enumerate(zip(demos, frames, strict=True)):
+            t = np.asarray(t, float).ravel()
+            x = as_samples(x, f"demo {i} positions", n_features=dim)
+            if x.shape[0] != t.size:
+                raise ValueError(f"demo {i}: {t.size} times but {x.shape[0]} positions")
+            fr = _check_frames(fr, n_frames, dim, f"demo {i}")
+            rows.append(np.hstack([np.hstack([t[:, None], f.to_local(x)]) for f in fr]))
+            raw.append(np.hstack([t[:, None], x] + [np.r_[f.rotation.ravel(), f.origin][None].repeat(1, 0)
+                                                     .repeat(t.size, 0) for f in fr]))
+        Z = np.vstack(rows)
+        gmm = GMM.fit(Z, params, covariance_blocks=[1 + dim] * n_frames)
+        gmm.training_data_hash = data_hash(np.vstack(raw))
+        return cls(gmm, n_frames, dim)
+
+    def predict(self, t, frames, return_covariance: bool = False):
+        """World positions (N, d) at times t for new frames (fused over frames)."""
+        frames = _check_frames(frames, self.n_frames, self.dim, "predict")
+        T = np.asarray(t, float).reshape(-1, 1)
+        means, covs = [], []
+        for f, reg in zip(frames, self.frame_gmr, strict=True):
+            m, S = reg.predict(T, return_covariance=True)
+            means.append(f.to_world(m))
+            covs.append(f.rotation @ S @ f.rotation.T)
+        mu, cov = product_of_gaussians(np.stack(means), np.stack(covs))
+        return (mu, cov) if return_covariance else mu
+
+    def to_arrays(self):
+        header, arrays = self.gmm.to_arrays()
+        header.update(n_frames=self.n_frames, dim=self.dim)
+        return header, arrays
+
+    @classmethod
+    def from_arrays(cls, header, arrays):
+        return cls(GMM.from_arrays(header, arrays), header["n_frames"], header["dim"])
+
+
+def _block(gmm: GMM, j: int, block: int) -> GMM:
+    """The marginal GMM of frame j's block (same priors: responsibilities are shared)."""
+    sl = slice(j * block, (j + 1) * block)
+    g = GMM(gmm.priors, gmm.means[:, sl], gmm.covariances[:, sl, sl])
+    g.training_data_hash = gmm.training_data_hash
+    return g

@@ -1,0 +1,70 @@
+"""TP-GMM/GMR: reproduction at a new frame pose beats a plain GMM/GMR in the base frame."""
+
+import numpy as np
+import pytest
+
+from skills.learning.gmm import GMM, EMParams
+from skills.learning.gmr import GMR
+from skills.learning.tpgmm import TPGMM, Frame
+
+
+def rot(a):
+    return np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+
+
+def demo(start: Frame, goal: Frame, n=150):
+    """A reach whose first half is a fixed shape in the start frame and second half a fixed shape
+    in the goal frame, blended around mid-time."""
+    t = np.linspace(0, 1, n)
+    s = 1.0 / (1.0 + np.exp(-(t - 0.5) / 0.06))
+    near_start = start.to_world(np.c_[0.5 * t, 0.15 * np.sin(np.pi * t)])
+    near_goal = goal.to_world(np.c_[-0.5 * (1 - t), 0.1 * np.sin(2 * np.pi * t)])
+    return t, (1 - s)[:, None] * near_start + s[:, None] * near_goal
+
+
+def random_poses(count, seed):
+    rng = np.random.default_rng(seed)
+    return [((rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)), rng.uniform(-1, 1),
+             (rng.uniform(0.7, 1.3), rng.uniform(-0.8, 0.8)), rng.uniform(-1.2, 1.2)) for _ in range(count)]
+
+
+POSES = random_poses(8, seed=0)
+
+
+def frames_of(pose):
+    p0, a0, p1, a1 = pose
+    return [Frame(rot(a0), np.array(p0)), Frame(rot(a1), np.array(p1))]
+
+
+def test_tp_gmr_reproduces_held_out_demos_better_than_base_frame_gmr():
+    train = [frames_of(p) for p in POSES]
+    demos = [demo(*f) for f in train]
+    model = TPGMM.fit(demos, train, EMParams(8, init="time"))
+    base = GMR(GMM.fit(np.vstack([np.c_[t_, x_] for t_, x_ in demos]), EMParams(8, init="time")), [0])
+    rms_tp, rms_base = [], []
+    for pose in random_poses(5, seed=1):  # frame poses not seen in training
+        new = frames_of(pose)
+        t, x_true = demo(*new)
+        rms_tp.append(np.sqrt(((model.predict(t, new) - x_true) ** 2).sum(1).mean()))
+        rms_base.append(np.sqrt(((base.predict(t[:, None]) - x_true) ** 2).sum(1).mean()))
+    print(f"held-out RMS error per pose: TP-GMR {np.round(rms_tp, 3)} m, base-frame GMR {np.round(rms_base, 3)} m")
+    assert np.all(np.array(rms_tp) < np.array(rms_base))
+    assert np.mean(rms_tp) < 0.5 * np.mean(rms_base)
+
+
+def test_tp_gmm_uses_one_set_of_responsibilities_and_block_covariances():
+    train = [frames_of(p) for p in POSES[:3]]
+    model = TPGMM.fit([demo(*f) for f in train], train, EMParams(4, init="time"))
+    S = model.gmm.covariances
+    assert np.all(S[:, :3, 3:] == 0) and np.all(S[:, 3:, :3] == 0)
+    assert model.frame_gmr[0].gmm.priors is not None
+    np.testing.assert_array_equal(model.frame_gmr[0].gmm.priors, model.frame_gmr[1].gmm.priors)
+
+
+def test_bad_frames_are_refused():
+    with pytest.raises(ValueError, match="orthonormal"):
+        Frame(np.array([[1.0, 0.5], [0.0, 1.0]]), np.zeros(2))
+    train = [frames_of(p) for p in POSES[:3]]
+    model = TPGMM.fit([demo(*f) for f in train], train, 3)
+    with pytest.raises(ValueError, match="expected 2 frames"):
+        model.predict(np.linspace(0, 1, 5), train[0][:1])
