@@ -1,0 +1,129 @@
+"""The import rules of DESIGN.md, checked over the project's packages by reading their imports (ast).
+
+- skills.learning imports nothing of the project;
+- skills.control imports at most skills.learning;
+- skill leaves (skills.*) never import sim or mujoco;
+- nothing outside sim imports mujoco;
+- sim never imports executive or the skill leaves;
+- nothing imports executive except executive itself (and tests).
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+PACKAGES = ("executive", "skills", "perception", "sim")
+PROJECT = set(PACKAGES)
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def _imports(path: Path, module: str | None = None) -> list[tuple[str, int]]:
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    module = module or _module_name(path)
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found += [(alias.name, node.lineno) for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[: len(base) - node.level + 1]
+                target = ".".join([*base, node.module] if node.module else base)
+            else:
+                target = node.module or ""
+            found.append((target, node.lineno))
+            found += [(f"{target}.{alias.name}", node.lineno) for alias in node.names]
+    return found
+
+
+def _within(name: str, prefix: str) -> bool:
+    return name == prefix or name.startswith(prefix + ".")
+
+
+SKILL_SUPPORT = ("skills.base", "skills.learning", "skills.control")
+
+
+def violations_of(module: str, imported: str) -> str | None:
+    """Why `module` may not import `imported` (None if allowed)."""
+    top = imported.split(".")[0]
+    if top == "mujoco" and not _within(module, "sim"):
+        return "only sim/ may import mujoco"
+    if top not in PROJECT:
+        return None
+    if _within(imported, "executive") and not _within(module, "executive"):
+        return "nothing outside executive imports executive"
+    if _within(module, "skills.learning") and not _within(imported, "skills.learning"):
+        return "skills.learning imports nothing of the project"
+    if _within(module, "skills.control") and not any(
+        _within(imported, p) for p in ("skills.control", "skills.learning")
+    ):
+        return "skills.control imports at most skills.learning"
+    if _within(module, "skills") and _within(imported, "sim"):
+        return "skills never import sim"
+    if _within(module, "sim"):
+        if _within(imported, "executive"):
+            return "sim never imports executive"
+        if (
+            _within(imported, "skills")
+            and imported != "skills"
+            and not any(_within(imported, p) for p in SKILL_SUPPORT)
+        ):
+            return "sim never imports skill leaves"
+    return None
+
+
+def _files():
+    for package in PACKAGES:
+        yield from sorted((ROOT / package).rglob("*.py"))
+
+
+def test_project_imports_follow_the_design_rules():
+    problems = []
+    for path in _files():
+        module = _module_name(path)
+        for imported, line in _imports(path):
+            why = violations_of(module, imported)
+            if why:
+                problems.append(f"{path.relative_to(ROOT)}:{line}: imports {imported}: {why}")
+    assert not problems, "\n".join(problems)
+
+
+@pytest.mark.parametrize(
+    ("module", "imported", "allowed"),
+    [
+        ("skills.learning.gmr", "skills.control.reference", False),
+        ("skills.learning.gmr", "skills.learning.spd", True),
+        ("skills.control.law", "skills.learning.gmr", True),
+        ("skills.control.law", "perception.camera", False),
+        ("skills.approach", "sim.session", False),
+        ("skills.approach", "mujoco", False),
+        ("perception.detect", "mujoco", False),
+        ("sim.session", "mujoco", True),
+        ("sim.session", "skills.control.backend", True),
+        ("sim.session", "skills.approach", False),
+        ("sim.session", "executive.runner", False),
+        ("skills.base", "executive.loader", False),
+        ("executive.cli", "sim.session", True),
+    ],
+)
+def test_rule_checker_itself(module, imported, allowed):
+    assert (violations_of(module, imported) is None) is allowed
+
+
+def test_relative_imports_are_resolved(tmp_path):
+    source = tmp_path / "model.py"
+    source.write_text("from ..scene import build\nfrom . import tools\nimport mujoco\n")
+    found = {name for name, _ in _imports(source, "sim.cutting.model")}
+    assert {"sim.scene", "sim.scene.build", "sim.cutting", "sim.cutting.tools", "mujoco"} <= found
+    assert violations_of("executive.cli", "mujoco") == "only sim/ may import mujoco"
