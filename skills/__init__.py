@@ -3,7 +3,9 @@
 from importlib import import_module
 
 # One module per skill; add a module here when you add a skill.
-_SKILL_MODULES: tuple[str, ...] = ()
+_SKILL_MODULES: tuple[str, ...] = (
+    "skills.approach",
+)
 
 for _module in _SKILL_MODULES:
     import_module(_module)

@@ -42,6 +42,7 @@ from skills.control.dynamics import ArmDynamics, ArmModel
 from skills.control.kinematics import IkResult, solve_ik
 from skills.control.modes import CONTROLLER_MODES, DEFAULT_MODE
 from skills.control.reference import ImpedanceReference
+from skills.control.rotations import rotation_from_wxyz
 from skills.control.safety import ReferenceSmoother, TorqueLimiter
 from skills.control.stiffness_mapping import JointStiffnessMap
 
@@ -108,14 +109,6 @@ def _block_stiffness(K_t: np.ndarray, K_r: np.ndarray) -> np.ndarray:
     return K
 
 
-def _rotation_from_wxyz(q: np.ndarray) -> np.ndarray:
-    w, x, y, z = (float(v) for v in q)
-    n = np.sqrt(w * w + x * x + y * y + z * z)
-    if not n > 1e-9:
-        raise ValueError(f"orientation quaternion {list(q)} has zero norm")
-    return pin.Quaternion(w / n, x / n, y / n, z / n).toRotationMatrix()
-
-
 def _check_spd(name: str, K: np.ndarray) -> np.ndarray:
     K = np.asarray(K, dtype=float)
     if K.shape != (3, 3) or not np.isfinite(K).all():
@@ -171,7 +164,7 @@ class ImpedanceController:
         p = np.asarray(ref.position_m, dtype=float).reshape(3).copy()
         if not np.isfinite(p).all():
             raise ValueError(f"reference position must be finite, got {p}")
-        R = _rotation_from_wxyz(np.asarray(ref.orientation_wxyz, dtype=float).reshape(4))
+        R = rotation_from_wxyz(np.asarray(ref.orientation_wxyz, dtype=float).reshape(4))
         v = np.asarray(ref.linear_velocity_m_s, dtype=float).reshape(3).copy()
         w = np.asarray(ref.angular_velocity_rad_s, dtype=float).reshape(3).copy()
         K = self._mode_stiffness(ref)
@@ -223,7 +216,7 @@ class ImpedanceController:
     def solve_ik(self, position_m: np.ndarray, orientation_wxyz: np.ndarray, q0: np.ndarray | None = None,
                  **kwargs) -> IkResult:
         """IK of a TCP pose within joint limits (used for workspace checks)."""
-        R = _rotation_from_wxyz(np.asarray(orientation_wxyz, dtype=float))
+        R = rotation_from_wxyz(np.asarray(orientation_wxyz, dtype=float))
         start = self._q if q0 is None and hasattr(self, "_q") else (q0 if q0 is not None else self._q_mid)
         return solve_ik(self.arm, np.asarray(position_m, dtype=float), R, start, **kwargs)
 

@@ -33,7 +33,8 @@ def solve_ik(arm: ArmModel, p_d: np.ndarray, R_d: np.ndarray, q0: np.ndarray, *,
              damping: float = 1e-3, margin_rad: float = 0.02) -> IkResult:
     """Damped least-squares IK from `q0`, clamped to the joint limits (minus `margin_rad`).
 
-    Pulls the redundant joint towards mid-range in the null space. `success` means both errors are
+    Pulls the redundant joint towards mid-range in the null space during the first half of the
+    iterations. `success` means both errors are
     within tolerance; the result is then a configuration that reaches the pose within limits.
     """
     model, frame = arm.model, arm.tcp_frame_id
@@ -54,7 +55,8 @@ def solve_ik(arm: ArmModel, p_d: np.ndarray, R_d: np.ndarray, q0: np.ndarray, *,
         JJt = J @ J.T + damping * np.eye(6)
         Jpinv = J.T @ np.linalg.solve(JJt, np.eye(6))
         step = Jpinv @ np.clip(err, -0.1, 0.1)
-        step += (np.eye(model.nv) - Jpinv @ J) @ (0.05 * (mid - q))
+        if it < max_iter // 2:  # posture pull early on only, so it cannot bias the converged pose
+            step += (np.eye(model.nv) - Jpinv @ J) @ (0.05 * (mid - q))
         q = np.clip(q + step, lo, hi)
     pos_err, rot_err = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
     return IkResult(q, pos_err < tol_m and rot_err < tol_rad, pos_err, rot_err, it)
