@@ -63,7 +63,7 @@ def _position_of(value: Any, what: str) -> tuple[np.ndarray, np.ndarray | None]:
 @register_skill
 class Approach(Skill):
     name = "approach"
-    doc = "Move the tool to a target pose (parameter or blackboard reference + offset) along a minimum-jerk path."
+    doc = "Move the tool to a target pose (parameter or blackboard reference + offset), minimum-jerk path."
     params = (
         Param("to", "vec3", doc="target tool position in the base frame, or a blackboard reference",
               unit="m", ref=True),
@@ -170,7 +170,8 @@ class Approach(Skill):
             return Status.SUCCESS
         if elapsed > self._timeout:
             self.reason = (f"did not settle at the target within {self._timeout:.1f} s: position error "
-                           f"{pos_err * 1e3:.1f} mm, orientation error {rot_err:.3f} rad, speed {speed:.3f} m/s")
+                           f"{pos_err * 1e3:.1f} mm, orientation error {rot_err:.3f} rad, "
+                           f"speed {speed:.3f} m/s")
             return Status.FAILURE
         return Status.RUNNING
 
