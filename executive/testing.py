@@ -18,8 +18,8 @@ force and workspace conditions read; set its wrench and tool position per tick.
 
 from __future__ import annotations
 
+import fnmatch
 import functools
-import re
 from collections.abc import Iterable
 from typing import Any
 
@@ -59,24 +59,24 @@ def parse_statuses(script: str | Iterable[str | Status]) -> list[Status]:
     return out
 
 
-@functools.lru_cache(maxsize=256)
-def _pattern_regex(pattern: str) -> re.Pattern[str]:
-    parts = []
-    for segment in pattern.strip("/").split("/"):
-        if segment == "**":
-            parts.append("(?:[^/]+/)*")
-        else:
-            parts.append(re.escape(segment).replace(r"\*", "[^/]*").replace(r"\?", "[^/]") + "/")
-    body = "".join(parts)[:-1] if not parts[-1].endswith("*") else "".join(parts).removesuffix("/")
-    body = body.removesuffix("/")
-    return re.compile(r"(?:^|.*/)" + body + "$")
+def _match_segments(pattern: tuple[str, ...], path: tuple[str, ...]) -> bool:
+    if not pattern:
+        return not path
+    head, rest = pattern[0], pattern[1:]
+    if head == "**":
+        return any(_match_segments(rest, path[i:]) for i in range(len(path) + 1))
+    return bool(path) and fnmatch.fnmatchcase(path[0], head) and _match_segments(rest, path[1:])
 
 
+@functools.lru_cache(maxsize=4096)
 def match_path(pattern: str, path: str) -> bool:
-    """True if the node path matches the pattern (glob with *, ** and suffix matching)."""
+    """True if the node path matches the pattern: glob per name (`*`, `?`), `**` for any number of
+    names; without a leading "/" the pattern may match any ending of the path at a name boundary."""
+    segments = tuple(pattern.strip("/").split("/"))
+    names = tuple(path.split("/"))
     if pattern.startswith("/"):
-        return re.fullmatch(_pattern_regex(pattern).pattern.removeprefix("(?:^|.*/)"), path) is not None
-    return _pattern_regex(pattern).match(path) is not None
+        return _match_segments(segments, names)
+    return any(_match_segments(segments, names[i:]) for i in range(len(names)))
 
 
 class ScriptedLeaf(Behaviour):

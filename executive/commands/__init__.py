@@ -4,6 +4,7 @@ Add a module's dotted name here to make its command available."""
 COMMAND_MODULES: tuple[str, ...] = (
     "executive.commands.validate",
     "executive.commands.show",
+    "executive.commands.nodes",
     "executive.commands.run",
     "executive.commands.bench",
 )

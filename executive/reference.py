@@ -1,0 +1,74 @@
+"""The language reference generated from the declarations themselves (node types, conditions, skills),
+so the README table, `hybridtree nodes` and validation can never disagree."""
+
+from __future__ import annotations
+
+from executive.conditions import condition_types
+from executive.language import FIELD_KINDS, NODE_TYPES
+from skills.base import REQUIRED, registered_skills
+
+
+def _default(value) -> str:
+    if value is REQUIRED:
+        return "required"
+    if value is None or value == ():
+        return "-"
+    if isinstance(value, bool):
+        return str(value).lower()
+    return str(value)
+
+
+def node_table_markdown() -> str:
+    rows = ["| node type | kind | what it does | fields (type, default) |", "|---|---|---|---|"]
+    for node_type in NODE_TYPES.values():
+        fields = "<br>".join(
+            f"`{f.name}` ({FIELD_KINDS[f.kind]}, {_default(f.default)})"
+            + (f": one of {', '.join(map(str, f.choices))}" if f.choices else "")
+            + (f": {f.doc}" if f.doc and not f.choices else "")
+            for f in node_type.fields
+        )
+        shorthand = (
+            f"<br>shorthand: `{node_type.name}: VALUE` sets `{node_type.shorthand}`"
+            if node_type.shorthand
+            else ""
+        )
+        rows.append(
+            f"| `{node_type.name}` | {node_type.category} | {node_type.doc} | {fields or '-'}{shorthand} |"
+        )
+    return "\n".join(rows)
+
+
+def condition_table_markdown() -> str:
+    rows = ["| condition | meaning | syntax |", "|---|---|---|"]
+    for cls in condition_types().values():
+        rows.append(f"| `{cls.kind}` | {cls.doc} | `{cls.syntax}` |")
+    return "\n".join(rows)
+
+
+def skills_text() -> str:
+    lines = []
+    for name, skill in sorted(registered_skills().items()):
+        lines.append(f"{name}: {skill.doc}")
+        for p in skill.params:
+            unit = f" [{p.unit}]" if p.unit else ""
+            bounds = ""
+            if p.min is not None or p.max is not None:
+                bounds = f" range [{'' if p.min is None else p.min}, {'' if p.max is None else p.max}]"
+            choices = f" one of {', '.join(map(str, p.choices))}" if p.choices else ""
+            ref = " (or a blackboard key)" if p.ref else ""
+            lines.append(
+                f"    {p.name}: {p.type}{unit}, {_default(p.default)}{bounds}{choices}{ref}  {p.doc}"
+            )
+    return "\n".join(lines) if lines else "(no skills registered)"
+
+
+def reference_text() -> str:
+    lines = ["NODE TYPES"]
+    for node_type in NODE_TYPES.values():
+        lines.append(f"{node_type.name} ({node_type.category}): {node_type.doc}")
+        for f in node_type.fields:
+            lines.append(f"    {f.name}: {FIELD_KINDS[f.kind]}, {_default(f.default)}  {f.doc}")
+    lines += ["", "CONDITIONS"]
+    lines += [f"{cls.kind}: {cls.doc}\n    {cls.syntax}" for cls in condition_types().values()]
+    lines += ["", "SKILLS", skills_text()]
+    return "\n".join(lines) + "\n"
