@@ -125,7 +125,8 @@ class GMM:
         mask = None
         if covariance_blocks is not None:
             if sum(covariance_blocks) != X.shape[1]:
-                raise ValueError(f"covariance_blocks {covariance_blocks} do not add up to {X.shape[1]} features")
+                raise ValueError(
+                    f"covariance_blocks {covariance_blocks} do not add up to {X.shape[1]} features")
             mask = np.zeros((X.shape[1], X.shape[1]), dtype=bool)
             start = 0
             for size in covariance_blocks:

@@ -77,7 +77,7 @@ class TPSPDGMM:
         local = []
         for j in range(F):
             parts = []
-            for i, ((t, K), Rs) in enumerate(zip(demos, rotations, strict=True)):
+            for i, ((_, K), Rs) in enumerate(zip(demos, rotations, strict=True)):
                 if len(Rs) != F:
                     raise ValueError(f"demo {i}: expected {F} frame rotations, got {len(Rs)}")
                 parts.append(rotate_stiffness(np.asarray(K, float), np.asarray(Rs[j], float)))

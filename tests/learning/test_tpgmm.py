@@ -47,7 +47,8 @@ def test_tp_gmr_reproduces_held_out_demos_better_than_base_frame_gmr():
         t, x_true = demo(*new)
         rms_tp.append(np.sqrt(((model.predict(t, new) - x_true) ** 2).sum(1).mean()))
         rms_base.append(np.sqrt(((base.predict(t[:, None]) - x_true) ** 2).sum(1).mean()))
-    print(f"held-out RMS error per pose: TP-GMR {np.round(rms_tp, 3)} m, base-frame GMR {np.round(rms_base, 3)} m")
+    print(f"held-out RMS error per pose: TP-GMR {np.round(rms_tp, 3)} m, "
+          f"base-frame GMR {np.round(rms_base, 3)} m")
     assert np.all(np.array(rms_tp) < np.array(rms_base))
     assert np.mean(rms_tp) < 0.5 * np.mean(rms_base)
 
