@@ -259,23 +259,22 @@ class CuttingModel:
         dy = cut.dy_m
         toughness = self.material.toughness_at(cut.section, y, cut.z_front_m)
         g = toughness / (1.0 + xi * xi)
-        p_trial = np.where(engaged, np.maximum(k * delta + num.edge_damping_N_s_m2 * v_feed, 0.0), 0.0)
+        p_trial = np.maximum(k * delta + num.edge_damping_N_s_m2 * v_feed, 0.0) * engaged
         fracturing = engaged & (k * delta > g)
         p_line = np.minimum(p_trial, g)
-        front_new = np.where(fracturing, np.maximum(z_edge + g / k, cut.z_bottom_m), cut.z_front_m)
+        front_new = np.minimum(np.where(fracturing, z_edge + g / k, cut.z_front_m), cut.z_front_m)
         front_new = np.where(front_new < cut.z_bottom_m + num.final_ligament_m, cut.z_bottom_m, front_new)
-        front_new = np.minimum(front_new, cut.z_front_m)
         energy = float(np.dot(toughness, cut.z_front_m - front_new)) * dy
         cut.z_front_m = front_new
         self.fracture_energy_J += energy
 
         fz_push = p_line * dy
-        fy_slice = np.where(fracturing, -np.sign(vy) * xi * g * dy, 0.0)
+        fy_slice = (-dy * fracturing) * np.sign(vy) * xi * g
 
         # Embedded blade faces: friction against the in-plane motion, lateral restraint out of plane.
         face_top = np.minimum(cut.z_top_m, z_edge + self.blade.height_m)
         face_bottom = np.maximum(z_edge, cut.z_bottom_m)
-        area = np.where(inside, np.maximum(face_top - face_bottom, 0.0), 0.0) * dy
+        area = np.maximum(face_top - face_bottom, 0.0) * (dy * inside)
         mat = self.material
         speed = np.hypot(vy, vz)
         fric = mat.friction_coefficient * 2.0 * mat.face_pressure_Pa * area * np.tanh(

@@ -1,0 +1,204 @@
+"""Applies the cutting model to the knife in MuJoCo, once per physics step (a scene step hook).
+
+Each step, before `mj_step`, the hook reads the knife's edge frame (the tool's `tcp` site: middle of
+the edge, x along the edge, z from the spine towards the edge) and its velocity from the current
+joint state, expresses them in the object frame, steps the `CuttingModel` and applies the resulting
+wrench to the tool body through `data.xfrc_applied` (force at the body's centre of mass, torque moved
+there from the edge). The wrist force/torque sensor then measures the cutting forces like any other
+load. The vegetable itself must not collide with the knife (the model supplies those forces); it
+may collide with everything else, and the board stops the blade once the cut is through.
+
+An object builder adds cutting to its vegetable with one call:
+
+    add_cutting(ctx, "carrot", position_m=..., yaw_rad=...)
+
+which registers the step hook and a ground-truth source (cut_through, cut_depth_m, ...: metrics
+only, never for skills or monitors).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from sim.cutting.materials import Material, material
+from sim.cutting.model import Blade, CuttingModel, CuttingNumerics, CuttingStep
+from sim.tools import Tool, get_tool
+
+_EDGE_FROM_TCP = np.diag([1.0, -1.0, -1.0])
+"""TCP axes (z from the spine towards the edge) to the model's edge-site axes (z towards the spine)."""
+
+
+def blade_of(tool: Tool) -> Blade:
+    """Blade geometry from the tool's `*_blade` box geom (edge along tool x, height along tool z)."""
+    for geom in tool.geoms:
+        if geom.name.endswith("blade") and geom.type == "box":
+            return Blade(edge_length_m=2.0 * geom.size[0], height_m=2.0 * geom.size[2])
+    raise ValueError(f"tool {tool.name!r} has no '*blade' box geom; cutting needs a knife")
+
+
+def rotation_z(yaw_rad: float) -> np.ndarray:
+    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+@dataclass
+class CuttingHook:
+    """The per-step hook for one object: state of the cut plus the MuJoCo ids it needs.
+
+    object_rotation / object_position_m: pose of the object frame (sim.cutting.shapes: origin on the
+    board under the object's centre, x along its long axis, z up) in the world; the object is fixed.
+    """
+
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    cutting: CuttingModel
+    object_rotation: np.ndarray
+    object_position_m: np.ndarray
+    tool_body: str = "tool"
+    tcp_site: str = "tcp"
+    last: CuttingStep | None = None
+    force_max_N: float = 0.0
+    cut_through_time_s: float | None = None
+    _applied: np.ndarray = field(default_factory=lambda: np.zeros(6))
+
+    def __post_init__(self) -> None:
+        m = self.model
+        self._body = m.body(self.tool_body).id
+        self._site = m.site(self.tcp_site).id
+        self._jacp = np.zeros((3, m.nv))
+        self._jacr = np.zeros((3, m.nv))
+        self._dt = float(m.opt.timestep)
+        self._R = np.asarray(self.object_rotation, dtype=float)
+        self._p = np.asarray(self.object_position_m, dtype=float)
+        shape = self.cutting.material.shape
+        self._reach_m = (
+            0.5 * np.hypot(self.cutting.blade.edge_length_m, self.cutting.blade.height_m)
+            + max(shape.height_m, getattr(shape, "length_m", 0.0), 2.0 * shape.max_half_width_m)
+            + 0.05
+        )
+
+    def __call__(self, m: mujoco.MjModel, d: mujoco.MjData) -> None:
+        # Far from the object (judged on last step's kinematics): no wrench, no kinematics update.
+        if np.linalg.norm(d.site_xpos[self._site] - self._p) > self._reach_m:
+            if self._applied.any():
+                d.xfrc_applied[self._body] -= self._applied
+                self._applied[:] = 0.0
+            return
+        mujoco.mj_kinematics(m, d)  # poses of the current state, as mj_step will use them
+        mujoco.mj_comPos(m, d)
+        p = d.site_xpos[self._site].copy()
+        R_tcp = d.site_xmat[self._site].reshape(3, 3)
+        mujoco.mj_jacSite(m, d, self._jacp, self._jacr, self._site)
+        v = self._jacp @ d.qvel
+        w = self._jacr @ d.qvel
+        R = self._R
+        edge_rotation = R.T @ R_tcp @ _EDGE_FROM_TCP
+        step = self.cutting.step(R.T @ (p - self._p), edge_rotation, R.T @ v, R.T @ w, self._dt)
+        self.last = step
+        wrench = np.zeros(6)
+        if step.in_contact:
+            force = R @ step.force_N
+            torque = R @ step.torque_Nm + np.cross(p - d.xipos[self._body], force)
+            wrench[:3], wrench[3:] = force, torque
+            self.force_max_N = max(self.force_max_N, float(np.linalg.norm(force)))
+        d.xfrc_applied[self._body] += wrench - self._applied
+        self._applied = wrench
+        if self.cut_through_time_s is None and self.cutting.cut_through:
+            self.cut_through_time_s = float(d.time)
+
+    def ground_truth(self, m: mujoco.MjModel | None = None, d: mujoco.MjData | None = None) -> dict[str, Any]:
+        """Simulator truth about the cut, for metrics and reports only."""
+        c = self.cutting
+        return {
+            "cut_through": c.cut_through,
+            "cut_depth_m": c.crack_depth_m,
+            "cut_fraction": c.cut_fraction,
+            "cut_through_time_s": self.cut_through_time_s,
+            "fracture_energy_J": c.fracture_energy_J,
+            "cutting_force_max_N": self.force_max_N,
+            "material": c.material.name,
+        }
+
+
+def make_cutting_hook(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    mat: Material | str,
+    *,
+    position_m: np.ndarray,
+    yaw_rad: float = 0.0,
+    tool: str = "knife",
+    numerics: CuttingNumerics | None = None,
+    object_body: str | None = None,
+) -> CuttingHook:
+    """A cutting hook for the object placed at `position_m` with its long axis at `yaw_rad` (world).
+
+    If `object_body` is given, its geoms are checked not to collide with the tool's geoms.
+    """
+    mat = material(mat) if isinstance(mat, str) else mat
+    if object_body is not None:
+        _check_no_knife_collision(model, object_body)
+    cutting = CuttingModel(mat, blade_of(get_tool(tool)), numerics or CuttingNumerics())
+    return CuttingHook(model, data, cutting, rotation_z(yaw_rad), np.asarray(position_m, dtype=float))
+
+
+def _check_no_knife_collision(model: mujoco.MjModel, object_body: str) -> None:
+    body = model.body(object_body).id
+    tool = model.body("tool").id
+    tool_geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == tool]
+    for g in range(model.ngeom):
+        if model.geom_bodyid[g] != body:
+            continue
+        for t in tool_geoms:
+            if (model.geom_contype[g] & model.geom_conaffinity[t]) or (
+                model.geom_contype[t] & model.geom_conaffinity[g]
+            ):
+                raise ValueError(
+                    f"geom {model.geom(g).name!r} of the cut object {object_body!r} collides with the knife "
+                    f"geom {model.geom(t).name!r}; the cutting model supplies those forces, so give the "
+                    f"object's geoms contype/conaffinity bits that exclude the tool "
+                    f"(e.g. contype=2, conaffinity=2)"
+                )
+
+
+def add_cutting(
+    ctx: Any,
+    mat: Material | str,
+    *,
+    position_m: np.ndarray,
+    yaw_rad: float = 0.0,
+    object_body: str | None = None,
+    numerics: CuttingNumerics | None = None,
+) -> None:
+    """Register cutting of an object on a scene `BuildContext` (step hook + ground-truth source).
+
+    position_m: world position of the object frame's origin (on the board under the object's centre);
+    yaw_rad: direction of the object's long axis about world z. The hook is made when the scene is
+    compiled; `ctx.info["cutting.hook"]` then holds it (e.g. for tests and plots).
+    """
+    mat = material(mat) if isinstance(mat, str) else mat
+    tool = "knife"
+    holder: dict[str, CuttingHook] = {}
+
+    def hook_factory(model: mujoco.MjModel, data: mujoco.MjData) -> CuttingHook:
+        hook = make_cutting_hook(model, data, mat, position_m=position_m, yaw_rad=yaw_rad, tool=tool,
+                                 numerics=numerics, object_body=object_body)
+        holder["hook"] = hook
+        ctx.info["cutting.hook"] = hook
+        return hook
+
+    def truth_factory(model: mujoco.MjModel, data: mujoco.MjData):
+        def truth(m: mujoco.MjModel, d: mujoco.MjData) -> dict[str, Any]:
+            return holder["hook"].ground_truth() if "hook" in holder else {}
+
+        return truth
+
+    ctx.step_hook_factories.append(hook_factory)
+    ctx.ground_truth_factories.append(truth_factory)
+    ctx.info["cutting.material"] = mat.name
+    ctx.info["cutting.object_position_m"] = np.asarray(position_m, dtype=float)
+    ctx.info["cutting.object_yaw_rad"] = float(yaw_rad)

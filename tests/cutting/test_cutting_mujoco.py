@@ -1,0 +1,91 @@
+"""The cutting model applied to the simulated knife (sim.cutting.mujoco_adapter) on the cutting board."""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import numpy as np
+import pytest
+
+from sim.cutting.mujoco_adapter import _check_no_knife_collision, add_cutting, make_cutting_hook
+from sim.demonstrations.generate import min_jerk
+from sim.objects import BuildContext
+from sim.session import open_session
+from skills.control.reference import ImpedanceReference
+
+
+def cut_cucumber(stiffness_z_N_m: float):
+    """Bring the knife above a cucumber on the board, then lower the reference 2 cm below the board."""
+    session = open_session("cutting_board", controller={"mode": "cartesian"})
+    board_z = session.scene.info["board.top_center_m"][2]
+    hook = make_cutting_hook(session.model, session.data, "cucumber",
+                             position_m=[0.5, 0.0, board_z], yaw_rad=np.pi / 2)  # long axis across the edge
+    session.robot.step_hooks.append(hook)
+    robot = session.robot
+    state = robot.state()
+    quat = state.tool_orientation_wxyz
+    start = state.tool_position_m.copy()
+    top = board_z + hook.cutting.material.shape.height_m
+    above = np.array([0.5, 0.0, top + 0.005])
+    stiff = np.diag([1500.0, 1500.0, 1500.0])
+    for k in range(100):  # 1 s minimum-jerk approach
+        p = start + min_jerk(np.array((k + 1) / 100.0)) * (above - start)
+        robot.controller.set_reference(ImpedanceReference(p, quat, stiffness_translational_N_m=stiff))
+        robot.advance(0.01)
+    K = np.diag([1500.0, 1500.0, stiffness_z_N_m])
+    z = above[2]
+    sensed, modelled = [], []
+    while z > board_z - 0.02:  # descend at 4 cm/s
+        z -= 0.0004
+        target = np.array([0.5, 0.0, z])
+        robot.controller.set_reference(ImpedanceReference(target, quat, stiffness_translational_N_m=K))
+        robot.advance(0.01)
+        if hook.last is not None and hook.last.push_N > 2.0:
+            sensed.append(robot.state().wrench_external[2])
+            modelled.append(hook.last.force_N[2])
+    robot.advance(0.3)
+    tcp = robot.state().tool_position_m.copy()
+    result = hook.ground_truth(), tcp, board_z, np.array(sensed), np.array(modelled)
+    session.close()
+    return result
+
+
+def test_stiff_impedance_cuts_through_and_lands_on_the_board():
+    truth, tcp, board_z, sensed, modelled = cut_cucumber(2000.0)
+    assert truth["cut_through"] and truth["cut_fraction"] == pytest.approx(1.0)
+    assert truth["cut_through_time_s"] is not None
+    assert tcp[2] == pytest.approx(board_z, abs=0.002)  # stopped by the board, not by the cucumber
+    assert 3.0 < truth["cutting_force_max_N"] < 30.0
+    # the wrist sensor measures the cutting force (noise 0.1 N, plus the arm's dynamics)
+    assert len(sensed) > 20
+    assert np.median(np.abs(sensed - modelled)) < 1.0
+
+
+def test_soft_impedance_leaves_the_knife_embedded():
+    truth, tcp, board_z, _, _ = cut_cucumber(100.0)
+    assert not truth["cut_through"]
+    assert 0.1 < truth["cut_fraction"] < 0.95
+    assert tcp[2] > board_z + 0.005
+
+
+def test_add_cutting_registers_hook_and_ground_truth():
+    session = open_session("cutting_board")
+    ctx = BuildContext(spec=None)
+    add_cutting(ctx, "eggplant", position_m=[0.5, 0.0, 0.02], yaw_rad=0.3)
+    assert ctx.info["cutting.material"] == "eggplant"
+    hook = ctx.step_hook_factories[0](session.model, session.data)
+    truth = ctx.ground_truth_factories[0](session.model, session.data)
+    assert ctx.info["cutting.hook"] is hook
+    hook(session.model, session.data)  # knife far above: nothing applied
+    assert not session.data.xfrc_applied.any()
+    assert truth(session.model, session.data)["cut_through"] is False
+    session.close()
+
+
+def test_an_object_that_collides_with_the_knife_is_refused():
+    session = open_session("cutting_board")
+    with pytest.raises(ValueError, match="collides with the knife geom 'knife_.*contype=2, conaffinity=2"):
+        _check_no_knife_collision(session.model, "board")
+    session.close()
