@@ -1,0 +1,84 @@
+"""Building blocks of the control laws against analytic answers."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import scipy.linalg
+
+from sim.robot_model import build_pinocchio
+from sim.tools import get_tool
+from skills.control.damping import critical_damping
+from skills.control.dynamics import ArmDynamics
+from skills.control.stiffness_mapping import JointStiffnessMap, map_eigenvalues
+
+
+def _spd(rng, n, low, high):
+    Q, _ = np.linalg.qr(rng.normal(size=(n, n)))
+    return Q @ np.diag(rng.uniform(low, high, n)) @ Q.T
+
+
+def test_scalar_critical_damping_is_two_sqrt_mk():
+    D = critical_damping(np.array([[400.0]]), np.array([[2.5]]), zeta=1.0)
+    assert D[0, 0] == pytest.approx(2.0 * np.sqrt(400.0 * 2.5))
+
+
+def test_every_mode_of_the_matrix_design_has_the_requested_damping_ratio():
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        K, Lam = _spd(rng, 6, 10.0, 3000.0), _spd(rng, 6, 0.2, 8.0)
+        zeta = rng.uniform(0.3, 0.95)
+        D = critical_damping(K, Lam, zeta)
+        # modal coordinates of (K, Lambda): D is diagonal there with 2 zeta sqrt(w_i)
+        w, V = scipy.linalg.eigh(K, Lam)
+        expected = np.diag(2.0 * zeta * np.sqrt(w))
+        np.testing.assert_allclose(V.T @ D @ V, expected, atol=1e-6 * np.sqrt(w.max()))
+        # and the closed loop  Lam s^2 + D s + K = 0  has damping ratio zeta in every mode
+        Li = np.linalg.inv(Lam)
+        s = np.linalg.eigvals(np.block([[np.zeros((6, 6)), np.eye(6)], [-Li @ K, -Li @ D]]))
+        np.testing.assert_allclose(-s.real / np.abs(s), zeta, rtol=1e-6)
+
+
+def test_joint_stiffness_map_fixes_the_bounds_and_keeps_principal_axes():
+    k = np.array([1.0, 5.0, 100.0, 750.0, 1500.0, 4000.0])
+    f = map_eigenvalues(k, 5.0, 1500.0)
+    assert f[0] == pytest.approx(5.0) and f[1] == pytest.approx(5.0)  # clipped up to K_min
+    assert f[4] == pytest.approx(1500.0) and f[5] == pytest.approx(1500.0)
+    assert f[3] == pytest.approx(5.0 + 745.0**2 / 1495.0)  # Eq. 22
+    assert np.all(np.diff(f) >= 0)
+    with pytest.raises(ValueError, match="k_max > k_min"):
+        map_eigenvalues(k, 10.0, 10.0)
+    rng = np.random.default_rng(0)
+    J = rng.normal(size=(6, 7)) * 0.5
+    K_g = np.diag([2000.0, 2000.0, 2000.0, 50.0, 50.0, 50.0])
+    K_j = JointStiffnessMap(7, 5.0, 1500.0)(J, K_g)
+    np.testing.assert_allclose(K_j, K_j.T, atol=1e-9)
+    null = np.linalg.svd(J)[2][-1]  # J null = 0: the null direction gets K_min
+    assert null @ K_j @ null == pytest.approx(5.0)
+    w, V = np.linalg.eigh(J.T @ K_g @ J)
+    np.testing.assert_allclose(V.T @ K_j @ V, np.diag(map_eigenvalues(w, 5.0, 1500.0)), atol=1e-6)
+
+
+def test_arm_dynamics_terms_match_direct_pinocchio_calls():
+    arm = build_pinocchio(get_tool("knife"))
+    dyn = ArmDynamics(arm)
+    model, data = arm.model, arm.model.createData()
+    rng = np.random.default_rng(1)
+    for _ in range(5):
+        q, dq = rng.uniform(arm.q_min, arm.q_max), rng.normal(size=7)
+        dyn.update(q, dq)
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        np.testing.assert_allclose(dyn.M, M, atol=1e-12)
+        np.testing.assert_allclose(dyn.nle, pin.nonLinearEffects(model, data, q, dq), atol=1e-10)
+        J = pin.computeFrameJacobian(model, data, q, arm.tcp_frame_id, pin.LOCAL_WORLD_ALIGNED)
+        np.testing.assert_allclose(dyn.J, J, atol=1e-12)
+        Lam = np.linalg.inv(J @ np.linalg.solve(M, J.T))
+        np.testing.assert_allclose(dyn.Lambda, Lam, rtol=1e-7, atol=1e-7)
+        np.testing.assert_allclose(dyn.twist, J @ dq, atol=1e-12)
+        # drift J_dot dq by central differences of J(q + t dq) dq
+        h = 1e-6
+        Jp = pin.computeFrameJacobian(model, data, q + h * dq, arm.tcp_frame_id, pin.LOCAL_WORLD_ALIGNED)
+        Jm = pin.computeFrameJacobian(model, data, q - h * dq, arm.tcp_frame_id, pin.LOCAL_WORLD_ALIGNED)
+        drift = (Jp - Jm) @ dq / (2 * h)
+        # classical (not spatial) acceleration: linear part adds omega x v
+        np.testing.assert_allclose(dyn.drift, drift, atol=1e-5)

@@ -1,0 +1,128 @@
+"""Always-on safety: torque and torque-rate limits in every mode, smoothing of reference steps, hold."""
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from sim.robot_model import TORQUE_LIMITS_NM
+from sim.session import open_session
+from skills.control.controller import ControllerConfig
+from skills.control.modes import CONTROLLER_MODES
+from skills.control.reference import ImpedanceReference
+from skills.control.safety import TorqueLimiter
+
+RATE_LIMIT_NM_S = 1000.0
+DT_S = 0.001
+
+
+def _spd(rng, scale_low, scale_high):
+    A = rng.normal(size=(3, 3))
+    Q, _ = np.linalg.qr(A)
+    return Q @ np.diag(rng.uniform(scale_low, scale_high, 3)) @ Q.T
+
+
+def _random_quat(rng, base, max_angle):
+    axis = rng.normal(size=3)
+    axis /= np.linalg.norm(axis)
+    angle = rng.uniform(0, max_angle)
+    dq = np.r_[np.cos(angle / 2), np.sin(angle / 2) * axis]
+    w0, x0, y0, z0 = base
+    w1, x1, y1, z1 = dq
+    return np.array([w1 * w0 - x1 * x0 - y1 * y0 - z1 * z0, w1 * x0 + x1 * w0 + y1 * z0 - z1 * y0,
+                     w1 * y0 - x1 * z0 + y1 * w0 + z1 * x0, w1 * z0 + x1 * y0 - y1 * x0 + z1 * w0])
+
+
+@pytest.mark.parametrize("mode", CONTROLLER_MODES)
+@settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(seed=st.integers(0, 2**31 - 1))
+def test_torque_and_rate_limits_hold_under_random_references_and_wrenches(mode, seed):
+    rng = np.random.default_rng(seed)
+    session = open_session("table", controller={"mode": mode}, seed=seed % 1000)
+    robot, ctrl, model = session.robot, session.robot.controller, session.model
+    st0 = robot.state()
+    body = model.body("tool").id
+    wrench = np.zeros(6)
+
+    def disturb(m, d):
+        d.xfrc_applied[body] = wrench
+
+    robot.step_hooks.append(disturb)
+    for _ in range(8):  # 8 segments of 25 ms with a new random reference and wrench each
+        ctrl.set_reference(ImpedanceReference(
+            position_m=st0.tool_position_m + rng.uniform(-0.4, 0.4, 3),
+            orientation_wxyz=_random_quat(rng, st0.tool_orientation_wxyz, 2.0),
+            linear_velocity_m_s=rng.uniform(-2.0, 2.0, 3),
+            angular_velocity_rad_s=rng.uniform(-3.0, 3.0, 3),
+            stiffness_translational_N_m=_spd(rng, 10.0, 8000.0),
+            stiffness_rotational_Nm_rad=_spd(rng, 1.0, 300.0),
+            damping_ratio=float(rng.uniform(0.2, 2.0)),
+            feedforward_wrench=rng.uniform(-100.0, 100.0, 6),
+            nullspace_posture_q=rng.uniform(-2.0, 2.0, 7) if rng.random() < 0.5 else None,
+        ))
+        wrench[:] = np.r_[rng.uniform(-80, 80, 3), rng.uniform(-8, 8, 3)]
+        robot.advance(0.025)
+    tau = robot.timeseries()["tau"]
+    assert np.all(np.isfinite(tau))
+    assert np.all(np.abs(tau) <= TORQUE_LIMITS_NM + 1e-9)
+    rate = np.abs(np.diff(tau, axis=0)) / DT_S
+    assert rate.max() <= RATE_LIMIT_NM_S * (1 + 1e-9)
+    session.close()
+
+
+def test_limiter_replaces_non_finite_torques_and_respects_both_limits():
+    limiter = TorqueLimiter(TORQUE_LIMITS_NM, RATE_LIMIT_NM_S, DT_S)
+    limiter.reset(np.zeros(7))
+    out = limiter(np.full(7, np.nan))
+    assert np.all(out == 0.0) and limiter.nonfinite_count == 1
+    for _ in range(200):
+        out = limiter(np.full(7, 1e6))
+    np.testing.assert_allclose(out, TORQUE_LIMITS_NM)
+    out2 = limiter(-np.full(7, 1e6))
+    np.testing.assert_allclose(out - out2, np.ones(7))  # one step of 1 N m
+
+
+def test_reference_step_produces_no_torque_step():
+    """With the rate limiter opened wide, smoothing alone keeps torque steps small after a 10 cm step."""
+    session = open_session("table", controller={"mode": "cartesian", "torque_rate_limit_Nm_s": 1e9})
+    robot, ctrl = session.robot, session.robot.controller
+    st0 = robot.state()
+    robot.advance(0.2)
+    ctrl.set_reference(ImpedanceReference(position_m=st0.tool_position_m + np.array([0.1, 0.0, 0.0]),
+                                          orientation_wxyz=st0.tool_orientation_wxyz,
+                                          stiffness_translational_N_m=np.eye(3) * 3000.0))
+    robot.advance(0.05)
+    tau = robot.timeseries()["tau"]
+    jump = np.abs(np.diff(tau, axis=0)).max()
+    # below the 1 N m per step the rate limit allows; unsmoothed, the 300 N step would be ~100 N m
+    assert jump < 1.0
+    session.close()
+
+
+def test_hold_stops_the_tool_where_it_is_and_drops_the_feedforward_wrench():
+    session = open_session("table")
+    robot, ctrl = session.robot, session.robot.controller
+    st0 = robot.state()
+    ctrl.set_reference(ImpedanceReference(position_m=st0.tool_position_m + np.array([0.0, 0.2, 0.0]),
+                                          orientation_wxyz=st0.tool_orientation_wxyz,
+                                          linear_velocity_m_s=np.array([0.0, 0.3, 0.0]),
+                                          feedforward_wrench=np.array([0.0, 0.0, -5.0, 0.0, 0.0, 0.0])))
+    robot.advance(0.3)
+    moving = robot.state()
+    assert np.linalg.norm(moving.tool_twist[:3]) > 0.05
+    ctrl.hold()
+    robot.advance(1.5)
+    held = robot.state()
+    assert np.linalg.norm(held.tool_twist[:3]) < 1e-3
+    assert np.linalg.norm(held.tool_position_m - moving.tool_position_m) < 0.05
+    np.testing.assert_allclose(ctrl.smoother.F, 0.0, atol=1e-6)
+    session.close()
+
+
+def test_controller_config_errors_name_the_problem():
+    with pytest.raises(ValueError, match="unknown controller mode 'stiff'"):
+        ControllerConfig(mode="stiff")
+    with pytest.raises(ValueError, match=r"unknown key\(s\) \['stifness_N_m'\]"):
+        ControllerConfig.from_mapping({"mode": "hic", "stifness_N_m": 3})
+    with pytest.raises(ValueError, match="hic_stiffness_N_m must be a positive number"):
+        ControllerConfig.from_mapping({"hic_stiffness_N_m": -1.0})
