@@ -15,9 +15,11 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from executive.builder import build_tree
 from executive.cli import main
 from executive.errors import ValidationError
 from executive.loader import load_tree
+from executive.testing import ScriptedRobot
 
 TESTS = Path(__file__).parent
 ROOT = TESTS.parent
@@ -38,9 +40,19 @@ def _expectations(path: str) -> tuple[list[tuple[str, str]], list[str]]:
 
 def test_every_error_kind_has_a_broken_tree():
     names = {Path(p).stem for p in BROKEN}
-    assert {"yaml_syntax", "unknown_node_type", "unknown_parameter", "missing_parameter", "wrong_type",
-            "out_of_range", "undefined_strategy", "missing_object", "missing_include", "duplicate_names",
-            "unwritten_key"} <= names
+    assert {
+        "yaml_syntax",
+        "unknown_node_type",
+        "unknown_parameter",
+        "missing_parameter",
+        "wrong_type",
+        "out_of_range",
+        "undefined_strategy",
+        "missing_object",
+        "missing_include",
+        "duplicate_names",
+        "unwritten_key",
+    } <= names
 
 
 @pytest.mark.parametrize("path", BROKEN, ids=lambda p: Path(p).stem)
@@ -52,7 +64,8 @@ def test_broken_tree_reports_file_line_col(path, capsys):
     for position, message in expected:
         prefix = f"{path}:{position}: error: "
         assert any(line.startswith(prefix) and message in line for line in err.splitlines()), (
-            f"expected a line starting {prefix!r} containing {message!r}; got:\n{err}")
+            f"expected a line starting {prefix!r} containing {message!r}; got:\n{err}"
+        )
     assert "Traceback" not in err
 
 
@@ -80,18 +93,25 @@ def test_unknown_object_parameter_is_reported(tmp_path):
     (tmp_path / "objects" / "pear.yaml").write_text("params:\n  force_limt_N: 30\n")
     with pytest.raises(ValidationError) as info:
         load_tree(tmp_path / "tree.yaml", "pear")
-    assert str(info.value).startswith(f"{tmp_path / 'objects' / 'pear.yaml'}:2:3: error: object parameter "
-                                      "'force_limt_N' is not declared")
+    assert str(info.value).startswith(
+        f"{tmp_path / 'objects' / 'pear.yaml'}:2:3: error: object parameter 'force_limt_N' is not declared"
+    )
     assert "did you mean 'force_limit_N'?" in str(info.value)
 
 
 def test_include_inserts_the_other_file_and_detects_cycles(tmp_path):
     (tmp_path / "part.yaml").write_text("sequence: [succeed, {set: {key: done, value: true}}]\n")
     (tmp_path / "tree.yaml").write_text(
-        "root:\n  sequence:\n    - include: {file: part.yaml, name: part}\n    - condition: {exists: done}\n")
+        "root:\n  sequence:\n    - include: {file: part.yaml, name: part}\n    - condition: {exists: done}\n"
+    )
     doc = load_tree(tmp_path / "tree.yaml")
-    assert [n.path for n in doc.nodes()] == ["sequence", "sequence/part", "sequence/part/succeed",
-                                             "sequence/part/set", "sequence/condition"]
+    assert [n.path for n in doc.nodes()] == [
+        "sequence",
+        "sequence/part",
+        "sequence/part/succeed",
+        "sequence/part/set",
+        "sequence/condition",
+    ]
     (tmp_path / "loop.yaml").write_text("root: {include: loop.yaml}\n")
     with pytest.raises(ValidationError, match="include cycle"):
         load_tree(tmp_path / "loop.yaml")
@@ -100,12 +120,41 @@ def test_include_inserts_the_other_file_and_detects_cycles(tmp_path):
 # -- property-based: mutations of valid trees never crash the loader ---------------------------------
 
 _VALID = [Path(p).read_text() for p in EXAMPLES]
-_WORDS = ["sequence", "selector", "children", "child", "name", "seconds", "fake_cut", "ticks", "monitor",
-          "abort_if", "force_above", "strategies", "decide", "on", "cases", "states", "do", "to", "final",
-          "include", "params.force_limit_N", "target.class", "x", ""]
-_VALUES = st.one_of(st.none(), st.booleans(), st.integers(-5, 5), st.floats(allow_nan=True), st.sampled_from(_WORDS),
-                    st.lists(st.sampled_from(_WORDS), max_size=3), st.dictionaries(st.sampled_from(_WORDS),
-                                                                                   st.integers(), max_size=2))
+_WORDS = [
+    "sequence",
+    "selector",
+    "children",
+    "child",
+    "name",
+    "seconds",
+    "fake_cut",
+    "ticks",
+    "monitor",
+    "abort_if",
+    "force_above",
+    "strategies",
+    "decide",
+    "on",
+    "cases",
+    "states",
+    "do",
+    "to",
+    "final",
+    "include",
+    "params.force_limit_N",
+    "target.class",
+    "x",
+    "",
+]
+_VALUES = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-5, 5),
+    st.floats(allow_nan=True),
+    st.sampled_from(_WORDS),
+    st.lists(st.sampled_from(_WORDS), max_size=3),
+    st.dictionaries(st.sampled_from(_WORDS), st.integers(), max_size=2),
+)
 
 
 def _paths(data, prefix=()):
@@ -137,8 +186,13 @@ def _mutate(data, path, action, value, word):
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(source=st.sampled_from(_VALID), choice=st.integers(0, 10_000), action=st.sampled_from(
-    ["replace", "delete", "rename", "duplicate"]), value=_VALUES, word=st.sampled_from(_WORDS))
+@given(
+    source=st.sampled_from(_VALID),
+    choice=st.integers(0, 10_000),
+    action=st.sampled_from(["replace", "delete", "rename", "duplicate"]),
+    value=_VALUES,
+    word=st.sampled_from(_WORDS),
+)
 def test_mutated_trees_give_validation_errors_only(tmp_path_factory, source, choice, action, value, word):
     data = yaml.safe_load(source)
     paths = list(_paths(data))
@@ -146,11 +200,14 @@ def test_mutated_trees_give_validation_errors_only(tmp_path_factory, source, cho
     folder = tmp_path_factory.mktemp("mutant")
     (folder / "tree.yaml").write_text(yaml.safe_dump(mutated, sort_keys=False))
     try:
-        load_tree(folder / "tree.yaml")
+        doc = load_tree(folder / "tree.yaml")
     except ValidationError as exc:
         assert exc.problems
         for problem in exc.problems:
             assert re.match(r".+:\d+:\d+: error: .+", str(problem))
+    else:  # a tree that validates also builds
+        robot = ScriptedRobot()
+        build_tree(doc, clock=robot, robot=robot)
 
 
 @settings(max_examples=100, deadline=None)
@@ -158,7 +215,9 @@ def test_mutated_trees_give_validation_errors_only(tmp_path_factory, source, cho
 def test_text_corruption_gives_validation_errors_only(tmp_path_factory, source, position, junk):
     position %= len(source)
     folder = tmp_path_factory.mktemp("corrupt")
-    (folder / "tree.yaml").write_text(source[:position] + junk + source[position + len(junk):], encoding="utf-8")
+    (folder / "tree.yaml").write_text(
+        source[:position] + junk + source[position + len(junk) :], encoding="utf-8"
+    )
     try:
         load_tree(folder / "tree.yaml")
     except ValidationError as exc:
