@@ -64,7 +64,8 @@ def test_several_demonstrations_and_new_duration(tmp_path):
     demos = [(T * s, Y) for s in (0.8, 1.0, 1.25)]  # the same path at three speeds
     model = DMP.fit(demos)
     single = DMP.fit((T, Y))
-    np.testing.assert_allclose(model.weights, single.weights, rtol=0.05, atol=0.05 * np.abs(single.weights).max())
+    tol = 0.05 * np.abs(single.weights).max()
+    np.testing.assert_allclose(model.weights, single.weights, rtol=0.05, atol=tol)
     t_slow, y_slow, _ = model.rollout(duration_s=3.0, dt_s=0.002)
     t_fast, y_fast, _ = model.rollout(duration_s=1.5, dt_s=0.001)
     assert np.abs(y_slow[::1] - y_fast).max() < 5e-3  # same path, twice as slow

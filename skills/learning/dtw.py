@@ -1,0 +1,139 @@
+"""Dynamic time warping for multi-dimensional series (paper 003: aligning demonstrations).
+
+Local cost: squared Euclidean distance between samples; the DTW distance is the square root of the
+accumulated cost along the optimal path (the convention of tslearn, so the two agree). An optional
+Sakoe-Chiba band of `radius` samples (widened by the length difference, as in tslearn) limits the
+warping.
+
+The accumulated cost is computed row by row with whole-row numpy operations: within a row,
+D[i, j] = c[i, j] + min(a_j, D[i, j-1]) with a_j = min(D[i-1, j-1], D[i-1, j]), which unrolls to
+D[i, j] = S_j + min_{k <= j} (a_k - S_{k-1}) with S the running sum of the row's costs, i.e. one
+cumulative sum and one cumulative minimum per row. Rows of several pairs of equal shapes are
+processed together (`dtw_batch`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from skills.learning._checks import as_samples
+
+
+def _series(x, name):
+    x = np.asarray(x, float)
+    return as_samples(x[:, None] if x.ndim == 1 else x, name, min_samples=1)
+
+
+def band_limits(n: int, m: int, radius: int | None) -> tuple[np.ndarray, np.ndarray]:
+    """First and last allowed column of each row (inclusive)."""
+    if radius is None:
+        return np.zeros(n, dtype=int), np.full(n, m - 1)
+    if radius < 0:
+        raise ValueError(f"band radius must be >= 0; got {radius}")
+    i = np.arange(n)
+    if n <= m:
+        width = m - n + radius
+        return np.maximum(0, i - radius), np.minimum(m - 1, i + width)
+    # rows longer than columns: column j allows rows [j - radius, j + width]
+    width = n - m + radius
+    j = np.arange(m)
+    lo_rows, hi_rows = np.maximum(0, j - radius), np.minimum(n - 1, j + width)
+    lo = np.searchsorted(hi_rows, i, side="left")  # first column whose row range reaches i
+    hi = np.searchsorted(lo_rows, i, side="right") - 1
+    return lo, hi
+
+
+def accumulated_cost(C: np.ndarray, radius: int | None = None) -> np.ndarray:
+    """Accumulated DTW cost of local costs C (n, m) or a batch (B, n, m); inf outside the band."""
+    C = np.asarray(C, float)
+    batched = C.ndim == 3
+    if not batched:
+        C = C[None]
+    B, n, m = C.shape
+    lo, hi = band_limits(n, m, radius)
+    D = np.full((B, n, m), np.inf)
+    S = np.cumsum(C[:, 0, lo[0]:hi[0] + 1], axis=1)
+    D[:, 0, lo[0]:hi[0] + 1] = S
+    prev = D[:, 0]
+    for i in range(1, n):
+        a0, a1 = lo[i], hi[i] + 1
+        row = C[:, i, a0:a1]
+        up = prev[:, a0:a1]
+        diag = np.empty_like(up)
+        diag[:, 1:] = prev[:, a0:a1 - 1]
+        diag[:, 0] = prev[:, a0 - 1] if a0 > 0 else np.inf
+        a = np.minimum(up, diag)
+        S = np.cumsum(row, axis=1)
+        with np.errstate(invalid="ignore"):
+            D[:, i, a0:a1] = S + np.minimum.accumulate(a - (S - row), axis=1)
+        prev = D[:, i]
+    return D if batched else D[0]
+
+
+def warping_path(D: np.ndarray) -> list[tuple[int, int]]:
+    """Backtrack the optimal path from (n-1, m-1) to (0, 0); ties prefer diagonal, then (i-1, j),
+    then (i, j-1) (as tslearn)."""
+    n, m = D.shape
+    Dp = np.full((n + 1, m + 1), np.inf)
+    Dp[1:, 1:] = D
+    choice = np.argmin(np.stack([Dp[:-1, :-1], Dp[:-1, 1:], Dp[1:, :-1]]), axis=0).ravel().tolist()
+    i, j = n - 1, m - 1
+    path = [(i, j)]
+    while i > 0 or j > 0:
+        if i == 0:
+            j -= 1
+        elif j == 0:
+            i -= 1
+        else:
+            c = choice[i * m + j]
+            if c == 0:
+                i, j = i - 1, j - 1
+            elif c == 1:
+                i -= 1
+            else:
+                j -= 1
+        path.append((i, j))
+    return path[::-1]
+
+
+def local_cost(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Squared Euclidean distances between every sample of a (n, d) and b (m, d)."""
+    return ((a[:, None, :] - b[None, :, :]) ** 2).sum(-1)
+
+
+def dtw(a, b, radius: int | None = None, return_path: bool = True):
+    """DTW of two series (n, d) and (m, d) (1-D series allowed): (path, distance) or distance."""
+    a, b = _series(a, "a"), _series(b, "b")
+    if a.shape[1] != b.shape[1]:
+        raise ValueError(f"series have {a.shape[1]} and {b.shape[1]} dimensions")
+    D = accumulated_cost(local_cost(a, b), radius)
+    dist = float(np.sqrt(D[-1, -1]))
+    return (warping_path(D), dist) if return_path else dist
+
+
+def dtw_batch(refs, series, radius: int | None = None, return_path: bool = True):
+    """DTW of many pairs of equal shapes at once: refs and series (B, n, d) and (B, m, d)."""
+    A, Bs = np.asarray(refs, float), np.asarray(series, float)
+    if A.ndim != 3 or Bs.ndim != 3 or A.shape[0] != Bs.shape[0] or A.shape[2] != Bs.shape[2]:
+        raise ValueError(f"expected (B, n, d) and (B, m, d) arrays; got {A.shape} and {Bs.shape}")
+    if not (np.isfinite(A).all() and np.isfinite(Bs).all()):
+        raise ValueError("series contain non-finite values")
+    D = accumulated_cost(((A[:, :, None, :] - Bs[:, None, :, :]) ** 2).sum(-1), radius)
+    dists = np.sqrt(D[:, -1, -1])
+    return ([warping_path(d) for d in D], dists) if return_path else dists
+
+
+def align_to_reference(reference, demos, radius: int | None = None) -> np.ndarray:
+    """Warp each demonstration onto the reference timeline: sample k of the result is the mean of
+    the demonstration samples matched to reference sample k. Returns (n_demos, n_ref, d)."""
+    ref = _series(reference, "reference")
+    out = np.empty((len(demos), ref.shape[0], ref.shape[1]))
+    for i, demo in enumerate(demos):
+        x = _series(demo, f"demo {i}")
+        path, _ = dtw(ref, x, radius)
+        idx = np.array(path)
+        sums = np.zeros_like(ref)
+        np.add.at(sums, idx[:, 0], x[idx[:, 1]])
+        counts = np.bincount(idx[:, 0], minlength=ref.shape[0])
+        out[i] = sums / counts[:, None]
+    return out

@@ -1,0 +1,66 @@
+"""DTW: paths and distances against tslearn (numpy backend), bands, alignment of demonstrations."""
+
+import numpy as np
+import pytest
+from tslearn.metrics import dtw_path as tslearn_dtw_path
+
+from skills.learning.dtw import align_to_reference, dtw, dtw_batch
+
+
+def _pair(n, m, d, seed):
+    rng = np.random.default_rng(seed)
+    return np.cumsum(rng.normal(size=(n, d)), 0), np.cumsum(rng.normal(size=(m, d)), 0)
+
+
+CASES = [(40, 40, None), (50, 35, None), (30, 45, 3), (45, 30, 4), (20, 20, 0)]
+
+
+@pytest.mark.parametrize("n, m, radius", CASES)
+def test_agrees_with_tslearn(n, m, radius):
+    a, b = _pair(n, m, 3, seed=n + m)
+    kwargs = {} if radius is None else {"global_constraint": "sakoe_chiba", "sakoe_chiba_radius": radius}
+    path_ref, dist_ref = tslearn_dtw_path(a, b, be="numpy", **kwargs)
+    path, dist = dtw(a, b, radius=radius)
+    assert dist == pytest.approx(dist_ref, abs=1e-6)
+    assert path == [tuple(p) for p in path_ref]
+
+
+def test_analytic_cases():
+    x = np.sin(np.linspace(0, 3, 30))
+    assert dtw(x, x)[1] == 0.0
+    assert dtw(x, x)[0] == [(i, i) for i in range(30)]
+    stretched = np.repeat(x, 2)  # the same series at half speed warps to zero distance
+    assert dtw(x, stretched, return_path=False) == pytest.approx(0.0, abs=1e-12)
+    assert dtw([0.0, 1.0], [0.0, 3.0], return_path=False) == pytest.approx(2.0)
+
+
+def test_batch_matches_single_calls():
+    rng = np.random.default_rng(0)
+    A, B = rng.normal(size=(4, 25, 2)), rng.normal(size=(4, 30, 2))
+    paths, dists = dtw_batch(A, B, radius=6)
+    for k in range(4):
+        p, d = dtw(A[k], B[k], radius=6)
+        assert p == paths[k] and d == pytest.approx(dists[k], abs=1e-12)
+
+
+def test_alignment_recovers_a_common_timeline():
+    t = np.linspace(0, 1, 100)
+    ref = np.c_[np.sin(2 * np.pi * t), t]
+    demos = []
+    for warp in (lambda s: s**1.3, lambda s: s**0.8, lambda s: 0.5 * (s + s**2)):
+        s = warp(np.linspace(0, 1, 130))
+        demos.append(np.c_[np.sin(2 * np.pi * s), s])
+    aligned = align_to_reference(ref, demos, radius=40)
+    assert aligned.shape == (3, 100, 2)
+    naive = np.stack([d[np.linspace(0, 129, 100).round().astype(int)] for d in demos])  # uniform resampling
+    assert np.abs(aligned - ref).max() < 0.1  # within about one sample step of the sparsest warp
+    assert np.abs(aligned - ref).mean() < 0.2 * np.abs(naive - ref).mean()
+
+
+def test_bad_series_are_refused():
+    with pytest.raises(ValueError, match="dimensions"):
+        dtw(np.zeros((5, 2)), np.zeros((5, 3)))
+    with pytest.raises(ValueError, match="non-finite"):
+        dtw(np.array([0.0, np.nan]), np.zeros(3))
+    with pytest.raises(ValueError, match="radius"):
+        dtw(np.zeros(5), np.zeros(5), radius=-1)
