@@ -290,7 +290,21 @@ class TreeParser:
         self.skills = registered_skills()
 
     # -- nodes -------------------------------------------------------------------------------------------
+    MAX_DEPTH = 200
+    """Deeper trees are rejected (and would exhaust Python's recursion limit when ticked)."""
+
     def node(self, data: Any, loc: Location, default_name: str | None = None) -> NodeSpec | None:
+        self.depth = getattr(self, "depth", 0) + 1
+        try:
+            if self.depth > self.MAX_DEPTH:
+                self.problems.add(location_of(data, loc), f"tree nested deeper than {self.MAX_DEPTH} levels",
+                                  "flatten it or split it into included subtrees")
+                return None
+            return self._node(data, loc, default_name)
+        finally:
+            self.depth -= 1
+
+    def _node(self, data: Any, loc: Location, default_name: str | None = None) -> NodeSpec | None:
         loc = location_of(data, loc)
         if isinstance(data, str) and (data in NODE_TYPES or data in self.skills):
             data = {data: None}  # a bare type name, e.g. `- succeed`
@@ -321,6 +335,10 @@ class TreeParser:
         if isinstance(body, dict):
             if "check" not in body and node_type.name == "condition":
                 return {"check": body}  # `condition: {exists: target}`
+            if node_type.shorthand == "child" and len(body) == 1:
+                (key,) = body
+                if key in NODE_TYPES or key in self.skills:
+                    return {"child": body}  # `inverter: {fake_cut: {...}}`
             return body
         if node_type.shorthand is not None:
             return {node_type.shorthand: body}

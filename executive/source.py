@@ -101,6 +101,8 @@ def load_yaml_text(text: str, file: str, problems: Problems) -> Any:
         problems.add(loc, f"YAML syntax: {message}", "check indentation, colons and brackets near here")
     except yaml.YAMLError as exc:
         problems.add(Location(file), f"YAML syntax: {exc}", "check the file is valid YAML")
+    except RecursionError:
+        problems.add(Location(file), "YAML nested too deeply to read", "split the tree into included files")
     except (ValueError, TypeError, OverflowError) as exc:  # e.g. an impossible timestamp literal
         problems.add(Location(file), f"YAML value: {exc}", "quote the value if it is meant as text")
     return None

@@ -25,7 +25,7 @@ root:
       - retry:
           attempts: 3
           child:
-            inverter: {child: {fake_cut: {ticks: 1, name: flaky}}}
+            inverter: {fake_cut: {ticks: 1, name: flaky}}
       - selector:
           name: memory_choice
           children: [fail, {sequence: {memory: true, children: [{wait: 0.02}, succeed]}}]

@@ -1,0 +1,159 @@
+"""Benchmark: cost of the shared controller and of a full 1 kHz control step, and a reach run's speed.
+
+In one process, on the simulated Panda (scene `table`, no rendering):
+  * baseline: MuJoCo `mj_step` alone and pinocchio `computeAllTerms` alone (the two library calls
+    a control step cannot avoid), per call;
+  * per controller mode: the controller's `compute` per step (wall clock and thread CPU time, the
+    latter excludes time the OS gave to other processes), and the full control step (encoders,
+    controller, physics, recording), while tracking a moving reference sent at 100 Hz;
+  * the real-time factor (simulated / wall time) of `trees/reach.yaml` run through the executive
+    without rendering or output files.
+Reported as median and p99 in microseconds, with the ratio to the bare physics step.
+Targets on a 2-core machine: controller p99 <= 150 us, control step p99 <= 500 us, reach >= 5x.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+CONTROLLER_P99_TARGET_US = 150.0
+STEP_P99_TARGET_US = 500.0
+REACH_RTF_TARGET = 5.0
+REACH_TREE = Path(__file__).resolve().parents[2] / "trees" / "reach.yaml"
+
+
+def _stats_us(samples_s: list[float]) -> tuple[float, float]:
+    a = np.asarray(samples_s) * 1e6
+    return float(np.median(a)), float(np.percentile(a, 99))
+
+
+def baseline(steps: int) -> dict[str, tuple[float, float]]:
+    """Bare mj_step and computeAllTerms on the same robot model."""
+    import mujoco
+    import pinocchio as pin
+
+    from sim.session import open_session
+
+    session = open_session("table", record=False)
+    model, data = session.model, session.data
+    arm = session.robot.controller.arm
+    pdata = arm.model.createData()
+    q, dq = data.qpos[:7].copy(), data.qvel[:7].copy()
+    physics, terms = [], []
+    for _ in range(steps):
+        t0 = time.perf_counter()
+        mujoco.mj_step(model, data)
+        t1 = time.perf_counter()
+        pin.computeAllTerms(arm.model, pdata, q, dq)
+        t2 = time.perf_counter()
+        physics.append(t1 - t0)
+        terms.append(t2 - t1)
+    session.close()
+    return {"mj_step": _stats_us(physics), "computeAllTerms": _stats_us(terms)}
+
+
+def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
+    """Controller and full-step cost while tracking a 5 cm circle at 0.5 Hz (references at 100 Hz)."""
+    from sim.session import open_session
+    from skills.control.reference import ImpedanceReference
+
+    session = open_session("table", controller={"mode": mode})
+    robot, ctrl = session.robot, session.robot.controller
+    state = robot.state()
+    centre, quat = state.tool_position_m + np.array([0.1, 0.0, -0.05]), state.tool_orientation_wxyz
+    wall, cpu = [], []
+    compute = ctrl.compute
+
+    def timed(t_s, q, dq):
+        c0, w0 = time.thread_time_ns(), time.perf_counter()
+        tau = compute(t_s, q, dq)
+        w1, c1 = time.perf_counter(), time.thread_time_ns()
+        wall.append(w1 - w0)
+        cpu.append((c1 - c0) * 1e-9)
+        return tau
+
+    ctrl.compute = timed
+    step_times = []
+    warmup = 300
+    omega = np.pi
+    for k in range(steps + warmup):
+        if k % 10 == 0:
+            t = robot.now_s()
+            c, s = np.cos(omega * t), np.sin(omega * t)
+            ctrl.set_reference(ImpedanceReference(
+                position_m=centre + 0.05 * np.array([c, s, 0.0]), orientation_wxyz=quat,
+                linear_velocity_m_s=0.05 * omega * np.array([-s, c, 0.0]),
+                stiffness_translational_N_m=np.eye(3) * 2000.0))
+        t0 = time.perf_counter()
+        robot.step()
+        step_times.append(time.perf_counter() - t0)
+    session.close()
+    return {"controller": _stats_us(wall[warmup:]), "controller_cpu": _stats_us(cpu[warmup:]),
+            "step": _stats_us(step_times[warmup:])}
+
+
+def reach_real_time_factor(mode: str) -> tuple[float, float, float, str]:
+    """(sim time, wall time, factor, status) of trees/reach.yaml without rendering or files."""
+    from executive.execute import execute
+    from executive.loader import load_tree
+    from sim.session import open_session
+
+    doc = load_tree(REACH_TREE)
+    controller = dict(doc.controller or {})
+    controller["mode"] = mode
+    session = open_session(doc.scene, controller=controller)
+    start = time.perf_counter()
+    report = execute(doc, robot=session.robot, mode=mode)
+    wall = time.perf_counter() - start
+    session.close()
+    sim = float(report["sim_time_s"])
+    return sim, wall, sim / wall, str(report["status"])
+
+
+def main(argv: list[str]) -> int:
+    from skills.control.modes import CONTROLLER_MODES
+
+    parser = argparse.ArgumentParser(prog="hybridtree bench control", description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=3000, help="control steps measured per mode")
+    parser.add_argument("--modes", nargs="*", default=list(CONTROLLER_MODES), choices=CONTROLLER_MODES,
+                        help="controller modes to measure (default: all)")
+    parser.add_argument("--reach-mode", default="cartesian", choices=CONTROLLER_MODES,
+                        help="controller mode of the reach run")
+    args = parser.parse_args(argv)
+    if args.steps < 100:
+        parser.error("--steps must be at least 100")
+
+    base = baseline(args.steps)
+    physics_median = base["mj_step"][0]
+    print(f"baseline, per call:  mj_step median {base['mj_step'][0]:6.1f} us  p99 {base['mj_step'][1]:6.1f} us"
+          f" | computeAllTerms median {base['computeAllTerms'][0]:5.1f} us  p99 {base['computeAllTerms'][1]:5.1f} us")
+    print()
+    print(f"{'mode':10s} {'controller us':>22s} {'controller CPU us':>22s} {'control step us':>22s} "
+          f"{'step/mj_step':>13s}")
+    print(f"{'':10s} {'median':>10s} {'p99':>11s} {'median':>10s} {'p99':>11s} {'median':>10s} {'p99':>11s}")
+    worst_ctrl, worst_step = 0.0, 0.0
+    for mode in args.modes:
+        r = measure_mode(mode, args.steps)
+        (cm, cp), (um, up), (sm, sp) = r["controller"], r["controller_cpu"], r["step"]
+        worst_ctrl, worst_step = max(worst_ctrl, cp), max(worst_step, sp)
+        print(f"{mode:10s} {cm:10.1f} {cp:11.1f} {um:10.1f} {up:11.1f} {sm:10.1f} {sp:11.1f} "
+              f"{sm / physics_median:12.1f}x")
+    sim, wall, rtf, status = reach_real_time_factor(args.reach_mode)
+    print()
+    print(f"reach run ({REACH_TREE.name}, mode {args.reach_mode}, no rendering): {sim:.2f} s simulated in "
+          f"{wall:.2f} s wall = {rtf:.1f}x real time ({status})")
+    print()
+
+    def verdict(ok: bool) -> str:
+        return "met" if ok else "MISSED"
+
+    print(f"targets: controller p99 <= {CONTROLLER_P99_TARGET_US:.0f} us (worst mode {worst_ctrl:.1f} us): "
+          f"{verdict(worst_ctrl <= CONTROLLER_P99_TARGET_US)}; control step p99 <= {STEP_P99_TARGET_US:.0f} us "
+          f"(worst {worst_step:.1f} us): {verdict(worst_step <= STEP_P99_TARGET_US)}; reach >= "
+          f"{REACH_RTF_TARGET:.0f}x ({rtf:.1f}x): {verdict(rtf >= REACH_RTF_TARGET)}")
+    print("(wall-clock p99 includes time the OS gives to other processes; the CPU column does not)")
+    return 0
