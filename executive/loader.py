@@ -8,6 +8,7 @@ that are read but never written).
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import os
 import re
@@ -69,6 +70,16 @@ def controller_modes() -> tuple[str, ...] | None:
     except ImportError:
         return None
     return tuple(CONTROLLER_MODES)
+
+
+@functools.lru_cache(maxsize=1)
+def controller_config_type() -> type | None:
+    """skills.control's ControllerConfig dataclass (the `controller:` settings), or None if absent."""
+    try:
+        from skills.control.controller import ControllerConfig
+    except ImportError:
+        return None
+    return ControllerConfig if dataclasses.is_dataclass(ControllerConfig) else None
 
 
 @functools.lru_cache(maxsize=1)
@@ -194,6 +205,27 @@ class _Loader:
                 )
         return out
 
+    def check_controller_settings(self, controller: SourceMap) -> None:
+        """Check the other controller keys against skills.control's ControllerConfig, when it exists."""
+        config = controller_config_type()
+        if config is None:
+            return
+        allowed = [f.name for f in dataclasses.fields(config)]
+        ok = True
+        for key in controller:
+            if key not in allowed:
+                self.problems.add(
+                    controller.where_key(key),
+                    f"unknown controller setting '{key}'",
+                    did_you_mean(key, allowed),
+                )
+                ok = False
+        if ok:
+            try:
+                config(**_plain(controller))
+            except (ValueError, TypeError) as exc:
+                self.problems.add(controller.loc, f"controller settings: {exc}")
+
     def check_controller(self, controller: SourceMap) -> None:
         if "mode" not in controller:
             self.problems.add(
@@ -208,6 +240,8 @@ class _Loader:
             self.problems.add(
                 controller.where("mode"), f"unknown controller mode '{mode}'", did_you_mean(mode, modes)
             )
+        else:
+            self.check_controller_settings(controller)
 
 
 def load_tree(path: str | os.PathLike, object_name: str | None = None) -> TreeDoc:
