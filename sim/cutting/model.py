@@ -48,7 +48,7 @@ class CuttingNumerics:
     """Discretisation and regularisation of the model (numerical, not material, parameters).
 
     edge_stiffness_N_m2: elastic foundation ahead of the crack front per unit edge length; high
-        enough that the elastic indentation at fracture (G_c / k, ~0.1 mm) is negligible, low
+        enough that the elastic indentation at fracture (G_c / k, 0.02-0.3 mm) is negligible, low
         enough to stay stable with explicit force application at 1 kHz.
     edge_damping_N_s_m2: viscous part of that foundation (damps the blade's bounce on first contact).
     feed_speed_min_m_s: feed speed below which xi is computed with this speed (avoids 0/0).
@@ -56,19 +56,20 @@ class CuttingNumerics:
     friction_speed_m_s: regularised Coulomb friction, full strength above about this sliding speed.
     lateral_damping_s: damping of the lateral restraint as a time constant (c = k_lat * tau).
     plane_tolerance_m: a blade within this distance of an existing cut plane re-enters that cut.
-    final_ligament_m: a fracturing ligament thinner than this tears through (the edge has a finite
-        radius and stops on the board, so the front could otherwise never reach the very bottom).
+    final_ligament_m: a strip tears through when the fracturing edge comes this close to the bottom
+        (the edge has a finite radius and stops on the board, where the elastic indentation ahead of
+        the front would otherwise leave a ligament of G_c / k uncut).
     """
 
     n_cells: int = 64
-    edge_stiffness_N_m2: float = 2.0e6
+    edge_stiffness_N_m2: float = 5.0e6
     edge_damping_N_s_m2: float = 1.0e3
     feed_speed_min_m_s: float = 1.0e-3
     slice_ratio_max: float = 10.0
     friction_speed_m_s: float = 5.0e-3
     lateral_damping_s: float = 2.0e-3
     plane_tolerance_m: float = 0.004
-    final_ligament_m: float = 5.0e-4
+    final_ligament_m: float = 2.0e-4
 
 
 @dataclass
@@ -263,7 +264,8 @@ class CuttingModel:
         fracturing = engaged & (k * delta > g)
         p_line = np.minimum(p_trial, g)
         front_new = np.minimum(np.where(fracturing, z_edge + g / k, cut.z_front_m), cut.z_front_m)
-        front_new = np.where(front_new < cut.z_bottom_m + num.final_ligament_m, cut.z_bottom_m, front_new)
+        torn = fracturing & (z_edge < cut.z_bottom_m + num.final_ligament_m)
+        front_new = np.where(torn, cut.z_bottom_m, front_new)
         energy = float(np.dot(toughness, cut.z_front_m - front_new)) * dy
         cut.z_front_m = front_new
         self.fracture_energy_J += energy

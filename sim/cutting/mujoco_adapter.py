@@ -83,7 +83,8 @@ class CuttingHook:
 
     def __call__(self, m: mujoco.MjModel, d: mujoco.MjData) -> None:
         # Far from the object (judged on last step's kinematics): no wrench, no kinematics update.
-        if np.linalg.norm(d.site_xpos[self._site] - self._p) > self._reach_m:
+        gap = d.site_xpos[self._site] - self._p
+        if gap[0] * gap[0] + gap[1] * gap[1] + gap[2] * gap[2] > self._reach_m * self._reach_m:
             if self._applied.any():
                 d.xfrc_applied[self._body] -= self._applied
                 self._applied[:] = 0.0
@@ -102,9 +103,12 @@ class CuttingHook:
         wrench = np.zeros(6)
         if step.in_contact:
             force = R @ step.force_N
-            torque = R @ step.torque_Nm + np.cross(p - d.xipos[self._body], force)
+            r = p - d.xipos[self._body]
+            torque = R @ step.torque_Nm + (r[1] * force[2] - r[2] * force[1],
+                                           r[2] * force[0] - r[0] * force[2],
+                                           r[0] * force[1] - r[1] * force[0])
             wrench[:3], wrench[3:] = force, torque
-            self.force_max_N = max(self.force_max_N, float(np.linalg.norm(force)))
+            self.force_max_N = max(self.force_max_N, float(np.sqrt(force @ force)))
         d.xfrc_applied[self._body] += wrench - self._applied
         self._applied = wrench
         if self.cut_through_time_s is None and self.cutting.cut_through:

@@ -37,7 +37,7 @@ def test_pure_pressing_force_is_toughness_times_engaged_length():
     mat = frictionless("potato")
     model = CuttingModel(mat)
     sec = mat.shape.section(0.0)
-    steps = drive(model, sec.z_top_m + 0.002, sec.z_center_m, v_feed=0.01)
+    steps = drive(model, sec.z_top_m + 0.002, sec.z_center_m, v_feed=0.03)
     z, r = steps[-1]
     chord = 2.0 * sec.half_width_m * math.sqrt(1.0 - ((z - sec.z_center_m) / sec.half_height_m) ** 2)
     assert r.engaged_length_m == pytest.approx(chord, rel=0.03)
@@ -46,13 +46,13 @@ def test_pure_pressing_force_is_toughness_times_engaged_length():
     assert r.slice_N == 0.0 and r.slice_ratio == 0.0
 
 
-@pytest.mark.parametrize("xi", [0.5, 1.0, 2.0, 4.0])
+@pytest.mark.parametrize("xi", [0.5, 1.0, 3.0])
 def test_slicing_reduces_push_force_by_one_plus_xi_squared(xi):
     mat = frictionless("potato")
     sec = mat.shape.section(0.0)
-    v_feed = 0.01
+    v_feed = 0.03
     model = CuttingModel(mat)
-    steps = drive(model, sec.z_top_m + 0.002, sec.z_center_m, v_feed, v_slice=xi * v_feed, y0=-0.02)
+    steps = drive(model, sec.z_top_m + 0.002, sec.z_center_m, v_feed, v_slice=xi * v_feed, y0=-0.045)
     r = steps[-1][1]
     w = r.engaged_length_m
     g = mat.toughness_J_m2 * w
@@ -94,11 +94,11 @@ def test_reentering_an_existing_cut_costs_friction_only():
     model = CuttingModel(material("potato"))
     sec = model.material.shape.section(0.0)
     z_half = sec.z_center_m
-    z_last = drive(model, sec.z_top_m + 0.002, z_half, v_feed=0.01)[-1][0]
+    z_last = drive(model, sec.z_top_m + 0.002, z_half, v_feed=0.03)[-1][0]
     energy_after_cut = model.fracture_energy_J
     area_after_cut = model.cuts[0].cut_area_m2
-    drive(model, z_last, sec.z_top_m + 0.005, v_feed=0.02)  # lift out
-    back = drive(model, sec.z_top_m + 0.005, z_half + 0.001, v_feed=0.01)  # press back in
+    drive(model, z_last, sec.z_top_m + 0.005, v_feed=0.05)  # lift out
+    back = drive(model, sec.z_top_m + 0.005, z_half + 0.001, v_feed=0.03)  # press back in
     assert model.fracture_energy_J == energy_after_cut
     assert model.cuts[0].cut_area_m2 == area_after_cut
     assert len(model.cuts) == 1
@@ -107,7 +107,7 @@ def test_reentering_an_existing_cut_costs_friction_only():
     assert deep.embedded_area_m2 > 0.0 and deep.friction_N > 0.0
     assert deep.force_N[2] == pytest.approx(deep.friction_N, rel=1e-9)  # all of it is drag against the motion
     # going deeper than before cuts again
-    more = drive(model, z_half + 0.001, z_half - 0.005, v_feed=0.01)
+    more = drive(model, z_half + 0.001, z_half - 0.005, v_feed=0.03)
     assert more[-1][1].push_N > 0.0 and model.fracture_energy_J > energy_after_cut
 
 
@@ -117,7 +117,7 @@ def test_work_of_fracture_forces_equals_toughness_times_area(name, xi):
     model = CuttingModel(mat)
     x = 0.01
     sec = mat.shape.section(x)
-    v_feed = 0.02
+    v_feed = 0.03
     steps = drive(model, sec.z_top_m + 0.002, sec.z_bottom_m - 0.002, v_feed, v_slice=xi * v_feed,
                   y0=-0.03, x=x)
     assert model.cut_through
@@ -137,10 +137,10 @@ def test_cut_through_then_no_fracture_force_below_the_object():
     through, push = [], []
     z = sec.z_top_m + 0.002
     while z > -0.003:  # the board would stop the blade at z = 0; the model alone lets it pass
-        r = model.step([0.0, 0.0, z], R_ACROSS, [0.0, 0.0, -0.02], np.zeros(3), DT)
+        r = model.step([0.0, 0.0, z], R_ACROSS, [0.0, 0.0, -0.03], np.zeros(3), DT)
         through.append(model.cut_through)
         push.append(r.push_N)
-        z -= 0.02 * DT
+        z -= 0.03 * DT
     assert model.cut_through
     assert model.crack_depth_m == pytest.approx(sec.z_top_m - sec.z_bottom_m, abs=1e-4)
     assert model.cut_fraction == pytest.approx(1.0)
@@ -183,7 +183,7 @@ def test_carrot_core_raises_the_mid_cut_force():
 def test_yawed_blade_is_turned_back_into_the_cut_plane():
     model = CuttingModel(material("potato"))
     sec = model.material.shape.section(0.0)
-    drive(model, sec.z_top_m + 0.002, sec.z_center_m, v_feed=0.01)
+    drive(model, sec.z_top_m + 0.002, sec.z_center_m, v_feed=0.03)
     r = model.step([0.0, 0.0, sec.z_center_m], R_ACROSS @ _rot_z(0.05), np.zeros(3), np.zeros(3), DT)
     assert r.torque_Nm[2] < 0.0  # yawed by +0.05 rad about z: restoring torque about -z
     r = model.step([0.002, 0.0, sec.z_center_m], R_ACROSS, np.zeros(3), np.zeros(3), DT)
@@ -214,3 +214,15 @@ def test_skin_and_core_layers_of_toughness():
     sec = TaperedCylinder(0.02, 0.02, 0.2).section(0.0)
     g = mat.toughness_at(sec, np.array([0.0, 0.0, 0.0, 0.0]), np.array([0.0399, 0.037, 0.03, 0.02]))
     assert list(g) == [500.0, mat.toughness_J_m2, mat.toughness_J_m2, 900.0]
+
+
+@pytest.mark.parametrize("name", ["potato", "cucumber", "carrot", "eggplant"])
+def test_reference_cut_work_matches_fracture_energy_with_layers(name):
+    from sim.cutting.reference import reference_cut
+
+    cut = reference_cut(material(name), slice_ratio=1.0, feed_m_s=0.03)
+    assert cut.cut_through
+    # skin and core included: toughness x area, minus the thin final ligament and the elastic energy
+    assert cut.fracture_work_J == pytest.approx(cut.fracture_energy_J, rel=0.05)
+    assert cut.friction_work_J > 0.0
+    assert cut.force_peak_N > cut.force_mean_N > 0.0

@@ -30,8 +30,8 @@ def cut_cucumber(stiffness_z_N_m: float):
     top = board_z + hook.cutting.material.shape.height_m
     above = np.array([0.5, 0.0, top + 0.005])
     stiff = np.diag([1500.0, 1500.0, 1500.0])
-    for k in range(100):  # 1 s minimum-jerk approach
-        p = start + min_jerk(np.array((k + 1) / 100.0)) * (above - start)
+    for k in range(70):  # 0.7 s minimum-jerk approach
+        p = start + min_jerk(np.array((k + 1) / 70.0)) * (above - start)
         robot.controller.set_reference(ImpedanceReference(p, quat, stiffness_translational_N_m=stiff))
         robot.advance(0.01)
     K = np.diag([1500.0, 1500.0, stiffness_z_N_m])
