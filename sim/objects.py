@@ -22,7 +22,10 @@ from typing import Any
 import mujoco
 import numpy as np
 
-OBJECT_MODULES: tuple[str, ...] = ()
+OBJECT_MODULES: tuple[str, ...] = (
+    "sim.vegetables",
+    "sim.markers",
+)
 """Modules that register more object types (imported when a scene is built)."""
 
 SCENE_CONTYPE = 2

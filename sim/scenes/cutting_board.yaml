@@ -15,3 +15,4 @@ camera:
 objects:
   - {type: table, name: table, center_xy_m: [0.35, 0.0], size_m: [1.3, 1.4, 0.04], top_z_m: 0.0}
   - {type: board, name: board, pos_m: [0.5, 0.0, 0.0], size_m: [0.4, 0.3, 0.02]}
+  - {type: tool_marker, name: tool_marker}
