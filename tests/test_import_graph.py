@@ -6,6 +6,9 @@
 - nothing outside sim imports mujoco;
 - sim never imports executive or the skill leaves;
 - nothing imports executive except executive itself (and tests).
+
+Benchmarks (`executive.bench.*`) measure against references in the same process, so, like tests,
+they may import mujoco to time the bare `mj_step` baseline; every other rule applies to them.
 """
 
 from __future__ import annotations
@@ -57,7 +60,7 @@ SKILL_SUPPORT = ("skills.base", "skills.learning", "skills.control")
 def violations_of(module: str, imported: str) -> str | None:
     """Why `module` may not import `imported` (None if allowed)."""
     top = imported.split(".")[0]
-    if top == "mujoco" and not _within(module, "sim"):
+    if top == "mujoco" and not (_within(module, "sim") or _within(module, "executive.bench")):
         return "only sim/ may import mujoco"
     if top not in PROJECT:
         return None
@@ -115,6 +118,8 @@ def test_project_imports_follow_the_design_rules():
         ("sim.session", "executive.runner", False),
         ("skills.base", "executive.loader", False),
         ("executive.cli", "sim.session", True),
+    ("executive.bench.control", "mujoco", True),
+    ("executive.runner", "mujoco", False),
     ],
 )
 def test_rule_checker_itself(module, imported, allowed):
