@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from sim.cutting.mujoco_adapter import _check_no_knife_collision, add_cutting, make_cutting_hook
-from sim.demonstrations.generate import min_jerk
+from sim.demonstrations.generate import min_jerk, quat_wxyz
 from sim.objects import BuildContext
 from sim.session import open_session
 from skills.control.reference import ImpedanceReference
@@ -88,4 +88,38 @@ def test_an_object_that_collides_with_the_knife_is_refused():
     session = open_session("cutting_board")
     with pytest.raises(ValueError, match="collides with the knife geom 'knife_.*contype=2, conaffinity=2"):
         _check_no_knife_collision(session.model, "board")
+    session.close()
+
+
+def test_knife_cuts_through_a_vegetable_of_the_vegetable_scene_across_its_axis():
+    """End to end with the scene's own vegetable (mesh, pose and cutting hook from sim.vegetables)."""
+    session = open_session("cutting_vegetable", object_name="eggplant", seed=1,
+                           controller={"mode": "cartesian"})
+    truth = session.scene.info["vegetable.truth"]
+    robot = session.robot
+    yaw = truth.yaw_rad
+    edge = np.array([-np.sin(yaw), np.cos(yaw), 0.0])  # blade edge across the long axis
+    R_tool = np.column_stack([edge, np.cross([0.0, 0.0, -1.0], edge), [0.0, 0.0, -1.0]])
+    quat = quat_wxyz(R_tool)
+    above = truth.position_m + [0.0, 0.0, truth.shape.section(0.0).z_top_m + 0.005]
+    start, q0 = robot.state().tool_position_m.copy(), robot.state().tool_orientation_wxyz
+    sign = 1.0 if q0 @ quat >= 0.0 else -1.0
+    for k in range(100):
+        a = float(min_jerk(np.array((k + 1) / 100.0)))
+        q = (1.0 - a) * q0 + a * sign * quat
+        robot.controller.set_reference(ImpedanceReference(start + a * (above - start), q / np.linalg.norm(q),
+                                                          stiffness_translational_N_m=1500.0 * np.eye(3)))
+        robot.advance(0.01)
+    K = R_tool @ np.diag([1500.0, 1500.0, 2000.0]) @ R_tool.T
+    z = above[2]
+    while z > truth.position_m[2] - 0.02:
+        z -= 0.0004
+        target = np.array([above[0], above[1], z])
+        robot.controller.set_reference(ImpedanceReference(target, quat, stiffness_translational_N_m=K))
+        robot.advance(0.01)
+    robot.advance(0.3)
+    gt = session.ground_truth()
+    assert gt["cut_through"] and gt["material"] == "eggplant"
+    assert gt["cutting_force_max_N"] > 10.0  # the skin
+    assert robot.state().tool_position_m[2] == pytest.approx(truth.position_m[2], abs=0.002)
     session.close()
