@@ -13,6 +13,8 @@ from py_trees.common import Status
 
 from executive.builder import BuiltTree
 
+MAX_ARRAY_SIZE = 256
+
 
 def to_json(value: Any, depth: int = 0) -> Any:
     """A JSON-safe copy: numpy -> lists/floats, dataclasses -> dicts, NaN/inf -> strings, others -> repr."""
@@ -25,6 +27,8 @@ def to_json(value: Any, depth: int = 0) -> Any:
     if isinstance(value, np.generic):
         return to_json(value.item(), depth + 1)
     if isinstance(value, np.ndarray):
+        if value.size > MAX_ARRAY_SIZE:  # e.g. an image: the trace records its shape, not its pixels
+            return {"array_shape": list(value.shape), "dtype": str(value.dtype)}
         return to_json(value.tolist(), depth + 1)
     if isinstance(value, dict):
         return {str(k): to_json(v, depth + 1) for k, v in value.items()}

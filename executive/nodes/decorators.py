@@ -35,6 +35,7 @@ class PreCheckDecorator(Decorator):
         if verdict is not None:
             if self.decorated.status == Status.RUNNING:
                 self.decorated.stop(Status.INVALID)
+                self.after_halt(verdict)
             self.stop(verdict)
             yield self
             return
@@ -47,6 +48,9 @@ class PreCheckDecorator(Decorator):
 
     def update(self) -> Status:
         return self.decorated.status
+
+    def after_halt(self, verdict: Status) -> None:
+        """Called after the running child was halted early (before this node returns `verdict`)."""
 
 
 class RunClockTimeout(PreCheckDecorator):
@@ -92,7 +96,8 @@ class Monitor(PreCheckDecorator):
     """Condition monitor (paper 000, Sec. 3.2): abort_if -> FAILURE, succeed_if -> SUCCESS, else the child.
 
     Conditions are checked before every tick of the child, in order, abort_if first. The verdict and
-    the condition's reason (with measured values) go to the trace.
+    the condition's reason (with measured values) go to the trace. After an abort the controller is
+    told to hold (in addition to the halted skills' own safe hold).
     """
 
     def __init__(
@@ -123,3 +128,8 @@ class Monitor(PreCheckDecorator):
                     )
                     return status
         return None
+
+    def after_halt(self, verdict: Status) -> None:
+        """On abort the monitor itself commands a safe hold, whatever the halted subtree did."""
+        if verdict == Status.FAILURE and self.ctx.controller is not None:
+            self.ctx.controller.hold()

@@ -27,7 +27,7 @@ def test_force_above_limit_aborts_and_halts_the_cut():
     event = h.assert_event("monitor", verdict="abort")
     assert event["reason"] == "force (norm) 71.6 N > 60 N"
     assert fake_skills.FakeCut.log == ["initialise", "terminate:INVALID"]
-    assert h.robot.controller.holds == holds_before + 1  # the halted skill left the controller holding
+    assert h.robot.controller.holds == holds_before + 2  # the halted skill's hold, then the monitor's
 
 
 def test_leaving_the_workspace_aborts():
