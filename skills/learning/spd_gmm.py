@@ -233,7 +233,7 @@ class ManifoldGMR:
             return h @ self.model.mu_out
         return spd.expm(np.einsum("nk,nkij->nij", h, spd.logm(self.model.mu_out)[None] + spd.unmandel(shift)))
 
-    def predict_one(self, t: float, tol: float = 1e-7) -> np.ndarray:
+    def predict_one(self, t: float, tol: float = 1e-7, init=None) -> np.ndarray:
         """SPD output for one scalar input: the per-tick fast path.
 
         Same iteration as `predict`, written for one query: the estimate is kept as a square-root
@@ -252,10 +252,14 @@ class ManifoldGMR:
         K, n = self._M.shape[0], self._M.shape[1]
         # start from the log-Euclidean combination of the component predictions log M_k + d_k B_k
         # (exact when they commute); the iteration then corrects it
-        log_pred = (self._log_M + self._shift_mats * d[:, None, None]).reshape(K, n * n)
-        ws, P = _eigh((h @ log_pred).reshape(n, n))
-        G = P * np.exp(0.5 * ws)
-        G_inv = (P * np.exp(-0.5 * ws)).T
+        if init is None:
+            log_pred = (self._log_M + self._shift_mats * d[:, None, None]).reshape(K, n * n)
+            ws, P = _eigh((h @ log_pred).reshape(n, n))
+            G = P * np.exp(0.5 * ws)
+            G_inv = (P * np.exp(-0.5 * ws)).T
+        else:
+            G = np.linalg.cholesky(init)
+            G_inv = np.linalg.inv(G)
         # ambient shift at M_k: M_k^1/2 (d_k B_k) M_k^1/2, stacked under M_k to whiten both at once
         stack = np.concatenate([self._M, self._W_unit * d[:, None, None]])
         last = np.inf
