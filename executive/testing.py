@@ -231,8 +231,13 @@ class Harness:
         """Move the run clock forward without ticking."""
         self.clock.advance(seconds)
 
-    def tick(self, times: int = 1) -> Status:
-        """Tick the root exactly once (`times` times), each followed by one tick period of clock time."""
+    def tick(self, times: int = 1, inputs: dict[str, Any] | None = None) -> Status:
+        """Tick the root exactly once (`times` times), each followed by one tick period of clock time.
+
+        `inputs` are blackboard values set before the (first) tick.
+        """
+        for key, value in (inputs or {}).items():
+            self.set(key, value)
         for _ in range(times):
             for node in self.built.root.tick():
                 path = getattr(node, "path", None)

@@ -14,8 +14,7 @@ def test_succeeds_when_depth_reached():
     h.set("cut", {"depth_m": 0.01, "through": False})
     h.tick(2)
     h.assert_status("cut_until_through", "RUNNING")
-    h.set("cut", {"depth_m": 0.031, "through": False})
-    assert h.tick().name == "SUCCESS"
+    assert h.tick(inputs={"cut": {"depth_m": 0.031, "through": False}}).name == "SUCCESS"
     h.assert_status("cut_until_through/fake_cut", "INVALID")
     h.assert_event("monitor", verdict="succeed", reason="cut.depth_m = 0.031 >= 0.03")
     assert h.robot.controller.holds == 1
