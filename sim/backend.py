@@ -72,6 +72,7 @@ class MujocoRobotBackend(RobotBackend):
         self._contiguous = bool(np.all(np.diff(self._qadr) == 1) and np.all(np.diff(self._dofadr) == 1))
         self._q0, self._v0 = int(self._qadr[0]), int(self._dofadr[0])
         self._actuators = np.array([model.actuator(f"motor{i}").id for i in range(1, 8)])
+        self._actuators_in_order = bool(np.array_equal(self._actuators, np.arange(7))) and model.nu == 7
         self._tool_body = model.body("tool").id
         self._ft_site = model.site("ft_sensor").id
         self._force_adr = model.sensor_adr[model.sensor("ft_force").id]
@@ -195,7 +196,10 @@ class MujocoRobotBackend(RobotBackend):
         return self.data.qvel[self._dofadr].copy()
 
     def _apply(self, tau: np.ndarray) -> None:
-        self.data.ctrl[self._actuators] = tau
+        if self._actuators_in_order:
+            self.data.ctrl[:] = tau
+        else:
+            self.data.ctrl[self._actuators] = tau
 
     def _record(self, t: float, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> None:
         i = self._rec.next_index()

@@ -129,31 +129,31 @@ def main(argv: list[str]) -> int:
 
     base = baseline(args.steps)
     physics_median = base["mj_step"][0]
-    print(f"baseline, per call:  mj_step median {base['mj_step'][0]:6.1f} us  p99 {base['mj_step'][1]:6.1f} us"
-          f" | computeAllTerms median {base['computeAllTerms'][0]:5.1f} us  p99 {base['computeAllTerms'][1]:5.1f} us")
+    for name, (median, p99) in base.items():
+        print(f"baseline {name:16s} median {median:7.1f} us   p99 {p99:7.1f} us")
     print()
-    print(f"{'mode':10s} {'controller us':>22s} {'controller CPU us':>22s} {'control step us':>22s} "
-          f"{'step/mj_step':>13s}")
-    print(f"{'':10s} {'median':>10s} {'p99':>11s} {'median':>10s} {'p99':>11s} {'median':>10s} {'p99':>11s}")
+    print(f"{'mode':10s} {'controller (wall) us':>22s} {'controller (CPU) us':>22s} {'control step us':>22s} "
+          f"{'step / mj_step':>15s}")
+    print(f"{'':10s}" + f"{'median':>11s}{'p99':>11s}" * 3)
     worst_ctrl, worst_step = 0.0, 0.0
     for mode in args.modes:
         r = measure_mode(mode, args.steps)
         (cm, cp), (um, up), (sm, sp) = r["controller"], r["controller_cpu"], r["step"]
         worst_ctrl, worst_step = max(worst_ctrl, cp), max(worst_step, sp)
-        print(f"{mode:10s} {cm:10.1f} {cp:11.1f} {um:10.1f} {up:11.1f} {sm:10.1f} {sp:11.1f} "
-              f"{sm / physics_median:12.1f}x")
+        row = "".join(f"{v:11.1f}" for v in (cm, cp, um, up, sm, sp))
+        print(f"{mode:10s}{row}{sm / physics_median:14.1f}x")
     sim, wall, rtf, status = reach_real_time_factor(args.reach_mode)
     print()
     print(f"reach run ({REACH_TREE.name}, mode {args.reach_mode}, no rendering): {sim:.2f} s simulated in "
           f"{wall:.2f} s wall = {rtf:.1f}x real time ({status})")
     print()
-
-    def verdict(ok: bool) -> str:
-        return "met" if ok else "MISSED"
-
-    print(f"targets: controller p99 <= {CONTROLLER_P99_TARGET_US:.0f} us (worst mode {worst_ctrl:.1f} us): "
-          f"{verdict(worst_ctrl <= CONTROLLER_P99_TARGET_US)}; control step p99 <= {STEP_P99_TARGET_US:.0f} us "
-          f"(worst {worst_step:.1f} us): {verdict(worst_step <= STEP_P99_TARGET_US)}; reach >= "
-          f"{REACH_RTF_TARGET:.0f}x ({rtf:.1f}x): {verdict(rtf >= REACH_RTF_TARGET)}")
+    checks = [
+        (f"controller p99 <= {CONTROLLER_P99_TARGET_US:.0f} us", worst_ctrl,
+         worst_ctrl <= CONTROLLER_P99_TARGET_US),
+        (f"control step p99 <= {STEP_P99_TARGET_US:.0f} us", worst_step, worst_step <= STEP_P99_TARGET_US),
+        (f"reach real-time factor >= {REACH_RTF_TARGET:.0f}x", rtf, rtf >= REACH_RTF_TARGET),
+    ]
+    for what, value, ok in checks:
+        print(f"target {what:34s} measured {value:8.1f} (worst mode)  {'met' if ok else 'MISSED'}")
     print("(wall-clock p99 includes time the OS gives to other processes; the CPU column does not)")
     return 0

@@ -35,7 +35,6 @@ from typing import Any
 
 import eigenpy
 import numpy as np
-import pinocchio as pin
 
 from skills.control.damping import CriticalDamping
 from skills.control.dynamics import ArmDynamics, ArmModel
@@ -143,13 +142,21 @@ class ImpedanceController:
         w_n = config.nullspace_frequency_rad_s
         self.K_o = (w_n * w_n) * q_range * q_range
         self._posture_gain = self.K_o * self._inv_range_sq  # K_o dQ/dq = posture_gain (q_post - q)
+        self._posture_gain_list = self._posture_gain.tolist()
         self._null_damping = 2.0 * w_n
-        self._posture = self._q_mid.copy()
+        self._set_posture(self._q_mid.copy())
         self._zeta = 1.0
         self._reference: ImpedanceReference | None = None
+        self._last_stiffness: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self._last_ref_t = -np.inf
         self._last_ref_v = np.zeros(6)
         self._e = np.zeros(6)
+        self._vd6 = np.zeros(6)
+        self._eye6 = np.eye(6)
+        self._ik_damping = 1e-4 * np.eye(6)
+        self._ee = np.zeros(12)
+        self._KD = np.zeros((6, 12))
+        self._inner = np.zeros(n)
         self._llt_ik = eigenpy.LLT(np.eye(6))
         self._eye_n = np.eye(n)
         self.t_s = 0.0
@@ -188,9 +195,11 @@ class ImpedanceController:
         self._zeta = zeta
         if ref.nullspace_posture_q is not None:
             posture = np.asarray(ref.nullspace_posture_q, dtype=float).reshape(self.n)
-            self._posture = np.clip(posture, self.arm.q_min, self.arm.q_max)
+            if not np.isfinite(posture).all():
+                raise ValueError("reference nullspace_posture_q must be finite")
+            self._set_posture(np.clip(posture, self.arm.q_min, self.arm.q_max))
         else:
-            self._posture = self._q_mid.copy()
+            self._set_posture(self._q_mid.copy())
         self.smoother.set_target(t, p, v, acc[:3], R, w, acc[3:], K, F)
         self._reference = ref
 
@@ -253,6 +262,10 @@ class ImpedanceController:
         return self.tau
 
     # ----------------------------------------------------------------- laws
+    def _set_posture(self, posture: np.ndarray) -> None:
+        self._posture = posture
+        self._posture_list = posture.tolist()
+
     def _mode_stiffness(self, ref: ImpedanceReference) -> np.ndarray:
         c, mode, eye = self.config, self.mode, np.eye(3)
         if mode == "hic":
@@ -261,24 +274,46 @@ class ImpedanceController:
             return _block_stiffness(eye * c.lic_stiffness_N_m, eye * c.lic_stiffness_rot_Nm_rad)
         if mode == "fixed":
             return _block_stiffness(eye * c.fixed_stiffness_N_m, eye * c.fixed_stiffness_rot_Nm_rad)
-        return _block_stiffness(_check_spd("stiffness_translational_N_m", ref.stiffness_translational_N_m),
-                                _check_spd("stiffness_rotational_Nm_rad", ref.stiffness_rotational_Nm_rad))
+        K_t = np.asarray(ref.stiffness_translational_N_m, dtype=float)
+        K_r = np.asarray(ref.stiffness_rotational_Nm_rad, dtype=float)
+        last = self._last_stiffness
+        if last is not None and np.array_equal(K_t, last[0]) and np.array_equal(K_r, last[1]):
+            return last[2]  # skills resend the same stiffness every tick: checked once
+        K = _block_stiffness(_check_spd("stiffness_translational_N_m", K_t),
+                             _check_spd("stiffness_rotational_Nm_rad", K_r))
+        self._last_stiffness = (K_t.copy(), K_r.copy(), K)
+        return K
 
     def _cartesian(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         dyn, sm = self.dyn, self.smoother
         dyn.update(q, dq)
-        px, py, pz = sm.position_tuple
-        mx, my, mz = dyn.position.tolist()
-        e = self._e
-        e[:3] = (px - mx, py - my, pz - mz)
-        e[3:] = pin.log3(sm.R @ dyn.rotation.T)
-        vd = np.array(sm.twist)
-        Lam, K = dyn.Lambda, sm.K
-        D = self._damping6(K, Lam, self._zeta)
-        tau_n = dyn.M @ (self._posture_gain * (self._posture - q) - self._null_damping * dq)
+        H = dyn.homogeneous_rows
+        e = sm.pose_error([H[0][3], H[1][3], H[2][3]], [H[0][:3], H[1][:3], H[2][:3]])
+        vx, vy, vz = sm._v
+        ox, oy, oz = sm._om
+        t = dyn.twist.tolist()
+        ee = self._ee  # (pose error, twist error) against [K | D]
+        ee[:] = (*e, vx - t[0], vy - t[1], vz - t[2], ox - t[3], oy - t[4], oz - t[5])
+        Lam = dyn.Lambda
+        KD = self._KD
+        KD[:, :6] = sm.K
+        KD[:, 6:] = self._damping6(sm.K, Lam, self._zeta)
+        # null-space posture torque (Eq. 12-13), inner term on Python floats
+        g, dn = self._posture_gain_list, self._null_damping
+        inner = self._inner
+        inner[:] = [gi * (pi - qi) - dn * vi
+                    for gi, pi, qi, vi in zip(g, self._posture_list, q.tolist(), dq.tolist(), strict=True)]
+        tau_n = dyn.M.dot(inner)
         # N^T tau_n = tau_n - J^T Lambda (J M^-1 tau_n), folded into the task wrench
-        F = K @ e + D @ (vd - dyn.twist) + sm.F + Lam @ (sm.a_ff - dyn.drift - dyn.MinvJt.T @ tau_n)
-        return dyn.J.T @ F + tau_n + dyn.nle
+        acc = sm.a_ff - dyn.drift
+        acc -= dyn.MinvJt.T.dot(tau_n)
+        F = KD.dot(ee)
+        F += sm.F
+        F += Lam.dot(acc)
+        tau = dyn.J.T.dot(F)
+        tau += tau_n
+        tau += dyn.nle
+        return tau
 
     def _joint_space(self, q: np.ndarray, dq: np.ndarray, variable_stiffness: bool) -> np.ndarray:
         dyn, sm, c = self.dyn, self.smoother, self.config
@@ -286,13 +321,13 @@ class ImpedanceController:
         # Eq. 24: q_d integrates the damped pseudo-inverse of the pose error at q_d (CLIK)
         p, R, Jd = dyn.tool_pose_and_jacobian(self.q_d)
         e = self._e
-        e[:3] = sm.p - p
-        e[3:] = pin.log3(sm.R @ R.T)
-        vd = np.array(sm.twist)
-        self._llt_ik.compute(Jd @ Jd.T + 1e-4 * np.eye(6))
-        Jpinv = Jd.T @ self._llt_ik.solve(np.eye(6))
-        dq_d = Jpinv @ (vd + c.ik_gain_1_s * e)
-        dq_d += (self._eye_n - Jpinv @ Jd) @ (c.nullspace_frequency_rad_s * (self._posture - self.q_d))
+        e[:] = sm.pose_error(p.tolist(), R.tolist())
+        vd = self._vd6
+        vd[:] = sm.twist
+        self._llt_ik.compute(Jd.dot(Jd.T) + self._ik_damping)
+        Jpinv = Jd.T.dot(self._llt_ik.solve(self._eye6))
+        dq_d = Jpinv.dot(vd + c.ik_gain_1_s * e)
+        dq_d += (self._eye_n - Jpinv.dot(Jd)).dot(c.nullspace_frequency_rad_s * (self._posture - self.q_d))
         self.dq_d = dq_d
         self.q_d = np.clip(self.q_d + self.dt_s * dq_d, self.arm.q_min, self.arm.q_max)
         eq = self.q_d - q
@@ -300,9 +335,9 @@ class ImpedanceController:
         if variable_stiffness:
             K_j = self._kj_map(dyn.J, sm.K)  # Eq. 22 with K_jr = J^T K J
             D_j = self._damping_n(K_j, dyn.M, self._zeta)
-            return K_j @ eq + D_j @ edq + dyn.nle + dyn.J.T @ sm.F  # Eq. 23 (+ feed-forward wrench)
+            return K_j.dot(eq) + D_j.dot(edq) + dyn.nle + dyn.J.T.dot(sm.F)  # Eq. 23 (+ feed-forward)
         w = c.position_frequency_rad_s
-        return dyn.M @ ((w * w) * eq + (2.0 * w) * edq) + dyn.nle
+        return dyn.M.dot((w * w) * eq + (2.0 * w) * edq) + dyn.nle
 
     # ----------------------------------------------------------------- diagnostics
     @property

@@ -27,11 +27,10 @@ class CriticalDamping:
     def __call__(self, K: np.ndarray, Lambda: np.ndarray, zeta: float) -> np.ndarray:
         s = self._solver
         s.compute(K, Lambda)
-        w = s.eigenvalues()
-        V = s.eigenvectors()
-        LV = Lambda @ V
-        sqrt_w = np.sqrt(np.maximum(w, self._floor_sq))
-        return (2.0 * zeta) * (LV * sqrt_w) @ LV.T
+        LV = Lambda.dot(s.eigenvectors())
+        modal = np.sqrt(np.maximum(s.eigenvalues(), self._floor_sq))
+        modal *= 2.0 * zeta
+        return (LV * modal).dot(LV.T)
 
 
 def critical_damping(K: np.ndarray, Lambda: np.ndarray, zeta: float = 1.0) -> np.ndarray:

@@ -54,8 +54,9 @@ class ArmDynamics:
         self.J = np.zeros((6, n))
         self.MinvJt = np.zeros((n, 6))
         self.Lambda = np.eye(6)
-        self.position = np.zeros(3)
-        self.rotation = np.eye(3)
+        self.homogeneous = np.eye(4)
+        """TCP pose as a 4x4 homogeneous matrix (base frame)."""
+        self.homogeneous_rows: list[list[float]] = self.homogeneous.tolist()
         self.twist = np.zeros(6)
         self.drift = np.zeros(6)
         self._kin_data = arm.model.createData()
@@ -63,22 +64,31 @@ class ArmDynamics:
     def update(self, q: np.ndarray, dq: np.ndarray, *, task_inertia: bool = True) -> None:
         """All terms at (q, dq); `task_inertia=False` skips M^-1 J^T and Lambda (joint-space laws)."""
         m, d, f = self.model, self.data, self.frame
-        pin.computeAllTerms(m, d, q, dq)  # M (full), nle, joint Jacobians, kinematics
+        # the four calls cost less than computeAllTerms, which also computes centroidal terms
+        self.M = M = pin.crba(m, d, q)  # symmetric mass matrix
+        self.nle = pin.rnea(m, d, q, dq, self._zero)  # Coriolis + gravity
+        pin.computeJointJacobians(m, d, q)
         pin.forwardKinematics(m, d, q, dq, self._zero)  # frame accelerations at ddq = 0: J_dot dq
-        pin.updateFramePlacement(m, d, f)
-        self.M = d.M
-        self.nle = d.nle
+        self.homogeneous = H = pin.updateFramePlacement(m, d, f).homogeneous
+        self.homogeneous_rows = H.tolist()
         self.J = J = pin.getFrameJacobian(m, d, f, _LWA)
-        oMf = d.oMf[f]
-        self.position = oMf.translation
-        self.rotation = oMf.rotation
-        self.twist = J @ dq
+        self.twist = J.dot(dq)
         self.drift = pin.getFrameClassicalAcceleration(m, d, f, _LWA).vector
-        self._llt_M.compute(d.M)
+        self._llt_M.compute(M)
         if task_inertia:
             self.MinvJt = X = self._llt_M.solve(J.T)
-            self._llt_L.compute(J @ X)
+            self._llt_L.compute(J.dot(X))
             self.Lambda = self._llt_L.solve(self._eye6)
+
+    @property
+    def position(self) -> np.ndarray:
+        """TCP position (m, base frame) at the last update."""
+        return self.homogeneous[:3, 3]
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """TCP rotation (base frame) at the last update."""
+        return self.homogeneous[:3, :3]
 
     def solve_M(self, rhs: np.ndarray) -> np.ndarray:
         """M^-1 rhs with the factorisation of the last `update`."""

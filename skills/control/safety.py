@@ -17,29 +17,44 @@ import pinocchio as pin
 
 
 class TorqueLimiter:
-    """|tau_i| <= limit_i and |tau_i(k) - tau_i(k-1)| <= rate_limit * dt, every step."""
+    """|tau_i| <= limit_i and |tau_i(k) - tau_i(k-1)| <= rate_limit * dt, every step.
+
+    Works on Python floats (7 joints are cheaper that way than as numpy calls).
+    """
 
     def __init__(self, limits_Nm: np.ndarray, rate_limit_Nm_s: float, dt_s: float) -> None:
         if rate_limit_Nm_s <= 0.0 or dt_s <= 0.0:
             raise ValueError("torque rate limit and control period must be positive")
         self.limits_Nm = np.asarray(limits_Nm, dtype=float).copy()
+        self._limits = self.limits_Nm.tolist()
         self.step_Nm = rate_limit_Nm_s * dt_s
+        self._prev = [0.0] * len(self._limits)
         self.previous = np.zeros_like(self.limits_Nm)
         self.nonfinite_count = 0
-        self._neg = -self.limits_Nm
 
     def reset(self, tau_Nm: np.ndarray) -> None:
-        self.previous = np.minimum(np.maximum(np.asarray(tau_Nm, dtype=float), self._neg), self.limits_Nm)
+        self._prev = [min(max(float(t), -lim), lim) for t, lim in zip(tau_Nm, self._limits, strict=True)]
+        self.previous = np.array(self._prev)
 
     def __call__(self, tau_Nm: np.ndarray) -> np.ndarray:
-        prev = self.previous
-        if not np.isfinite(tau_Nm).all():
+        step = self.step_Nm
+        out = []
+        bad = False
+        for t, p, lim in zip(tau_Nm.tolist(), self._prev, self._limits, strict=True):
+            if t != t:  # NaN: keep the last safe command
+                t, bad = p, True
+            lo = p - step
+            if lo < -lim:
+                lo = -lim
+            hi = p + step
+            if hi > lim:
+                hi = lim
+            out.append(lo if t < lo else (hi if t > hi else t))
+        if bad:
             self.nonfinite_count += 1
-            tau_Nm = prev
-        target = np.minimum(np.maximum(tau_Nm, self._neg), self.limits_Nm)
-        delta = np.minimum(np.maximum(target - prev, -self.step_Nm), self.step_Nm)
-        self.previous = out = prev + delta
-        return out
+        self._prev = out
+        self.previous = result = np.array(out)
+        return result
 
 
 def _quat_mul(a, b):
@@ -76,6 +91,23 @@ def _quat_normalized(q):
     w, x, y, z = q
     n = 1.0 / math.sqrt(w * w + x * x + y * y + z * z)
     return (w * n, x * n, y * n, z * n)
+
+
+def _quat_from_rows(R) -> tuple[float, float, float, float]:
+    """(w, x, y, z) of a rotation given as 3 rows of Python floats (Shepperd's method)."""
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
+    tr = r00 + r11 + r22
+    if tr > 0.0:
+        s = 2.0 * math.sqrt(tr + 1.0)
+        return (0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s)
+    if r00 > r11 and r00 > r22:
+        s = 2.0 * math.sqrt(1.0 + r00 - r11 - r22)
+        return ((r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s)
+    if r11 > r22:
+        s = 2.0 * math.sqrt(1.0 + r11 - r00 - r22)
+        return ((r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s)
+    s = 2.0 * math.sqrt(1.0 + r22 - r00 - r11)
+    return ((r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s)
 
 
 def quat_to_matrix(q) -> np.ndarray:
@@ -129,7 +161,6 @@ class ReferenceSmoother:
         self.F = np.zeros(6)
         self._filtering = False
         self.a_ff = np.zeros(6)
-        self.R = quat_to_matrix(self._q)
 
     def set_target(self, t_s: float, p, v, a, R, w, alpha, K, F) -> None:
         """New target: pose (p, R), twist (v, w), acceleration (a, alpha), stiffness K (6x6), wrench F."""
@@ -143,14 +174,29 @@ class ReferenceSmoother:
         self._al_ref = (f(alpha[0]), f(alpha[1]), f(alpha[2]))
         self._moving = any(self._v_ref) or any(self._a_ref) or any(self._w_ref) or any(self._al_ref)
         self.a_ff = np.array(self._a_ref + self._al_ref)
-        self.K_ref = np.array(K, dtype=float)
-        self.F_ref = np.array(F, dtype=float)
-        self._filtering = True
+        K = np.asarray(K, dtype=float)
+        F = np.asarray(F, dtype=float)
+        if not (np.array_equal(K, self.K_ref) and np.array_equal(F, self.F_ref)):
+            self.K_ref = K.copy()
+            self.F_ref = F.copy()
+            self._filtering = True
 
     @property
     def p(self) -> np.ndarray:
         """Smoothed desired position (m)."""
         return np.array(self._p)
+
+    @property
+    def R(self) -> np.ndarray:
+        """Smoothed desired orientation (rotation matrix)."""
+        return quat_to_matrix(self._q)
+
+    def pose_error(self, position: list[float], R: list[list[float]]) -> tuple[float, ...]:
+        """(p_d - p, log(R_d R^T)) of a measured pose given as Python lists (6 floats)."""
+        sx, sy, sz = self._p
+        q = _quat_from_rows(R)
+        ex, ey, ez = _quat_log(_quat_mul(self._q, (q[0], -q[1], -q[2], -q[3])))
+        return (sx - position[0], sy - position[1], sz - position[2], ex, ey, ez)
 
     @property
     def v(self) -> np.ndarray:
@@ -229,8 +275,7 @@ class ReferenceSmoother:
             gx, gy, gz = gx * k, gy * k, gz * k
         ox, oy, oz = ox + dt * gx, oy + dt * gy, oz + dt * gz
         self._om = (ox, oy, oz)
-        self._q = q = _quat_normalized(_quat_mul(_quat_exp(dt * ox, dt * oy, dt * oz), q))
-        self.R = quat_to_matrix(q)
+        self._q = _quat_normalized(_quat_mul(_quat_exp(dt * ox, dt * oy, dt * oz), q))
         if self._filtering:
             self.K = self.K + self.alpha_K * (self.K_ref - self.K)
             self.F = self.F + self.alpha_K * (self.F_ref - self.F)

@@ -35,9 +35,9 @@ class JointStiffnessMap:
         self._solver = eigenpy.SelfAdjointEigenSolver(np.eye(n))
 
     def __call__(self, J: np.ndarray, K_g: np.ndarray) -> np.ndarray:
-        K_jr = J.T @ K_g @ J
+        K_jr = J.T.dot(K_g.dot(J))
         s = self._solver
         s.compute(K_jr)
         V = s.eigenvectors()
         k = map_eigenvalues(s.eigenvalues(), self.k_min, self.k_max)
-        return (V * k) @ V.T
+        return (V * k).dot(V.T)
