@@ -145,6 +145,7 @@ def render_dot(doc: TreeDoc) -> str:
         f'digraph "{_dot_escape(doc.name)}" {{',
         "  rankdir=TB;",
         '  node [fontname="Helvetica", fontsize=10];',
+        '  edge [fontname="Helvetica", fontsize=9];',
     ]
     ids: dict[str, str] = {}
     for i, spec in enumerate(doc.root.walk()):
@@ -175,7 +176,8 @@ def render_dot(doc: TreeDoc) -> str:
                     src = f"{spec.path}/{state.name}"
                     dst = f"{spec.path}/{t.to}"
                     if src in ids and dst in ids:
-                        label = _dot_escape(t.on or (t.condition.describe() if t.condition else ""))
+                        words = [t.on or "", f"if {t.condition.describe()}" if t.condition else ""]
+                        label = _dot_escape(" ".join(w for w in words if w))
                         lines.append(
                             f'  {ids[src]} -> {ids[dst]} [style=dashed, label="{label}", constraint=false];'
                         )
