@@ -51,22 +51,22 @@ def accumulated_cost(C: np.ndarray, radius: int | None = None) -> np.ndarray:
         C = C[None]
     B, n, m = C.shape
     lo, hi = band_limits(n, m, radius)
-    D = np.full((B, n, m), np.inf)
-    S = np.cumsum(C[:, 0, lo[0]:hi[0] + 1], axis=1)
-    D[:, 0, lo[0]:hi[0] + 1] = S
-    prev = D[:, 0]
+    # Running sums of whole rows: a constant offset per row cancels in S_j - S_{k-1}, so the
+    # band's segment of a row can use them directly.
+    S = np.cumsum(C, axis=2)
+    S_before = S - C
+    # Dp[:, i + 1, j + 1] = D[:, i, j]; column 0 is a border of inf, so D[i-1, j-1] needs no special case
+    Dp = np.full((B, n + 1, m + 1), np.inf)
+    Dp[:, 1, lo[0] + 1:hi[0] + 2] = S[:, 0, lo[0]:hi[0] + 1] - S_before[:, 0, lo[0]][:, None]
+    minimum, accumulate, add = np.minimum, np.minimum.accumulate, np.add
     for i in range(1, n):
-        a0, a1 = lo[i], hi[i] + 1
-        row = C[:, i, a0:a1]
-        up = prev[:, a0:a1]
-        diag = np.empty_like(up)
-        diag[:, 1:] = prev[:, a0:a1 - 1]
-        diag[:, 0] = prev[:, a0 - 1] if a0 > 0 else np.inf
-        a = np.minimum(up, diag)
-        S = np.cumsum(row, axis=1)
+        a0, a1 = int(lo[i]), int(hi[i]) + 1
+        prev = Dp[:, i]
+        a = minimum(prev[:, a0:a1], prev[:, a0 + 1:a1 + 1])  # min(D[i-1, j-1], D[i-1, j])
+        a -= S_before[:, i, a0:a1]
         with np.errstate(invalid="ignore"):
-            D[:, i, a0:a1] = S + np.minimum.accumulate(a - (S - row), axis=1)
-        prev = D[:, i]
+            add(accumulate(a, axis=1), S[:, i, a0:a1], out=Dp[:, i + 1, a0 + 1:a1 + 1])
+    D = Dp[:, 1:, 1:]
     return D if batched else D[0]
 
 

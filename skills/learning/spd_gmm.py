@@ -169,7 +169,7 @@ class ManifoldGMR:
             self._log_shift = self.log_norm - self.log_norm.max()
             if d_in == 1:
                 self._W_unit = self._M_sqrt @ self._shift_mats @ self._M_sqrt
-                self._eye = np.eye(model.mu_out.shape[-1])
+                self._diag = np.arange(model.mu_out.shape[-1])
 
     def weights(self, T) -> np.ndarray:
         T = as_samples(T, "inputs", n_features=self.model.n_inputs)
@@ -233,13 +233,18 @@ class ManifoldGMR:
             return h @ self.model.mu_out
         return spd.expm(np.einsum("nk,nkij->nij", h, spd.logm(self.model.mu_out)[None] + spd.unmandel(shift)))
 
-    def predict_one(self, t: float, tol: float = 1e-7, init=None) -> np.ndarray:
+    def predict_one(self, t: float, tol: float = 1e-3, init=None) -> np.ndarray:
         """SPD output for one scalar input: the per-tick fast path.
 
         Same iteration as `predict`, written for one query: the estimate is kept as a square-root
         factor X = G G^T (normal coordinates taken with G instead of X^1/2 differ by a rotation, which
         the update undoes), so each iteration costs one batched eigendecomposition of the K matrices
-        G^-1 M_k G^-T and one of the update. Stops when the update's largest eigenvalue is below tol.
+        G^-1 M_k G^-T and one of the update. It stops after applying an update whose largest
+        eigenvalue is below `tol`; the iteration contracts by a factor of about 0.05 per step, so the
+        result is then within about 0.05 * tol (affine-invariant distance) of the fixed point.
+
+        init: an SPD starting estimate, typically the previous tick's output (saves an iteration);
+        by default the log-Euclidean combination of the component predictions.
         """
         if self._shift_mats is None:
             return self.predict(np.atleast_2d(t))[0]
@@ -250,8 +255,6 @@ class ManifoldGMR:
             return self.predict(np.array([[t]]))[0]
         h = w / s
         K, n = self._M.shape[0], self._M.shape[1]
-        # start from the log-Euclidean combination of the component predictions log M_k + d_k B_k
-        # (exact when they commute); the iteration then corrects it
         if init is None:
             log_pred = (self._log_M + self._shift_mats * d[:, None, None]).reshape(K, n * n)
             ws, P = _eigh((h @ log_pred).reshape(n, n))
@@ -262,22 +265,25 @@ class ManifoldGMR:
             G_inv = np.linalg.inv(G)
         # ambient shift at M_k: M_k^1/2 (d_k B_k) M_k^1/2, stacked under M_k to whiten both at once
         stack = np.concatenate([self._M, self._W_unit * d[:, None, None]])
+        diag = self._diag
         last = np.inf
         for _ in range(self.max_iter):
             CY = G_inv @ stack @ G_inv.T
             wc, Q = _eigh(CY[:K])
-            Qt = np.swapaxes(Q, 1, 2)
-            r = 1.0 / np.sqrt(wc)
-            inner = (Qt @ CY[K:] @ Q) * (r[:, :, None] * r[:, None, :]) + self._eye * np.log(wc)[:, None, :]
+            Qt = Q.transpose(0, 2, 1)
+            r = wc**-0.5
+            inner = (Qt @ CY[K:] @ Q) * (r[:, :, None] * r[:, None, :])
+            inner[:, diag, diag] += np.log(wc)
             S = (h @ (Q @ inner @ Qt).reshape(K, n * n)).reshape(n, n)
             ws, P = _eigh(S)
-            size = max(ws.max(), -ws.min())
+            size = max(ws[-1], -ws[0])
             if not size <= last or size > 1e3:  # growing or non-finite update: see `predict`
                 if size > 1e-3:
                     return self.predict(np.array([[t]]))[0]
             last = size
-            G = G @ (P * np.exp(0.5 * ws))
-            G_inv = (P * np.exp(-0.5 * ws)).T @ G_inv
+            e = np.exp(0.5 * ws)
+            G = G @ (P * e)
+            G_inv = (P / e).T @ G_inv
             if size < tol:
                 break
         X = G @ G.T

@@ -77,7 +77,10 @@ def test_single_query_path_matches_batch(fitted):
         ref = reg.predict(np.array([[t]]))[0]
         assert np.linalg.eigvalsh(ref).min() > 0
         assert spd.distance(reg.predict_one(t, tol=1e-10), ref) < 1e-8
-        assert spd.distance(reg.predict_one(t), ref) < 1e-6
+        fast = reg.predict_one(t)  # default tolerance: within about 0.05 * 1e-3 of the fixed point
+        assert spd.distance(fast, ref) < 1e-4
+        warm = reg.predict_one(t, init=reg.predict_one(t - 0.01))
+        assert spd.distance(warm, ref) < 1e-4
 
 
 def test_save_and_load(fitted, tmp_path):
