@@ -205,7 +205,8 @@ def bench_spd_gmr(quick: bool) -> tuple[list[str], dict]:
         for tq in ticks:
             prev = reg.predict_one(tq, init=prev)
 
-    t_warm = (best_time(warm_ticks, number=10) - best_time(lambda: reg.predict_one(0.36), number=200)) / ticks.size
+    t_first = best_time(lambda: reg.predict_one(0.36), number=200)
+    t_warm = (best_time(warm_ticks, number=10) - t_first) / ticks.size
     Q = np.linspace(0, 1, 200)[:, None]
     t_batch = best_time(lambda: reg.predict(Q), repeat=3)
     return [
