@@ -20,7 +20,8 @@ w_n^2 (q_max - q_min)^2 per joint, i.e. a posture spring of natural frequency w_
 Joint-space laws: joint_vs (paper 000 Eq. 22-24) tracks desired joints q_d integrated by
 closed-loop inverse kinematics of the smoothed reference (Eq. 24) with the joint stiffness K_j of
 Eq. 22 and damping critical for the joint inertia M; position is a stiff computed-torque joint
-position controller tracking the same q_d (baseline).
+position controller tracking the same q_d (baseline). Both add the inertial feed-forward M ddq_d
+(part of the compensating torque of Eq. 23), which leaves the static stiffness unchanged.
 
 Safety in every mode: reference smoothing (`ReferenceSmoother`), joint torque saturation and a
 torque-rate limit (`TorqueLimiter`), and `hold()` which moves the target smoothly to the measured
@@ -162,6 +163,8 @@ class ImpedanceController:
         self.t_s = 0.0
         self.q_d = np.zeros(n)
         self.dq_d = np.zeros(n)
+        self._ddq_ff = np.zeros(n)
+        self._ddq_alpha = min(1.0, dt_s / 0.01)
         self.tau = np.zeros(n)
         self.mode = config.mode
 
@@ -242,6 +245,7 @@ class ImpedanceController:
         self.tau = self.limiter.previous.copy()
         self.q_d = self._q.copy()
         self.dq_d = np.zeros(self.n)
+        self._ddq_ff = np.zeros(self.n)
         self._last_ref_t = -np.inf
         self._reference = None
 
@@ -328,6 +332,8 @@ class ImpedanceController:
         Jpinv = Jd.T.dot(self._llt_ik.solve(self._eye6))
         dq_d = Jpinv.dot(vd + c.ik_gain_1_s * e)
         dq_d += (self._eye_n - Jpinv.dot(Jd)).dot(c.nullspace_frequency_rad_s * (self._posture - self.q_d))
+        # inertial feed-forward M ddq_d (ddq_d differentiated, filtered over 10 ms)
+        self._ddq_ff += self._ddq_alpha * ((dq_d - self.dq_d) / self.dt_s - self._ddq_ff)
         self.dq_d = dq_d
         self.q_d = np.clip(self.q_d + self.dt_s * dq_d, self.arm.q_min, self.arm.q_max)
         eq = self.q_d - q
@@ -335,9 +341,10 @@ class ImpedanceController:
         if variable_stiffness:
             K_j = self._kj_map(dyn.J, sm.K)  # Eq. 22 with K_jr = J^T K J
             D_j = self._damping_n(K_j, dyn.M, self._zeta)
-            return K_j.dot(eq) + D_j.dot(edq) + dyn.nle + dyn.J.T.dot(sm.F)  # Eq. 23 (+ feed-forward)
+            # Eq. 23, plus the feed-forward wrench and the inertial feed-forward
+            return K_j.dot(eq) + D_j.dot(edq) + dyn.M.dot(self._ddq_ff) + dyn.nle + dyn.J.T.dot(sm.F)
         w = c.position_frequency_rad_s
-        return dyn.M.dot((w * w) * eq + (2.0 * w) * edq) + dyn.nle
+        return dyn.M.dot((w * w) * eq + (2.0 * w) * edq + self._ddq_ff) + dyn.nle
 
     # ----------------------------------------------------------------- diagnostics
     @property
