@@ -15,6 +15,9 @@ A blade in an existing cut (above the front) feels only face friction and the cu
 restraint. When every strip's front has reached the bottom of the section the object is cut
 through; below that the blade meets the board, which is the rigid-body simulator's job.
 
+The loop over the strips (`sim.cutting.strips`) is compiled with numba: a step costs a few tens of
+microseconds, so the model can run at the physics rate.
+
 Frames. Everything is expressed in the object frame (see `sim.cutting.shapes`): x along the
 object's long axis, z up, origin on the board. The blade's edge site frame has its origin at the
 middle of the edge, its x axis along the edge, its z axis from the edge towards the spine and its
@@ -24,12 +27,14 @@ with the torque taken about the edge site.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from sim.cutting.materials import Material
 from sim.cutting.shapes import Section
+from sim.cutting.strips import cut_strips, empty_out
 
 
 @dataclass(frozen=True)
@@ -74,16 +79,21 @@ class CuttingNumerics:
 
 @dataclass
 class Cut:
-    """One cut plane x = x_m through a cross-section, sampled in strips across y."""
+    """One cut plane x = x_m through a cross-section, sampled in strips across y.
+
+    `strips` holds one column per strip: rows y, z_bottom, z_top and z_front, the crack front height
+    (tissue between z_bottom and z_front is still uncut).
+    """
 
     x_m: float
     section: Section
-    y_m: np.ndarray
     dy_m: float
-    z_bottom_m: np.ndarray
-    z_top_m: np.ndarray
-    z_front_m: np.ndarray
-    """Crack front height per strip: tissue between z_bottom and z_front is still uncut."""
+    strips: np.ndarray
+    geometry: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        s = self.section
+        self.geometry = np.array([self.dy_m, self.x_m, s.half_width_m, s.half_height_m, s.z_center_m])
 
     @classmethod
     def through(cls, x_m: float, section: Section, n_cells: int) -> Cut:
@@ -92,7 +102,24 @@ class Cut:
         y = -hw + (np.arange(n_cells) + 0.5) * dy
         half = section.half_height_m * np.sqrt(np.clip(1.0 - (y / hw) ** 2, 0.0, None))
         z_top = section.z_center_m + half
-        return cls(x_m, section, y, dy, section.z_center_m - half, z_top, z_top.copy())
+        return cls(x_m, section, dy, np.array([y, section.z_center_m - half, z_top, z_top]))
+
+    @property
+    def y_m(self) -> np.ndarray:
+        return self.strips[0]
+
+    @property
+    def z_bottom_m(self) -> np.ndarray:
+        return self.strips[1]
+
+    @property
+    def z_top_m(self) -> np.ndarray:
+        return self.strips[2]
+
+    @property
+    def z_front_m(self) -> np.ndarray:
+        """Crack front height per strip (a view: it changes as the cut grows)."""
+        return self.strips[3]
 
     @property
     def cut_area_m2(self) -> float:
@@ -121,7 +148,7 @@ class Cut:
         return bool(np.all(self.through_cells))
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class CuttingStep:
     """Result of one model step: the wrench on the blade and what made it up (object frame)."""
 
@@ -151,6 +178,19 @@ class CuttingStep:
     in_contact: bool = False
 
 
+def model_params(material: Material, blade: Blade, numerics: CuttingNumerics) -> np.ndarray:
+    """The fixed parameters of `cut_strips` (layout `sim.cutting.strips.PARAMS`)."""
+    skin, core, n = material.skin, material.core, numerics
+    return np.array([
+        0.5 * blade.edge_length_m, blade.height_m, material.toughness_J_m2,
+        skin.toughness_J_m2 if skin else 0.0, skin.thickness_m if skin else 0.0,
+        core.toughness_J_m2 if core else 0.0, core.radius_fraction if core else 0.0,
+        2.0 * material.friction_coefficient * material.face_pressure_Pa, material.lateral_stiffness_N_m3,
+        n.edge_stiffness_N_m2, n.edge_damping_N_s_m2, n.feed_speed_min_m_s, n.slice_ratio_max,
+        n.friction_speed_m_s, n.lateral_damping_s, n.final_ligament_m,
+    ])
+
+
 def _zero_step() -> CuttingStep:
     return CuttingStep(force_N=np.zeros(3), torque_Nm=np.zeros(3))
 
@@ -165,6 +205,11 @@ class CuttingModel:
     cuts: list[Cut] = field(default_factory=list)
     fracture_energy_J: float = 0.0
     """Total toughness x cut area created so far."""
+    _out: np.ndarray = field(default_factory=empty_out, repr=False)
+    _params: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self._params = model_params(self.material, self.blade, self.numerics)
 
     def reset(self) -> None:
         self.cuts.clear()
@@ -203,24 +248,24 @@ class CuttingModel:
         edge_position_m (3), edge_rotation (3x3, columns = edge-site axes), linear/angular velocity
         of the edge site (3 each): all relative to the object, in the object frame. dt_s > 0.
         """
-        p = np.asarray(edge_position_m, dtype=float).reshape(3)
+        p = np.ascontiguousarray(edge_position_m, dtype=float).reshape(3)
         R = np.asarray(edge_rotation, dtype=float).reshape(3, 3)
-        v = np.asarray(linear_velocity_m_s, dtype=float).reshape(3)
-        w_ang = np.asarray(angular_velocity_rad_s, dtype=float).reshape(3)
+        v = np.ascontiguousarray(linear_velocity_m_s, dtype=float).reshape(3)
+        w_ang = np.ascontiguousarray(angular_velocity_rad_s, dtype=float).reshape(3)
         if not dt_s > 0.0:
             raise ValueError(f"CuttingModel.step: dt_s must be > 0, got {dt_s!r}")
-        if not np.isfinite(p.sum() + R.sum() + v.sum() + w_ang.sum()):
+        e = np.ascontiguousarray(R[:, 0])
+        if not math.isfinite(p @ p + v @ v + w_ang @ w_ang + e @ e):
             raise ValueError("CuttingModel.step: blade pose/velocity contains NaN or inf")
 
         shape = self.material.shape
         num = self.numerics
         half_len = 0.5 * self.blade.edge_length_m
-        e = R[:, 0]
         # Fast exit: the whole blade is above the object, or the edge does not run across the object.
         if p[2] - half_len * abs(e[2]) > shape.height_m or abs(e[1]) < 0.2:
             return _zero_step()
 
-        s_mid = float(np.clip(-p[1] / e[1], -half_len, half_len))
+        s_mid = min(max(-p[1] / e[1], -half_len), half_len)
         x_mid = p[0] + s_mid * e[0]
         cut = self._find_cut(x_mid)
         new_cut = cut is None
@@ -230,85 +275,29 @@ class CuttingModel:
                 return _zero_step()
             cut = Cut.through(x_mid, section, num.n_cells)
 
-        y = cut.y_m
-        s = (y - p[1]) / e[1]
-        covered = np.abs(s) <= half_len
-        # Edge point of each strip relative to the edge site (rx, ry, rz) and in the object frame.
-        rx, ry, rz = s * e[0], s * e[1], s * e[2]
-        x_edge, z_edge = p[0] + rx, p[2] + rz
-        ligament = cut.z_front_m > cut.z_bottom_m + 1e-9
-        delta = cut.z_front_m - z_edge
-        engaged = covered & ligament & (delta > 0.0)
-        inside = covered & (z_edge < cut.z_top_m)
+        out = self._out
+        cut_strips(cut.strips, cut.geometry, p, e, v, w_ang, self._params, out)
         if new_cut:
-            if not engaged.any():
+            if out[17] == 0.0:  # not touching uncut tissue: no new cut
                 return _zero_step()
             self.cuts.append(cut)
-        if not inside.any():
+        if out[16] == 0.0:
             return _zero_step()
-
-        # Velocity of each edge point (rigid blade: v + omega x r) and the slice/push ratio per strip.
-        vx = v[0] + w_ang[1] * rz - w_ang[2] * ry
-        vy = v[1] + w_ang[2] * rx - w_ang[0] * rz
-        vz = v[2] + w_ang[0] * ry - w_ang[1] * rx
-        v_feed = -vz
-        xi = np.minimum(np.abs(vy) / np.maximum(v_feed, num.feed_speed_min_m_s), num.slice_ratio_max)
-        xi_site = min(abs(v[1]) / max(-v[2], num.feed_speed_min_m_s), num.slice_ratio_max)
-
-        # Pressing: elastic foundation ahead of the front, capped at the fracture level G_c / (1 + xi^2).
-        k = num.edge_stiffness_N_m2
-        dy = cut.dy_m
-        toughness = self.material.toughness_at(cut.section, y, cut.z_front_m)
-        g = toughness / (1.0 + xi * xi)
-        p_trial = np.maximum(k * delta + num.edge_damping_N_s_m2 * v_feed, 0.0) * engaged
-        fracturing = engaged & (k * delta > g)
-        p_line = np.minimum(p_trial, g)
-        front_new = np.minimum(np.where(fracturing, z_edge + g / k, cut.z_front_m), cut.z_front_m)
-        torn = fracturing & (z_edge < cut.z_bottom_m + num.final_ligament_m)
-        front_new = np.where(torn, cut.z_bottom_m, front_new)
-        energy = float(np.dot(toughness, cut.z_front_m - front_new)) * dy
-        cut.z_front_m = front_new
+        energy = float(out[14])
         self.fracture_energy_J += energy
-
-        fz_push = p_line * dy
-        fy_slice = (-dy * fracturing) * np.sign(vy) * xi * g
-
-        # Embedded blade faces: friction against the in-plane motion, lateral restraint out of plane.
-        face_top = np.minimum(cut.z_top_m, z_edge + self.blade.height_m)
-        face_bottom = np.maximum(z_edge, cut.z_bottom_m)
-        area = np.maximum(face_top - face_bottom, 0.0) * (dy * inside)
-        mat = self.material
-        speed = np.hypot(vy, vz)
-        fric = mat.friction_coefficient * 2.0 * mat.face_pressure_Pa * area * np.tanh(
-            speed / num.friction_speed_m_s
-        ) / np.maximum(speed, 1e-12)
-        fy_fric, fz_fric = -fric * vy, -fric * vz
-        fx_lat = -mat.lateral_stiffness_N_m3 * area * ((x_edge - cut.x_m) + num.lateral_damping_s * vx)
-
-        # Resultant and moment about the edge site (edge forces at the edge, friction at face centres).
-        fx, fy, fz = fx_lat, fy_slice + fy_fric, fz_push + fz_fric
-        rz_face = 0.5 * (face_top + face_bottom) - p[2]
-        force = np.array([fx.sum(), fy.sum(), fz.sum()])
-        torque = np.array([
-            np.dot(ry, fz_push) - np.dot(rz, fy_slice) + np.dot(ry, fz_fric) - np.dot(rz_face, fy_fric),
-            np.dot(rz, fx_lat) - np.dot(rx, fz),
-            np.dot(rx, fy) - np.dot(ry, fx_lat),
-        ])
-        friction_power = float(np.dot(fric, speed * speed))
-        fy_fric_sum, fz_fric_sum = fy_fric.sum(), fz_fric.sum()
-
+        xi_site = min(abs(v[1]) / max(-v[2], num.feed_speed_min_m_s), num.slice_ratio_max)
         return CuttingStep(
-            force_N=force,
-            torque_Nm=torque,
-            push_N=float(fz_push.sum()),
-            slice_N=float(abs(fy_slice.sum())),
-            friction_N=float(np.hypot(fy_fric_sum, fz_fric_sum)),
-            lateral_N=float(abs(fx_lat.sum())),
-            engaged_length_m=float(np.count_nonzero(engaged) * dy),
-            fracturing_length_m=float(np.count_nonzero(fracturing) * dy),
+            force_N=out[0:3].copy(),
+            torque_Nm=out[3:6].copy(),
+            push_N=float(out[6]),
+            slice_N=abs(float(out[7])),
+            friction_N=math.hypot(out[8], out[9]),
+            lateral_N=abs(float(out[10])),
+            engaged_length_m=float(out[11]),
+            fracturing_length_m=float(out[12]),
             slice_ratio=float(xi_site),
-            embedded_area_m2=float(area.sum()),
+            embedded_area_m2=float(out[13]),
             fracture_energy_J=energy,
-            friction_power_W=friction_power,
+            friction_power_W=float(out[15]),
             in_contact=True,
         )

@@ -226,3 +226,24 @@ def test_reference_cut_work_matches_fracture_energy_with_layers(name):
     assert cut.fracture_work_J == pytest.approx(cut.fracture_energy_J, rel=0.05)
     assert cut.friction_work_J > 0.0
     assert cut.force_peak_N > cut.force_mean_N > 0.0
+
+
+@pytest.mark.parametrize("name", ["potato", "cucumber", "carrot", "eggplant"])
+def test_compiled_toughness_rule_is_the_materials_rule(name):
+    from sim.cutting.strips import toughness_at
+
+    mat = material(name)
+    sec = mat.shape.section(0.0)
+    ys = np.linspace(-sec.half_width_m, sec.half_width_m, 41)
+    zs = np.linspace(sec.z_bottom_m, sec.z_top_m, 43)
+    Y, Z = np.meshgrid(ys, zs)
+    reference = mat.toughness_at(sec, Y, Z)
+    skin, core = mat.skin, mat.core
+    compiled = np.array([
+        toughness_at(y, z, sec.half_width_m, sec.half_height_m, sec.z_center_m, mat.toughness_J_m2,
+                     skin.toughness_J_m2 if skin else 0.0, skin.thickness_m if skin else 0.0,
+                     core.toughness_J_m2 if core else 0.0, core.radius_fraction if core else 0.0)
+        for y, z in zip(Y.ravel(), Z.ravel(), strict=True)
+    ]).reshape(Y.shape)
+    np.testing.assert_array_equal(compiled, reference)
+    assert len(np.unique(reference)) == 1 + (skin is not None) + (core is not None)

@@ -1,0 +1,148 @@
+"""The per-step loop over the strips of a cut: fracture, friction and lateral restraint (compiled).
+
+`cut_strips` does one time step of the cutting model for one cut plane: for every strip under the
+blade edge it applies the Atkins pressing/slicing law with the elastic foundation ahead of the crack
+front, advances the front, and adds up the blade-face friction and the cut walls' lateral restraint
+into a resultant force and a moment about the edge site. It runs at the physics rate (1 kHz), so it
+is compiled with numba when numba is available (a few microseconds per step instead of a few hundred
+for the same computation in array form); without numba the same code runs as plain Python, slowly.
+The physics is documented in `sim.cutting.model`; the outputs are laid out as in `OUT`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+try:
+    from numba import njit
+except ImportError:  # pragma: no cover - only where numba has no wheel
+
+    def njit(*args, **kwargs):
+        if args and callable(args[0]):
+            return args[0]
+        return lambda f: f
+
+
+OUT = (
+    "force_x", "force_y", "force_z", "torque_x", "torque_y", "torque_z", "push", "slice_y",
+    "friction_y", "friction_z", "lateral_x", "engaged_m", "fracturing_m", "area_m2", "energy_J",
+    "friction_power_W", "inside", "engaged",
+)
+"""Meaning of the entries of the output array of `cut_strips`."""
+N_OUT = len(OUT)
+
+
+@njit(cache=True)
+def toughness_at(y, z, half_width, half_height, z_center, g_flesh, g_skin, skin_m, g_core, core_fraction):
+    """Toughness at (y, z) of an elliptic section (same rule as `Material.toughness_at`).
+
+    skin_m = 0 means no skin, core_fraction = 0 no core.
+    """
+    dz = z - z_center
+    rho = math.sqrt((y / half_width) ** 2 + (dz / half_height) ** 2)
+    g = g_flesh
+    if core_fraction > 0.0 and rho < core_fraction:
+        g = g_core
+    if skin_m > 0.0:
+        ray = math.sqrt(y * y + dz * dz) / rho if rho > 1e-9 else min(half_width, half_height)
+        if (1.0 - rho) * ray < skin_m:
+            g = g_skin
+    return g
+
+
+PARAMS = (
+    "half_length", "blade_height", "g_flesh", "g_skin", "skin_m", "g_core", "core_fraction",
+    "friction_per_area", "lateral_stiffness", "k", "c", "feed_min", "xi_max", "friction_speed",
+    "lateral_tau", "final_ligament",
+)
+"""Entries of the `params` array of `cut_strips` (blade, material and numerics, fixed per model)."""
+GEOMETRY = ("dy", "x_plane", "half_width", "half_height", "z_center")
+"""Entries of the `geometry` array of `cut_strips` (fixed per cut)."""
+
+
+@njit(cache=True)
+def cut_strips(strips, geometry, p, e, v, w, params, out):
+    """One step over the strips; updates the crack front in place and writes the sums into `out`.
+
+    strips: 4 x n rows y, z_bottom, z_top, z_front; geometry, params: see GEOMETRY, PARAMS;
+    p, e, v, w: edge-site position, edge direction, linear and angular velocity (object frame).
+    """
+    y, z_bottom, z_top, z_front = strips[0], strips[1], strips[2], strips[3]
+    dy, x_plane, half_width = geometry[0], geometry[1], geometry[2]
+    half_height, z_center = geometry[3], geometry[4]
+    half_length, blade_height = params[0], params[1]
+    g_flesh, g_skin, skin_m, g_core, core_fraction = params[2], params[3], params[4], params[5], params[6]
+    friction_per_area, lateral_stiffness, k, c = params[7], params[8], params[9], params[10]
+    feed_min, xi_max, friction_speed, lateral_tau, final_ligament = (
+        params[11], params[12], params[13], params[14], params[15]
+    )
+    for j in range(out.shape[0]):
+        out[j] = 0.0
+    n = y.shape[0]
+    for i in range(n):
+        s = (y[i] - p[1]) / e[1]
+        if abs(s) > half_length:
+            continue
+        rx, ry, rz = s * e[0], s * e[1], s * e[2]
+        x_edge, z_edge = p[0] + rx, p[2] + rz
+        if z_edge >= z_top[i]:
+            continue
+        out[16] += 1.0
+        vx = v[0] + w[1] * rz - w[2] * ry
+        vy = v[1] + w[2] * rx - w[0] * rz
+        vz = v[2] + w[0] * ry - w[1] * rx
+        fy = fz = 0.0
+        # Pressing and slicing against the uncut ligament ahead of the front.
+        delta = z_front[i] - z_edge
+        if delta > 0.0 and z_front[i] > z_bottom[i] + 1e-9:
+            out[17] += 1.0
+            out[11] += dy
+            feed = -vz
+            xi = min(abs(vy) / max(feed, feed_min), xi_max)
+            g_c = toughness_at(y[i], z_front[i], half_width, half_height, z_center,
+                               g_flesh, g_skin, skin_m, g_core, core_fraction)
+            g = g_c / (1.0 + xi * xi)
+            push = min(max(k * delta + c * feed, 0.0), g) * dy
+            fz += push
+            out[6] += push
+            if k * delta > g:  # fracture: the front advances with the edge
+                out[12] += dy
+                front = min(z_edge + g / k, z_front[i])
+                if z_edge < z_bottom[i] + final_ligament:
+                    front = z_bottom[i]
+                out[14] += g_c * (z_front[i] - front) * dy
+                z_front[i] = front
+                if vy != 0.0:
+                    f_slice = -math.copysign(xi * g * dy, vy)
+                    fy += f_slice
+                    out[7] += f_slice
+        # Blade faces inside the object: friction in the cut plane, restraint out of it.
+        face_top = min(z_top[i], z_edge + blade_height)
+        face_bottom = max(z_edge, z_bottom[i])
+        area = max(face_top - face_bottom, 0.0) * dy
+        out[13] += area
+        f_lat = -lateral_stiffness * area * ((x_edge - x_plane) + lateral_tau * vx)
+        speed = math.sqrt(vy * vy + vz * vz)
+        fy_f = fz_f = 0.0
+        if speed > 1e-12 and area > 0.0:
+            fric = friction_per_area * area * math.tanh(speed / friction_speed) / speed
+            fy_f, fz_f = -fric * vy, -fric * vz
+            out[15] += fric * speed * speed
+        out[8] += fy_f
+        out[9] += fz_f
+        out[10] += f_lat
+        # Resultant, and moment about the edge site (edge forces at the edge, friction at the face centre).
+        rz_face = 0.5 * (face_top + face_bottom) - p[2]
+        out[0] += f_lat
+        out[1] += fy + fy_f
+        out[2] += fz + fz_f
+        out[3] += ry * (fz + fz_f) - rz * fy - rz_face * fy_f
+        out[4] += rz * f_lat - rx * (fz + fz_f)
+        out[5] += rx * (fy + fy_f) - ry * f_lat
+    return out
+
+
+def empty_out() -> np.ndarray:
+    return np.zeros(N_OUT)
