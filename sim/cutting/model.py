@@ -178,6 +178,10 @@ class CuttingStep:
     in_contact: bool = False
 
 
+MIN_EDGE_ACROSS = 0.2
+"""The edge must have at least this component across the object (|e_y|) to cut it."""
+
+
 def model_params(material: Material, blade: Blade, numerics: CuttingNumerics) -> np.ndarray:
     """The fixed parameters of `cut_strips` (layout `sim.cutting.strips.PARAMS`)."""
     skin, core, n = material.skin, material.core, numerics
@@ -205,6 +209,9 @@ class CuttingModel:
     cuts: list[Cut] = field(default_factory=list)
     fracture_energy_J: float = 0.0
     """Total toughness x cut area created so far."""
+    misaligned_steps: int = 0
+    """Steps with the blade in the object's bounds but its edge along the object's axis (within
+    ~78 degrees of it): lengthwise cuts are outside the model, so these steps apply no force."""
     _out: np.ndarray = field(default_factory=empty_out, repr=False)
     _params: np.ndarray = field(init=False, repr=False)
 
@@ -214,6 +221,7 @@ class CuttingModel:
     def reset(self) -> None:
         self.cuts.clear()
         self.fracture_energy_J = 0.0
+        self.misaligned_steps = 0
 
     @property
     def cut_through(self) -> bool:
@@ -226,6 +234,14 @@ class CuttingModel:
     @property
     def cut_fraction(self) -> float:
         return max((c.cut_fraction for c in self.cuts), default=0.0)
+
+    def _edge_in_bounds(self, p: np.ndarray, e: np.ndarray, half_len: float) -> bool:
+        shape = self.material.shape
+        for s in (-half_len, 0.0, half_len):
+            x, y, z = p + s * e
+            if abs(x) <= 0.5 * shape.length_m and abs(y) <= shape.max_half_width_m and z <= shape.height_m:
+                return True
+        return False
 
     def _find_cut(self, x_m: float) -> Cut | None:
         best, best_d = None, self.numerics.plane_tolerance_m
@@ -261,8 +277,13 @@ class CuttingModel:
         shape = self.material.shape
         num = self.numerics
         half_len = 0.5 * self.blade.edge_length_m
-        # Fast exit: the whole blade is above the object, or the edge does not run across the object.
-        if p[2] - half_len * abs(e[2]) > shape.height_m or abs(e[1]) < 0.2:
+        # Fast exit: the whole blade is above the object.
+        if p[2] - half_len * abs(e[2]) > shape.height_m:
+            return _zero_step()
+        if abs(e[1]) < MIN_EDGE_ACROSS:
+            # The edge runs along the object's axis: a lengthwise cut, which this model does not cover.
+            if self._edge_in_bounds(p, e, half_len):
+                self.misaligned_steps += 1
             return _zero_step()
 
         s_mid = min(max(-p[1] / e[1], -half_len), half_len)

@@ -114,6 +114,11 @@ class CuttingHook:
         if self.cut_through_time_s is None and self.cutting.cut_through:
             self.cut_through_time_s = float(d.time)
 
+    @property
+    def force_world_N(self) -> np.ndarray:
+        """Cutting force applied to the knife in the last step (world frame), e.g. for recording."""
+        return self._applied[:3].copy()
+
     def ground_truth(self, m: mujoco.MjModel | None = None, d: mujoco.MjData | None = None) -> dict[str, Any]:
         """Simulator truth about the cut, for metrics and reports only."""
         c = self.cutting
@@ -125,6 +130,7 @@ class CuttingHook:
             "fracture_energy_J": c.fracture_energy_J,
             "cutting_force_max_N": self.force_max_N,
             "material": c.material.name,
+            "cut_misaligned_steps": c.misaligned_steps,
         }
 
 

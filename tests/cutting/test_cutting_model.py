@@ -247,3 +247,12 @@ def test_compiled_toughness_rule_is_the_materials_rule(name):
     ]).reshape(Y.shape)
     np.testing.assert_array_equal(compiled, reference)
     assert len(np.unique(reference)) == 1 + (skin is not None) + (core is not None)
+
+
+def test_lengthwise_blade_is_flagged_not_silently_cutting():
+    model = CuttingModel(material("cucumber"))
+    along = np.column_stack([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])  # edge along the axis
+    r = model.step([0.0, 0.0, 0.02], along, [0.0, 0.0, -0.01], np.zeros(3), DT)
+    assert not r.in_contact and model.misaligned_steps == 1
+    model.step([0.0, 0.0, 0.2], along, [0.0, 0.0, -0.01], np.zeros(3), DT)  # far above: not counted
+    assert model.misaligned_steps == 1

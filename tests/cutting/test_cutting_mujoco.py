@@ -81,6 +81,7 @@ def test_add_cutting_registers_hook_and_ground_truth():
     hook(session.model, session.data)  # knife far above: nothing applied
     assert not session.data.xfrc_applied.any()
     assert truth(session.model, session.data)["cut_through"] is False
+    assert not hook.force_world_N.any()
     session.close()
 
 
