@@ -49,11 +49,12 @@ def track_circle(stiffness_N_m: float, mode: str = "cartesian", periods: float =
     return float(np.sqrt(np.mean(err**2)))
 
 
+@pytest.mark.parametrize("mode", ["cartesian", "joint_vs"])
 @pytest.mark.parametrize(("stiffness", "bound_m"), [(2000.0, 1e-3), (200.0, 5e-3)])
-def test_circle_tracking_rms(stiffness, bound_m, record_property):
-    rms = track_circle(stiffness)
+def test_circle_tracking_rms(mode, stiffness, bound_m, record_property):
+    rms = track_circle(stiffness, mode)
     record_property("rms_m", rms)
-    print(f"circle 5 cm @ 0.5 Hz, K = {stiffness:.0f} N/m: RMS error {rms * 1e3:.3f} mm")
+    print(f"{mode}: circle 5 cm @ 0.5 Hz, K = {stiffness:.0f} N/m: RMS error {rms * 1e3:.3f} mm")
     assert rms < bound_m
 
 

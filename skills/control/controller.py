@@ -157,6 +157,7 @@ class ImpedanceController:
         self._ik_damping = 1e-4 * np.eye(6)
         self._ee = np.zeros(12)
         self._KD = np.zeros((6, 12))
+        self._KD_K: np.ndarray | None = None
         self._inner = np.zeros(n)
         self._llt_ik = eigenpy.LLT(np.eye(6))
         self._eye_n = np.eye(n)
@@ -300,7 +301,8 @@ class ImpedanceController:
         ee[:] = (*e, vx - t[0], vy - t[1], vz - t[2], ox - t[3], oy - t[4], oz - t[5])
         Lam = dyn.Lambda
         KD = self._KD
-        KD[:, :6] = sm.K
+        if sm.K is not self._KD_K:  # the smoother replaces K only while it filters a change
+            KD[:, :6] = self._KD_K = sm.K
         KD[:, 6:] = self._damping6(sm.K, Lam, self._zeta)
         # null-space posture torque (Eq. 12-13), inner term on Python floats
         g, dn = self._posture_gain_list, self._null_damping
@@ -312,7 +314,8 @@ class ImpedanceController:
         acc = sm.a_ff - dyn.drift
         acc -= dyn.MinvJt.T.dot(tau_n)
         F = KD.dot(ee)
-        F += sm.F
+        if sm.F_active:
+            F += sm.F
         F += Lam.dot(acc)
         tau = dyn.J.T.dot(F)
         tau += tau_n

@@ -28,9 +28,10 @@ class CriticalDamping:
         s = self._solver
         s.compute(K, Lambda)
         LV = Lambda.dot(s.eigenvectors())
-        modal = np.sqrt(np.maximum(s.eigenvalues(), self._floor_sq))
-        modal *= 2.0 * zeta
-        return (LV * modal).dot(LV.T)
+        w = s.eigenvalues()  # ascending (a read-only view)
+        if w[0] < self._floor_sq:
+            w = np.maximum(w, self._floor_sq)
+        return (LV * np.sqrt(w * (4.0 * zeta * zeta))).dot(LV.T)
 
 
 def critical_damping(K: np.ndarray, Lambda: np.ndarray, zeta: float = 1.0) -> np.ndarray:

@@ -160,6 +160,8 @@ class ReferenceSmoother:
         self.F_ref = np.zeros(6)
         self.F = np.zeros(6)
         self._filtering = False
+        self.F_active = False
+        """False when the feed-forward wrench is zero and settled (lets the controller skip it)."""
         self.a_ff = np.zeros(6)
 
     def set_target(self, t_s: float, p, v, a, R, w, alpha, K, F) -> None:
@@ -180,6 +182,7 @@ class ReferenceSmoother:
             self.K_ref = K.copy()
             self.F_ref = F.copy()
             self._filtering = True
+            self.F_active = True
 
     @property
     def p(self) -> np.ndarray:
@@ -284,3 +287,4 @@ class ReferenceSmoother:
                 self.K = self.K_ref.copy()
                 self.F = self.F_ref.copy()
                 self._filtering = False
+            self.F_active = self._filtering or bool(self.F.any())
