@@ -164,6 +164,15 @@ def _segments(
     return t, out
 
 
+def _phases(durations: list[float], t_end: float) -> dict[str, list[float]]:
+    """Start and end time of each phase: approach, touch down, strokes, press on the board, lift."""
+    knots = np.concatenate([[0.0], np.cumsum(durations)])
+    n = len(durations)
+    spans = {"approach": (0, 1), "touch_down": (1, 2), "strokes": (2, n - 2), "board": (n - 2, n - 1),
+             "lift": (n - 1, n)}
+    return {k: [float(knots[a]), float(min(knots[b], t_end))] for k, (a, b) in spans.items()}
+
+
 def generate_demonstration(
     vegetable: str, index: int, seed: int, scene: Scene | None = None
 ) -> Demonstration:
@@ -284,6 +293,7 @@ def generate_demonstration(
         "cut_point_m": [float(c) for c in cut_point],
         "cut_through": through_t is not None,
         "cut_through_time_s": through_t,
+        "phases_s": _phases(durations, t[-1]),
         "tool_point": "middle of the knife edge",
     }
     K_saved = K[sel]

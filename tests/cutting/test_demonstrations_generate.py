@@ -51,6 +51,17 @@ def test_every_demonstration_cuts_through_and_presses_on_the_board(committed):
         assert d.x[:, 2].min() == pytest.approx(d.frames["end"].translation[2], abs=1e-9)
 
 
+def test_phases_cover_the_demonstration_in_order(committed):
+    for d in committed:
+        phases = d.meta["phases_s"]
+        order = sorted(phases, key=lambda k: phases[k][0])
+        assert order == ["approach", "touch_down", "strokes", "board", "lift"]
+        bounds = np.array([phases[k] for k in order])
+        assert bounds[0, 0] == 0.0 and bounds[-1, 1] == pytest.approx(d.t[-1], abs=0.011)
+        assert np.all(bounds[1:, 0] == bounds[:-1, 1]) and np.all(bounds[:, 1] > bounds[:, 0])
+        assert phases["strokes"][0] < d.meta["cut_through_time_s"] <= phases["board"][1]
+
+
 def test_human_variability_between_demonstrations(committed):
     for veg in STYLES:
         ds = [d for d in committed if d.meta["object"] == veg]
