@@ -1,0 +1,120 @@
+"""Conditions and decision trees as data: parsing, evaluation and their error messages."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from executive.blackboard import Blackboard, Ref
+from executive.conditions import ConditionError, parse_condition
+from executive.decision import decide, parse_decision
+from executive.errors import Location, Problems
+from executive.testing import ScriptedRobot
+from skills.base import SkillContext
+
+HERE = Location("test.yaml", 3, 5)
+
+
+def _ctx(**values) -> SkillContext:
+    robot = ScriptedRobot()
+    return SkillContext(clock=robot, blackboard=Blackboard(values), robot=robot)
+
+
+def _parse(data):
+    problems = Problems()
+    condition = parse_condition(data, HERE, problems)
+    return condition, [str(p) for p in problems.items]
+
+
+@pytest.mark.parametrize(
+    ("data", "values", "holds"),
+    [
+        ({"compare": {"key": "w", "op": ">", "value": 0.04}}, {"w": 0.05}, True),
+        ({"compare": {"key": "w", "op": "<=", "value": "limit"}}, {"w": 0.05, "limit": 0.05}, True),
+        ({"compare": {"key": "w", "op": ">", "value": 0.04}}, {"w": "wide"}, False),
+        ({"equals": {"key": "t.class", "value": "carrot"}}, {"t": {"class": "carrot"}}, True),
+        ({"in": {"key": "t.class", "values": ["potato", "carrot"]}}, {"t": {"class": "leek"}}, False),
+        ({"exists": "t.cut_point"}, {"t": {"cut_point": [0, 0, 0]}}, True),
+        ({"exists": "t.cut_point"}, {"t": {}}, False),
+        ({"not": {"exists": "t"}}, {}, True),
+        ({"all": [{"exists": "a"}, {"exists": "b"}]}, {"a": 1}, False),
+        ({"any": [{"exists": "a"}, {"exists": "b"}]}, {"a": 1}, True),
+    ],
+)
+def test_blackboard_conditions(data, values, holds):
+    condition, problems = _parse(data)
+    assert problems == []
+    assert condition.holds(_ctx(**values)) is holds
+
+
+def test_force_and_workspace_read_the_robot_state():
+    ctx = _ctx(box={"min": [0.0, -1.0, 0.0], "max": [1.0, 1.0, 1.0]})
+    above, _ = _parse({"force_above": {"threshold_N": 10, "axis": "z"}})
+    box, _ = _parse({"left_workspace": "box"})
+    ctx.robot.set_force([30.0, 0.0, 5.0])
+    assert not above.holds(ctx)  # z is 5 N, the norm would be 30.4 N
+    ctx.robot.set_force([0.0, 0.0, 12.0])
+    assert above.holds(ctx) and above.reason(ctx) == "force (z) 12.0 N > 10 N"
+    assert not box.holds(ctx)
+    ctx.robot.tool_position_m = np.array([0.5, 0.0, 1.2])
+    assert box.holds(ctx)
+    assert box.reads() == [("box", HERE)]
+
+
+def test_conditions_needing_a_robot_say_so():
+    condition, _ = _parse({"force_below": 3})
+    with pytest.raises(ConditionError, match="reads the robot state but the run has no robot"):
+        condition.holds(SkillContext(clock=None, blackboard=Blackboard()))
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        (
+            {"force_abvoe": 60},
+            "test.yaml:3:5: error: unknown condition 'force_abvoe' (hint: did you mean 'force_above'?)",
+        ),
+        ({"force_above": -1}, "test.yaml:3:5: error: 'force_above' threshold must be >= 0 N, got -1"),
+        ({"compare": {"key": "x", "op": "=>", "value": 1}}, "test.yaml:3:5: error: unknown comparison '=>'"),
+        ({"compare": {"key": "x", "value": 1}}, "test.yaml:3:5: error: condition 'compare' is missing 'op'"),
+        ({"left_workspace": {"min": [1, 0, 0], "max": [0, 1, 1]}}, "must be below max"),
+        ({"exists": "not a key"}, "must be a blackboard key"),
+        (["force_above", 60], "a condition must be a one-key mapping"),
+    ],
+)
+def test_condition_errors(data, message):
+    condition, problems = _parse(data)
+    assert condition is None
+    assert any(p.startswith(message) or message in p for p in problems), problems
+
+
+def test_decision_tree_numeric_categorical_and_defaults():
+    problems = Problems()
+    tree = parse_decision(
+        {
+            "on": "t.class",
+            "cases": {
+                "carrot": {
+                    "on": "t.width_m",
+                    "threshold": "params.w",
+                    "below": "slice",
+                    "above": ["saw", "chop"],
+                }
+            },
+            "default": ["saw"],
+        },
+        HERE,
+        problems,
+    )
+    assert not problems
+    board = Blackboard({"params": {"w": 0.04}, "t": {"class": "carrot", "width_m": 0.05}})
+    assert decide(tree, board) == (
+        ["saw", "chop"],
+        ["t.class = 'carrot': case 'carrot'", "t.width_m = 0.05 >= 0.04: above"],
+    )
+    board.set("t", {"class": "carrot"})
+    ranked, reasons = decide(tree, board)
+    assert ranked == [] and "not a number" in reasons[-1] and "no default" in reasons[-1]
+    board.set("t", {"class": "tomato"})
+    assert decide(tree, board)[0] == ["saw"]
+    assert isinstance(tree.cases["carrot"].threshold, Ref)
