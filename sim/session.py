@@ -71,8 +71,8 @@ class SimSession:
 def _viewer_hook(model: mujoco.MjModel, data: mujoco.MjData):
     """Open a passive viewer; returns (viewer, step hook that syncs it at about real time)."""
     if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
-        raise RuntimeError("--viewer needs a display (DISPLAY is not set); run without --viewer to "
-                           "simulate headless, or start it from a desktop session")
+        raise ValueError("the viewer needs a display (DISPLAY is not set); run without --viewer to "
+                         "simulate headless, or start it from a desktop session")
     import mujoco.viewer
 
     viewer = mujoco.viewer.launch_passive(model, data)
@@ -98,7 +98,9 @@ def open_session(scene: str, *, seed: int = 0, controller: dict | None = None, o
     controller: the tree's `controller:` mapping (`mode` plus `ControllerConfig` fields).
     object_name: the run's object (e.g. "carrot"), passed to object builders that use it.
     record: keep the 1 kHz timeseries (benchmarks switch it off).
-    Raises ValueError for an unknown scene (listing the known ones) or bad controller parameters.
+    viewer: open MuJoCo's passive viewer (needs a display), synced at about real time.
+    Raises ValueError for an unknown scene (listing the known ones), bad controller parameters or a
+    viewer without a display.
     """
     config = ControllerConfig.from_mapping(controller, where="controller")
     built = build_scene(scene, object_name=object_name, seed=seed)

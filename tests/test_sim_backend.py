@@ -82,6 +82,13 @@ def test_contact_ground_truth_when_pressing_the_knife_on_the_board():
     session.close()
 
 
+def test_viewer_without_a_display_is_a_clear_error(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    with pytest.raises(ValueError, match="needs a display"):
+        open_session("table", viewer=True)
+
+
 def test_unknown_scene_and_bad_controller_are_clear_errors():
     assert "cutting_board" in scene_names()
     with pytest.raises(ValueError, match="known scenes: cutting_board"):
