@@ -16,7 +16,7 @@ def add_parser(subparsers) -> None:
         "one line per "
         "problem as FILE:LINE:COL: error: MESSAGE (hint: ...) and exit 1.",
     )
-    p.add_argument("tree", metavar="TREE", help="tree YAML file, e.g. trees/cutting.yaml")
+    p.add_argument("tree", metavar="TREE", nargs="+", help="tree YAML file(s), e.g. trees/cutting.yaml")
     p.add_argument(
         "--object", metavar="NAME", help="merge objects/NAME.yaml (next to the tree) into the tree"
     )
@@ -38,11 +38,14 @@ def load_or_report(tree: str, object_name: str | None):
 
 
 def run(args: argparse.Namespace) -> int:
-    doc = load_or_report(args.tree, args.object)
-    if doc is None:
-        return 1
-    print(
-        f"{args.tree}: valid ({len(doc.nodes())} nodes)"
-        + (f", object {doc.object_name}" if doc.object_name else "")
-    )
-    return 0
+    failed = 0
+    for tree in args.tree:
+        doc = load_or_report(tree, args.object)
+        if doc is None:
+            failed += 1
+            continue
+        print(
+            f"{tree}: valid ({len(doc.nodes())} nodes)"
+            + (f", object {doc.object_name}" if doc.object_name else "")
+        )
+    return 1 if failed else 0
