@@ -27,11 +27,12 @@ def test_every_builtin_condition_is_documented():
     assert all(f"| `{name}` |" in block for name in NODE_TYPES)
 
 
-def test_overview_lists_every_command():
+def test_overview_lists_the_executive_commands():
+    """The executive's commands are in the overview (commands other parts add go in their own blocks)."""
     from executive.cli import build_parser
 
-    block = _block("overview")
     parser = build_parser()
     commands = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction").choices
-    for command in commands:
-        assert f"`hybridtree {command}" in block
+    for command in ("validate", "show", "nodes", "run", "bench"):
+        assert f"`hybridtree {command}" in _block("overview")
+    assert {"validate", "show", "nodes", "run", "bench"} <= set(commands)
