@@ -74,3 +74,24 @@ def test_harness_examples_cover_every_node_type():
     for path in HERE.rglob("*.yaml"):
         collect(yaml.safe_load(path.read_text()))
     assert set(NODE_TYPES) - used == set()
+
+
+def test_parallel_policies_all_and_one(tmp_path):
+    tree = tmp_path / "parallel.yaml"
+    tree.write_text(
+        "root:\n  sequence:\n"
+        "    - parallel: {name: all_sync, policy: all, synchronise: true,\n"
+        "                 children: [{fake_cut: {name: a, ticks: 1}}, {fake_cut: {name: b, ticks: 3}}]}\n"
+        "    - parallel: {name: any, policy: one, children: [{fake_cut: {name: c, ticks: 2}}, running]}\n"
+    )
+    h = Harness(tree)
+    h.tick()
+    h.assert_status("all_sync/a", "SUCCESS")
+    h.assert_status("all_sync", "RUNNING")
+    h.tick(2)
+    h.assert_tick_count("all_sync/a", 1)  # synchronise: a succeeded and is not ticked again
+    h.assert_status("all_sync", "SUCCESS")
+    h.assert_status("any/c", "RUNNING")
+    h.tick()
+    h.assert_status("any", "SUCCESS")  # one child succeeded; the running one is halted
+    h.assert_status("any/running", "INVALID")
