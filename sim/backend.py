@@ -10,6 +10,7 @@ truth (contact forces on the tool, object state) is recorded for metrics only.
 
 from __future__ import annotations
 
+import gc
 from collections.abc import Callable
 
 import mujoco
@@ -77,7 +78,8 @@ class MujocoRobotBackend(RobotBackend):
         self._ft_site = model.site("ft_sensor").id
         self._force_adr = model.sensor_adr[model.sensor("ft_force").id]
         self._torque_adr = model.sensor_adr[model.sensor("ft_torque").id]
-        self._tool_geoms = {i for i in range(model.ngeom) if model.geom_bodyid[i] == self._tool_body}
+        self._is_tool_geom = np.asarray(model.geom_bodyid) == self._tool_body
+        self._has_tool_geoms = bool(self._is_tool_geom.any())
         self._contact_force = np.zeros(6)
         self._gravity = np.array(model.opt.gravity)
         self.record_enabled = record
@@ -100,8 +102,16 @@ class MujocoRobotBackend(RobotBackend):
         """Run controller + physics for `duration_s` (rounded to whole control periods)."""
         if duration_s < 0:
             raise ValueError(f"advance: duration_s must be >= 0, got {duration_s}")
-        for _ in range(int(round(duration_s / self.dt_s))):
-            self.step()
+        # the control loop allocates no reference cycles: keep the cyclic garbage collector's pauses
+        # out of it (it runs again between calls)
+        gc_enabled = gc.isenabled()
+        gc.disable()
+        try:
+            for _ in range(int(round(duration_s / self.dt_s))):
+                self.step()
+        finally:
+            if gc_enabled:
+                gc.enable()
 
     def step(self) -> None:
         """One control period: controller, step hooks, physics, recording."""
@@ -121,10 +131,11 @@ class MujocoRobotBackend(RobotBackend):
     def state(self) -> RobotState:
         d, c = self.data, self._controller
         q, dq = self._read_q().copy(), self._read_dq().copy()
-        p, R = c.dyn.tool_pose(q)
+        H, J = c.dyn.kinematics_at(q)
+        H = np.array(H)
+        p = H[:3, 3].copy()
         quat = np.zeros(4)
-        mujoco.mju_mat2Quat(quat, R.flatten())
-        _, _, J = c.dyn.tool_pose_and_jacobian(q)
+        mujoco.mju_mat2Quat(quat, H[:3, :3].flatten())
         return RobotState(
             t_s=float(d.time),
             q=q,
@@ -168,20 +179,20 @@ class MujocoRobotBackend(RobotBackend):
         """Ground truth: total contact force (N, base frame) the scene applies to the tool."""
         d, m = self.data, self.model
         total = np.zeros(3)
-        if d.ncon == 0 or not self._tool_geoms:
+        if d.ncon == 0 or not self._has_tool_geoms:
             return total
         con = d.contact
-        g1, g2 = con.geom1, con.geom2
+        in_a = self._is_tool_geom[con.geom1]
+        in_b = self._is_tool_geom[con.geom2]
+        touching = np.flatnonzero(in_a != in_b)
+        if touching.size == 0:
+            return total
         f6 = self._contact_force
-        for i in range(d.ncon):
-            a, b = int(g1[i]), int(g2[i])
-            in_a, in_b = a in self._tool_geoms, b in self._tool_geoms
-            if in_a == in_b:
-                continue
+        frames = con.frame
+        for i in touching.tolist():
             mujoco.mj_contactForce(m, d, i, f6)
-            frame = con.frame[i].reshape(3, 3)
-            f_world = frame.T @ f6[:3]  # force on geom2 from geom1, in world axes
-            total += f_world if in_b else -f_world
+            f_world = frames[i].reshape(3, 3).T.dot(f6[:3])  # force on geom2 from geom1, world axes
+            total += f_world if in_b[i] else -f_world
         return total
 
     # ------------------------------------------------------------------ internals

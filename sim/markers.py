@@ -74,8 +74,13 @@ def build_tool_marker(ctx: BuildContext, p: ToolMarkerParams) -> None:
     ctx.spec.compiler.discardvisual = False  # the URDF default would drop the marker's material
     image = spec_marker.texture(pixels_per_cell=32, quiet_cells=1)
     plate_side = spec_marker.texture_side_m(quiet_cells=1)
-    tex = ctx.spec.add_texture(name=f"{p.name}_tex", type=mujoco.mjtTexture.mjTEXTURE_2D,
-                               width=image.shape[1], height=image.shape[0], nchannel=3)
+    tex = ctx.spec.add_texture(
+        name=f"{p.name}_tex",
+        type=mujoco.mjtTexture.mjTEXTURE_2D,
+        width=image.shape[1],
+        height=image.shape[0],
+        nchannel=3,
+    )
     tex.data = image.tobytes()
     mat = ctx.spec.add_material(name=f"{p.name}_mat")
     mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = tex.name
@@ -91,8 +96,14 @@ def build_tool_marker(ctx: BuildContext, p: ToolMarkerParams) -> None:
     quat = np.zeros(4)
     mujoco.mju_mat2Quat(quat, T[:3, :3].flatten())
     tool_body = ctx.spec.body("tool")
-    geom = tool_body.add_geom(name=p.name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh.name,
-                              material=mat.name, pos=list(T[:3, 3]), quat=list(quat))
+    geom = tool_body.add_geom(
+        name=p.name,
+        type=mujoco.mjtGeom.mjGEOM_MESH,
+        meshname=mesh.name,
+        material=mat.name,
+        pos=list(T[:3, 3]),
+        quat=list(quat),
+    )
     # no collisions: nothing has contype bit 8; not 0/0, which the URDF compiler discards as visual-only
     geom.contype = 0
     geom.conaffinity = 8

@@ -85,9 +85,15 @@ class VegetableTruth:
         return self.position_m + np.array([c * x, s * x, z])
 
     def as_dict(self) -> dict[str, Any]:
-        return {"name": self.name, "kind": self.kind, "position_m": self.position_m.tolist(),
-                "yaw_rad": self.yaw_rad, "length_m": self.length_m, "width_m": self.width_m,
-                "height_m": self.height_m}
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "position_m": self.position_m.tolist(),
+            "yaw_rad": self.yaw_rad,
+            "length_m": self.length_m,
+            "width_m": self.width_m,
+            "height_m": self.height_m,
+        }
 
 
 def _x_samples(shape: Shape, n: int) -> np.ndarray:
@@ -106,8 +112,11 @@ def vegetable_mesh(shape: Shape, x_from: float, x_to: float, n_x: int = 40, n_ph
     rings = []
     for x in xs:
         sec = shape.section(float(x))
-        hw, hh, zc = (1e-4, 1e-4, shape.height_m / 2) if sec is None else (
-            max(sec.half_width_m, 1e-4), max(sec.half_height_m, 1e-4), sec.z_center_m)
+        hw, hh, zc = (
+            (1e-4, 1e-4, shape.height_m / 2)
+            if sec is None
+            else (max(sec.half_width_m, 1e-4), max(sec.half_height_m, 1e-4), sec.z_center_m)
+        )
         rings.append(np.column_stack([np.full(n_phi, x), hw * np.cos(phi), zc + hh * np.sin(phi)]))
     verts = np.concatenate(rings)
     faces = []
@@ -130,8 +139,7 @@ def _add_mesh_geom(ctx: BuildContext, body: mujoco.MjsBody, name: str, verts, fa
     mesh = ctx.spec.add_mesh(name=f"{name}_mesh")
     mesh.uservert = verts.ravel().tolist()
     mesh.userface = faces.ravel().astype(int).tolist()
-    geom = body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh.name,
-                         rgba=[*rgb, 1.0])
+    geom = body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh.name, rgba=[*rgb, 1.0])
     # collides with the board and table but never with the robot or the knife (the cutting model
     # supplies the blade forces)
     geom.contype = 2
@@ -158,22 +166,29 @@ def build_vegetable(ctx: BuildContext, p: VegetableParams) -> None:
     drawn = KINDS[int(ctx.rng.integers(len(KINDS)))]
     kind = p.kind or ctx.object_name or drawn
     if kind not in KINDS:
-        raise ValueError(f"vegetable {p.name!r}: unknown kind {kind!r} (from the run's object); "
-                         f"use one of {', '.join(KINDS)}")
+        raise ValueError(
+            f"vegetable {p.name!r}: unknown kind {kind!r} (from the run's object); "
+            f"use one of {', '.join(KINDS)}"
+        )
     top_key = f"{p.board}.top_center_m"
     if top_key not in ctx.info:
         raise ValueError(f"vegetable {p.name!r}: no board named {p.board!r} before it in the scene's objects")
     top = np.asarray(ctx.info[top_key], dtype=float)
-    offset = (np.asarray(p.offset_xy_m, dtype=float) if p.offset_xy_m is not None
-              else ctx.rng.uniform(-p.max_offset_m, p.max_offset_m, size=2))
-    yaw = (float(p.yaw_rad) if p.yaw_rad is not None
-           else math.radians(float(ctx.rng.uniform(*p.yaw_range_deg))))
+    offset = (
+        np.asarray(p.offset_xy_m, dtype=float)
+        if p.offset_xy_m is not None
+        else ctx.rng.uniform(-p.max_offset_m, p.max_offset_m, size=2)
+    )
+    yaw = (
+        float(p.yaw_rad) if p.yaw_rad is not None else math.radians(float(ctx.rng.uniform(*p.yaw_range_deg)))
+    )
     base_rgb = np.array(_COLOURS[kind])
     rgb = np.clip(base_rgb * (1.0 + ctx.rng.uniform(-p.colour_variation, p.colour_variation, 3)), 0, 1)
     shape = material(kind).shape
     position = top + np.array([offset[0], offset[1], 0.0])
-    body = ctx.world.add_body(name=p.name, pos=position.tolist(),
-                              quat=[math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
+    body = ctx.world.add_body(
+        name=p.name, pos=position.tolist(), quat=[math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
+    )
     L = shape.length_m
     split = 0.5 * L - _CALYX_LENGTH_M if kind == "eggplant" else 0.5 * L
     verts, faces = vegetable_mesh(shape, -0.5 * L, split)

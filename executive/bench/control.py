@@ -65,8 +65,8 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
     robot, ctrl = session.robot, session.robot.controller
     state = robot.state()
     centre, quat = state.tool_position_m + np.array([0.1, 0.0, -0.05]), state.tool_orientation_wxyz
-    wall, cpu = [], []
-    compute = ctrl.compute
+    wall, cpu, step_times = [], [], []
+    compute, step = ctrl.compute, robot.step
 
     def timed(t_s, q, dq):
         c0, w0 = time.thread_time_ns(), time.perf_counter()
@@ -76,21 +76,23 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
         cpu.append((c1 - c0) * 1e-9)
         return tau
 
+    def timed_step():
+        t0 = time.perf_counter()
+        step()
+        step_times.append(time.perf_counter() - t0)
+
     ctrl.compute = timed
-    step_times = []
+    robot.step = timed_step  # advance() calls it once per control period
     warmup = 300
     omega = np.pi
-    for k in range(steps + warmup):
-        if k % 10 == 0:
-            t = robot.now_s()
-            c, s = np.cos(omega * t), np.sin(omega * t)
-            ctrl.set_reference(ImpedanceReference(
-                position_m=centre + 0.05 * np.array([c, s, 0.0]), orientation_wxyz=quat,
-                linear_velocity_m_s=0.05 * omega * np.array([-s, c, 0.0]),
-                stiffness_translational_N_m=np.eye(3) * 2000.0))
-        t0 = time.perf_counter()
-        robot.step()
-        step_times.append(time.perf_counter() - t0)
+    for _ in range((steps + warmup) // 10):  # like the runner: a reference, then 10 ms of control
+        t = robot.now_s()
+        c, s = np.cos(omega * t), np.sin(omega * t)
+        ctrl.set_reference(ImpedanceReference(
+            position_m=centre + 0.05 * np.array([c, s, 0.0]), orientation_wxyz=quat,
+            linear_velocity_m_s=0.05 * omega * np.array([-s, c, 0.0]),
+            stiffness_translational_N_m=np.eye(3) * 2000.0))
+        robot.advance(0.01)
     session.close()
     return {"controller": _stats_us(wall[warmup:]), "controller_cpu": _stats_us(cpu[warmup:]),
             "step": _stats_us(step_times[warmup:])}

@@ -68,7 +68,7 @@ PROFILES: dict[str, StyleProfile] = {
 CUT_POINT_X_M: dict[str, float] = {"potato": 0.0, "cucumber": 0.03, "carrot": -0.03, "eggplant": -0.02}
 """Nominal cutting point along each object's long axis (object frame)."""
 LOAD_HALF_N = 8.0
-BOARD_OVERSHOOT_M = 0.008
+BOARD_OVERSHOOT_M = 0.015
 """How far below the board the hand aims at the end of the cut (its impedance presses on the board)."""
 
 
@@ -194,6 +194,8 @@ def generate_demonstration(
     x_cut = CUT_POINT_X_M[vegetable] + rng.uniform(-0.01, 0.01)
     section = shape.section(x_cut)
     edge_dir = R_obj[:, 1]  # blade edge along the object's y axis: cut across the long axis
+    if edge_dir[0] < 0.0:
+        edge_dir = -edge_dir  # the edge is a line: hold the knife with its tip away from the robot
     R_cut = np.column_stack([edge_dir, np.cross(np.array([0.0, 0.0, 1.0]), edge_dir), [0.0, 0.0, 1.0]])
     cut_point = p_obj + R_obj @ np.array([x_cut, 0.0, section.z_top_m])
     end_point = p_obj + R_obj @ np.array([x_cut, 0.0, 0.0])

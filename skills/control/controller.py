@@ -153,14 +153,12 @@ class ImpedanceController:
         self._last_ref_v = np.zeros(6)
         self._e = np.zeros(6)
         self._vd6 = np.zeros(6)
-        self._eye6 = np.eye(6)
         self._ik_damping = 1e-4 * np.eye(6)
         self._ee = np.zeros(12)
         self._KD = np.zeros((6, 12))
         self._KD_K: np.ndarray | None = None
         self._inner = np.zeros(n)
         self._llt_ik = eigenpy.LLT(np.eye(6))
-        self._eye_n = np.eye(n)
         self.t_s = 0.0
         self.q_d = np.zeros(n)
         self.dq_d = np.zeros(n)
@@ -325,16 +323,19 @@ class ImpedanceController:
     def _joint_space(self, q: np.ndarray, dq: np.ndarray, variable_stiffness: bool) -> np.ndarray:
         dyn, sm, c = self.dyn, self.smoother, self.config
         dyn.update(q, dq, task_inertia=False)
-        # Eq. 24: q_d integrates the damped pseudo-inverse of the pose error at q_d (CLIK)
-        p, R, Jd = dyn.tool_pose_and_jacobian(self.q_d)
-        e = self._e
-        e[:] = sm.pose_error(p.tolist(), R.tolist())
-        vd = self._vd6
-        vd[:] = sm.twist
-        self._llt_ik.compute(Jd.dot(Jd.T) + self._ik_damping)
-        Jpinv = Jd.T.dot(self._llt_ik.solve(self._eye6))
-        dq_d = Jpinv.dot(vd + c.ik_gain_1_s * e)
-        dq_d += (self._eye_n - Jpinv.dot(Jd)).dot(c.nullspace_frequency_rad_s * (self._posture - self.q_d))
+        # Eq. 24: q_d integrates the damped pseudo-inverse J^T (J J^T + l I)^-1 of the pose error
+        # at q_d (closed-loop IK) plus a posture term projected into J's null space
+        H, Jd = dyn.kinematics_at(self.q_d)
+        u = self._vd6
+        u[:] = sm.twist
+        u += c.ik_gain_1_s * np.array(sm.pose_error([H[0][3], H[1][3], H[2][3]],
+                                                    [H[0][:3], H[1][:3], H[2][:3]]))
+        llt = self._llt_ik
+        llt.compute(Jd.dot(Jd.T) + self._ik_damping)
+        JdT = Jd.T
+        z = c.nullspace_frequency_rad_s * (self._posture - self.q_d)
+        dq_d = JdT.dot(llt.solve(u - Jd.dot(z)))
+        dq_d += z
         # inertial feed-forward M ddq_d (ddq_d differentiated, filtered over 10 ms)
         self._ddq_ff += self._ddq_alpha * ((dq_d - self.dq_d) / self.dt_s - self._ddq_ff)
         self.dq_d = dq_d

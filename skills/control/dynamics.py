@@ -103,6 +103,13 @@ class ArmDynamics:
         oMf = self._kin_data.oMf[self.frame]
         return oMf.translation.copy(), oMf.rotation.copy()
 
+    def kinematics_at(self, q: np.ndarray) -> tuple[list[list[float]], np.ndarray]:
+        """TCP pose (4x4 as nested lists) and base-frame Jacobian at `q` (separate scratch data)."""
+        d = self._kin_data
+        pin.computeJointJacobians(self.model, d, q)
+        H = pin.updateFramePlacement(self.model, d, self.frame).homogeneous.tolist()
+        return H, pin.getFrameJacobian(self.model, d, self.frame, _LWA)
+
     def tool_pose_and_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """TCP position, rotation and base-frame Jacobian at `q` (separate scratch data)."""
         d = self._kin_data

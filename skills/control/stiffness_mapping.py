@@ -35,9 +35,10 @@ class JointStiffnessMap:
         self._solver = eigenpy.SelfAdjointEigenSolver(np.eye(n))
 
     def __call__(self, J: np.ndarray, K_g: np.ndarray) -> np.ndarray:
-        K_jr = J.T.dot(K_g.dot(J))
         s = self._solver
-        s.compute(K_jr)
+        s.compute(J.T.dot(K_g.dot(J)))
         V = s.eigenvectors()
-        k = map_eigenvalues(s.eigenvalues(), self.k_min, self.k_max)
+        lo, hi = self.k_min, self.k_max
+        scale = 1.0 / (hi - lo)
+        k = [lo + (min(max(w, lo), hi) - lo) ** 2 * scale for w in s.eigenvalues().tolist()]
         return (V * k).dot(V.T)
