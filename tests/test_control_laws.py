@@ -72,7 +72,7 @@ def test_arm_dynamics_terms_match_direct_pinocchio_calls():
         np.testing.assert_allclose(dyn.nle, pin.nonLinearEffects(model, data, q, dq), atol=1e-10)
         J = pin.computeFrameJacobian(model, data, q, arm.tcp_frame_id, pin.LOCAL_WORLD_ALIGNED)
         np.testing.assert_allclose(dyn.J, J, atol=1e-12)
-        Lam = np.linalg.inv(J @ np.linalg.solve(M, J.T))
+        Lam = np.linalg.inv(J @ np.linalg.solve(M, J.T) + 1e-6 * np.eye(6))  # with the singularity guard
         np.testing.assert_allclose(dyn.Lambda, Lam, rtol=1e-7, atol=1e-7)
         np.testing.assert_allclose(dyn.twist, J @ dq, atol=1e-12)
         # drift J_dot dq by central differences of J(q + t dq) dq

@@ -34,7 +34,7 @@ def _random_quat(rng, base, max_angle):
 
 
 @pytest.mark.parametrize("mode", CONTROLLER_MODES)
-@settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(seed=st.integers(0, 2**31 - 1))
 def test_torque_and_rate_limits_hold_under_random_references_and_wrenches(mode, seed):
     rng = np.random.default_rng(seed)

@@ -47,6 +47,7 @@ class ArmDynamics:
         self.n = n
         self._zero = np.zeros(n)
         self._eye6 = np.eye(6)
+        self._singular_guard = 1e-6 * np.eye(6)
         self._llt_M = eigenpy.LLT(np.eye(n))
         self._llt_L = eigenpy.LLT(np.eye(6))
         self.M = np.eye(n)
@@ -77,7 +78,9 @@ class ArmDynamics:
         self._llt_M.compute(M)
         if task_inertia:
             self.MinvJt = X = self._llt_M.solve(J.T)
-            self._llt_L.compute(J.dot(X))
+            L_inv = J.dot(X)
+            L_inv += self._singular_guard  # bounds Lambda near singular configurations
+            self._llt_L.compute(L_inv)
             self.Lambda = self._llt_L.solve(self._eye6)
 
     @property
