@@ -198,21 +198,11 @@ def bench_spd_gmr(quick: bool) -> tuple[list[str], dict]:
     ref = reg.predict(np.array([[0.37]]))[0]
     err = float(spd.distance(reg.predict_one(0.37), ref))
     t_one = best_time(lambda: reg.predict_one(0.37), number=500)
-    ticks = np.linspace(0.37, 0.67, 31)  # 100 Hz ticks over 0.3 s of a 1 s profile
-
-    def warm_ticks():
-        prev = reg.predict_one(0.36)
-        for tq in ticks:
-            prev = reg.predict_one(tq, init=prev)
-
-    t_first = best_time(lambda: reg.predict_one(0.36), number=200)
-    t_warm = (best_time(warm_ticks, number=10) - t_first) / ticks.size
     Q = np.linspace(0, 1, 200)[:, None]
     t_batch = best_time(lambda: reg.predict(Q), repeat=3)
     return [
         row("SPD-GMR single query, 3x3 stiffness, K=6", t_one, None,
             f"no reference; distance to the batch result {err:.1e}", "us"),
-        row("SPD-GMR per tick, warm start from last tick", t_warm, None, "init = previous output", "us"),
         row("SPD-GMR batch, 200 points (per point)", t_batch / 200, None, "iterated to 1e-9", "us"),
     ], {"spd_gmr_single_us": t_one * 1e6}
 

@@ -233,7 +233,7 @@ class ManifoldGMR:
             return h @ self.model.mu_out
         return spd.expm(np.einsum("nk,nkij->nij", h, spd.logm(self.model.mu_out)[None] + spd.unmandel(shift)))
 
-    def predict_one(self, t: float, tol: float = 1e-3, init=None) -> np.ndarray:
+    def predict_one(self, t: float, tol: float = 1e-3) -> np.ndarray:
         """SPD output for one scalar input: the per-tick fast path.
 
         Same iteration as `predict`, written for one query: the estimate is kept as a square-root
@@ -242,9 +242,7 @@ class ManifoldGMR:
         G^-1 M_k G^-T and one of the update. It stops after applying an update whose largest
         eigenvalue is below `tol`; the iteration contracts by a factor of about 0.05 per step, so the
         result is then within about 0.05 * tol (affine-invariant distance) of the fixed point.
-
-        init: an SPD starting estimate, typically the previous tick's output (saves an iteration);
-        by default the log-Euclidean combination of the component predictions.
+        The start is the log-Euclidean combination of the component predictions.
         """
         if self._shift_mats is None:
             return self.predict(np.atleast_2d(t))[0]
@@ -255,14 +253,10 @@ class ManifoldGMR:
             return self.predict(np.array([[t]]))[0]
         h = w / s
         K, n = self._M.shape[0], self._M.shape[1]
-        if init is None:
-            log_pred = (self._log_M + self._shift_mats * d[:, None, None]).reshape(K, n * n)
-            ws, P = _eigh((h @ log_pred).reshape(n, n))
-            G = P * np.exp(0.5 * ws)
-            G_inv = (P * np.exp(-0.5 * ws)).T
-        else:
-            G = np.linalg.cholesky(init)
-            G_inv = np.linalg.inv(G)
+        log_pred = (self._log_M + self._shift_mats * d[:, None, None]).reshape(K, n * n)
+        ws, P = _eigh((h @ log_pred).reshape(n, n))
+        G = P * np.exp(0.5 * ws)
+        G_inv = (P * np.exp(-0.5 * ws)).T
         # ambient shift at M_k: M_k^1/2 (d_k B_k) M_k^1/2, stacked under M_k to whiten both at once
         stack = np.concatenate([self._M, self._W_unit * d[:, None, None]])
         diag = self._diag

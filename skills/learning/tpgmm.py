@@ -76,7 +76,8 @@ class TPGMM:
             params = EMParams(n_components=params, init="time")
         if len(demos) == 0 or len(demos) != len(frames):
             raise ValueError(f"need one frame list per demonstration; got {len(demos)} demos, {len(frames)}")
-        dim = np.asarray(demos[0][1]).reshape(len(demos[0][0]), -1).shape[1]
+        first = np.asarray(demos[0][1], float)
+        dim = 1 if first.ndim == 1 else first.shape[1]
         n_frames = len(frames[0])
         rows, raw = [], []
         for i, ((t, x), fr) in enumerate(zip(demos, frames, strict=True)):

@@ -79,8 +79,6 @@ def test_single_query_path_matches_batch(fitted):
         assert spd.distance(reg.predict_one(t, tol=1e-10), ref) < 1e-8
         fast = reg.predict_one(t)  # default tolerance: within about 0.05 * 1e-3 of the fixed point
         assert spd.distance(fast, ref) < 1e-4
-        warm = reg.predict_one(t, init=reg.predict_one(t - 0.01))
-        assert spd.distance(warm, ref) < 1e-4
 
 
 def test_save_and_load(fitted, tmp_path):

@@ -69,3 +69,21 @@ def test_bad_frames_are_refused():
     model = TPGMM.fit([demo(*f) for f in train], train, 3)
     with pytest.raises(ValueError, match="expected 2 frames"):
         model.predict(np.linspace(0, 1, 5), train[0][:1])
+
+
+def test_round_trip_and_bad_demonstrations(tmp_path):
+    from skills.learning.io import load_model, save_model
+
+    train = [frames_of(p) for p in POSES[:3]]
+    demos = [demo(*f) for f in train]
+    model = TPGMM.fit(demos, train, 3)
+    loaded = load_model(save_model(model, tmp_path / "tp"), expected_type="tpgmm")
+    t = np.linspace(0, 1, 7)
+    np.testing.assert_array_equal(loaded.predict(t, train[0]), model.predict(t, train[0]))
+    t0, x0 = demos[0]
+    with pytest.raises(ValueError, match="non-finite"):
+        TPGMM.fit([(t0, np.where(t0[:, None] > 0.5, np.nan, x0))], train[:1], 3)
+    with pytest.raises(ValueError, match="times but"):
+        TPGMM.fit([(t0[:-1], x0)], train[:1], 3)
+    with pytest.raises(ValueError, match="one frame list per demonstration"):
+        TPGMM.fit(demos, train[:2], 3)
