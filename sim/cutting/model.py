@@ -61,9 +61,10 @@ class CuttingNumerics:
     friction_speed_m_s: regularised Coulomb friction, full strength above about this sliding speed.
     lateral_damping_s: damping of the lateral restraint as a time constant (c = k_lat * tau).
     plane_tolerance_m: a blade within this distance of an existing cut plane re-enters that cut.
-    final_ligament_m: a strip tears through when the fracturing edge comes this close to the bottom
-        (the edge has a finite radius and stops on the board, where the elastic indentation ahead of
-        the front would otherwise leave a ligament of G_c / k uncut).
+    final_ligament_m: a strip tears through when the fracturing edge comes this close to the bottom:
+        a thin layer pressed by the blade onto the rigid board is crushed and separates (and the
+        blade resting on the board, slightly tilted, would otherwise leave a ligament of a few tenths
+        of a millimetre uncut). The toughness of that last layer is booked as `torn_energy_J`.
     """
 
     n_cells: int = 64
@@ -74,7 +75,7 @@ class CuttingNumerics:
     friction_speed_m_s: float = 5.0e-3
     lateral_damping_s: float = 2.0e-3
     plane_tolerance_m: float = 0.004
-    final_ligament_m: float = 2.0e-4
+    final_ligament_m: float = 1.0e-3
 
 
 @dataclass
@@ -172,7 +173,9 @@ class CuttingStep:
     embedded_area_m2: float = 0.0
     """Blade face area inside the object (one face)."""
     fracture_energy_J: float = 0.0
-    """Toughness times the cut area created this step."""
+    """Toughness times the cut area created this step (including torn ligaments)."""
+    torn_energy_J: float = 0.0
+    """Part of fracture_energy_J from final ligaments torn without work of the blade forces."""
     friction_power_W: float = 0.0
     """Power dissipated by face friction this step (>= 0)."""
     in_contact: bool = False
@@ -209,6 +212,8 @@ class CuttingModel:
     cuts: list[Cut] = field(default_factory=list)
     fracture_energy_J: float = 0.0
     """Total toughness x cut area created so far."""
+    torn_energy_J: float = 0.0
+    """Part of fracture_energy_J from final ligaments that tore when the edge reached the bottom."""
     misaligned_steps: int = 0
     """Steps with the blade in the object's bounds but its edge along the object's axis (within
     ~78 degrees of it): lengthwise cuts are outside the model, so these steps apply no force."""
@@ -221,6 +226,7 @@ class CuttingModel:
     def reset(self) -> None:
         self.cuts.clear()
         self.fracture_energy_J = 0.0
+        self.torn_energy_J = 0.0
         self.misaligned_steps = 0
 
     @property
@@ -306,6 +312,7 @@ class CuttingModel:
             return _zero_step()
         energy = float(out[14])
         self.fracture_energy_J += energy
+        self.torn_energy_J += float(out[18])
         xi_site = min(abs(v[1]) / max(-v[2], num.feed_speed_min_m_s), num.slice_ratio_max)
         return CuttingStep(
             force_N=out[0:3].copy(),
@@ -319,6 +326,7 @@ class CuttingModel:
             slice_ratio=float(xi_site),
             embedded_area_m2=float(out[13]),
             fracture_energy_J=energy,
+            torn_energy_J=float(out[18]),
             friction_power_W=float(out[15]),
             in_contact=True,
         )

@@ -3,9 +3,10 @@
     python -m sim.cutting.reference
 
 prints, per vegetable and slice/push ratio xi, the peak and mean force against the feed, the
-fracture energy, the work done by the fracture forces (push + slice) and by friction. The work of the
-fracture forces equals the fracture energy (toughness x cut area) up to the elastic energy left in
-the foundation, which checks the Atkins relation P v_n + S v_t = G_c w v_n numerically.
+fracture energy (toughness x cut area), the part of it from the last ligaments torn on reaching the
+bottom, and the work done by the fracture forces (push + slice) and by friction. The work of the
+fracture forces equals the fracture energy less the torn part, up to the elastic energy left in the
+foundation: a numerical check of the Atkins relation P v_n + S v_t = G_c w v_n.
 """
 
 from __future__ import annotations
@@ -33,6 +34,8 @@ class ReferenceCut:
     force_mean_N: float
     """Mean force against the feed while in contact."""
     fracture_energy_J: float
+    torn_energy_J: float
+    """Part of the fracture energy from the last ligaments, torn without work."""
     fracture_work_J: float
     friction_work_J: float
     duration_s: float
@@ -74,7 +77,7 @@ def reference_cut(
         steps += 1
     fz = np.array(fz) if fz else np.zeros(1)
     return ReferenceCut(mat.name, slice_ratio, model.cut_through, float(fz.max()), float(fz.mean()),
-                        model.fracture_energy_J, work, friction, steps * dt_s)
+                        model.fracture_energy_J, model.torn_energy_J, work, friction, steps * dt_s)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -86,14 +89,14 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     ratios = [float(v) for v in args.xi.split(",")]
     print(f"{'material':10s} {'xi':>4s} {'through':>7s} {'F_peak_N':>9s} {'F_mean_N':>9s} {'E_frac_J':>9s} "
-          f"{'W_frac_J':>9s} {'W/E':>6s} {'W_fric_J':>9s}")
+          f"{'E_torn_J':>9s} {'W_frac_J':>9s} {'W/(E-Et)':>9s} {'W_fric_J':>9s}")
     for name in material_names():
         for xi in ratios:
             c = reference_cut(material(name), slice_ratio=xi, feed_m_s=args.feed, stroke_m=args.stroke)
-            ratio = c.fracture_work_J / c.fracture_energy_J
+            ratio = c.fracture_work_J / (c.fracture_energy_J - c.torn_energy_J)
             print(f"{name:10s} {xi:4.1f} {str(c.cut_through):>7s} {c.force_peak_N:9.2f} "
-                  f"{c.force_mean_N:9.2f} {c.fracture_energy_J:9.4f} {c.fracture_work_J:9.4f} {ratio:6.3f} "
-                  f"{c.friction_work_J:9.4f}")
+                  f"{c.force_mean_N:9.2f} {c.fracture_energy_J:9.4f} {c.torn_energy_J:9.4f} "
+                  f"{c.fracture_work_J:9.4f} {ratio:9.3f} {c.friction_work_J:9.4f}")
     return 0
 
 

@@ -28,7 +28,7 @@ except ImportError:  # pragma: no cover - only where numba has no wheel
 OUT = (
     "force_x", "force_y", "force_z", "torque_x", "torque_y", "torque_z", "push", "slice_y",
     "friction_y", "friction_z", "lateral_x", "engaged_m", "fracturing_m", "area_m2", "energy_J",
-    "friction_power_W", "inside", "engaged",
+    "friction_power_W", "inside", "engaged", "torn_energy_J",
 )
 """Meaning of the entries of the output array of `cut_strips`."""
 N_OUT = len(OUT)
@@ -110,7 +110,8 @@ def cut_strips(strips, geometry, p, e, v, w, params, out):
             if k * delta > g:  # fracture: the front advances with the edge
                 out[12] += dy
                 front = min(z_edge + g / k, z_front[i])
-                if z_edge < z_bottom[i] + final_ligament:
+                if z_edge < z_bottom[i] + final_ligament:  # the last thin ligament tears
+                    out[18] += g_c * (front - z_bottom[i]) * dy
                     front = z_bottom[i]
                 out[14] += g_c * (z_front[i] - front) * dy
                 z_front[i] = front

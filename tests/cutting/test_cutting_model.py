@@ -124,8 +124,9 @@ def test_work_of_fracture_forces_equals_toughness_times_area(name, xi):
     work = sum((r.push_N * v_feed + r.slice_N * xi * v_feed) * DT for _, r in steps)
     friction_work = sum(r.friction_power_W * DT for _, r in steps)
     expected = mat.toughness_J_m2 * sec.area_m2
-    assert work == pytest.approx(expected, rel=0.03)
-    assert model.fracture_energy_J == pytest.approx(expected, rel=0.03)
+    assert model.fracture_energy_J == pytest.approx(expected, rel=0.02)  # the whole section is cut
+    assert 0.0 < model.torn_energy_J < 0.1 * expected  # the last millimetre tears
+    assert work == pytest.approx(model.fracture_energy_J - model.torn_energy_J, rel=0.01)
     total = sum(-(r.force_N @ np.array([0.0, xi * v_feed, -v_feed])) * DT for _, r in steps)
     assert total == pytest.approx(work + friction_work, rel=1e-6)
 
@@ -222,8 +223,8 @@ def test_reference_cut_work_matches_fracture_energy_with_layers(name):
 
     cut = reference_cut(material(name), slice_ratio=1.0, feed_m_s=0.03)
     assert cut.cut_through
-    # skin and core included: toughness x area, minus the thin final ligament and the elastic energy
-    assert cut.fracture_work_J == pytest.approx(cut.fracture_energy_J, rel=0.05)
+    # skin and core included: toughness x area less the torn last ligament, up to the elastic energy
+    assert cut.fracture_work_J == pytest.approx(cut.fracture_energy_J - cut.torn_energy_J, rel=0.03)
     assert cut.friction_work_J > 0.0
     assert cut.force_peak_N > cut.force_mean_N > 0.0
 
