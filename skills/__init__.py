@@ -5,6 +5,7 @@ from importlib import import_module
 # One module per skill; add a module here when you add a skill.
 _SKILL_MODULES: tuple[str, ...] = (
     "skills.approach",
+    "skills.detect",
 )
 
 for _module in _SKILL_MODULES:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import importlib
 import sys
 
-TARGETS: tuple[str, ...] = ("executive", "control", "learning")
+TARGETS: tuple[str, ...] = ("executive", "control", "learning", "perception")
 
 
 def run_target(target: str, argv: list[str]) -> int:

@@ -7,4 +7,6 @@ COMMAND_MODULES: tuple[str, ...] = (
     "executive.commands.nodes",
     "executive.commands.run",
     "executive.commands.bench",
+    "executive.commands.calibrate",
+    "executive.commands.detect",
 )

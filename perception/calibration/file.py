@@ -100,8 +100,9 @@ def load_calibration(path: str | Path) -> CameraCalibration:
         )
     try:
         d = yaml.safe_load(path.read_text())
-        intr = CameraIntrinsics(**{k: d["intrinsics"][k] for k in
-                                   ("width_px", "height_px", "fx_px", "fy_px", "cx_px", "cy_px")})
+        intr = CameraIntrinsics(
+            **{k: d["intrinsics"][k] for k in ("width_px", "height_px", "fx_px", "fy_px", "cx_px", "cy_px")}
+        )
         T_rc = _transform(d["T_robot_camera"], f"{path}: T_robot_camera")
     except (KeyError, TypeError, yaml.YAMLError) as e:
         raise ValueError(

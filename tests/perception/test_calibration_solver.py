@@ -125,8 +125,18 @@ def test_marker_texture_is_detected_with_subpixel_corners():
     corners = detect_marker(img, spec)
     assert corners is not None
     q = 20  # quiet zone width in pixels; black square spans [q, q + 6 * 20]
-    expected = np.array([[200 + q, 100 + q], [200 + q + 120, 100 + q], [200 + q + 120, 100 + q + 120],
-                         [200 + q, 100 + q + 120]], float) - 0.5
+    expected = (
+        np.array(
+            [
+                [200 + q, 100 + q],
+                [200 + q + 120, 100 + q],
+                [200 + q + 120, 100 + q + 120],
+                [200 + q, 100 + q + 120],
+            ],
+            float,
+        )
+        - 0.5
+    )
     assert np.abs(corners - expected).max() < 0.6
     assert detect_marker(np.full((480, 640, 3), 200, np.uint8), spec) is None
 
