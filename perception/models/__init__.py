@@ -1,0 +1,1 @@
+"""Trained perception models (the vegetable classifier), shipped with the package."""
