@@ -116,6 +116,17 @@ def reach_real_time_factor(mode: str) -> tuple[float, float, float, str]:
     return sim, wall, sim / wall, str(report["status"])
 
 
+def _realtime_scheduling() -> str:
+    """Switch this process to SCHED_FIFO (priority 10); returns what happened, in words."""
+    import os
+
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(10))
+    except (AttributeError, PermissionError, OSError) as exc:
+        return f"SCHED_FIFO not available ({exc}); measuring under the normal scheduler"
+    return "SCHED_FIFO priority 10 (other processes cannot preempt the control loop)"
+
+
 def main(argv: list[str]) -> int:
     from skills.control.modes import CONTROLLER_MODES
 
@@ -125,9 +136,14 @@ def main(argv: list[str]) -> int:
                         help="controller modes to measure (default: all)")
     parser.add_argument("--reach-mode", default="cartesian", choices=CONTROLLER_MODES,
                         help="controller mode of the reach run")
+    parser.add_argument("--realtime", action="store_true",
+                        help="run under the real-time scheduler (SCHED_FIFO), as a robot's control loop "
+                             "would; needs the privilege, otherwise the bench says so and runs normally")
     args = parser.parse_args(argv)
     if args.steps < 100:
         parser.error("--steps must be at least 100")
+    if args.realtime:
+        print(f"scheduling: {_realtime_scheduling()}")
 
     base = baseline(args.steps)
     physics_median = base["mj_step"][0]

@@ -345,8 +345,11 @@ class ImpedanceController:
         if variable_stiffness:
             K_j = self._kj_map(dyn.J, sm.K)  # Eq. 22 with K_jr = J^T K J
             D_j = self._damping_n(K_j, dyn.M, self._zeta)
-            # Eq. 23, plus the feed-forward wrench and the inertial feed-forward
-            return K_j.dot(eq) + D_j.dot(edq) + dyn.M.dot(self._ddq_ff) + dyn.nle + dyn.J.T.dot(sm.F)
+            # Eq. 23, plus the inertial feed-forward and the feed-forward wrench
+            tau = K_j.dot(eq) + D_j.dot(edq) + dyn.M.dot(self._ddq_ff) + dyn.nle
+            if sm.F_active:
+                tau += dyn.J.T.dot(sm.F)
+            return tau
         w = c.position_frequency_rad_s
         return dyn.M.dot((w * w) * eq + (2.0 * w) * edq + self._ddq_ff) + dyn.nle
 
