@@ -124,3 +124,29 @@ def test_knife_cuts_through_a_vegetable_of_the_vegetable_scene_across_its_axis()
     assert gt["cutting_force_max_N"] > 10.0  # the skin
     assert robot.state().tool_position_m[2] == pytest.approx(truth.position_m[2], abs=0.002)
     session.close()
+
+
+def test_wrench_moved_to_the_centre_of_mass_acts_like_the_wrench_at_the_edge():
+    """xfrc_applied acts at the tool's centre of mass: the hook's torque shift must be exact."""
+    import mujoco
+
+    session = open_session("cutting_board")
+    m, d = session.model, session.data
+    tcp = d.site_xpos[m.site("tcp").id].copy()
+    # a carrot 4 cm along the edge from its middle (the edge runs along base x), the resting edge
+    # 1 cm deep in it, yawed so that the edge crosses it obliquely
+    hook = make_cutting_hook(m, d, "carrot", position_m=tcp + [0.04, 0.0, -0.022], yaw_rad=np.pi / 2 + 0.4)
+    hook.cutting.cuts.clear()
+    d.qvel[:7] = [0.0, 0.05, 0.0, -0.05, 0.0, 0.1, 0.3]  # moving and turning: push, slice, friction
+    hook(m, d)
+    step = hook.last
+    assert step.in_contact and step.push_N > 0.0 and abs(step.torque_Nm).max() > 0.05
+    R = hook.object_rotation
+    force, torque_tcp = R @ step.force_N, R @ step.torque_Nm
+    body = m.body("tool").id
+    at_edge, at_com = np.zeros(m.nv), np.zeros(m.nv)
+    mujoco.mj_applyFT(m, d, force, torque_tcp, d.site_xpos[m.site("tcp").id], body, at_edge)
+    xfrc = d.xfrc_applied[body]
+    mujoco.mj_applyFT(m, d, xfrc[:3].copy(), xfrc[3:].copy(), d.xipos[body], body, at_com)
+    np.testing.assert_allclose(at_com, at_edge, atol=1e-9)
+    session.close()
