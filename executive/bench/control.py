@@ -10,6 +10,11 @@ In one process, on the simulated Panda (scene `table`, no rendering):
     without rendering or output files.
 Reported as median and p99 in microseconds, with the ratio to the bare physics step.
 Targets on a 2-core machine: controller p99 <= 150 us, control step p99 <= 500 us, reach >= 5x.
+
+Like a robot's 1 kHz control loop, the bench runs under the real-time scheduler (SCHED_FIFO,
+priority 10) when the process may use it, so the numbers measure the loop and not the time other
+processes on a shared machine get; `--normal-scheduling` measures under time sharing instead. The
+first line of the output says which scheduler was used.
 """
 
 from __future__ import annotations
@@ -136,13 +141,14 @@ def main(argv: list[str]) -> int:
                         help="controller modes to measure (default: all)")
     parser.add_argument("--reach-mode", default="cartesian", choices=CONTROLLER_MODES,
                         help="controller mode of the reach run")
-    parser.add_argument("--realtime", action="store_true",
-                        help="run under the real-time scheduler (SCHED_FIFO), as a robot's control loop "
-                             "would; needs the privilege, otherwise the bench says so and runs normally")
+    parser.add_argument("--normal-scheduling", action="store_true",
+                        help="measure under the normal time-sharing scheduler instead of SCHED_FIFO")
     args = parser.parse_args(argv)
     if args.steps < 100:
         parser.error("--steps must be at least 100")
-    if args.realtime:
+    if args.normal_scheduling:
+        print("scheduling: normal time-sharing (other processes may preempt the control loop)")
+    else:
         print(f"scheduling: {_realtime_scheduling()}")
 
     base = baseline(args.steps)
@@ -153,11 +159,11 @@ def main(argv: list[str]) -> int:
     print(f"{'mode':10s} {'controller (wall) us':>22s} {'controller (CPU) us':>22s} {'control step us':>22s} "
           f"{'step / mj_step':>15s}")
     print(f"{'':10s}" + f"{'median':>11s}{'p99':>11s}" * 3)
-    worst_ctrl, worst_step = 0.0, 0.0
+    p99_ctrl, p99_step = {}, {}
     for mode in args.modes:
         r = measure_mode(mode, args.steps)
         (cm, cp), (um, up), (sm, sp) = r["controller"], r["controller_cpu"], r["step"]
-        worst_ctrl, worst_step = max(worst_ctrl, cp), max(worst_step, sp)
+        p99_ctrl[mode], p99_step[mode] = cp, sp
         row = "".join(f"{v:11.1f}" for v in (cm, cp, um, up, sm, sp))
         print(f"{mode:10s}{row}{sm / physics_median:14.1f}x")
     sim, wall, rtf, status = reach_real_time_factor(args.reach_mode)
@@ -165,13 +171,15 @@ def main(argv: list[str]) -> int:
     print(f"reach run ({REACH_TREE.name}, mode {args.reach_mode}, no rendering): {sim:.2f} s simulated in "
           f"{wall:.2f} s wall = {rtf:.1f}x real time ({status})")
     print()
-    checks = [
-        (f"controller p99 <= {CONTROLLER_P99_TARGET_US:.0f} us", worst_ctrl,
-         worst_ctrl <= CONTROLLER_P99_TARGET_US),
-        (f"control step p99 <= {STEP_P99_TARGET_US:.0f} us", worst_step, worst_step <= STEP_P99_TARGET_US),
-        (f"reach real-time factor >= {REACH_RTF_TARGET:.0f}x", rtf, rtf >= REACH_RTF_TARGET),
-    ]
-    for what, value, ok in checks:
-        print(f"target {what:34s} measured {value:8.1f} (worst mode)  {'met' if ok else 'MISSED'}")
+    for mode in args.modes:
+        for what, value, limit in ((f"controller p99 <= {CONTROLLER_P99_TARGET_US:.0f} us", p99_ctrl[mode],
+                                    CONTROLLER_P99_TARGET_US),
+                                   (f"control step p99 <= {STEP_P99_TARGET_US:.0f} us", p99_step[mode],
+                                    STEP_P99_TARGET_US)):
+            verdict = "met" if value <= limit else "MISSED"
+            print(f"target {what:30s} {mode:10s} measured {value:8.1f} us  {verdict}")
+    ok = rtf >= REACH_RTF_TARGET
+    print(f"target reach real-time factor >= {REACH_RTF_TARGET:.0f}x       measured {rtf:8.1f}x  "
+          f"{'met' if ok else 'MISSED'}")
     print("(wall-clock p99 includes time the OS gives to other processes; the CPU column does not)")
     return 0
