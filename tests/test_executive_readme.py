@@ -33,6 +33,6 @@ def test_overview_lists_the_executive_commands():
 
     parser = build_parser()
     commands = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction").choices
-    for command in ("validate", "show", "nodes", "run", "bench"):
+    for command in ("validate", "show", "nodes", "run", "replay", "bench"):
         assert f"`hybridtree {command}" in _block("overview")
-    assert {"validate", "show", "nodes", "run", "bench"} <= set(commands)
+    assert {"validate", "show", "nodes", "run", "replay", "bench"} <= set(commands)

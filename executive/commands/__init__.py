@@ -6,6 +6,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "executive.commands.show",
     "executive.commands.nodes",
     "executive.commands.run",
+    "executive.commands.replay",
     "executive.commands.bench",
     "executive.commands.calibrate",
     "executive.commands.detect",

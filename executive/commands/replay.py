@@ -1,0 +1,44 @@
+"""`hybridtree replay RUN`: a run's decisions and verdicts from its trace, and the tree at a time."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "replay",
+        help="show a finished run's event timeline and node statuses from its trace",
+        description="Read RUN/trace.jsonl (or a trace file) and print the timeline of events (strategy "
+        "decisions and attempts, monitor verdicts, FSM transitions, failures), then every node's status "
+        "at the end of the run or at --at.",
+    )
+    p.add_argument("run_dir", metavar="RUN", help="run output folder (or a trace.jsonl file)")
+    p.add_argument("--at", type=float, metavar="S", help="show the node statuses at this run time in s")
+    p.add_argument("--events", nargs="+", metavar="KIND", help="only these event kinds (e.g. monitor)")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from executive.replay import read_trace, render_statuses, statuses_at, timeline
+
+    try:
+        entries = read_trace(args.run_dir)
+    except (OSError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    if not entries:
+        print(f"error: {args.run_dir}: the trace is empty", file=sys.stderr)
+        return 1
+    for line in timeline(entries, set(args.events) if args.events else None):
+        print(line)
+    statuses, entry = statuses_at(entries, args.at)
+    if entry is None:
+        print(f"no tick at or before t = {args.at} s (the first is at {entries[0]['t']} s)")
+        return 1
+    strategy = f", strategy {entry['strategy']}" if entry.get("strategy") else ""
+    print(f"\nnode statuses at t = {entry['t']:.3f} s (tick {entry['tick']}{strategy}):")
+    for line in render_statuses(statuses):
+        print("  " + line)
+    return 0

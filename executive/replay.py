@@ -1,0 +1,81 @@
+"""Reading a run's trace.jsonl back: the event timeline and every node's status at a given time.
+
+The trace stores only status changes per tick, so the statuses at time t are the accumulation of
+all changes up to the last tick at or before t.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any
+
+
+def read_trace(path: str) -> list[dict[str, Any]]:
+    """Entries of a trace.jsonl (or of RUN_DIR/trace.jsonl); ValueError naming the bad line."""
+    if os.path.isdir(path):
+        path = os.path.join(path, "trace.jsonl")
+    entries = []
+    with open(path, encoding="utf-8") as handle:
+        for number, line in enumerate(handle, start=1):
+            if not line.strip():
+                continue
+            try:
+                entries.append(json.loads(line))
+            except json.JSONDecodeError as exc:
+                raise ValueError(f"{path}:{number}: not a JSON trace entry ({exc.msg})") from None
+    return entries
+
+
+def statuses_at(
+    entries: list[dict[str, Any]], t_s: float | None = None
+) -> tuple[dict[str, str], dict | None]:
+    """Every node's status after the last tick at or before `t_s` (None: the end), and that entry."""
+    statuses: dict[str, str] = {}
+    last = None
+    for entry in entries:
+        if t_s is not None and entry["t"] > t_s + 1e-9:
+            break
+        statuses.update(entry.get("status", {}))
+        last = entry
+    return statuses, last
+
+
+def describe_event(event: dict[str, Any]) -> str:
+    """One readable line for a trace event."""
+    kind, node = event["kind"], event["node"]
+    details = {k: v for k, v in event.items() if k not in ("kind", "node")}
+    if kind == "strategy_decision":
+        text = f"ranked {', '.join(details.get('ranked', [])) or 'nothing'}"
+        if details.get("reasons"):
+            text += " (" + "; ".join(details["reasons"]) + ")"
+    elif kind == "strategy_attempt":
+        text = f"attempt {details.get('attempt')}: {details.get('strategy')}"
+        if details.get("after"):
+            text += f" after {details['after'].removesuffix(' failed')} failed"
+    elif kind == "strategy_result":
+        text = f"{details.get('strategy')} {details.get('status')}" + (
+            f": {details['why']}" if details.get("why") else ""
+        )
+    elif kind == "monitor":
+        text = f"{details.get('verdict')}: {details.get('reason')}"
+    elif kind == "fsm_transition":
+        text = f"{details.get('from', '-')} -> {details.get('to')} ({details.get('why')})"
+    else:
+        text = details.get("reason") or ", ".join(f"{k}={v}" for k, v in details.items())
+    return f"{node}: {kind}: {text}"
+
+
+def timeline(entries: list[dict[str, Any]], kinds: set[str] | None = None) -> list[str]:
+    lines = []
+    for entry in entries:
+        for event in entry.get("events", ()):
+            if kinds is None or event["kind"] in kinds:
+                lines.append(f"t = {entry['t']:8.3f} s  tick {entry['tick']:6d}  {describe_event(event)}")
+    return lines
+
+
+def render_statuses(statuses: dict[str, str]) -> list[str]:
+    return [
+        f"{'  ' * path.count('/')}{path.rsplit('/', 1)[-1]}: {status}" for path, status in statuses.items()
+    ]
