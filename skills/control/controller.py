@@ -19,7 +19,8 @@ w_n^2 (q_max - q_min)^2 per joint, i.e. a posture spring of natural frequency w_
 
 Joint-space laws: joint_vs (paper 000 Eq. 22-24) tracks desired joints q_d integrated by
 closed-loop inverse kinematics of the smoothed reference (Eq. 24) with the joint stiffness K_j of
-Eq. 22 and damping critical for the joint inertia M; position is a stiff computed-torque joint
+Eq. 22 and damping critical for the joint inertia M (K_j and D_j refreshed on alternate steps,
+each at 500 Hz); position is a stiff computed-torque joint
 position controller tracking the same q_d (baseline). Both add the inertial feed-forward M ddq_d
 (part of the compensating torque of Eq. 23), which leaves the static stiffness unchanged.
 
@@ -164,6 +165,9 @@ class ImpedanceController:
         self.dq_d = np.zeros(n)
         self._ddq_ff = np.zeros(n)
         self._ddq_alpha = min(1.0, dt_s / 0.01)
+        self._K_j: np.ndarray | None = None
+        self._D_j: np.ndarray | None = None
+        self._jvs_phase = 0
         self.tau = np.zeros(n)
         self.mode = config.mode
 
@@ -245,6 +249,8 @@ class ImpedanceController:
         self.q_d = self._q.copy()
         self.dq_d = np.zeros(self.n)
         self._ddq_ff = np.zeros(self.n)
+        self._K_j = self._D_j = None
+        self._jvs_phase = 0
         self._last_ref_t = -np.inf
         self._reference = None
 
@@ -343,8 +349,14 @@ class ImpedanceController:
         eq = self.q_d - q
         edq = dq_d - dq
         if variable_stiffness:
-            K_j = self._kj_map(dyn.J, sm.K)  # Eq. 22 with K_jr = J^T K J
-            D_j = self._damping_n(K_j, dyn.M, self._zeta)
+            # K_j (Eq. 22 with K_jr = J^T K J) and its damping change slowly with q: each is refreshed
+            # on alternate steps (500 Hz), which halves the per-step cost of the two 7x7 eigenproblems
+            self._jvs_phase ^= 1
+            if self._K_j is None or self._jvs_phase:
+                self._K_j = self._kj_map(dyn.J, sm.K)
+            if self._D_j is None or not self._jvs_phase:
+                self._D_j = self._damping_n(self._K_j, dyn.M, self._zeta)
+            K_j, D_j = self._K_j, self._D_j
             # Eq. 23, plus the inertial feed-forward and the feed-forward wrench
             tau = K_j.dot(eq) + D_j.dot(edq) + dyn.M.dot(self._ddq_ff) + dyn.nle
             if sm.F_active:
