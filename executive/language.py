@@ -1,9 +1,9 @@
-"""The tree language: node types, their declared fields, and parsing YAML into checked `NodeSpec`s.
+"""The tree language: parsing YAML nodes into checked `NodeSpec`s.
 
-A node is a one-key mapping `{TYPE: BODY}`. TYPE is a built-in node type (`executive.node_types`) or the name of a
-registered skill (`skills.base.register_skill`). BODY is a mapping of the type's fields; a few types
-accept a shorthand (a list of children for composites, a number for `wait`, a file for `include`).
-Every node may carry `name:`; names are unique among siblings and make the node's path
+A node is a one-key mapping `{TYPE: BODY}`. TYPE is a built-in node type (`executive.node_types`)
+or the name of a registered skill (`skills.base.register_skill`). BODY is a mapping of the type's
+fields; a few types accept a shorthand (a list of children for composites, a number for `wait`,
+a file for `include`). Every node may carry `name:`; names are unique among siblings and make the node's path
 (`sequence/strategy_selector/slice/approach`) used by the trace, `show` and the test harness.
 
 Parsing never raises on bad input: problems are collected with their file:line:col and a hint.
