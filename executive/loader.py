@@ -302,11 +302,15 @@ def _merge_object(doc: TreeDoc, object_name: str, tree_data: SourceMap, problems
         problems.add(
             Location(doc.file, 1, 1),
             f"object file not found for --object {object_name}: {file}",
-            did_you_mean(object_name, known) if known else f"create {file}",
+            did_you_mean(object_name, known) if known else f"create {file} (it may be empty)",
         )
         return
+    before = len(problems.items)
     data = load_yaml_file(file, problems)
-    if data is None:
+    if data is None and len(problems.items) > before:
+        return
+    doc.object_name = Path(file).stem
+    if data is None:  # an empty object file: the object exists and changes nothing
         return
     if not isinstance(data, SourceMap):
         problems.add(
@@ -314,7 +318,6 @@ def _merge_object(doc: TreeDoc, object_name: str, tree_data: SourceMap, problems
             f"an object file is a mapping (params, blackboard, strategy_order), got {_show(data)}",
         )
         return
-    doc.object_name = Path(file).stem
     for key in data:
         if key not in OBJECT_FIELDS:
             problems.add(

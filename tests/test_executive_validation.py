@@ -222,3 +222,10 @@ def test_text_corruption_gives_validation_errors_only(tmp_path_factory, source, 
         load_tree(folder / "tree.yaml")
     except ValidationError as exc:
         assert exc.problems
+
+
+def test_an_empty_object_file_names_the_object(tmp_path):
+    (tmp_path / "objects").mkdir()
+    (tmp_path / "tree.yaml").write_text("root: succeed\n")
+    (tmp_path / "objects" / "leek.yaml").write_text("# nothing to change for leeks\n")
+    assert load_tree(tmp_path / "tree.yaml", "leek").object_name == "leek"
