@@ -27,8 +27,9 @@ def annotate(rgb: np.ndarray, detections: list[Detection]) -> np.ndarray:
         cv2.polylines(img, [pts], True, col, 2, cv2.LINE_AA)
         label = f"{d.class_name} {d.confidence:.2f}" + (" (partly out of view)" if d.truncated else "")
         x, y = int(pts[:, 0].min()), int(max(pts[:, 1].min() - 6, 12))
-        cv2.putText(img, label, (x, y), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 3, cv2.LINE_AA)
-        cv2.putText(img, label, (x, y), cv2.FONT_HERSHEY_SIMPLEX, 0.5, col, 1, cv2.LINE_AA)
+        (tw, th), _ = cv2.getTextSize(label, cv2.FONT_HERSHEY_SIMPLEX, 0.5, 1)
+        cv2.rectangle(img, (x - 2, y - th - 4), (x + tw + 2, y + 3), col, -1)
+        cv2.putText(img, label, (x, y), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 1, cv2.LINE_AA)
         if d.cutting_points_px is not None:
             for k, (u, v) in enumerate(d.cutting_points_px):
                 r = 5 if k == len(d.cutting_points_px) // 2 else 3
