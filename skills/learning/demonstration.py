@@ -49,6 +49,11 @@ class Frame:
     rotation: np.ndarray
     translation: np.ndarray
 
+    @property
+    def origin(self) -> np.ndarray:
+        """The frame's origin (= translation), the name TP-GMM frames use."""
+        return self.translation
+
     def matrix(self) -> np.ndarray:
         T = np.eye(4)
         T[:3, :3] = self.rotation

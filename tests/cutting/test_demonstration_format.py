@@ -46,6 +46,7 @@ def test_round_trip_keeps_every_array_frame_and_metadata(tmp_path):
     assert list(back.frames) == ["start", "end"]
     np.testing.assert_array_equal(back.frames["end"].rotation, demo.frames["end"].rotation)
     np.testing.assert_array_equal(back.frames["end"].translation, demo.frames["end"].translation)
+    assert back.frames["end"].origin is back.frames["end"].translation
     assert back.meta == demo.meta
     assert back.n_samples == 50 and back.duration_s == pytest.approx(2.0)
 
