@@ -13,6 +13,8 @@ with e = (p_d - p, log(R_d R^T)) and Lambda = (J M^-1 J^T)^-1 the actual task-sp
 stiffness K acts on the pose error directly (no Lambda-scaling of gains), so a static force F
 deflects the tool by K^-1 F in every configuration. The inertia is shaped by feed-forward only
 (Lambda a_d), and D is designed critical for the actual Lambda (see `skills.control.damping`).
+Lambda (with M^-1 J^T) and D vary slowly with q and are refreshed on alternate steps (500 Hz each);
+everything else, including M, C dq, g, J and the pose, is computed every step.
 aic uses the reference's (learned, varying) stiffness like cartesian; hic / lic / fixed replace it
 by a constant (high, low, configured) stiffness. The null-space posture gain K_o defaults to
 w_n^2 (q_max - q_min)^2 per joint, i.e. a posture spring of natural frequency w_n.
@@ -158,6 +160,8 @@ class ImpedanceController:
         self._ee = np.zeros(12)
         self._KD = np.zeros((6, 12))
         self._KD_K: np.ndarray | None = None
+        self._D: np.ndarray | None = None
+        self._phase = 0
         self._inner = np.zeros(n)
         self._llt_ik = eigenpy.LLT(np.eye(6))
         self.t_s = 0.0
@@ -251,6 +255,8 @@ class ImpedanceController:
         self._ddq_ff = np.zeros(self.n)
         self._K_j = self._D_j = None
         self._jvs_phase = 0
+        self._D = None
+        self._phase = 0
         self._last_ref_t = -np.inf
         self._reference = None
 
@@ -295,7 +301,13 @@ class ImpedanceController:
 
     def _cartesian(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         dyn, sm = self.dyn, self.smoother
-        dyn.update(q, dq)
+        # Lambda (with M^-1 J^T) and the damping designed on it change slowly with q: each is
+        # refreshed on alternate steps (500 Hz), which halves the cost of the two per step
+        self._phase ^= 1
+        first = self._D is None
+        dyn.update(q, dq, task_inertia=first or self._phase == 1)
+        if first or self._phase == 0 or sm.K is not self._KD_K:
+            self._D = self._damping6(sm.K, dyn.Lambda, self._zeta)
         H = dyn.homogeneous_rows
         e = sm.pose_error([H[0][3], H[1][3], H[2][3]], [H[0][:3], H[1][:3], H[2][:3]])
         vx, vy, vz = sm._v
@@ -307,7 +319,7 @@ class ImpedanceController:
         KD = self._KD
         if sm.K is not self._KD_K:  # the smoother replaces K only while it filters a change
             KD[:, :6] = self._KD_K = sm.K
-        KD[:, 6:] = self._damping6(sm.K, Lam, self._zeta)
+        KD[:, 6:] = self._D
         # null-space posture torque (Eq. 12-13), inner term on Python floats
         g, dn = self._posture_gain_list, self._null_damping
         inner = self._inner

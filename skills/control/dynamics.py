@@ -63,7 +63,7 @@ class ArmDynamics:
         self._kin_data = arm.model.createData()
 
     def update(self, q: np.ndarray, dq: np.ndarray, *, task_inertia: bool = True) -> None:
-        """All terms at (q, dq); `task_inertia=False` skips M^-1 J^T and Lambda (joint-space laws)."""
+        """All terms at (q, dq); `task_inertia=False` keeps the previous M^-1 J^T and Lambda."""
         m, d, f = self.model, self.data, self.frame
         # the four calls cost less than computeAllTerms, which also computes centroidal terms
         self.M = M = pin.crba(m, d, q)  # symmetric mass matrix
@@ -75,8 +75,8 @@ class ArmDynamics:
         self.J = J = pin.getFrameJacobian(m, d, f, _LWA)
         self.twist = J.dot(dq)
         self.drift = pin.getFrameClassicalAcceleration(m, d, f, _LWA).vector
-        self._llt_M.compute(M)
         if task_inertia:
+            self._llt_M.compute(M)
             self.MinvJt = X = self._llt_M.solve(J.T)
             L_inv = J.dot(X)
             L_inv += self._singular_guard  # bounds Lambda near singular configurations
@@ -92,10 +92,6 @@ class ArmDynamics:
     def rotation(self) -> np.ndarray:
         """TCP rotation (base frame) at the last update."""
         return self.homogeneous[:3, :3]
-
-    def solve_M(self, rhs: np.ndarray) -> np.ndarray:
-        """M^-1 rhs with the factorisation of the last `update`."""
-        return self._llt_M.solve(rhs)
 
     def gravity(self, q: np.ndarray) -> np.ndarray:
         return pin.computeGeneralizedGravity(self.model, self._kin_data, q).copy()
