@@ -2,14 +2,15 @@
 #
 # Units: SI throughout (J/m^2, m, Pa, N/m^3, kg/m^3). Each value says where it comes from.
 #
-# Toughness G_c is the work of fracture per unit area of new cut surface (two faces counted as one
-# cut area, as in Atkins' cutting analyses). Published work-of-fracture values for fleshy plant
-# tissue (parenchyma of tubers, fruits and roots) measured with wedges, blades and notched beams
-# lie roughly between 0.05 and 1 kJ/m^2 (reviewed by J. F. V. Vincent, "Fracture properties of
-# plants", Adv. Bot. Res. 17, 1990, and used as such in A. G. Atkins, "The science and engineering
-# of cutting", 2009, ch. on biological materials). The individual values below are chosen inside that
-# range from the tissue's structure (turgid and dense vs spongy and air-filled, lignified vs not);
-# they are model parameters, not measurements of a particular sample.
+# Toughness G_c is the work of fracture per unit area of new cut surface (the cut area, not the two
+# faces, as in Atkins' cutting analyses). Work-of-fracture values reported for fleshy plant tissue
+# (parenchyma of tubers, fruits and roots, from wedge, blade and notched-beam tests) are of the order
+# of 10^2 J/m^2: tens to several hundred J/m^2 (see the review by J. F. V. Vincent, "Fracture
+# properties of plants", Advances in Botanical Research 17, 1990, and A. G. Atkins, "The science and
+# engineering of cutting", 2009, for cutting of soft solids). The values below are chosen in that
+# range from the tissue's structure (turgid and dense vs spongy and air-filled, fibrous vs not) and
+# then checked against the force one feels: pressing a 6 cm wide potato takes about 15-20 N with a
+# kitchen knife. They are model parameters, not measurements of a particular sample.
 #
 # Friction: a steel blade on wet plant tissue is lubricated by cell sap; kinetic coefficients of
 # about 0.2 - 0.5 are typical of wet-tissue-on-steel sliding. face_pressure_Pa is the normal
