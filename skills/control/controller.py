@@ -22,9 +22,9 @@ w_n^2 (q_max - q_min)^2 per joint, i.e. a posture spring of natural frequency w_
 Joint-space laws: joint_vs (paper 000 Eq. 22-24) tracks desired joints q_d integrated by
 closed-loop inverse kinematics of the smoothed reference (Eq. 24) with the joint stiffness K_j of
 Eq. 22 and damping critical for the joint inertia M (K_j and D_j refreshed on alternate steps,
-each at 500 Hz); position is a stiff computed-torque joint
-position controller tracking the same q_d (baseline). Both add the inertial feed-forward M ddq_d
-(part of the compensating torque of Eq. 23), which leaves the static stiffness unchanged.
+each at 500 Hz); position is a stiff computed-torque joint position controller tracking the same
+q_d (baseline). Both add the inertial feed-forward M ddq_d (part of the compensating torque of
+Eq. 23), which leaves the static stiffness unchanged.
 
 Safety in every mode: reference smoothing (`ReferenceSmoother`), joint torque saturation and a
 torque-rate limit (`TorqueLimiter`), and `hold()` which moves the target smoothly to the measured
@@ -173,6 +173,7 @@ class ImpedanceController:
         self._D_j: np.ndarray | None = None
         self._jvs_phase = 0
         self.tau = np.zeros(n)
+        self._q = self._q_mid.copy()
         self.mode = config.mode
 
     # ----------------------------------------------------------------- skill-facing API
@@ -236,7 +237,7 @@ class ImpedanceController:
                  **kwargs) -> IkResult:
         """IK of a TCP pose within joint limits (used for workspace checks)."""
         R = rotation_from_wxyz(np.asarray(orientation_wxyz, dtype=float))
-        start = self._q if q0 is None and hasattr(self, "_q") else (q0 if q0 is not None else self._q_mid)
+        start = self._q if q0 is None else np.asarray(q0, dtype=float)
         return solve_ik(self.arm, np.asarray(position_m, dtype=float), R, start, **kwargs)
 
     # ----------------------------------------------------------------- backend-facing API
