@@ -28,8 +28,10 @@ def test_committed_set_has_four_demonstrations_per_vegetable_in_its_style(commit
 def test_committed_data_is_what_the_generator_makes():
     fresh = generate_demonstration("carrot", 2, seed=0)
     stored = load_demonstration(DATA_DIR / "carrot_saw_2.npz")
-    for key in ("t", "x", "q", "K", "F"):
-        np.testing.assert_allclose(getattr(fresh, key), getattr(stored, key), rtol=1e-9, atol=1e-9)
+    for key in ("t", "x", "q"):  # kinematics: plain numpy from the seed
+        np.testing.assert_allclose(getattr(fresh, key), getattr(stored, key), rtol=1e-12, atol=1e-12)
+    for key in ("K", "F"):  # from the compiled cutting model: allow for another CPU's rounding
+        np.testing.assert_allclose(getattr(fresh, key), getattr(stored, key), rtol=1e-6, atol=1e-6)
     assert fresh.meta["cut_point_m"] == pytest.approx(stored.meta["cut_point_m"])
 
 
