@@ -62,6 +62,10 @@ class Condition:
         """Blackboard keys read (for the writer check), with their locations."""
         return []
 
+    def number_reads(self) -> list[tuple[str, Location]]:
+        """The subset of `reads` that must hold numbers (checked against params and initial values)."""
+        return []
+
 
 _CONDITIONS: dict[str, type[Condition]] = {}
 
@@ -251,6 +255,9 @@ class _ForceThreshold(Condition):
     def reads(self) -> list[tuple[str, Location]]:
         return [(self.threshold_N.key, self.loc)] if isinstance(self.threshold_N, Ref) else []
 
+    def number_reads(self) -> list[tuple[str, Location]]:
+        return self.reads()
+
 
 @register_condition
 class ForceAbove(_ForceThreshold):
@@ -403,6 +410,9 @@ class Compare(_KeyCondition):
         extra = [(self.value.key, self.loc)] if isinstance(self.value, Ref) else []
         return [(self.key, self.loc), *extra]
 
+    def number_reads(self) -> list[tuple[str, Location]]:
+        return self.reads()
+
 
 @register_condition
 class Equals(_KeyCondition):
@@ -515,6 +525,9 @@ class Not(Condition):
     def reads(self) -> list[tuple[str, Location]]:
         return self.inner.reads()
 
+    def number_reads(self) -> list[tuple[str, Location]]:
+        return self.inner.number_reads()
+
 
 class _Combination(Condition):
     def __init__(self, inner: list[Condition]) -> None:
@@ -537,6 +550,9 @@ class _Combination(Condition):
 
     def reads(self) -> list[tuple[str, Location]]:
         return [read for c in self.inner for read in c.reads()]
+
+    def number_reads(self) -> list[tuple[str, Location]]:
+        return [read for c in self.inner for read in c.number_reads()]
 
 
 @register_condition

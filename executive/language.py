@@ -75,6 +75,8 @@ class NodeSpec:
     writes: list[str] = field(default_factory=list)
     reads: list[tuple[str, Location]] = field(default_factory=list)
     explicit_name: bool = False
+    number_reads: list[tuple[str, Location]] = field(default_factory=list)
+    """Keys among `reads` that must hold numbers."""
 
     def walk(self):
         yield self
@@ -390,6 +392,7 @@ class TreeParser:
                 items if isinstance(items, list | tuple) else [items] if items is not None else []
             ):
                 spec.reads.extend(condition.reads())
+                spec.number_reads.extend(condition.number_reads())
         self._unique_child_names(spec)
         if spec.type == "parallel" and v["policy"] == "selected":
             names = {c.name for c in spec.children}
@@ -558,6 +561,7 @@ class TreeParser:
             state.transitions.append(transition)
             if transition.condition is not None:
                 spec.reads.extend(transition.condition.reads())
+                spec.number_reads.extend(transition.condition.number_reads())
         return state
 
     def _transition(self, item: Any, loc: Location) -> Transition | None:
@@ -668,6 +672,8 @@ class TreeParser:
                     )
                     return _INVALID
                 spec.reads.append((key, where))
+                if param.type in ("float", "int"):
+                    spec.number_reads.append((key, where))
                 return Ref(key)
         value = self._scalar(what, param.type, value, where, param.min, param.max, param.choices, param.unit)
         if value is _INVALID:

@@ -286,6 +286,7 @@ def load_tree(path: str | os.PathLike, object_name: str | None = None) -> TreeDo
         _merge_object(doc, object_name, data, problems)
     _assign_paths(root, root.name)
     _check_keys(doc, problems)
+    _check_numbers(doc, problems)
     problems.raise_if_any()
     return doc
 
@@ -378,6 +379,25 @@ def _assign_paths(node: NodeSpec, path: str) -> None:
     node.path = path
     for child in node.children:
         _assign_paths(child, f"{path}/{child.name}")
+
+
+def _check_numbers(doc: TreeDoc, problems: Problems) -> None:
+    """Keys that must hold numbers and whose value is known before the run (params, initial blackboard)."""
+    from executive.blackboard import Blackboard
+
+    known = Blackboard({**doc.blackboard, "params": doc.params})
+    for node in doc.root.walk():
+        for key, loc in node.number_reads:
+            if not known.exists(key):
+                continue
+            value = known.get(key)
+            if not _is_number(value):
+                source = "tree/object params" if key.startswith("params.") else "initial blackboard"
+                problems.add(
+                    loc,
+                    f"'{key}' must be a number here, but the {source} give {_show(value)}",
+                    "set it to a number in the tree's params/blackboard or the object file",
+                )
 
 
 def _check_keys(doc: TreeDoc, problems: Problems) -> None:

@@ -229,3 +229,16 @@ def test_an_empty_object_file_names_the_object(tmp_path):
     (tmp_path / "tree.yaml").write_text("root: succeed\n")
     (tmp_path / "objects" / "leek.yaml").write_text("# nothing to change for leeks\n")
     assert load_tree(tmp_path / "tree.yaml", "leek").object_name == "leek"
+
+
+def test_a_non_number_where_a_threshold_is_read_is_reported(tmp_path):
+    (tmp_path / "objects").mkdir()
+    (tmp_path / "tree.yaml").write_text(
+        "params: {force_limit_N: 60}\nroot:\n  monitor:\n"
+        "    abort_if: [{force_above: params.force_limit_N}]\n    child: running\n"
+    )
+    (tmp_path / "objects" / "bad.yaml").write_text("params: {force_limit_N: high}\n")
+    load_tree(tmp_path / "tree.yaml")
+    expected = r"tree.yaml:4:16: error: 'params.force_limit_N' must be a number here"
+    with pytest.raises(ValidationError, match=expected):
+        load_tree(tmp_path / "tree.yaml", "bad")
