@@ -76,6 +76,7 @@ class MujocoRobotBackend(RobotBackend):
         self._actuators_in_order = bool(np.array_equal(self._actuators, np.arange(7))) and model.nu == 7
         self._tool_body = model.body("tool").id
         self._ft_site = model.site("ft_sensor").id
+        self._tcp_site = model.site("tcp").id
         self._force_adr = model.sensor_adr[model.sensor("ft_force").id]
         self._torque_adr = model.sensor_adr[model.sensor("ft_torque").id]
         self._is_tool_geom = np.asarray(model.geom_bodyid) == self._tool_body
@@ -170,7 +171,7 @@ class MujocoRobotBackend(RobotBackend):
         f_ext = -f_meas - weight
         # torque about the sensor origin: t_meas + r_com x weight + t_ext_about_site = 0 (static)
         t_ext_site = -t_meas - np.cross(com - site_pos, weight)
-        tcp = d.site_xpos[self.model.site("tcp").id]
+        tcp = d.site_xpos[self._tcp_site]
         t_ext_tcp = t_ext_site - np.cross(tcp - site_pos, f_ext)
         noise = self.rng.normal(0.0, 1.0, 6) * np.r_[[self.force_noise_N] * 3, [self.torque_noise_Nm] * 3]
         return np.concatenate([f_ext, t_ext_tcp]) + noise
