@@ -53,29 +53,31 @@ def load_lasa(name: str) -> list[tuple[np.ndarray, np.ndarray, float]]:
 
 def evaluate_lasa_shape(name: str, stride: int = 2) -> dict:
     """Train on demonstrations 1-4, test on 5-7 (rollouts from the test starts)."""
-    from skills.learning.stable_ds import LPVDS, evaluate
+    from skills.learning.stable_ds import evaluate, select_model
 
     demos = load_lasa(name)
     train, test = demos[:4], demos[4:]
     t0 = time.perf_counter()
-    model = LPVDS.fit([p[::stride] for p, _, _ in train], [v[::stride] for _, v, _ in train],
-                      attractor=np.zeros(2))
+    model, _ = select_model([p[::stride] for p, _, _ in train], [v[::stride] for _, v, _ in train],
+                            dt_s=2 * stride * train[0][2], attractor=np.zeros(2))
     fit_s = time.perf_counter() - t0
     result = evaluate(model, [p for p, _, _ in test], [v for _, v, _ in test], dt_s=2 * test[0][2],
                       tol=0.5, max_time_s=120.0)
-    result.update(shape=name, fit_s=fit_s, max_lyapunov_rate=float(model.lyapunov_rates().max()))
+    result.update(shape=name, fit_s=fit_s, n_components=model.gmm.n_components,
+                  max_lyapunov_rate=float(model.lyapunov_rates().max()))
     return result
 
 
 def lasa_table(results: list[dict]) -> str:
-    lines = ["| shape | velocity RMSE (mm/s) | direction error (deg) | DTW distance (mm) | "
-             "DTW RMS (mm) | final error (mm) |", "|---|---:|---:|---:|---:|---:|"]
+    lines = ["| shape | K | velocity RMSE (mm/s) | direction error (deg) | DTW distance (mm) | "
+             "DTW RMS (mm) | final error (mm) |", "|---|---:|---:|---:|---:|---:|---:|"]
     for r in results:
-        lines.append(f"| {r['shape']} | {r['velocity_rmse']:.1f} | {r['direction_error_deg']:.1f} | "
+        lines.append(f"| {r['shape']} | {r['n_components']} | {r['velocity_rmse']:.1f} | "
+                     f"{r['direction_error_deg']:.1f} | "
                      f"{r['dtw_distance']:.0f} | {r['dtw_rms']:.2f} | {r['final_distance_max']:.2f} |")
     v = np.array([[r["velocity_rmse"], r["direction_error_deg"], r["dtw_distance"], r["dtw_rms"],
                    r["final_distance_max"]] for r in results])
-    lines.append(f"| **mean** | {v[:, 0].mean():.1f} | {v[:, 1].mean():.1f} | {v[:, 2].mean():.0f} | "
+    lines.append(f"| **mean** | | {v[:, 0].mean():.1f} | {v[:, 1].mean():.1f} | {v[:, 2].mean():.0f} | "
                  f"{v[:, 3].mean():.2f} | max {v[:, 4].max():.2f} |")
     return "\n".join(lines)
 
@@ -87,7 +89,8 @@ def run_lasa(shapes: list[str] | None) -> int:
         results.append(r)
         print(f"{name:18s} vel RMSE {r['velocity_rmse']:7.2f} mm/s  dir {r['direction_error_deg']:5.1f} deg  "
               f"DTW {r['dtw_distance']:7.1f} mm (RMS {r['dtw_rms']:5.2f})  "
-              f"final {r['final_distance_max']:.3f} mm  fit {r['fit_s']:.1f} s", flush=True)
+              f"final {r['final_distance_max']:.3f} mm  K {r['n_components']}  fit {r['fit_s']:.1f} s",
+              flush=True)
     print()
     print(lasa_table(results))
     bad = [r["shape"] for r in results if not r["final_distance_max"] < 1.0]

@@ -38,7 +38,6 @@ class LPVDSParams:
     n_components: int = 8
     margin: float = 0.05
     fista_iter: int = 3000
-    velocity_weight: float = 1.0
     seed: int = 0
 
 
@@ -114,12 +113,11 @@ class LPVDS:
         if x_star.size != d:
             raise ValueError(f"attractor must have {d} entries")
         E = X - x_star
-        # (1) activations: GMM on positions and (scaled) velocity directions, position marginal
+        # (1) activations: GMM on positions and velocity directions (EM is invariant to their relative
+        # scale), position marginal
         speed = np.linalg.norm(V, axis=1, keepdims=True)
         direction = V / np.maximum(speed, 1e-12)
-        spread = np.sqrt(X.var(0).sum())
-        joint = GMM.fit(np.hstack([X, params.velocity_weight * 0.5 * spread * direction]),
-                        EMParams(params.n_components, seed=params.seed))
+        joint = GMM.fit(np.hstack([X, direction]), EMParams(params.n_components, seed=params.seed))
         gmm = GMM(joint.priors, joint.means[:, :d], joint.covariances[:, :d, :d])
         h = GMR(_padded(gmm), np.arange(d)).weights(X)
         # (2) Lyapunov matrix
@@ -146,6 +144,24 @@ class LPVDS:
     def from_arrays(cls, header, arrays):
         gmm = GMM.from_arrays(header["gmm"], {k[4:]: v for k, v in arrays.items() if k.startswith("gmm_")})
         return cls(gmm, arrays["A"], arrays["P"], arrays["attractor"], LPVDSParams(**header["params"]))
+
+
+def select_model(positions, velocities, dt_s: float, candidates=(6, 8, 10, 12), attractor=None,
+                 params: LPVDSParams | None = None) -> tuple[LPVDS, dict[int, float]]:
+    """Fit one LPV-DS per candidate number of components and keep the one whose rollouts from the
+    training demonstrations' starts follow them best (mean DTW RMS). Uses training data only.
+    Returns the model and the score of every candidate."""
+    params = params or LPVDSParams()
+    pos_list = positions if isinstance(positions, list | tuple) else [positions]
+    vel_list = velocities if isinstance(velocities, list | tuple) else [velocities]
+    best, scores = None, {}
+    for k in candidates:
+        model = LPVDS.fit(pos_list, vel_list, attractor,
+                          LPVDSParams(k, params.margin, params.fista_iter, params.seed))
+        scores[k] = evaluate(model, pos_list, vel_list, dt_s)["dtw_rms"]
+        if best is None or scores[k] < scores[best[0]]:
+            best = (k, model)
+    return best[1], scores
 
 
 def _padded(gmm: GMM) -> GMM:
