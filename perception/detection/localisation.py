@@ -66,7 +66,13 @@ class Placement:
 
 
 def _ridge(s: np.ndarray, r: np.ndarray, z: np.ndarray, bin_m: float):
-    """Per slice of width bin_m along s: mean (s, r, z) of the points within 2 mm of the slice's top."""
+    """Per slice of width bin_m along s: the top of the slice's cross-section, (s, r, z, n points).
+
+    The top is the vertex of a parabola z(r) fitted to the points within 4 mm of the slice's
+    highest point: the camera sees the side facing it with more pixels than the far side, so a
+    plain mean of the top points would lean towards the camera; the vertex of a fit does not.
+    Falls back to the mean when the fit is not a cap (too few points, not concave, vertex outside).
+    """
     edges = np.arange(s.min(), s.max() + bin_m, bin_m)
     idx = np.clip(np.digitize(s, edges) - 1, 0, len(edges) - 1)
     out = []
@@ -74,9 +80,17 @@ def _ridge(s: np.ndarray, r: np.ndarray, z: np.ndarray, bin_m: float):
         sel = idx == k
         if sel.sum() < 3:
             continue
-        zk = z[sel]
-        top = zk >= zk.max() - 0.002
-        out.append((s[sel][top].mean(), r[sel][top].mean(), zk[top].mean(), top.sum()))
+        zk, rk, sk = z[sel], r[sel], s[sel]
+        top = zk >= zk.max() - 0.004
+        r_top, z_top = rk[top], zk[top]
+        r_peak, z_peak = r_top.mean(), z_top.mean()
+        if top.sum() >= 6 and np.ptp(r_top) > 1e-3:
+            c2, c1, c0 = np.polyfit(r_top - r_peak, z_top, 2)
+            if c2 < 0:
+                v = -c1 / (2 * c2)
+                if (r_top - r_peak).min() <= v <= (r_top - r_peak).max():
+                    r_peak, z_peak = r_peak + v, c0 - c1 * c1 / (4 * c2)
+        out.append((sk[top].mean(), r_peak, z_peak, top.sum()))
     return np.array(out) if out else np.zeros((0, 4))
 
 
