@@ -384,7 +384,7 @@ class Compare(_KeyCondition):
             return None
         key = parse_key(fields["key"], _where(body, "key", loc), problems)
         op = fields["op"]
-        if op not in _OPERATORS:
+        if not isinstance(op, str) or op not in _OPERATORS:
             problems.add(
                 _where(body, "op", loc),
                 f"unknown comparison {_show(op)}",
