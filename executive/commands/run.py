@@ -24,12 +24,18 @@ def add_parser(subparsers) -> None:
         metavar="NAME",
         help="object to run on: merges objects/NAME.yaml and places it in the scene",
     )
+    from executive.loader import controller_modes
+
+    modes = controller_modes()
     p.add_argument(
         "--mode",
         metavar="MODE",
-        help="controller mode, overriding the tree's controller.mode (e.g. cartesian, aic, hic, lic)",
+        help="controller mode, overriding the tree's controller.mode: "
+        + (", ".join(modes) if modes else "e.g. cartesian, aic, hic, lic"),
     )
-    p.add_argument("--seed", type=int, default=0, help="random seed of the simulation (default 0)")
+    p.add_argument(
+        "--seed", type=int, default=0, metavar="N", help="random seed of the simulation (default 0)"
+    )
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/TREE_NAME[-OBJECT])")
     p.add_argument("--viewer", action="store_true", help="open the interactive MuJoCo viewer")
     p.add_argument(
