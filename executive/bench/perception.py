@@ -26,14 +26,24 @@ SCENE = "cutting_vegetable"
 TRAIN_SEED0 = 1000
 
 
-def _frame(kind: str, seed: int):
+def _frame(kind: str, seed: int, depth_noise_mm: float = 0.0):
+    """RGB, depth and truth of one scene; optional depth noise, std depth_noise_mm * (d / 1 m)^2
+    (a stereo RGB-D camera's error grows with the square of the distance)."""
     from sim.session import open_session
 
     s = open_session(SCENE, seed=seed, object_name=kind)
     try:
-        return s.camera.rgb(), s.camera.depth_m(), s.scene.info["vegetable.truth"]
+        rgb, depth = s.camera.rgb(), s.camera.depth_m()
+        truth = s.scene.info["vegetable.truth"]
     finally:
         s.close()
+    if depth_noise_mm > 0:
+        rng = np.random.default_rng(10_000 + seed)
+        depth = (
+            depth
+            + rng.normal(size=depth.shape) * 1e-3 * depth_noise_mm * np.nan_to_num(depth, posinf=0.0) ** 2
+        )
+    return rgb, depth, truth
 
 
 def train(n_per_class: int, out: str | None, log) -> int:
@@ -65,11 +75,11 @@ def train(n_per_class: int, out: str | None, log) -> int:
     return 0
 
 
-def evaluate_scene(detector, kind: str, seed: int) -> dict:
+def evaluate_scene(detector, kind: str, seed: int, depth_noise_mm: float = 0.0) -> dict:
     from perception.boxes import angle_difference_deg
     from perception.cutting import cutting_parameters
 
-    rgb, depth, truth = _frame(kind, seed)
+    rgb, depth, truth = _frame(kind, seed, depth_noise_mm)
     ds = detector.detect(rgb, depth)
     row = {"kind": kind, "seed": seed, "yaw_true_deg": math.degrees(truth.yaw_rad), "n_detections": len(ds)}
     if not ds:
@@ -96,7 +106,7 @@ def _dist(v) -> str:
     return f"{np.mean(v):6.2f} {np.median(v):6.2f} {np.percentile(v, 95):6.2f} {np.max(v):6.2f}"
 
 
-def evaluate(n_seeds: int, out: str | None, log) -> int:
+def evaluate(n_seeds: int, out: str | None, log, depth_noise_mm: float = 0.0) -> int:
     from perception.calibration.file import default_calibration_path, load_calibration
     from perception.detection import make_detector
 
@@ -108,7 +118,7 @@ def evaluate(n_seeds: int, out: str | None, log) -> int:
     t0 = time.perf_counter()
     for kind in KINDS:
         for seed in range(n_seeds):
-            r = evaluate_scene(det, kind, seed)
+            r = evaluate_scene(det, kind, seed, depth_noise_mm)
             rows.append(r)
             log(
                 f"  {kind:8s} seed {seed}: {r.get('class')} "
@@ -123,6 +133,8 @@ def evaluate(n_seeds: int, out: str | None, log) -> int:
         f"calibration {cal_path.name} "
         f"(residual rms {cal.residual_rms_mm:.3f} mm, {cal.n_views} views), {time.perf_counter() - t0:.0f} s"
     )
+    if depth_noise_mm > 0:
+        print(f"depth noise: {depth_noise_mm} mm at 1 m (std, growing with the square of the distance)")
     print(f"class accuracy: {100 * acc:.1f} %")
     print("| metric | vegetable | mean | median | p95 | max |")
     print("|---|---|---|---|---|---|")
@@ -150,6 +162,7 @@ def main(argv: list[str]) -> int:
     p.add_argument("--seeds", type=int, default=10, help="poses per vegetable (evaluation: seeds 0..N-1)")
     p.add_argument("--train-images", type=int, default=12, help="training images per vegetable")
     p.add_argument("--out", help="JSON results (evaluation) or model file (training)")
+    p.add_argument("--depth-noise-mm", type=float, default=0.0, help="add depth noise (std at 1 m, mm)")
     p.add_argument("--quiet", action="store_true")
     a = p.parse_args(argv)
 
@@ -159,4 +172,4 @@ def main(argv: list[str]) -> int:
 
     if a.train:
         return train(a.train_images, a.out, log)
-    return evaluate(a.seeds, a.out, log)
+    return evaluate(a.seeds, a.out, log, a.depth_noise_mm)

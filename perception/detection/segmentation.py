@@ -1,6 +1,7 @@
 """Objects against the board and the table, from depth and the calibration.
 
-Every pixel with depth is back-projected into the robot frame (paper 000 Eq. 13 applied to the whole
+The depth image is median-filtered (5 x 5) against sensor noise; then every pixel with depth is
+back-projected into the robot frame (paper 000 Eq. 13 applied to the whole
 image). Inside the workspace (a robot-frame x-y rectangle, by default the board), the support
 surface height is the median height of the workspace points (most of them see the board); an object
 pixel is one standing `min_height_m` to `max_height_m` above it. Connected regions of object pixels
@@ -77,11 +78,19 @@ def robot_points_image(
     return apply(T_robot_camera, P).reshape(h, w, 3)
 
 
+def smooth_depth(depth_m: np.ndarray) -> np.ndarray:
+    """5 x 5 median of the depth image: halves per-pixel sensor noise, keeps object edges sharp."""
+    d = np.where(np.isfinite(depth_m), depth_m, 1e3).astype(np.float32)
+    out = cv2.medianBlur(d, 5).astype(float)
+    out[(out >= 1e3 * 0.999) | ~np.isfinite(depth_m)] = np.inf
+    return out
+
+
 def segment_objects(
     depth_m: np.ndarray, intrinsics: CameraIntrinsics, T_robot_camera: np.ndarray, ws: Workspace
 ) -> tuple[list[Segment], float | None]:
     """Candidate objects in the workspace, and the support surface height (None if nothing seen)."""
-    P = robot_points_image(intrinsics, T_robot_camera, depth_m)
+    P = robot_points_image(intrinsics, T_robot_camera, smooth_depth(depth_m))
     valid = np.isfinite(P[..., 2])
     inside = (
         valid

@@ -38,3 +38,29 @@ def test_forty_scenes_meet_the_acceptance_numbers():
     assert max(r["centre_error_mm"] for r in rows) < 3.0
     assert max(r["angle_error_deg"] for r in rows) < 3.0
     assert max(r["cut_point_error_mm"] for r in rows) < 5.0
+
+
+def test_tree_detects_then_approaches_the_cut_point(tmp_path):
+    """detect -> approach above `target.cut_point` with `target.cut_quat_wxyz`, run by `hybridtree run`."""
+    import json
+
+    from executive.cli import main
+    from sim.session import open_session
+
+    tree = tmp_path / "look.yaml"
+    tree.write_text(
+        "name: look\nscene: cutting_vegetable\ntick_hz: 100\nmax_time_s: 20\ncontroller: {mode: cartesian}\n"
+        "root:\n  sequence:\n    children:\n      - detect: {target: any, out: target}\n"
+        "      - approach: {to: target.cut_point, offset: [0.0, 0.0, 0.05],\n"
+        "                   orientation: target.cut_quat_wxyz}\n"
+    )
+    (tmp_path / "objects").mkdir()
+    (tmp_path / "objects" / "carrot.yaml").write_text("{}\n")
+    out = tmp_path / "run"
+    assert main(["run", str(tree), "--object", "carrot", "--seed", "2", "--out", str(out), "--quiet"]) == 0
+    assert json.loads((out / "report.json").read_text())["status"] == "SUCCESS"
+    s = open_session("cutting_vegetable", seed=2, object_name="carrot")
+    truth = s.scene.info["vegetable.truth"]
+    s.close()
+    x_end = np.load(out / "timeseries.npz")["x"][-1]
+    assert np.linalg.norm(x_end - (truth.axis_point_m(0.5) + [0.0, 0.0, 0.05])) < 0.005
