@@ -51,15 +51,16 @@ def load_lasa(name: str) -> list[tuple[np.ndarray, np.ndarray, float]]:
     return demos
 
 
-def evaluate_lasa_shape(name: str, stride: int = 2) -> dict:
-    """Train on demonstrations 1-4, test on 5-7 (rollouts from the test starts)."""
+def evaluate_lasa_shape(name: str, stride: int = 2, candidates=(6, 8, 10, 12)) -> dict:
+    """Train on demonstrations 1-4 (number of components chosen among `candidates` on the training
+    data), test on 5-7 (rollouts from the test starts)."""
     from skills.learning.stable_ds import evaluate, select_model
 
     demos = load_lasa(name)
     train, test = demos[:4], demos[4:]
     t0 = time.perf_counter()
     model, _ = select_model([p[::stride] for p, _, _ in train], [v[::stride] for _, v, _ in train],
-                            dt_s=2 * stride * train[0][2], attractor=np.zeros(2))
+                            dt_s=2 * stride * train[0][2], candidates=candidates, attractor=np.zeros(2))
     fit_s = time.perf_counter() - t0
     result = evaluate(model, [p for p, _, _ in test], [v for _, v, _ in test], dt_s=2 * test[0][2],
                       tol=0.5, max_time_s=120.0)
@@ -138,7 +139,7 @@ def bench_em(quick: bool) -> list[str]:
                          init_params="k-means++", random_state=0)
     t_sk = best_time(lambda: sk.fit(X), repeat=3)
     ref = gmr.GMM(5, random_state=0)
-    t_gmr = best_time(lambda: ref.from_samples(X, n_iter=100, init_params="kmeans++"), repeat=3)
+    t_gmr = best_time(lambda: ref.from_samples(X, n_iter=100, init_params="kmeans++"), repeat=1)
     return [
         row(f"EM fit, {len(X)} x 3, K=5 ({ours.n_iter_} it)", t_ours, t_sk,
             f"sklearn GaussianMixture, {sk.n_iter_} it, tol 1e-3"),

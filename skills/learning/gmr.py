@@ -63,6 +63,7 @@ class GMR:
         self._gain_cat = np.ascontiguousarray(self.gain.transpose(1, 0, 2).reshape(O.size, K * dI))
         self._scalar_in = dI == 1
         self._half_prec = -0.5 * self.L_inv[:, 0, 0] ** 2
+        self._mu_in0 = self.mu_in[:, 0].copy()
         self._gain_aug = np.hstack([self.gain[:, :, 0], np.zeros((K, 1))])
 
     @property
@@ -105,12 +106,13 @@ class GMR:
         Assumes a finite query of the right size (use `predict` for checked batch calls).
         """
         if self._scalar_in:
-            d = x_in - self.mu_in[:, 0] if np.isscalar(x_in) else x_in[0] - self.mu_in[:, 0]
+            x = x_in if type(x_in) is float else float(np.asarray(x_in, float).reshape(-1)[0])
+            d = x - self._mu_in0
             w = np.exp(d * d * self._half_prec + self._shift)
             total = w @ self._mu_aug + (w * d) @ self._gain_aug
             if total[-1] > 1e-200:
                 return total[:-1] / total[-1]
-            return self.predict(np.array([[float(d[0] + self.mu_in[0, 0])]]))[0]
+            return self.predict(np.array([[x]]))[0]
         D = x_in - self.mu_in
         Z = self.L_inv @ D[:, :, None]
         w = np.exp(self._shift - 0.5 * (Z * Z).sum((1, 2)))

@@ -160,6 +160,7 @@ class ManifoldGMR:
                          - np.log(np.diagonal(L, axis1=1, axis2=2)).sum(1) - 0.5 * d_in * LOG_2PI)
         self.training_data_hash = model.training_data_hash
         # single-query SPD fast path (scalar input)
+        self._shift_mats = None
         if isinstance(self.space, SPDSpace):
             self._M = model.mu_out
             self._M_sqrt = spd.sqrt_pair(model.mu_out)[0]

@@ -57,7 +57,7 @@ def test_lasa_loader_reads_the_bundled_data():
 
 @pytest.mark.parametrize("shape", ["Angle", "Worm"])
 def test_lasa_shapes_train_1_4_test_5_7(shape):
-    r = evaluate_lasa_shape(shape)
+    r = evaluate_lasa_shape(shape, candidates=(8,))
     print(r)
     assert r["final_distance_max"] < 1.0  # mm
     assert r["direction_error_deg"] < 20
@@ -66,6 +66,7 @@ def test_lasa_shapes_train_1_4_test_5_7(shape):
 
 @pytest.mark.slow
 def test_all_26_lasa_shapes_reach_the_target():
-    results = [evaluate_lasa_shape(name) for name in lasa_shape_names()]
+    """Fixed K = 8 to keep it short; `hybridtree bench learning --lasa` also chooses K (README table)."""
+    results = [evaluate_lasa_shape(name, candidates=(8,)) for name in lasa_shape_names()]
     assert all(r["final_distance_max"] < 1.0 for r in results)
     assert np.mean([r["direction_error_deg"] for r in results]) < 25
