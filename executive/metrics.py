@@ -8,6 +8,10 @@
     joint_acc_rms               RMS over joints and time of the joint acceleration (rad/s^2), from dq
     tracking_rms_m              RMS of |x - x_d| (tool position vs its reference)
 A metric whose signals are missing is None.
+
+The per-sample series behind these numbers (`weighted_power_W`, `cumulative_energy_J`,
+`torque_rate_Nm_s`, `joint_acceleration_rad_s2`) are public too, so that plots show exactly the
+quantities the metrics summarise.
 """
 
 from __future__ import annotations
@@ -48,6 +52,38 @@ def contact_force_N(F_contact: np.ndarray) -> np.ndarray:
     return np.linalg.norm(F_contact.reshape(len(F_contact), -1)[:, :3], axis=1)
 
 
+def weighted_power_W(tau: np.ndarray, dq: np.ndarray) -> np.ndarray:
+    """Per sample, the weighted joint power sum_i pi_i |tau_i omega_i| (paper 000, Fig. 9), N x 7 inputs."""
+    return np.abs(np.asarray(tau, dtype=float) * np.asarray(dq, dtype=float)) @ JOINT_POWER_WEIGHTS
+
+
+def cumulative_energy_J(t: np.ndarray, power_W: np.ndarray) -> np.ndarray:
+    """Trapezoidal running integral of `power_W` over `t`, starting at 0 (its last value is energy_J)."""
+    t, power_W = np.asarray(t, dtype=float), np.asarray(power_W, dtype=float)
+    steps = 0.5 * (power_W[1:] + power_W[:-1]) * np.diff(t)
+    return np.concatenate([[0.0], np.cumsum(steps)]) if len(t) else np.zeros(0)
+
+
+def torque_rate_Nm_s(t: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """Per joint, the joint torque variation rate d tau / dt by finite differences, (N - 1) x joints."""
+    t, tau = np.asarray(t, dtype=float), np.asarray(tau, dtype=float)
+    return np.diff(tau, axis=0) / np.diff(t)[:, None]
+
+
+def joint_acceleration_rad_s2(t: np.ndarray, dq: np.ndarray) -> np.ndarray:
+    """Per joint, the angular acceleration d omega / dt by finite differences, (N - 1) x joints."""
+    t, dq = np.asarray(t, dtype=float), np.asarray(dq, dtype=float)
+    return np.diff(dq, axis=0) / np.diff(t)[:, None]
+
+
+def overall_rms(per_joint_rms: list[float] | None) -> float | None:
+    """RMS over all joints from per-joint RMS values over the same samples (e.g. torque_rms_Nm)."""
+    if per_joint_rms is None:
+        return None
+    values = np.asarray(per_joint_rms, dtype=float)
+    return float(np.sqrt(np.mean(np.square(values)))) if values.size else 0.0
+
+
 def compute_metrics(ts: dict[str, np.ndarray] | None) -> dict[str, Any]:
     """The report's metrics from timeseries t, q, dq, tau, x, x_d, F_contact (see module doc)."""
     metrics: dict[str, Any] = dict.fromkeys(METRIC_NAMES)
@@ -66,17 +102,12 @@ def compute_metrics(ts: dict[str, np.ndarray] | None) -> dict[str, Any]:
     tau, dq = _signal(ts, "tau", n), _signal(ts, "dq", n)
     if tau is not None:
         metrics["torque_rms_Nm"] = [_rms(tau[:, j]) for j in range(tau.shape[1])]
-        if n > 1:
-            metrics["torque_rate_rms_Nm_s"] = _rms(np.diff(tau, axis=0) / np.diff(t)[:, None])
-        else:
-            metrics["torque_rate_rms_Nm_s"] = 0.0
+        metrics["torque_rate_rms_Nm_s"] = _rms(torque_rate_Nm_s(t, tau)) if n > 1 else 0.0
         if dq is not None and tau.shape[1] == len(JOINT_POWER_WEIGHTS) == dq.shape[1]:
-            power_W = np.abs(tau * dq) @ JOINT_POWER_WEIGHTS
-            metrics["energy_J"] = (
-                float(np.sum(0.5 * (power_W[1:] + power_W[:-1]) * np.diff(t))) if n > 1 else 0.0
-            )
+            power_W = weighted_power_W(tau, dq)
+            metrics["energy_J"] = float(cumulative_energy_J(t, power_W)[-1]) if n > 1 else 0.0
     if dq is not None:
-        metrics["joint_acc_rms"] = _rms(np.diff(dq, axis=0) / np.diff(t)[:, None]) if n > 1 else 0.0
+        metrics["joint_acc_rms"] = _rms(joint_acceleration_rad_s2(t, dq)) if n > 1 else 0.0
     x, x_d = _signal(ts, "x", n), _signal(ts, "x_d", n)
     if x is not None and x_d is not None:
         metrics["tracking_rms_m"] = _rms(np.linalg.norm(x[:, :3] - x_d[:, :3], axis=1))

@@ -10,4 +10,5 @@ COMMAND_MODULES: tuple[str, ...] = (
     "executive.commands.bench",
     "executive.commands.calibrate",
     "executive.commands.detect",
+    "executive.commands.compare",
 )

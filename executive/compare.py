@@ -1,0 +1,437 @@
+"""Controller comparison: one tree run for every object x controller mode (x seed), side by side.
+
+This is the paper 000 Sec. 4.2 experiment as a command: the same task under high (HIC), adaptive
+(AIC) and low (LIC) impedance, compared by interaction force, joint torques, weighted power and
+energy, torque variation rate and angular acceleration. Every run goes through the same path as
+`hybridtree run` (`executive.execute.execute` on a fresh simulation session), in this process and
+one after another: sessions share nothing, so a run in-process is as isolated as a run in a
+subprocess, and the numbers match a `hybridtree run` of the same tree, object, mode and seed.
+
+Output folder (written into a temporary sibling and moved into place only when complete):
+
+    DIR/<object>/<mode>/            one run folder (report.json, trace.jsonl, timeseries.npz, PNGs);
+                                    with several seeds, DIR/<object>/<mode>/seed<k>/; for a tree run
+                                    without objects the <object> level is left out
+    DIR/comparison.md               the table and the relative changes against the baseline mode
+    DIR/comparison.json             the same numbers, machine-readable
+    DIR/plots/fig*.png              figures in the style of paper 000 Figs. 6-10
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from executive.errors import Location, Problem, ValidationError
+from executive.loader import TreeDoc, controller_modes, load_tree
+from executive.metrics import overall_rms
+from executive.output import RunFolder
+
+COMPARED_METRICS: tuple[tuple[str, str], ...] = (
+    ("force_mean_N", "force mean [N]"),
+    ("force_max_N", "force max [N]"),
+    ("energy_J", "energy [J]"),
+    ("torque_rms_Nm", "torque RMS [N m]"),
+    ("torque_rate_rms_Nm_s", "torque rate RMS [N m/s]"),
+    ("joint_acc_rms", "joint acc RMS [rad/s^2]"),
+)
+"""Metrics in the table and in the relative changes: (key in a cell's metrics, column title).
+torque_rms_Nm is the RMS over all joints of the report's per-joint values."""
+
+TASK_COLUMNS: tuple[str, ...] = ("cut_through", "cut_depth_m", "cut_fraction", "cut_through_time_s")
+"""Task metrics (report metrics.task) shown in the table when any run reports them."""
+
+NO_OBJECT = "-"
+"""Object name of the runs of a tree compared without objects."""
+
+
+class ComparisonError(ValueError):
+    """A comparison request that cannot run (bad modes, objects, seeds or baseline); nothing was run."""
+
+
+@dataclass
+class ComparisonRequest:
+    """What to compare. `objects` may be empty for a tree without objects."""
+
+    tree: str
+    modes: list[str]
+    objects: list[str] = field(default_factory=list)
+    seed: int = 0
+    seeds: int = 1
+    baseline: str | None = None
+    max_time_s: float | None = None
+    tick_hz: float | None = None
+
+    @property
+    def seed_list(self) -> list[int]:
+        return [self.seed + k for k in range(self.seeds)]
+
+
+# ---------------------------------------------------------------------------------------- checks
+def _duplicates(values: list[str]) -> list[str]:
+    return sorted({v for v in values if values.count(v) > 1})
+
+
+def check_request(request: ComparisonRequest) -> str:
+    """Raise ComparisonError if the request is malformed; returns the baseline mode."""
+    if not request.modes:
+        raise ComparisonError("no controller modes given (hint: --modes hic,aic,lic)")
+    for what, values in (("mode", request.modes), ("object", request.objects)):
+        twice = _duplicates(values)
+        if twice:
+            raise ComparisonError(f"{what} listed twice: {', '.join(twice)} (hint: name each once)")
+    known = controller_modes()
+    if known is not None:
+        unknown = [m for m in request.modes if m not in known]
+        if unknown:
+            raise ComparisonError(
+                f"unknown controller mode{'s' if len(unknown) > 1 else ''} {', '.join(unknown)} "
+                f"(known: {', '.join(known)})"
+            )
+    if request.seeds < 1:
+        raise ComparisonError(f"--seeds must be at least 1, got {request.seeds}")
+    for name, value in (("max_time_s", request.max_time_s), ("tick_hz", request.tick_hz)):
+        if value is not None and not value > 0:
+            raise ComparisonError(f"{name} must be positive, got {value}")
+    baseline = request.baseline
+    if baseline is None:
+        baseline = "hic" if "hic" in request.modes else request.modes[0]
+    if baseline not in request.modes:
+        raise ComparisonError(
+            f"baseline mode '{baseline}' is not among the compared modes {', '.join(request.modes)} "
+            "(hint: add it to --modes or choose --baseline from them)"
+        )
+    return baseline
+
+
+def load_documents(request: ComparisonRequest) -> dict[str, TreeDoc]:
+    """Load and validate the tree once per object (before anything runs); raises ValidationError
+    with every problem of every object, or ComparisonError for a tree without a scene."""
+    names = request.objects or [None]
+    docs: dict[str, TreeDoc] = {}
+    problems: list[Problem] = []
+    for name in names:
+        try:
+            doc = load_tree(request.tree, name)
+        except ValidationError as exc:
+            problems.extend(p for p in exc.problems if p not in problems)
+            continue
+        docs[doc.object_name or NO_OBJECT] = doc
+    if problems:
+        raise ValidationError(problems)
+    for doc in docs.values():
+        if not doc.scene:
+            raise ValidationError(
+                [Problem(Location(doc.file), "the tree names no scene", "add `scene: NAME` at the top level")]
+            )
+    return docs
+
+
+def run_folder_name(object_name: str, mode: str, seed: int, seeds: int) -> str:
+    """Relative folder of one run inside the comparison folder (see module doc)."""
+    parts = [] if object_name == NO_OBJECT else [object_name]
+    parts.append(mode)
+    if seeds > 1:
+        parts.append(f"seed{seed}")
+    return os.path.join(*parts)
+
+
+# ---------------------------------------------------------------------------------------- running
+def simulate(doc: TreeDoc, mode: str, seed: int, out_dir: str, *, max_time_s: float | None,
+             tick_hz: float | None) -> dict[str, Any]:
+    """One run on a fresh simulation session, exactly as `hybridtree run` does it; returns the report."""
+    from executive.execute import execute
+    from sim.session import open_session
+
+    controller = dict(doc.controller)
+    controller["mode"] = mode
+    session = open_session(doc.scene, seed=seed, controller=controller, object_name=doc.object_name)
+    try:
+        return execute(
+            doc,
+            robot=session.robot,
+            camera=getattr(session, "camera", None),
+            out_dir=out_dir,
+            mode=mode,
+            seed=seed,
+            max_time_s=max_time_s,
+            tick_hz=tick_hz,
+            ground_truth=getattr(session, "ground_truth", None),
+        )
+    finally:
+        session.close()
+
+
+RunFunction = Callable[..., dict[str, Any]]
+
+
+def run_comparison(
+    request: ComparisonRequest,
+    out_dir: str,
+    *,
+    run: RunFunction = simulate,
+    progress: Callable[[str], None] | None = None,
+    plots: bool = True,
+) -> dict[str, Any]:
+    """Validate everything, run every object x mode x seed, write the comparison folder; returns
+    comparison.json's content. A bad request raises before any run and writes nothing."""
+    baseline = check_request(request)
+    docs = load_documents(request)
+    combos = [(obj, mode, seed) for obj in docs for mode in request.modes for seed in request.seed_list]
+    folder = RunFolder(out_dir)
+    try:
+        runs: list[dict[str, Any]] = []
+        for index, (obj, mode, seed) in enumerate(combos, start=1):
+            rel = run_folder_name(obj, mode, seed, request.seeds)
+            report = run(docs[obj], mode, seed, folder.path(rel),
+                         max_time_s=request.max_time_s, tick_hz=request.tick_hz)
+            runs.append(run_entry(obj, mode, seed, rel, report))
+            if progress is not None:
+                reason = f" ({report['reason']})" if report.get("reason") else ""
+                progress(
+                    f"[{index}/{len(combos)}] {obj if obj != NO_OBJECT else docs[obj].name} {mode} "
+                    f"seed {seed}: {report['status']}{reason}, {report['sim_time_s']:.2f} s simulated, "
+                    f"{report['wall_time_s']:.1f} s wall"
+                )
+        comparison = summarise(request.tree, runs, request.modes, baseline)
+        if plots:
+            from executive.comparison_plots import write_comparison_plots
+
+            series = first_seed_timeseries(folder.tmp, runs, request.seed_list[0])
+            comparison["plots"] = write_comparison_plots(
+                series, os.path.join(folder.tmp, "plots"), modes=request.modes
+            )
+        else:
+            comparison["plots"] = []
+        folder.write_json("comparison.json", comparison)
+        with open(folder.path("comparison.md"), "w", encoding="utf-8") as handle:
+            handle.write(comparison_markdown(comparison))
+        folder.commit()
+        return comparison
+    finally:
+        if not folder.committed:
+            folder.discard()
+
+
+def run_entry(obj: str, mode: str, seed: int, folder: str, report: dict[str, Any]) -> dict[str, Any]:
+    """The part of one run's report that the comparison keeps."""
+    return {
+        "object": obj,
+        "mode": mode,
+        "seed": seed,
+        "folder": folder,
+        "status": report.get("status"),
+        "reason": report.get("reason") or "",
+        "strategy": report.get("strategy"),
+        "sim_time_s": report.get("sim_time_s"),
+        "wall_time_s": report.get("wall_time_s"),
+        "metrics": report.get("metrics") or {},
+    }
+
+
+def first_seed_timeseries(root: str, runs: list[dict[str, Any]], seed: int) -> dict[tuple[str, str], dict]:
+    """(object, mode) -> timeseries of the run with `seed` (the one the figures show)."""
+    series: dict[tuple[str, str], dict] = {}
+    for entry in runs:
+        path = os.path.join(root, entry["folder"], "timeseries.npz")
+        if entry["seed"] == seed and os.path.exists(path):
+            with np.load(path) as data:
+                series[(entry["object"], entry["mode"])] = {k: data[k] for k in data.files}
+    return series
+
+
+# ---------------------------------------------------------------------------------------- numbers
+def cell_metrics(metrics: dict[str, Any]) -> dict[str, float | None]:
+    """The compared metrics of one report (torque_rms_Nm reduced to its RMS over joints)."""
+    values: dict[str, float | None] = {}
+    for key, _ in COMPARED_METRICS:
+        value = metrics.get(key)
+        if key == "torque_rms_Nm":
+            value = overall_rms(value)
+        values[key] = None if value is None else float(value)
+    values["tracking_rms_m"] = (
+        None if metrics.get("tracking_rms_m") is None else float(metrics["tracking_rms_m"])
+    )
+    return values
+
+
+def _mean(values: list[Any]) -> float | None:
+    if not values or any(v is None for v in values):
+        return None
+    return float(np.mean([float(v) for v in values]))
+
+
+def _task_value(values: list[Any]) -> Any:
+    """One task metric over a cell's runs: the value if all agree, else the mean / 'k/N' true."""
+    if all(v == values[0] for v in values):
+        return values[0]
+    if all(isinstance(v, bool) for v in values):
+        return f"{sum(values)}/{len(values)}"
+    if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values):
+        return float(np.mean(values))
+    return None
+
+
+def relative_change_pct(value: float | None, baseline: float | None) -> float | None:
+    """100 (value - baseline) / baseline; negative means lower than the baseline (a reduction)."""
+    if value is None or baseline is None or baseline == 0 or not math.isfinite(baseline):
+        return None
+    return 100.0 * (value - baseline) / baseline
+
+
+def summarise(tree: str, runs: list[dict[str, Any]], modes: list[str], baseline: str) -> dict[str, Any]:
+    """comparison.json's numbers from the runs' entries (see `run_entry`)."""
+    objects = list(dict.fromkeys(r["object"] for r in runs))
+    cells = []
+    for obj in objects:
+        for mode in modes:
+            group = [r for r in runs if r["object"] == obj and r["mode"] == mode]
+            if not group:
+                continue
+            per_run = [cell_metrics(r["metrics"]) for r in group]
+            statuses = [r["status"] for r in group]
+            successes = statuses.count("SUCCESS")
+            status = statuses[0] if len(set(statuses)) == 1 else f"{successes}/{len(group)} SUCCESS"
+            strategies = list(dict.fromkeys(r["strategy"] for r in group if r["strategy"]))
+            task_keys = list(dict.fromkeys(k for r in group for k in (r["metrics"].get("task") or {})))
+            task = {}
+            for key in task_keys:
+                values = [(r["metrics"].get("task") or {}).get(key) for r in group]
+                if all(isinstance(v, (bool, int, float)) for v in values):
+                    task[key] = _task_value(values)
+            cells.append({
+                "object": obj,
+                "mode": mode,
+                "runs": len(group),
+                "successes": successes,
+                "status": status,
+                "strategy": ", ".join(strategies) if strategies else None,
+                "reasons": [r["reason"] for r in group if r["reason"]],
+                "folders": [r["folder"] for r in group],
+                "sim_time_s": _mean([r["sim_time_s"] for r in group]),
+                "metrics": {k: _mean([m[k] for m in per_run]) for k in per_run[0]},
+                "task": task,
+            })
+    changes = []
+    for obj in objects:
+        base = next((c for c in cells if c["object"] == obj and c["mode"] == baseline), None)
+        if base is None:
+            continue
+        for cell in cells:
+            if cell["object"] != obj or cell["mode"] == baseline:
+                continue
+            changes.append({
+                "object": obj,
+                "mode": cell["mode"],
+                "baseline": baseline,
+                "status": cell["status"],
+                "baseline_status": base["status"],
+                "change_pct": {
+                    key: relative_change_pct(cell["metrics"][key], base["metrics"][key])
+                    for key, _ in COMPARED_METRICS
+                },
+            })
+    return {
+        "tree": tree,
+        "objects": objects,
+        "modes": list(modes),
+        "seeds": sorted({r["seed"] for r in runs}),
+        "baseline": baseline,
+        "runs": runs,
+        "cells": cells,
+        "relative_change": changes,
+    }
+
+
+# ---------------------------------------------------------------------------------------- table
+def format_number(value: Any) -> str:
+    """Numbers with 4 significant digits, booleans as yes/no, missing as '-'."""
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, (int, float)):
+        return f"{value:.4g}"
+    return str(value)
+
+
+def format_change(pct: float | None) -> str:
+    return "-" if pct is None else f"{pct:+.1f} %"
+
+
+def _row(values: list[str]) -> str:
+    return "| " + " | ".join(v.replace("|", "/") for v in values) + " |"
+
+
+def _label(cell: dict[str, Any]) -> str:
+    return cell["mode"] if cell["object"] == NO_OBJECT else f"{cell['object']} / {cell['mode']}"
+
+
+def comparison_markdown(comparison: dict[str, Any]) -> str:
+    """comparison.md: the runs table, the relative changes against the baseline, failures, figures."""
+    cells, baseline = comparison["cells"], comparison["baseline"]
+    objects = [o for o in comparison["objects"] if o != NO_OBJECT]
+    seeds = comparison["seeds"]
+    lines = [
+        f"# Controller comparison: {comparison['tree']}",
+        "",
+        f"Modes {', '.join(comparison['modes'])}"
+        + (f" on {', '.join(objects)}" if objects else "")
+        + f"; seed{'s' if len(seeds) > 1 else ''} {', '.join(str(s) for s in seeds)}"
+        + f"; baseline {baseline}.",
+        "Forces are the interaction forces on the tool (mean over samples in contact, and maximum); "
+        "energy integrates the weighted joint power sum_i pi_i |tau_i omega_i| with "
+        "pi = [0.1, 0.4, 0.2, 0.15, 0.05, 0.05, 0.05]; RMS values are over joints and time."
+        + (" Numbers are means over the seeds." if len(seeds) > 1 else ""),
+        "",
+        "## Runs",
+        "",
+    ]
+    task_columns = [k for k in TASK_COLUMNS if any(k in c["task"] for c in cells)]
+    lead = (lambda c: [c["object"]]) if objects else (lambda c: [])
+    titles = [title for _, title in COMPARED_METRICS]
+    header = [*(["object"] if objects else []), "mode", "status", "strategy", *titles, "sim time [s]",
+              *task_columns]
+    lines += [_row(header), _row(["---"] * len(header))]
+    for c in cells:
+        lines.append(_row([
+            *lead(c), c["mode"], c["status"], c["strategy"] or "-",
+            *[format_number(c["metrics"][key]) for key, _ in COMPARED_METRICS],
+            format_number(c["sim_time_s"]),
+            *[format_number(c["task"].get(k)) for k in task_columns],
+        ]))
+    lines += ["", f"## Relative change against {baseline} (negative: lower than {baseline})", ""]
+    change_header = [*(["object"] if objects else []), "comparison", *[t.split(" [")[0] for t in titles]]
+    lines += [_row(change_header), _row(["---"] * len(change_header))]
+    for ch in comparison["relative_change"]:
+        label = f"{ch['mode']} vs {ch['baseline']}"
+        if ch["status"] != "SUCCESS" or ch["baseline_status"] != "SUCCESS":
+            label += f" ({ch['mode']} {ch['status']}, {ch['baseline']} {ch['baseline_status']})"
+        lines.append(_row([*lead(ch), label,
+                           *[format_change(ch["change_pct"][key]) for key, _ in COMPARED_METRICS]]))
+    failed = [c for c in cells if c["successes"] < c["runs"]]
+    if failed:
+        lines += ["", "## Runs that did not succeed", ""]
+        for c in failed:
+            reasons = "; ".join(dict.fromkeys(c["reasons"])) or "no reason recorded"
+            lines.append(f"- {_label(c)}: {c['status']}: {reasons}")
+    lines += ["", "## Run folders", ""]
+    for c in cells:
+        lines.append(f"- {_label(c)}: " + ", ".join(f"`{f}/`" for f in c["folders"]))
+    if comparison.get("plots"):
+        lines += ["", "## Figures", ""]
+        for name in comparison["plots"]:
+            lines.append(f"![{name}](plots/{name})")
+    return "\n".join(lines) + "\n"
+
+
+def load_comparison(folder: str) -> dict[str, Any]:
+    """comparison.json of a comparison folder."""
+    with open(os.path.join(folder, "comparison.json"), encoding="utf-8") as handle:
+        return json.load(handle)
