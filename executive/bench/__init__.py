@@ -9,7 +9,7 @@ from __future__ import annotations
 import importlib
 import sys
 
-TARGETS: tuple[str, ...] = ("executive", "control", "learning", "perception")
+TARGETS: tuple[str, ...] = ("executive", "control", "learning", "perception", "cutting")
 
 
 def run_target(target: str, argv: list[str]) -> int:

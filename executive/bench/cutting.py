@@ -1,0 +1,224 @@
+"""Benchmark: real-time factor of full cutting runs (detect to cut-through, no viewer) per vegetable.
+
+Each run goes through the same path as `hybridtree run` (fresh simulation session, timeseries
+recorded, executive tick loop) but writes no output folder. Wall time is measured in this process
+and split into:
+  physics + controller   `robot.advance` (controller, physics step, recording) minus the step hooks
+  cutting model          the cutting step hook (blade-vegetable interaction) inside each physics step
+  other step hooks       any other per-step hook of the scene
+  rendering              camera images (`camera.rgb()` / `camera.depth_m()`), e.g. for detect
+  tree ticks             the time between control periods: ticking the tree (skills, monitors,
+                         perception processing, trace entries), minus rendering
+  setup + wrap-up        building the tree and its first tick before the first control period, the
+                         last tick and the metrics after the last one
+The baseline, measured in the same process on the same scene model, is the bare MuJoCo `mj_step`:
+its cost per simulated millisecond is the floor of any run (`full run / mj_step` says how far
+above the floor the run is). Alongside the wall-clock factor, the factor by process CPU time is
+printed (it excludes time the OS gives to other processes on a shared machine).
+Target: real-time factor >= 2x on this machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+RTF_TARGET = 2.0
+REPO = Path(__file__).resolve().parents[2]
+DEFAULT_TREE = REPO / "trees" / "cutting.yaml"
+CATEGORIES = ("physics + controller", "cutting model", "other step hooks", "rendering", "tree ticks",
+              "setup + wrap-up")
+
+
+@dataclass
+class WallSplit:
+    """Accumulated wall time (s) per category of one run, and the run's totals."""
+
+    seconds: dict[str, float] = field(default_factory=lambda: dict.fromkeys(CATEGORIES, 0.0))
+    wall_s: float = 0.0
+    cpu_s: float = 0.0
+    sim_s: float = 0.0
+    status: str = ""
+    reason: str = ""
+    steps: int = 0
+
+
+class _Timed:
+    """Wraps a callable and adds its wall time to `split.seconds[category]`."""
+
+    def __init__(self, fn: Any, split: WallSplit, category: str) -> None:
+        self.fn, self.split, self.category = fn, split, category
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        t0 = time.perf_counter()
+        try:
+            return self.fn(*args, **kwargs)
+        finally:
+            self.split.seconds[self.category] += time.perf_counter() - t0
+
+
+def _is_cutting_hook(hook: Any) -> bool:
+    module = getattr(type(hook), "__module__", "") or getattr(hook, "__module__", "") or ""
+    return module.startswith("sim.cutting")
+
+
+def instrument(session: Any, split: WallSplit) -> dict[str, float]:
+    """Time the session's step hooks, camera renders and control periods; returns the tick-gap state."""
+    robot = session.robot
+    robot.step_hooks[:] = [
+        _Timed(h, split, "cutting model" if _is_cutting_hook(h) else "other step hooks")
+        for h in robot.step_hooks
+    ]
+    camera = getattr(session, "camera", None)
+    if camera is not None:
+        for name in ("rgb", "depth_m"):
+            if hasattr(camera, name):
+                setattr(camera, name, _Timed(getattr(camera, name), split, "rendering"))
+    advance = robot.advance
+    gaps = {"first_entry": None, "last_exit": None, "advance_s": 0.0, "render_before_s": 0.0,
+            "render_inside_s": 0.0}
+
+    def timed_advance(duration_s: float) -> None:
+        t0 = time.perf_counter()
+        if gaps["first_entry"] is None:
+            gaps["first_entry"] = t0
+            gaps["render_before_s"] = split.seconds["rendering"]
+        hooks_before = split.seconds["cutting model"] + split.seconds["other step hooks"]
+        render_before = split.seconds["rendering"]
+        advance(duration_s)
+        t1 = time.perf_counter()
+        hooks = split.seconds["cutting model"] + split.seconds["other step hooks"] - hooks_before
+        split.seconds["physics + controller"] += (t1 - t0) - hooks
+        gaps["advance_s"] += t1 - t0
+        # rendering inside a control period (none without a viewer) stays in rendering
+        rendered = split.seconds["rendering"] - render_before
+        split.seconds["physics + controller"] -= rendered
+        gaps["render_inside_s"] += rendered
+        gaps["last_exit"] = t1
+
+    robot.advance = timed_advance
+    return gaps
+
+
+def bare_step_us(session: Any, steps: int) -> float:
+    """Median wall time of a bare `mj_step` on a copy of the session's model and state, in us."""
+    import mujoco
+    import numpy as np
+
+    model = session.model
+    data = mujoco.MjData(model)
+    data.qpos[:] = session.data.qpos
+    data.qvel[:] = session.data.qvel
+    data.ctrl[:] = session.data.ctrl
+    samples = []
+    for _ in range(steps):
+        t0 = time.perf_counter()
+        mujoco.mj_step(model, data)
+        samples.append(time.perf_counter() - t0)
+    return float(np.median(samples) * 1e6)
+
+
+def measure_run(doc: Any, mode: str | None, seed: int, max_time_s: float | None) -> tuple[WallSplit, float]:
+    """One full run without output files; returns its wall split and the scene's bare mj_step (us)."""
+    from executive.execute import execute
+    from sim.session import open_session
+
+    controller = dict(doc.controller)
+    if mode:
+        controller["mode"] = mode
+    session = open_session(doc.scene, seed=seed, controller=controller or None, object_name=doc.object_name)
+    split = WallSplit()
+    try:
+        floor_us = bare_step_us(session, 2000)
+        gaps = instrument(session, split)
+        cpu0, wall0 = time.process_time(), time.perf_counter()
+        report = execute(doc, robot=session.robot, camera=session.camera, mode=controller.get("mode"),
+                         seed=seed, max_time_s=max_time_s, ground_truth=session.ground_truth)
+        wall1, cpu1 = time.perf_counter(), time.process_time()
+    finally:
+        session.close()
+    split.wall_s, split.cpu_s = wall1 - wall0, cpu1 - cpu0
+    split.sim_s = float(report["sim_time_s"])
+    split.status, split.reason = str(report["status"]), str(report.get("reason") or "")
+    split.steps = int(session.robot.steps)
+    if gaps["first_entry"] is None:  # the tree finished on its first tick
+        split.seconds["setup + wrap-up"] = split.wall_s - split.seconds["rendering"]
+        return split, floor_us
+    # wall = before the first period + periods + gaps between periods (ticks) + after the last period
+    loop_s = gaps["last_exit"] - gaps["first_entry"]
+    render_before_s = gaps["render_before_s"]
+    render_between_s = split.seconds["rendering"] - render_before_s - gaps["render_inside_s"]
+    split.seconds["tree ticks"] = (loop_s - gaps["advance_s"]) - render_between_s
+    split.seconds["setup + wrap-up"] = (split.wall_s - loop_s) - render_before_s
+    return split, floor_us
+
+
+def default_objects(tree: Path) -> list[str]:
+    folder = tree.parent / "objects"
+    return sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(prog="hybridtree bench cutting", description=__doc__.splitlines()[0])
+    parser.add_argument("--tree", default=None,
+                        help="tree to run (default trees/cutting.yaml; e.g. trees/reach.yaml for a tree "
+                        "without objects)")
+    parser.add_argument("--objects", default=None,
+                        help="comma-separated objects (default: every objects/*.yaml next to the tree)")
+    parser.add_argument("--mode", default=None, help="controller mode (default: the tree's)")
+    parser.add_argument("--seed", type=int, default=0, help="simulation seed (default 0)")
+    parser.add_argument("--max-time", type=float, default=None, help="limit in s of simulated time per run")
+    args = parser.parse_args(argv)
+    tree = Path(args.tree) if args.tree else DEFAULT_TREE
+    if not tree.exists():
+        shown = args.tree or "trees/cutting.yaml"
+        hint = "" if args.tree else " (the cutting tree is not written yet; try --tree trees/reach.yaml)"
+        print(f"error: tree file not found: {shown}{hint}", file=sys.stderr)
+        return 2
+    from executive.errors import ValidationError
+    from executive.loader import load_tree
+
+    objects = ([o.strip() for o in args.objects.split(",") if o.strip()] if args.objects
+               else default_objects(tree))
+    try:
+        docs = [load_tree(str(tree), obj) for obj in (objects or [None])]
+    except ValidationError as exc:
+        for problem in exc.problems:
+            print(problem, file=sys.stderr)
+        return 1
+    print(f"bench cutting: {tree.name}, mode {args.mode or 'from the tree'}, seed {args.seed}, no viewer, "
+          f"no output files")
+    print(f"{'object':10s} {'status':8s} {'sim s':>7s} {'wall s':>7s} {'RTF wall':>9s} {'RTF CPU':>8s} "
+          f"{'us/step':>8s} {'mj_step us':>10s} {'x floor':>8s}")
+    splits: list[tuple[str, WallSplit]] = []
+    slowest = float("inf")
+    for doc in docs:
+        split, floor_us = measure_run(doc, args.mode, args.seed, args.max_time)
+        name = doc.object_name or doc.name
+        rtf_wall = split.sim_s / split.wall_s if split.wall_s > 0 else float("inf")
+        rtf_cpu = split.sim_s / split.cpu_s if split.cpu_s > 0 else float("inf")
+        per_step_us = split.wall_s / max(1, split.steps) * 1e6
+        slowest = min(slowest, rtf_wall)
+        splits.append((name, split))
+        print(f"{name:10s} {split.status:8s} {split.sim_s:7.2f} {split.wall_s:7.2f} {rtf_wall:8.2f}x "
+              f"{rtf_cpu:7.2f}x {per_step_us:8.1f} {floor_us:10.1f} {per_step_us / floor_us:7.1f}x",
+              flush=True)
+        if split.status != "SUCCESS" and split.reason:
+            print(f"{'':10s} reason: {split.reason}")
+    print()
+    print("wall time split (s, and % of the run's wall time):")
+    print(f"{'object':10s} " + " ".join(f"{c:>22s}" for c in CATEGORIES))
+    for name, split in splits:
+        cells = [f"{split.seconds[c]:8.2f} s {100 * split.seconds[c] / split.wall_s:6.1f} %"
+                 for c in CATEGORIES]
+        print(f"{name:10s} " + " ".join(f"{c:>22s}" for c in cells))
+    print()
+    verdict = "met" if slowest >= RTF_TARGET else "MISSED"
+    print(f"target real-time factor >= {RTF_TARGET:g}x (wall clock, every run): slowest {slowest:.2f}x  "
+          f"{verdict}")
+    print("(wall clock includes time the OS gives to other processes; the CPU column does not)")
+    return 0

@@ -1,0 +1,43 @@
+"""`hybridtree bench cutting`: the wall-time split of a real (short) run adds up to the run's wall time."""
+
+from __future__ import annotations
+
+import pytest
+
+from executive.cli import main
+from executive.loader import load_tree
+
+pytest.importorskip("sim.session")
+
+TREE = """
+name: hold_still
+scene: table
+controller: {mode: cartesian}
+max_time_s: 2
+root: {sequence: [{wait: 0.3}, {succeed: {name: done}}]}
+"""
+
+
+def test_wall_split_adds_up_to_the_run_wall_time(tmp_path):
+    from executive.bench.cutting import CATEGORIES, measure_run
+
+    tree = tmp_path / "hold_still.yaml"
+    tree.write_text(TREE)
+    split, floor_us = measure_run(load_tree(str(tree)), None, 0, None)
+    assert split.status == "SUCCESS" and split.sim_s == pytest.approx(0.3)
+    assert split.steps == 300 and floor_us > 0
+    assert set(split.seconds) == set(CATEGORIES)
+    assert all(v >= 0 for v in split.seconds.values())
+    assert sum(split.seconds.values()) == pytest.approx(split.wall_s, rel=1e-6)
+    assert split.seconds["physics + controller"] > split.seconds["tree ticks"] > 0
+    assert split.seconds["cutting model"] == split.seconds["rendering"] == 0.0  # no knife, no camera
+
+
+def test_bench_cutting_prints_the_factor_and_the_target(tmp_path, capsys):
+    tree = tmp_path / "hold_still.yaml"
+    tree.write_text(TREE)
+    assert main(["bench", "cutting", "--tree", str(tree)]) == 0
+    out = capsys.readouterr().out
+    assert "hold_still SUCCESS" in out and "target real-time factor >= 2x" in out
+    assert main(["bench", "cutting", "--tree", str(tmp_path / "missing.yaml")]) == 2
+    assert "tree file not found" in capsys.readouterr().err
