@@ -70,3 +70,16 @@ def test_depth_backprojects_onto_the_board(camera_scene):
     pc = np.linalg.inv(T) @ np.r_[top, 1.0]
     u, v = ((K @ pc[:3])[:2] / pc[2]).round().astype(int)
     assert rgb[v, u].astype(int).sum() > rgb[v, 5].astype(int).sum()
+
+
+@pytest.mark.parametrize("name", scene_names())
+def test_every_preset_builds_and_holds_still(name):
+    from sim.session import open_session
+
+    session = open_session(name, seed=2)
+    start = session.robot.state().tool_position_m
+    session.robot.advance(0.2)
+    state = session.robot.state()
+    assert np.all(np.isfinite(state.q))
+    assert np.linalg.norm(state.tool_position_m - start) < 1e-3
+    session.close()
