@@ -107,3 +107,28 @@ def test_reach_tree_runs_end_to_end(tmp_path):
     assert report["metrics"]["tracking_rms_m"] < 2e-3
     ts = np.load(out / "timeseries.npz")
     np.testing.assert_allclose(ts["x"][-1], [0.5, 0.0, 0.3], atol=3e-3)
+
+
+BLACKBOARD_TREE = """
+name: approach_from_blackboard
+scene: cutting_board
+controller: {mode: cartesian}
+max_time_s: 15
+blackboard: {target: {cut_point: [0.52, 0.05, 0.03]}}
+root:
+  sequence:
+    children:
+      - approach: {to: target.cut_point, offset: [0.0, 0.0, 0.06], orientation: [0.0, 1.0, 0.0, 0.0]}
+"""
+
+
+@pytest.mark.slow
+def test_approach_reads_its_target_from_the_blackboard_in_a_tree(tmp_path):
+    from executive.cli import main
+
+    tree = tmp_path / "approach_bb.yaml"
+    tree.write_text(BLACKBOARD_TREE)
+    out = tmp_path / "run"
+    assert main(["run", str(tree), "--out", str(out), "--quiet"]) == 0
+    ts = np.load(out / "timeseries.npz")
+    np.testing.assert_allclose(ts["x"][-1], [0.52, 0.05, 0.09], atol=3e-3)
