@@ -44,7 +44,9 @@ COMPARED_METRICS: tuple[tuple[str, str], ...] = (
 """Metrics in the table and in the relative changes: (key in a cell's metrics, column title).
 torque_rms_Nm is the RMS over all joints of the report's per-joint values."""
 
-TASK_COLUMNS: tuple[str, ...] = ("cut_through", "cut_depth_m", "cut_fraction", "cut_through_time_s")
+TASK_COLUMNS: tuple[str, ...] = (
+    "cut_through", "cut_depth_m", "cut_fraction", "cut_through_time_s", "cutting_force_max_N",
+)
 """Task metrics (report metrics.task) shown in the table when any run reports them."""
 
 NO_OBJECT = "-"
