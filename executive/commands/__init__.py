@@ -11,4 +11,5 @@ COMMAND_MODULES: tuple[str, ...] = (
     "executive.commands.calibrate",
     "executive.commands.detect",
     "executive.commands.compare",
+    "executive.commands.train",
 )
