@@ -10,6 +10,10 @@ D[i, j] = c[i, j] + min(a_j, D[i, j-1]) with a_j = min(D[i-1, j-1], D[i-1, j]), 
 D[i, j] = S_j + min_{k <= j} (a_k - S_{k-1}) with S the running sum of the row's costs, i.e. one
 cumulative sum and one cumulative minimum per row. Rows of several pairs of equal shapes are
 processed together (`dtw_batch`).
+
+Where numba is installed (a runtime dependency of the project), the same recurrence and the
+backtracking run as compiled loops instead (`COMPILED`); the whole-row numpy path stays as the
+fallback and both are tested to agree.
 """
 
 from __future__ import annotations
@@ -17,6 +21,14 @@ from __future__ import annotations
 import numpy as np
 
 from skills.learning._checks import as_samples
+
+try:
+    from numba import njit
+except ImportError:  # pragma: no cover - only where numba has no wheel
+    njit = None
+
+COMPILED = njit is not None
+"""True when the accumulation and the backtracking run compiled (numba)."""
 
 
 def _series(x, name):
@@ -43,7 +55,7 @@ def band_limits(n: int, m: int, radius: int | None) -> tuple[np.ndarray, np.ndar
     return lo, hi
 
 
-def accumulated_cost(C: np.ndarray, radius: int | None = None) -> np.ndarray:
+def accumulated_cost(C: np.ndarray, radius: int | None = None, compiled: bool = COMPILED) -> np.ndarray:
     """Accumulated DTW cost of local costs C (n, m) or a batch (B, n, m); inf outside the band."""
     C = np.asarray(C, float)
     batched = C.ndim == 3
@@ -51,6 +63,9 @@ def accumulated_cost(C: np.ndarray, radius: int | None = None) -> np.ndarray:
         C = C[None]
     B, n, m = C.shape
     lo, hi = band_limits(n, m, radius)
+    if compiled:
+        D = _accumulate_compiled(np.ascontiguousarray(C), lo.astype(np.int64), hi.astype(np.int64))
+        return D if batched else D[0]
     # Running sums of whole rows: a constant offset per row cancels in S_j - S_{k-1}, so the
     # band's segment of a row can use them directly.
     S = np.cumsum(C, axis=2)
@@ -70,10 +85,12 @@ def accumulated_cost(C: np.ndarray, radius: int | None = None) -> np.ndarray:
     return D if batched else D[0]
 
 
-def warping_path(D: np.ndarray) -> list[tuple[int, int]]:
+def warping_path(D: np.ndarray, compiled: bool = COMPILED) -> list[tuple[int, int]]:
     """Backtrack the optimal path from (n-1, m-1) to (0, 0); ties prefer diagonal, then (i-1, j),
     then (i, j-1) (as tslearn)."""
     n, m = D.shape
+    if compiled:
+        return list(map(tuple, _backtrack_compiled(np.ascontiguousarray(D)).tolist()))
     Dp = np.full((n + 1, m + 1), np.inf)
     Dp[1:, 1:] = D
     choice = np.argmin(np.stack([Dp[:-1, :-1], Dp[:-1, 1:], Dp[1:, :-1]]), axis=0).ravel().tolist()
@@ -101,12 +118,20 @@ def local_cost(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return ((a[:, None, :] - b[None, :, :]) ** 2).sum(-1)
 
 
+def _accumulated_cost_of_series(a: np.ndarray, b: np.ndarray, radius: int | None) -> np.ndarray:
+    """Accumulated cost of two checked series: compiled with band-only costs, else whole-row numpy."""
+    if not COMPILED:
+        return accumulated_cost(local_cost(a, b), radius)
+    lo, hi = (x.astype(np.int64) for x in band_limits(a.shape[0], b.shape[0], radius))
+    return _accumulate_series_compiled(np.ascontiguousarray(a), np.ascontiguousarray(b), lo, hi)
+
+
 def dtw(a, b, radius: int | None = None, return_path: bool = True):
     """DTW of two series (n, d) and (m, d) (1-D series allowed): (path, distance) or distance."""
     a, b = _series(a, "a"), _series(b, "b")
     if a.shape[1] != b.shape[1]:
         raise ValueError(f"series have {a.shape[1]} and {b.shape[1]} dimensions")
-    D = accumulated_cost(local_cost(a, b), radius)
+    D = _accumulated_cost_of_series(a, b, radius)
     dist = float(np.sqrt(D[-1, -1]))
     return (warping_path(D), dist) if return_path else dist
 
@@ -118,7 +143,10 @@ def dtw_batch(refs, series, radius: int | None = None, return_path: bool = True)
         raise ValueError(f"expected (B, n, d) and (B, m, d) arrays; got {A.shape} and {Bs.shape}")
     if not (np.isfinite(A).all() and np.isfinite(Bs).all()):
         raise ValueError("series contain non-finite values")
-    D = accumulated_cost(((A[:, :, None, :] - Bs[:, None, :, :]) ** 2).sum(-1), radius)
+    if COMPILED:
+        D = np.stack([_accumulated_cost_of_series(a, b, radius) for a, b in zip(A, Bs, strict=True)])
+    else:
+        D = accumulated_cost(((A[:, :, None, :] - Bs[:, None, :, :]) ** 2).sum(-1), radius)
     dists = np.sqrt(D[:, -1, -1])
     return ([warping_path(d) for d in D], dists) if return_path else dists
 
@@ -137,3 +165,78 @@ def align_to_reference(reference, demos, radius: int | None = None) -> np.ndarra
         counts = np.bincount(idx[:, 0], minlength=ref.shape[0])
         out[i] = sums / counts[:, None]
     return out
+
+
+def _accumulate_series_loops(a: np.ndarray, b: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """The DTW recurrence of two series with their local costs computed in the band only (compiled)."""
+    n, m, d = a.shape[0], b.shape[0], a.shape[1]
+    D = np.full((n, m), np.inf)
+    for i in range(n):
+        for j in range(lo[i], hi[i] + 1):
+            c = 0.0
+            for k in range(d):
+                diff = a[i, k] - b[j, k]
+                c += diff * diff
+            if i == 0 and j == 0:
+                D[0, 0] = c
+                continue
+            best = np.inf
+            if i > 0 and j > 0:
+                best = D[i - 1, j - 1]
+            if i > 0 and D[i - 1, j] < best:
+                best = D[i - 1, j]
+            if j > 0 and D[i, j - 1] < best:
+                best = D[i, j - 1]
+            D[i, j] = c + best
+    return D
+
+
+def _accumulate_loops(C: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """The DTW recurrence as plain loops over the band (compiled by numba)."""
+    B, n, m = C.shape
+    D = np.full((B, n, m), np.inf)
+    for b in range(B):
+        for i in range(n):
+            for j in range(lo[i], hi[i] + 1):
+                if i == 0 and j == 0:
+                    D[b, 0, 0] = C[b, 0, 0]
+                    continue
+                best = np.inf
+                if i > 0 and j > 0:
+                    best = D[b, i - 1, j - 1]
+                if i > 0 and D[b, i - 1, j] < best:
+                    best = D[b, i - 1, j]
+                if j > 0 and D[b, i, j - 1] < best:
+                    best = D[b, i, j - 1]
+                D[b, i, j] = C[b, i, j] + best
+    return D
+
+
+def _backtrack_loops(D: np.ndarray) -> np.ndarray:
+    """`warping_path` as plain loops (compiled by numba); same tie rule. Returns (length, 2)."""
+    n, m = D.shape
+    path = np.empty((n + m, 2), dtype=np.int64)
+    i, j, k = n - 1, m - 1, 0
+    path[0, 0], path[0, 1] = i, j
+    while i > 0 or j > 0:
+        if i == 0:
+            j -= 1
+        elif j == 0:
+            i -= 1
+        else:
+            diag, up, left = D[i - 1, j - 1], D[i - 1, j], D[i, j - 1]
+            if diag <= up and diag <= left:
+                i, j = i - 1, j - 1
+            elif up <= left:
+                i -= 1
+            else:
+                j -= 1
+        k += 1
+        path[k, 0], path[k, 1] = i, j
+    return path[k::-1].copy()
+
+
+if COMPILED:
+    _accumulate_series_compiled = njit(cache=True)(_accumulate_series_loops)
+    _accumulate_compiled = njit(cache=True)(_accumulate_loops)
+    _backtrack_compiled = njit(cache=True)(_backtrack_loops)

@@ -64,3 +64,22 @@ def test_bad_series_are_refused():
         dtw(np.array([0.0, np.nan]), np.zeros(3))
     with pytest.raises(ValueError, match="radius"):
         dtw(np.zeros(5), np.zeros(5), radius=-1)
+
+
+@pytest.mark.parametrize("n, m, radius", CASES)
+def test_compiled_and_numpy_paths_agree_exactly(n, m, radius):
+    from skills.learning import dtw as dtw_module
+
+    if not dtw_module.COMPILED:
+        pytest.skip("numba is not installed: only the numpy path exists")
+    a, b = _pair(n, m, 2, seed=7 * n + m)
+    C = dtw_module.local_cost(a, b)
+    D_numpy = dtw_module.accumulated_cost(C, radius, compiled=False)
+    D_compiled = dtw_module.accumulated_cost(C, radius, compiled=True)
+    finite = np.isfinite(D_numpy)
+    assert np.array_equal(finite, np.isfinite(D_compiled))
+    np.testing.assert_allclose(D_compiled[finite], D_numpy[finite], rtol=1e-12, atol=1e-9)
+    assert dtw_module.warping_path(D_numpy, compiled=True) == dtw_module.warping_path(D_numpy, compiled=False)
+    D_fused = dtw_module._accumulated_cost_of_series(a, b, radius)  # band-only costs, compiled
+    assert np.array_equal(finite, np.isfinite(D_fused))
+    np.testing.assert_allclose(D_fused[finite], D_numpy[finite], rtol=1e-12, atol=1e-9)
