@@ -247,6 +247,11 @@ class ManifoldGMR:
         """
         if self._shift_mats is None:
             return self.predict(np.atleast_2d(t))[0]
+        if _predict_one_compiled is not None:
+            X, ok = _predict_one_compiled(float(t), self.model.mu_in[:, 0], self._half_prec, self._log_shift,
+                                          self._log_M, self._shift_mats, self._M, self._W_unit, tol,
+                                          self.max_iter)
+            return X if ok else self.predict(np.array([[t]]))[0]
         d = t - self.model.mu_in[:, 0]
         w = np.exp(d * d * self._half_prec + self._log_shift)
         s = w.sum()
@@ -303,3 +308,80 @@ try:
     _EIGH_LO = _umath_linalg.eigh_lo
 except (ImportError, AttributeError):  # pragma: no cover - other numpy builds
     _EIGH_LO = np.linalg.eigh
+
+
+def _mm(A, B):
+    """A @ B for small matrices as loops (a BLAS call costs more than the product at 3x3)."""
+    n, m, p = A.shape[0], A.shape[1], B.shape[1]
+    out = np.zeros((n, p))
+    for i in range(n):
+        for k in range(m):
+            a = A[i, k]
+            for j in range(p):
+                out[i, j] += a * B[k, j]
+    return out
+
+
+def _congruence(G, A):
+    """G A G^T for small matrices, symmetrised."""
+    X = _mm(_mm(G, A), G.T)
+    return 0.5 * (X + X.T)
+
+
+def _predict_one_loops(t, mu_in, half_prec, log_shift, log_M, shift_mats, M, W_unit, tol, max_iter):
+    """`ManifoldGMR.predict_one`'s iteration as plain loops over the components (compiled by numba).
+
+    Returns (X, ok); ok is False where the numpy path would fall back to `predict` (weights that
+    underflow, or a growing update). Components whose weight is below 1e-12 are skipped: far from
+    the query in time, they change the weighted tangent vector by less than 1e-12 of a term.
+    """
+    K, n = M.shape[0], M.shape[1]
+    d = t - mu_in
+    w = np.exp(d * d * half_prec + log_shift)
+    s = w.sum()
+    if not s > 1e-200:
+        return np.eye(n), False
+    h = w / s
+    L = np.zeros((n, n))
+    for k in range(K):
+        L += h[k] * (log_M[k] + shift_mats[k] * d[k])
+    ws, P = np.linalg.eigh(L)
+    G = P * np.exp(0.5 * ws)
+    G_inv = (P * np.exp(-0.5 * ws)).T.copy()
+    last = np.inf
+    for _ in range(max_iter):
+        S = np.zeros((n, n))
+        for k in range(K):
+            if h[k] < 1e-12:
+                continue
+            wc, Q = np.linalg.eigh(_congruence(G_inv, M[k]))
+            r = wc**-0.5
+            inner = _congruence(Q.T, _congruence(G_inv, W_unit[k] * d[k]))
+            for i in range(n):
+                for j in range(n):
+                    inner[i, j] *= r[i] * r[j]
+                inner[i, i] += np.log(wc[i])
+            S += h[k] * _congruence(Q, inner)
+        ws, P = np.linalg.eigh(S)
+        size = max(ws[-1], -ws[0])
+        if not size <= last or size > 1e3:  # growing or non-finite update
+            if size > 1e-3:
+                return np.eye(n), False
+        last = size
+        e = np.exp(0.5 * ws)
+        G = _mm(G, P * e)
+        G_inv = _mm((P / e).T, G_inv)
+        if size < tol:
+            break
+    X = _mm(G, G.T)
+    return 0.5 * (X + X.T), True
+
+
+try:
+    from numba import njit
+
+    _mm = njit(cache=True)(_mm)
+    _congruence = njit(cache=True)(_congruence)
+    _predict_one_compiled = njit(cache=True)(_predict_one_loops)
+except ImportError:  # pragma: no cover - only where numba has no wheel: the numpy path runs
+    _predict_one_compiled = None

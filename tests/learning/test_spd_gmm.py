@@ -100,3 +100,16 @@ def test_bad_spd_training_data_is_refused():
     K_nan[3, 0, 0] = np.nan
     with pytest.raises(ValueError, match="non-finite"):
         ManifoldGMM.fit(t[:, None], K_nan, 2)
+
+
+def test_compiled_single_query_matches_the_numpy_single_query(fitted, monkeypatch):
+    from skills.learning import spd_gmm
+
+    if spd_gmm._predict_one_compiled is None:
+        pytest.skip("numba is not installed: only the numpy path exists")
+    reg = ManifoldGMR(fitted[0])
+    queries = (0.0, 0.2, 0.37, 0.81, 1.0, 1.3)
+    compiled = [reg.predict_one(t, tol=1e-10) for t in queries]
+    monkeypatch.setattr(spd_gmm, "_predict_one_compiled", None)
+    for t, X in zip(queries, compiled, strict=True):
+        assert spd.distance(X, reg.predict_one(t, tol=1e-10)) < 1e-8
