@@ -1,4 +1,5 @@
-"""skills.learning imports only the standard library, numpy, scipy and itself."""
+"""skills.learning imports only the standard library, numpy, scipy, numba (optional compiler of two inner
+loops, with numpy fallbacks) and itself."""
 
 import ast
 import sys
@@ -6,7 +7,7 @@ from pathlib import Path
 
 import skills.learning
 
-ALLOWED = {"numpy", "scipy", "__future__"}
+ALLOWED = {"numpy", "scipy", "numba", "__future__"}
 
 
 def test_learning_imports_nothing_else_of_the_project():
