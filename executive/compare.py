@@ -423,6 +423,12 @@ def comparison_markdown(comparison: dict[str, Any]) -> str:
         for c in failed:
             reasons = "; ".join(dict.fromkeys(c["reasons"])) or "no reason recorded"
             lines.append(f"- {_label(c)}: {c['status']}: {reasons}")
+    disagree = [c for c in cells if c["status"] == "SUCCESS" and c["task"].get("cut_through") is False]
+    if disagree:
+        lines += ["", "## Success not confirmed by the simulator", ""]
+        for c in disagree:
+            lines.append(f"- {_label(c)}: the tree reported SUCCESS, but the simulator's cut is not through "
+                         f"(cut_fraction {format_number(c['task'].get('cut_fraction'))})")
     lines += ["", "## Run folders", ""]
     for c in cells:
         lines.append(f"- {_label(c)}: " + ", ".join(f"`{f}/`" for f in c["folders"]))
