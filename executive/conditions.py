@@ -585,3 +585,7 @@ class AnyOf(_Combination):
 
     def describe(self) -> str:
         return "any(" + "; ".join(c.describe() for c in self.inner) + ")"
+
+
+# Task-specific condition kinds register themselves with this module when imported.
+import executive.conditions_cutting  # noqa: E402,F401

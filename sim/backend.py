@@ -68,6 +68,9 @@ class MujocoRobotBackend(RobotBackend):
         self.force_noise_N = force_noise_N
         self.torque_noise_Nm = torque_noise_Nm
         self.step_hooks = list(step_hooks or [])
+        self._force_sources = [h for h in self.step_hooks if hasattr(type(h), "force_world_N")]
+        """Step hooks that apply a force to the tool outside MuJoCo's contacts (e.g. the cutting model):
+        their `force_world_N` is added to the recorded F_contact."""
         self._qadr = np.array([model.jnt_qposadr[model.joint(j).id] for j in ARM_JOINTS])
         self._dofadr = np.array([model.jnt_dofadr[model.joint(j).id] for j in ARM_JOINTS])
         self._contiguous = bool(np.all(np.diff(self._qadr) == 1) and np.all(np.diff(self._dofadr) == 1))
@@ -226,3 +229,5 @@ class MujocoRobotBackend(RobotBackend):
         b["K"][i] = c.smoother.K[:3, :3]
         if self.data.ncon:
             b["F_contact"][i] = self.contact_force_on_tool()
+        for source in self._force_sources:
+            b["F_contact"][i] += source.force_world_N

@@ -6,6 +6,9 @@ from importlib import import_module
 _SKILL_MODULES: tuple[str, ...] = (
     "skills.approach",
     "skills.detect",
+    "skills.slice",
+    "skills.saw",
+    "skills.chop",
 )
 
 for _module in _SKILL_MODULES:

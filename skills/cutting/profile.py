@@ -1,0 +1,86 @@
+"""Reproducing a cut (paper 000 section 3.3): position by TP-GMR, stiffness by SPD-GMR, Eq. 15-21.
+
+`CuttingModel` pairs the two trained parts of a cutting model. `reproduce` turns them into a
+`CuttingProfile` for one cut: the position profile for the frames of this cut (start point = where
+the tool is, end point = the detected cutting point on the board) and the stiffness profile mapped
+into the robot frame by the camera rotation (Eq. 21, K_g = R K_O R^T), both on a time grid up to the
+lowest point of the reproduced path (the demonstrations' press on the board; what the humans do
+after that, lifting the knife, is not part of the cut).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from skills.cutting.frames import task_frames
+from skills.learning.tp_spd_gmm import TPSPDGMM
+from skills.learning.tpgmm import TPGMM
+
+
+@dataclass
+class CuttingModel:
+    position: TPGMM
+    stiffness: TPSPDGMM
+
+    @classmethod
+    def load(cls, models: Any, name: str) -> CuttingModel:
+        """Load `<name>_position` and `<name>_stiffness` through the run's model loader."""
+        from skills.cutting.training import model_names
+
+        pos_name, stiff_name = model_names(name)
+        position, stiffness = models(pos_name), models(stiff_name)
+        if not isinstance(position, TPGMM) or not isinstance(stiffness, TPSPDGMM):
+            raise ValueError(f"model {name}: expected a TP-GMM position part and an SPD stiffness part, got "
+                             f"{type(position).__name__} and {type(stiffness).__name__}")
+        return cls(position, stiffness)
+
+    def time_span_s(self) -> float:
+        """End of the demonstrated time range: the last component's mean time plus two std."""
+        gmm = self.position.gmm
+        last = int(np.argmax(gmm.means[:, 0]))
+        return float(gmm.means[last, 0] + 2.0 * np.sqrt(gmm.covariances[last, 0, 0]))
+
+
+@dataclass
+class CuttingProfile:
+    """A reproduced cut on a time grid: t (N), x (N, 3), v (N, 3), K (N, 3, 3); t_bottom_s = t[-1]."""
+
+    t: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
+    K: np.ndarray
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.t[-1])
+
+    def at(self, t_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Position, velocity and stiffness at time t_s (linear interpolation; clamped to the grid)."""
+        t = self.t
+        s = min(max(t_s, float(t[0])), float(t[-1]))
+        i = min(int(np.searchsorted(t, s, side="right")) - 1, t.size - 2)
+        a = (s - t[i]) / (t[i + 1] - t[i])
+        K = (1.0 - a) * self.K[i] + a * self.K[i + 1]  # a convex combination of SPD matrices is SPD
+        return (1.0 - a) * self.x[i] + a * self.x[i + 1], (1.0 - a) * self.v[i] + a * self.v[i + 1], K
+
+
+def reproduce(model: CuttingModel, start_m: np.ndarray, end_m: np.ndarray, R_cut: np.ndarray,
+              R_camera: np.ndarray, dt_s: float = 0.01, stiffness_dt_s: float = 0.05) -> CuttingProfile:
+    """The profile of one cut, up to the lowest point of the reproduced position (see module doc)."""
+    span = model.time_span_s()
+    t = np.arange(0.0, span + 0.5 * dt_s, dt_s)
+    x = model.position.predict(t, task_frames(start_m, end_m, R_cut))
+    bottom = int(np.argmin(x[:, 2]))
+    bottom = max(bottom, 2)
+    t, x = t[: bottom + 1], x[: bottom + 1]
+    v = np.gradient(x, t, axis=0)
+    v[-1] = 0.0
+    t_K = np.linspace(0.0, t[-1], max(2, int(np.ceil(t[-1] / stiffness_dt_s)) + 1))
+    K_coarse = model.stiffness.predict(t_K, [np.asarray(R_camera, float)])
+    idx = np.clip(np.searchsorted(t_K, t, side="right") - 1, 0, t_K.size - 2)
+    a = ((t - t_K[idx]) / (t_K[idx + 1] - t_K[idx]))[:, None, None]
+    K = (1.0 - a) * K_coarse[idx] + a * K_coarse[idx + 1]
+    return CuttingProfile(t, x, v, 0.5 * (K + np.swapaxes(K, 1, 2)))

@@ -1,0 +1,188 @@
+"""What the cutting skills (slice, saw, chop) share: frames from the detection, profile playback,
+cut-through recognition, stall detection and the controller references.
+
+A cutting skill builds a `CuttingProfile` when it starts (`make_profile`, per skill) and plays it:
+position and velocity reference, Cartesian stiffness K(t) (the controller mode decides how it is
+used: joint_vs maps it to joint space by Eq. 22-24, aic uses it as the Cartesian stiffness, hic / lic
+replace it by constants), knife orientation fixed to the cutting pose. The demonstrations' timing
+is only a guide: when the profile has reached its lowest point and the cut is not through yet, the
+skill keeps cutting, the blade sweeping back and forth over the profile's last `stroke_window_s`
+while the reference sinks at `press_speed_m_s` to `press_depth_m` below the board.
+
+Returns RUNNING while cutting; SUCCESS when the cut is recognised as through (`CutThroughDetector`:
+blade at board height, board-contact force, stopped); FAILURE with a reason when the blade makes no
+downward progress for `stall_time_s` while the reference is below it (stuck in the material), after
+`timeout_s`, or when the detection, model or calibration is unusable. Ends (success, failure or
+halt) with the controller holding the measured pose.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from skills.base import Param, Skill, Status
+from skills.control.reference import ImpedanceReference
+from skills.control.rotations import wxyz_from_rotation
+from skills.cutting.cut_through import CutThroughDetector, CutThroughParams, board_height_m
+from skills.cutting.frames import TOOL_FROM_CUT, cut_rotation
+from skills.cutting.profile import CuttingProfile
+
+COMMON_PARAMS: tuple[Param, ...] = (
+    Param("target", "mapping", doc="the detection record (blackboard reference, e.g. target)", ref=True),
+    Param("stall_time_s", "float", default=2.0, unit="s", min=0.1,
+          doc="FAILURE after this long without downward progress while the reference is below the blade"),
+    Param("stall_progress_m", "float", default=0.001, unit="m", min=1e-5,
+          doc="downward travel that counts as progress"),
+    Param("timeout_s", "float", default=30.0, unit="s", min=1.0, doc="FAILURE after this long"),
+    Param("stroke_window_s", "float", default=1.0, unit="s", min=0.05,
+          doc="after the profile's end: the blade sweeps back and forth over its last stroke_window_s"),
+    Param("press_depth_m", "float", default=0.015, unit="m", min=0.0, max=0.05,
+          doc="after the profile's end the reference sinks to this depth below the board"),
+    Param("press_speed_m_s", "float", default=0.01, unit="m/s", min=0.001, max=0.1,
+          doc="speed at which the reference sinks after the profile's end"),
+    Param("stiffness_rot_Nm_rad", "float", default=50.0, unit="N m/rad", min=0.1, max=500.0,
+          doc="rotational stiffness holding the cutting pose"),
+    Param("board_tolerance_m", "float", default=0.0025, unit="m", min=1e-4,
+          doc="cut through: blade within this height of the board"),
+    Param("board_force_N", "float", default=5.0, unit="N", min=0.1,
+          doc="cut through: upward force of the board on the blade at least this"),
+    Param("board_dwell_s", "float", default=0.1, unit="s", min=0.0,
+          doc="cut through: the board-contact signature lasts this long"),
+    Param("calibration", "str", default="", doc="camera calibration file (default: the shipped one)"),
+)
+
+
+def camera_rotation(ctx: Any, path: str = "") -> np.ndarray:
+    """R_cam^rob from the calibration file (the stiffness model's frame), never the simulator's pose."""
+    from perception.calibration.file import default_calibration_path, load_calibration
+
+    path = path or ctx.params.get("calibration") or default_calibration_path("cutting_vegetable")
+    return np.asarray(load_calibration(path).T_robot_camera, dtype=float)[:3, :3]
+
+
+class CuttingSkill(Skill):
+    """Base of slice, saw and chop (not registered itself)."""
+
+    style = ""
+
+    def make_profile(self, start_m: np.ndarray, end_m: np.ndarray, R_cut: np.ndarray) -> CuttingProfile:
+        raise NotImplementedError
+
+    # --------------------------------------------------------------- lifecycle
+    def initialise(self) -> None:
+        self._failed = ""
+        self.profile: CuttingProfile | None = None
+        if self.ctx.robot is None or self.ctx.controller is None:
+            self._failed = f"{self.name} needs a robot with a controller (ctx.robot is None)"
+            return
+        target = self.p.get("target")
+        try:
+            if not isinstance(target, dict):
+                raise ValueError(f"'target' must be a detection record (mapping), "
+                                 f"got {type(target).__name__}")
+            cut_point = np.asarray(target.get("cut_point"), dtype=float).reshape(3)
+            self._board_z = board_height_m(target)
+            direction = target.get("cutting_direction")
+            if direction is None:
+                raise ValueError("the detection has no cutting_direction")
+            self._R_cut = cut_rotation(np.asarray(direction, dtype=float))
+            state = self.ctx.robot.state()
+            start = np.asarray(state.tool_position_m, dtype=float).copy()
+            end = np.array([cut_point[0], cut_point[1], self._board_z])
+            self.profile = self.make_profile(start, end, self._R_cut)
+        except (ValueError, TypeError, FileNotFoundError) as exc:
+            self._failed = str(exc)
+            return
+        self._q_tool = wxyz_from_rotation(self._R_cut @ TOOL_FROM_CUT)
+        self._K_rot = np.eye(3) * self.p["stiffness_rot_Nm_rad"]
+        self._detector = CutThroughDetector(CutThroughParams(
+            tolerance_m=self.p["board_tolerance_m"], force_min_N=self.p["board_force_N"],
+            dwell_s=self.p["board_dwell_s"]))
+        self._t0 = self.ctx.clock.now_s()
+        self._best_z = float(start[2])
+        self._t_progress = self._t0
+        self._send(0.0)
+
+    def _reference_at(self, tau: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        prof = self.profile
+        T = prof.duration_s
+        if tau <= T:
+            return prof.at(tau)
+        # keep cutting: sweep over the last window (ping-pong), sink to press_depth below the board
+        W = min(self.p["stroke_window_s"], T)
+        u = (tau - T) % (2.0 * W)
+        s, sign = (T - u, -1.0) if u < W else (T - 2.0 * W + u, 1.0)
+        x, v, K = prof.at(s)
+        x_end = prof.x[-1]
+        z_floor = self._board_z - self.p["press_depth_m"]
+        z_end = float(x_end[2])
+        z = min(z_end, max(z_floor, z_end - self.p["press_speed_m_s"] * (tau - T)))
+        x = np.array([x[0], x[1], z])
+        v = np.array([sign * v[0], sign * v[1], 0.0 if z <= z_floor else -self.p["press_speed_m_s"]])
+        return x, v, K
+
+    def _send(self, tau: float) -> np.ndarray:
+        x, v, K = self._reference_at(tau)
+        z_floor = self._board_z - self.p["press_depth_m"]
+        if x[2] < z_floor:  # never aim deeper below the board than the demonstrators did
+            x = np.array([x[0], x[1], z_floor])
+            v = np.array([v[0], v[1], 0.0])
+        self.ctx.controller.set_reference(ImpedanceReference(
+            position_m=x,
+            orientation_wxyz=self._q_tool,
+            linear_velocity_m_s=v,
+            stiffness_translational_N_m=K,
+            stiffness_rotational_Nm_rad=self._K_rot,
+        ))
+        return x
+
+    def update(self) -> Status:
+        if self._failed:
+            self.reason = self._failed
+            return Status.FAILURE
+        now = self.ctx.clock.now_s()
+        tau = now - self._t0
+        state = self.ctx.robot.state()
+        z = float(state.tool_position_m[2])
+        force_up = float(np.asarray(state.wrench_external)[2])
+        vz = float(np.asarray(state.tool_twist)[2])
+        if self._detector.update(now, z, self._board_z, force_up, vz):
+            self.cut_state = self._detector.last
+            return Status.SUCCESS
+        x_ref = self._send(tau)
+        if z < self._best_z - self.p["stall_progress_m"] or x_ref[2] > z - 0.005:
+            self._best_z = min(self._best_z, z)
+            self._t_progress = now
+        elif now - self._t_progress > self.p["stall_time_s"]:
+            self.reason = (f"stalled: no downward progress of the blade for {self.p['stall_time_s']:.1f} s, "
+                           f"stuck {(z - self._board_z) * 1e3:.1f} mm above the board with the reference "
+                           f"{(z - x_ref[2]) * 1e3:.1f} mm below the blade (the knife stays embedded: "
+                           f"the force at this stiffness does not cut the material)")
+            return Status.FAILURE
+        if tau > self.p["timeout_s"]:
+            self.reason = (f"the cut was not through after {self.p['timeout_s']:.1f} s "
+                           f"(blade {(z - self._board_z) * 1e3:.1f} mm above the board)")
+            return Status.FAILURE
+        return Status.RUNNING
+
+    def terminate(self, new_status: Status) -> None:
+        if self.ctx.controller is not None and self.profile is not None:
+            self.ctx.controller.hold()
+
+
+def load_cutting_model(ctx: Any, name: str, target: dict, style: str):
+    """The model `name`, or with "auto" the model of the detected class in this style, else the
+    pooled model of the style (a vegetable never demonstrated in this style)."""
+    from skills.cutting.profile import CuttingModel
+
+    if ctx.models is None:
+        raise ValueError("no model loader in this run (ctx.models is None)")
+    if name and name != "auto":
+        return CuttingModel.load(ctx.models, name)
+    specific = f"cutting/{target.get('class')}_{style}"
+    try:
+        return CuttingModel.load(ctx.models, specific)
+    except FileNotFoundError:
+        return CuttingModel.load(ctx.models, f"cutting/{style}")

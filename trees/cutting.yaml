@@ -1,0 +1,70 @@
+# Robotic cutting (paper 000): detect the vegetable, pick slicing or sawing by its class, cut inside
+# condition monitors until the knife is through, lift the knife.
+# Run:  hybridtree run trees/cutting.yaml --object carrot --out runs/cutting-carrot
+# Without --object the vegetable (and its pose) is drawn from --seed.
+name: cutting
+scene: cutting_vegetable
+tick_hz: 100
+max_time_s: 60
+# joint_vs: the learned Cartesian stiffness mapped to joint space (Eq. 22-24); --mode aic uses it as
+# the Cartesian stiffness, --mode hic / lic replace it by the constants below (baselines)
+controller: {mode: aic, hic_stiffness_N_m: 3000.0, lic_stiffness_N_m: 150.0}
+blackboard:
+  workspace: {min: [0.2, -0.35, 0.0], max: [0.8, 0.35, 0.5]}
+params:
+  force_limit_N: 80.0          # abort a strategy above this estimated tool force
+  torque_limit_Nm: 10.0        # ... or above this estimated tool torque
+  approach_height_m: 0.04      # the cut starts this high above the cutting point
+root:
+  sequence:
+    name: cutting
+    children:
+      - detect: {target: any, out: target}
+      - strategy_selector:
+          name: cut
+          decide:
+            on: target.class
+            cases:
+              potato: [slice, saw, chop]
+              cucumber: [slice, saw, chop]
+              carrot: [saw, chop, slice]
+              eggplant: [saw, chop, slice]
+            default: [saw, chop]
+          strategies:
+            slice:
+              monitor:
+                abort_if:
+                  - {force_above: params.force_limit_N}
+                  - {torque_above: 10.0}
+                  - {left_workspace: workspace}
+                succeed_if: [cut_through]
+                child:
+                  sequence:
+                    - approach: {name: above_cut, to: target.cut_point, offset: [0.0, 0.0, 0.04],
+                                 orientation: target.cut_quat_wxyz}
+                    - slice: {target: target}
+            saw:
+              monitor:
+                abort_if:
+                  - {force_above: params.force_limit_N}
+                  - {torque_above: 10.0}
+                  - {left_workspace: workspace}
+                succeed_if: [cut_through]
+                child:
+                  sequence:
+                    - approach: {name: above_cut, to: target.cut_point, offset: [0.0, 0.0, 0.04],
+                                 orientation: target.cut_quat_wxyz}
+                    - saw: {target: target}
+            chop:
+              monitor:
+                abort_if:
+                  - {force_above: params.force_limit_N}
+                  - {torque_above: 10.0}
+                  - {left_workspace: workspace}
+                succeed_if: [cut_through]
+                child:
+                  sequence:
+                    - approach: {name: above_cut, to: target.cut_point, offset: [0.0, 0.0, 0.04],
+                                 orientation: target.cut_quat_wxyz}
+                    - chop: {target: target}
+      - approach: {name: lift, to: target.cut_point, offset: [0.0, 0.0, 0.06]}

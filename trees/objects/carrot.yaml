@@ -1,0 +1,1 @@
+description: carrot on the cutting board (class-based strategy order from the tree's decision)

@@ -1,0 +1,1 @@
+description: eggplant on the cutting board (class-based strategy order from the tree's decision)
