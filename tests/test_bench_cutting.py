@@ -38,6 +38,8 @@ def test_bench_cutting_prints_the_factor_and_the_target(tmp_path, capsys):
     tree.write_text(TREE)
     assert main(["bench", "cutting", "--tree", str(tree)]) == 0
     out = capsys.readouterr().out
-    assert "hold_still SUCCESS" in out and "target real-time factor >= 2x" in out
+    rows = [line.split()[:3] for line in out.splitlines() if line.startswith("hold_still")]
+    assert rows[:2] == [["hold_still", "(cold)", "SUCCESS"], ["hold_still", "SUCCESS", "0.30"]]
+    assert "target real-time factor >= 2x" in out
     assert main(["bench", "cutting", "--tree", str(tmp_path / "missing.yaml")]) == 2
     assert "tree file not found" in capsys.readouterr().err

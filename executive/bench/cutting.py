@@ -15,6 +15,9 @@ The baseline, measured in the same process on the same scene model, is the bare 
 its cost per simulated millisecond is the floor of any run (`full run / mj_step` says how far
 above the floor the run is). Alongside the wall-clock factor, the factor by process CPU time is
 printed (it excludes time the OS gives to other processes on a shared machine).
+Before the measured runs, one warm-up run of the first object pays the process's one-time costs
+(imports of the perception stack, compilation of the cutting model's numba kernels, the first
+renderer set-up); its numbers are printed as "cold" (`--no-warmup` skips it).
 Target: real-time factor >= 2x on this machine.
 """
 
@@ -172,6 +175,8 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--mode", default=None, help="controller mode (default: the tree's)")
     parser.add_argument("--seed", type=int, default=0, help="simulation seed (default 0)")
     parser.add_argument("--max-time", type=float, default=None, help="limit in s of simulated time per run")
+    parser.add_argument("--no-warmup", action="store_true",
+                        help="skip the warm-up run (then the first run includes one-time process costs)")
     args = parser.parse_args(argv)
     tree = Path(args.tree) if args.tree else DEFAULT_TREE
     if not tree.exists():
@@ -192,33 +197,37 @@ def main(argv: list[str]) -> int:
         return 1
     print(f"bench cutting: {tree.name}, mode {args.mode or 'from the tree'}, seed {args.seed}, no viewer, "
           f"no output files")
-    print(f"{'object':10s} {'status':8s} {'sim s':>7s} {'wall s':>7s} {'RTF wall':>9s} {'RTF CPU':>8s} "
+    print(f"{'object':17s} {'status':8s} {'sim s':>7s} {'wall s':>7s} {'RTF wall':>9s} {'RTF CPU':>8s} "
           f"{'us/step':>8s} {'mj_step us':>10s} {'x floor':>8s}")
     splits: list[tuple[str, WallSplit]] = []
     slowest = float("inf")
-    for doc in docs:
+    runs = [(docs[0], True)] if not args.no_warmup else []
+    runs += [(doc, False) for doc in docs]
+    for doc, warmup in runs:
         split, floor_us = measure_run(doc, args.mode, args.seed, args.max_time)
-        name = doc.object_name or doc.name
+        name = (doc.object_name or doc.name) + (" (cold)" if warmup else "")
         rtf_wall = split.sim_s / split.wall_s if split.wall_s > 0 else float("inf")
         rtf_cpu = split.sim_s / split.cpu_s if split.cpu_s > 0 else float("inf")
         per_step_us = split.wall_s / max(1, split.steps) * 1e6
-        slowest = min(slowest, rtf_wall)
+        if not warmup:
+            slowest = min(slowest, rtf_wall)
         splits.append((name, split))
-        print(f"{name:10s} {split.status:8s} {split.sim_s:7.2f} {split.wall_s:7.2f} {rtf_wall:8.2f}x "
+        print(f"{name:17s} {split.status:8s} {split.sim_s:7.2f} {split.wall_s:7.2f} {rtf_wall:8.2f}x "
               f"{rtf_cpu:7.2f}x {per_step_us:8.1f} {floor_us:10.1f} {per_step_us / floor_us:7.1f}x",
               flush=True)
         if split.status != "SUCCESS" and split.reason:
-            print(f"{'':10s} reason: {split.reason}")
+            print(f"{'':17s} reason: {split.reason}")
     print()
     print("wall time split (s, and % of the run's wall time):")
-    print(f"{'object':10s} " + " ".join(f"{c:>22s}" for c in CATEGORIES))
+    print(f"{'object':17s} " + " ".join(f"{c:>22s}" for c in CATEGORIES))
     for name, split in splits:
         cells = [f"{split.seconds[c]:8.2f} s {100 * split.seconds[c] / split.wall_s:6.1f} %"
                  for c in CATEGORIES]
-        print(f"{name:10s} " + " ".join(f"{c:>22s}" for c in cells))
+        print(f"{name:17s} " + " ".join(f"{c:>22s}" for c in cells))
     print()
     verdict = "met" if slowest >= RTF_TARGET else "MISSED"
     print(f"target real-time factor >= {RTF_TARGET:g}x (wall clock, every run): slowest {slowest:.2f}x  "
           f"{verdict}")
-    print("(wall clock includes time the OS gives to other processes; the CPU column does not)")
+    print("(wall clock includes time the OS gives to other processes; the CPU column does not; "
+          "the cold run is not counted in the target)")
     return 0
