@@ -55,7 +55,7 @@ def band_limits(n: int, m: int, radius: int | None) -> tuple[np.ndarray, np.ndar
     return lo, hi
 
 
-def accumulated_cost(C: np.ndarray, radius: int | None = None, compiled: bool = COMPILED) -> np.ndarray:
+def accumulated_cost(C: np.ndarray, radius: int | None = None) -> np.ndarray:
     """Accumulated DTW cost of local costs C (n, m) or a batch (B, n, m); inf outside the band."""
     C = np.asarray(C, float)
     batched = C.ndim == 3
@@ -63,9 +63,6 @@ def accumulated_cost(C: np.ndarray, radius: int | None = None, compiled: bool = 
         C = C[None]
     B, n, m = C.shape
     lo, hi = band_limits(n, m, radius)
-    if compiled:
-        D = _accumulate_compiled(np.ascontiguousarray(C), lo.astype(np.int64), hi.astype(np.int64))
-        return D if batched else D[0]
     # Running sums of whole rows: a constant offset per row cancels in S_j - S_{k-1}, so the
     # band's segment of a row can use them directly.
     S = np.cumsum(C, axis=2)
@@ -191,27 +188,6 @@ def _accumulate_series_loops(a: np.ndarray, b: np.ndarray, lo: np.ndarray, hi: n
     return D
 
 
-def _accumulate_loops(C: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """The DTW recurrence as plain loops over the band (compiled by numba)."""
-    B, n, m = C.shape
-    D = np.full((B, n, m), np.inf)
-    for b in range(B):
-        for i in range(n):
-            for j in range(lo[i], hi[i] + 1):
-                if i == 0 and j == 0:
-                    D[b, 0, 0] = C[b, 0, 0]
-                    continue
-                best = np.inf
-                if i > 0 and j > 0:
-                    best = D[b, i - 1, j - 1]
-                if i > 0 and D[b, i - 1, j] < best:
-                    best = D[b, i - 1, j]
-                if j > 0 and D[b, i, j - 1] < best:
-                    best = D[b, i, j - 1]
-                D[b, i, j] = C[b, i, j] + best
-    return D
-
-
 def _backtrack_loops(D: np.ndarray) -> np.ndarray:
     """`warping_path` as plain loops (compiled by numba); same tie rule. Returns (length, 2)."""
     n, m = D.shape
@@ -238,5 +214,4 @@ def _backtrack_loops(D: np.ndarray) -> np.ndarray:
 
 if COMPILED:
     _accumulate_series_compiled = njit(cache=True)(_accumulate_series_loops)
-    _accumulate_compiled = njit(cache=True)(_accumulate_loops)
     _backtrack_compiled = njit(cache=True)(_backtrack_loops)

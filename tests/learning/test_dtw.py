@@ -73,13 +73,9 @@ def test_compiled_and_numpy_paths_agree_exactly(n, m, radius):
     if not dtw_module.COMPILED:
         pytest.skip("numba is not installed: only the numpy path exists")
     a, b = _pair(n, m, 2, seed=7 * n + m)
-    C = dtw_module.local_cost(a, b)
-    D_numpy = dtw_module.accumulated_cost(C, radius, compiled=False)
-    D_compiled = dtw_module.accumulated_cost(C, radius, compiled=True)
+    D_numpy = dtw_module.accumulated_cost(dtw_module.local_cost(a, b), radius)  # whole-row numpy
+    D_compiled = dtw_module._accumulated_cost_of_series(a, b, radius)  # band-only costs, compiled
     finite = np.isfinite(D_numpy)
     assert np.array_equal(finite, np.isfinite(D_compiled))
     np.testing.assert_allclose(D_compiled[finite], D_numpy[finite], rtol=1e-12, atol=1e-9)
     assert dtw_module.warping_path(D_numpy, compiled=True) == dtw_module.warping_path(D_numpy, compiled=False)
-    D_fused = dtw_module._accumulated_cost_of_series(a, b, radius)  # band-only costs, compiled
-    assert np.array_equal(finite, np.isfinite(D_fused))
-    np.testing.assert_allclose(D_fused[finite], D_numpy[finite], rtol=1e-12, atol=1e-9)
