@@ -35,7 +35,7 @@ class CutThrough(Condition):
         "The cut is through (observable signals only): the blade is at the board height (from the detection "
         "`target`), the board pushes it up with at least force_min_N and it has stopped, for dwell_s."
     )
-    syntax = "cut_through or {cut_through: {target: target, tolerance_m: 0.0025, force_min_N: 5}}"
+    syntax = "cut_through or {cut_through: {target: target, tolerance_m: 0.0015, force_min_N: 3}}"
     takes_body = False
     """Written as a bare word (`succeed_if: [cut_through]`) or with a mapping of settings."""
 

@@ -1,5 +1,6 @@
 # Robotic cutting (paper 000): detect the vegetable, pick slicing or sawing by its class, cut inside
-# condition monitors until the knife is through, lift the knife.
+# condition monitors until the knife is through, lift the knife. Each cut starts where the
+# demonstrators started: about 11 cm before and 13 cm above the cutting point.
 # Run:  hybridtree run trees/cutting.yaml --object carrot --out runs/cutting-carrot
 # Without --object the vegetable (and its pose) is drawn from --seed.
 name: cutting
@@ -14,7 +15,6 @@ blackboard:
 params:
   force_limit_N: 80.0          # abort a strategy above this estimated tool force
   torque_limit_Nm: 10.0        # ... or above this estimated tool torque
-  approach_height_m: 0.04      # the cut starts this high above the cutting point
 root:
   sequence:
     name: cutting
@@ -40,7 +40,7 @@ root:
                 succeed_if: [cut_through]
                 child:
                   sequence:
-                    - approach: {name: above_cut, to: target.cut_point, offset: [0.0, 0.0, 0.04],
+                    - approach: {name: above_cut, to: target.cut_point, offset: [-0.11, 0.0, 0.13],
                                  orientation: target.cut_quat_wxyz}
                     - slice: {target: target}
             saw:
@@ -52,7 +52,7 @@ root:
                 succeed_if: [cut_through]
                 child:
                   sequence:
-                    - approach: {name: above_cut, to: target.cut_point, offset: [0.0, 0.0, 0.04],
+                    - approach: {name: above_cut, to: target.cut_point, offset: [-0.11, 0.0, 0.13],
                                  orientation: target.cut_quat_wxyz}
                     - saw: {target: target}
             chop:
@@ -64,7 +64,7 @@ root:
                 succeed_if: [cut_through]
                 child:
                   sequence:
-                    - approach: {name: above_cut, to: target.cut_point, offset: [0.0, 0.0, 0.04],
+                    - approach: {name: above_cut, to: target.cut_point, offset: [-0.11, 0.0, 0.13],
                                  orientation: target.cut_quat_wxyz}
                     - chop: {target: target}
       - approach: {name: lift, to: target.cut_point, offset: [0.0, 0.0, 0.06]}

@@ -16,10 +16,10 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class CutThroughParams:
-    tolerance_m: float = 0.0025
-    force_min_N: float = 5.0
+    tolerance_m: float = 0.0015
+    force_min_N: float = 3.0
     speed_max_m_s: float = 0.01
-    dwell_s: float = 0.1
+    dwell_s: float = 0.15
 
 
 class CutThroughDetector:

@@ -12,7 +12,7 @@ while the reference sinks at `press_speed_m_s` to `press_depth_m` below the boar
 Returns RUNNING while cutting; SUCCESS when the cut is recognised as through (`CutThroughDetector`:
 blade at board height, board-contact force, stopped); FAILURE with a reason when the blade makes no
 downward progress for `stall_time_s` while the reference is below it (stuck in the material), after
-`timeout_s`, or when the detection, model or calibration is unusable. Ends (success, failure or
+`continue_s` beyond the profile or `timeout_s`, or when the detection, model or calibration is unusable. Ends (success, failure or
 halt) with the controller holding the measured pose.
 """
 
@@ -36,19 +36,21 @@ COMMON_PARAMS: tuple[Param, ...] = (
     Param("stall_progress_m", "float", default=0.001, unit="m", min=1e-5,
           doc="downward travel that counts as progress"),
     Param("timeout_s", "float", default=30.0, unit="s", min=1.0, doc="FAILURE after this long"),
+    Param("continue_s", "float", default=4.0, unit="s", min=0.0,
+          doc="FAILURE if the cut is not through this long after the demonstrated profile ended"),
     Param("stroke_window_s", "float", default=1.0, unit="s", min=0.05,
           doc="after the profile's end: the blade sweeps back and forth over its last stroke_window_s"),
     Param("press_depth_m", "float", default=0.015, unit="m", min=0.0, max=0.05,
           doc="after the profile's end the reference sinks to this depth below the board"),
     Param("press_speed_m_s", "float", default=0.01, unit="m/s", min=0.001, max=0.1,
           doc="speed at which the reference sinks after the profile's end"),
-    Param("stiffness_rot_Nm_rad", "float", default=50.0, unit="N m/rad", min=0.1, max=500.0,
+    Param("stiffness_rot_Nm_rad", "float", default=150.0, unit="N m/rad", min=0.1, max=500.0,
           doc="rotational stiffness holding the cutting pose"),
-    Param("board_tolerance_m", "float", default=0.0025, unit="m", min=1e-4,
+    Param("board_tolerance_m", "float", default=0.0015, unit="m", min=1e-4,
           doc="cut through: blade within this height of the board"),
-    Param("board_force_N", "float", default=5.0, unit="N", min=0.1,
+    Param("board_force_N", "float", default=3.0, unit="N", min=0.1,
           doc="cut through: upward force of the board on the blade at least this"),
-    Param("board_dwell_s", "float", default=0.1, unit="s", min=0.0,
+    Param("board_dwell_s", "float", default=0.15, unit="s", min=0.0,
           doc="cut through: the board-contact signature lasts this long"),
     Param("calibration", "str", default="", doc="camera calibration file (default: the shipped one)"),
 )
@@ -160,6 +162,11 @@ class CuttingSkill(Skill):
                            f"stuck {(z - self._board_z) * 1e3:.1f} mm above the board with the reference "
                            f"{(z - x_ref[2]) * 1e3:.1f} mm below the blade (the knife stays embedded: "
                            f"the force at this stiffness does not cut the material)")
+            return Status.FAILURE
+        if tau > self.profile.duration_s + self.p["continue_s"]:
+            self.reason = (f"not through {self.p['continue_s']:.1f} s after the demonstrated cut ended: the "
+                           f"blade is {(z - self._board_z) * 1e3:.1f} mm above the board (the knife stays "
+                           f"embedded: the force at this stiffness is too low for the material)")
             return Status.FAILURE
         if tau > self.p["timeout_s"]:
             self.reason = (f"the cut was not through after {self.p['timeout_s']:.1f} s "

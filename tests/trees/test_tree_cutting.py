@@ -113,7 +113,7 @@ def test_cut_through_ends_the_strategy_successfully(strategy):
     h = _running(strategy)
     h.robot.tool_position_m = np.array([0.5, 0.0, BOARD_Z_M + 0.001])
     h.robot.set_force([0.0, 0.0, 12.0])  # the board pushes the blade up
-    h.tick(5)  # the signature must last the dwell time (0.1 s = 10 ticks)
+    h.tick(8)  # the signature must last the dwell time (0.15 s = 15 ticks)
     h.assert_status(SKILLS[strategy], "RUNNING")
     h.tick(10)
     h.assert_status(SKILLS[strategy], "INVALID")  # halted by the monitor's verdict

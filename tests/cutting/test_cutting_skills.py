@@ -1,0 +1,88 @@
+"""Cutting skills' parts: training command, profile reproduction, cut-through recognition, frames."""
+
+import numpy as np
+import pytest
+
+from executive.cli import main
+from skills.cutting.cut_through import CutThroughDetector, CutThroughParams, board_height_m
+from skills.cutting.frames import TOOL_FROM_CUT, cut_rotation
+from skills.cutting.profile import CuttingModel, reproduce
+from skills.cutting.training import groups
+from skills.learning.io import load_model
+
+
+def test_train_writes_loadable_models(tmp_path, capsys):
+    assert main(["train", "cutting", "--vegetables", "carrot", "--no-eval", "--out", str(tmp_path)]) == 0
+    position = load_model(tmp_path / "carrot_saw_position.npz", "tpgmm")
+    stiffness = load_model(tmp_path / "carrot_saw_stiffness.npz", "tp_spd_gmm")
+    assert position.gmm.n_components == 4 and position.n_frames == 2
+    assert stiffness.n_frames == 1 and stiffness.frame_models[0].n_components == 6
+
+
+def test_train_rejects_unknown_vegetable(capsys):
+    assert main(["train", "cutting", "--vegetables", "onion", "--no-eval"]) == 1
+    assert "unknown vegetable" in capsys.readouterr().err
+
+
+def test_groups_pool_each_style():
+    g = groups()
+    assert g["slice"] == [("potato", "slice"), ("cucumber", "slice")]
+    assert g["saw"] == [("carrot", "saw"), ("eggplant", "saw")]
+
+
+def test_cut_rotation_points_the_tip_away_and_keeps_z_up():
+    R = cut_rotation(np.array([-0.9, 0.1, 0.3]))
+    assert R[0, 0] > 0 and np.allclose(R[:, 2], [0, 0, 1])
+    assert np.allclose(R.T @ R, np.eye(3)) and np.isclose(np.linalg.det(R), 1.0)
+    assert np.allclose((R @ TOOL_FROM_CUT)[:, 2], [0, 0, -1])  # knife z points down
+    with pytest.raises(ValueError, match="horizontal"):
+        cut_rotation(np.array([0.0, 0.0, 1.0]))
+
+
+def _shipped_model(name):
+    from executive.execute import model_loader
+
+    return CuttingModel.load(model_loader(), name)
+
+
+def test_reproduced_profile_ends_at_the_detected_point_and_is_spd():
+    model = _shipped_model("cutting/carrot_saw")
+    R = cut_rotation(np.array([1.0, 0.1, 0.0]))
+    end = np.array([0.5, -0.03, 0.02])
+    start = end + np.array([-0.11, 0.0, 0.16])
+    prof = reproduce(model, start, end, R, np.eye(3))
+    assert np.linalg.norm(prof.x[0] - start) < 0.05
+    assert np.linalg.norm(prof.x[-1, :2] - end[:2]) < 0.03  # the lowest point lies over the cut
+    assert prof.x[-1, 2] < end[2] + 0.01
+    assert np.linalg.eigvalsh(prof.K).min() > 0
+    x, v, K = prof.at(prof.duration_s + 1.0)  # clamped beyond the end
+    assert np.allclose(x, prof.x[-1]) and np.allclose(K, prof.K[-1])
+
+
+def test_stiffness_rotates_with_the_camera_frame():
+    """Eq. 21: a rotated camera frame rotates the reproduced stiffness, K -> R K R^T."""
+    model = _shipped_model("cutting/potato_slice")
+    t = np.array([1.0, 3.0])
+    a = 0.4
+    Rz = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1.0]])
+    K0 = model.stiffness.predict(t, [np.eye(3)])
+    K1 = model.stiffness.predict(t, [Rz])
+    assert np.allclose(K1, Rz @ K0 @ Rz.T, rtol=1e-6, atol=1e-6)
+
+
+def test_cut_through_needs_board_height_force_and_stop_for_the_dwell():
+    det = CutThroughDetector(CutThroughParams(tolerance_m=0.0015, force_min_N=3.0, dwell_s=0.1))
+    board = 0.02
+    assert not det.update(0.0, board + 0.02, board, 15.0, 0.0)  # in the material
+    assert not det.update(0.01, board + 0.001, board, 1.0, 0.0)  # at the board, no force
+    assert not det.update(0.02, board + 0.001, board, 6.0, -0.05)  # still falling
+    assert not det.update(0.03, board + 0.001, board, 6.0, 0.0)  # signature starts
+    assert not det.update(0.10, board + 0.001, board, 6.0, 0.0)
+    assert det.update(0.13, board + 0.001, board, 6.0, 0.0)  # lasted 0.1 s
+    assert "above the board" in det.last
+
+
+def test_board_height_from_the_detection():
+    assert board_height_m({"centre_m": [0.5, 0.0, 0.02]}) == 0.02
+    with pytest.raises(ValueError, match="centre_m"):
+        board_height_m({"class": "carrot"})

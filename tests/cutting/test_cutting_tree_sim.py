@@ -1,0 +1,36 @@
+"""End to end in MuJoCo: trees/cutting.yaml detects, selects and cuts; AIC and HIC cut through, LIC fails
+and the report says why. Slow (a few simulated runs)."""
+
+import json
+import os
+
+import pytest
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+from executive.cli import main  # noqa: E402
+
+pytestmark = pytest.mark.slow
+
+
+def _run(tmp_path, obj, mode):
+    out = tmp_path / f"{obj}-{mode}"
+    code = main(["run", "trees/cutting.yaml", "--object", obj, "--mode", mode, "--out", str(out), "--quiet"])
+    return code, json.loads((out / "report.json").read_text())
+
+
+@pytest.mark.parametrize("mode", ["aic", "hic"])
+def test_carrot_is_sawn_through(tmp_path, mode):
+    code, report = _run(tmp_path, "carrot", mode)
+    assert code == 0 and report["status"] == "SUCCESS"
+    assert report["strategy"] == "saw" and len(report["attempts"]) == 1
+    assert report["metrics"]["task"]["cut_through"] is True  # simulator truth agrees with the signals
+    assert report["metrics"]["force_max_N"] > 0
+
+
+def test_lic_leaves_the_knife_embedded_and_says_why(tmp_path):
+    code, report = _run(tmp_path, "carrot", "lic")
+    assert code != 0 and report["status"] == "FAILURE"
+    first = report["attempts"][0]
+    assert first["strategy"] == "saw" and first["status"] == "FAILURE"
+    assert "embedded" in first["reason"]
