@@ -25,7 +25,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from sim.cutting.materials import material
+from sim.cutting.materials import material, variant_base
 from sim.cutting.shapes import Ellipsoid, Shape
 from sim.objects import BuildContext, register_object
 
@@ -165,6 +165,10 @@ def build_vegetable(ctx: BuildContext, p: VegetableParams) -> None:
     # always drawn, so that the pose of a seed does not depend on the kind
     drawn = KINDS[int(ctx.rng.integers(len(KINDS)))]
     kind = p.kind or ctx.object_name or drawn
+    material_name = kind
+    base = variant_base(kind)
+    if base is not None:  # a material variant looks like its base vegetable and cuts differently
+        kind = base
     if kind not in KINDS:
         raise ValueError(
             f"vegetable {p.name!r}: unknown kind {kind!r} (from the run's object); "
@@ -203,4 +207,4 @@ def build_vegetable(ctx: BuildContext, p: VegetableParams) -> None:
     if p.cuttable:
         from sim.cutting.mujoco_adapter import add_cutting
 
-        add_cutting(ctx, kind, position_m=position, yaw_rad=yaw, object_body=p.name)
+        add_cutting(ctx, material_name, position_m=position, yaw_rad=yaw, object_body=p.name)

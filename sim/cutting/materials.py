@@ -7,7 +7,7 @@ and validates them, `material(name)` returns one.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from functools import lru_cache
+from functools import cache, lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -146,9 +146,52 @@ def material_names() -> tuple[str, ...]:
     return tuple(_default_materials())
 
 
-def material(name: str) -> Material:
-    """One packaged material by name (potato, cucumber, carrot, eggplant)."""
+VARIANTS_PATH = Path(__file__).with_name("variants.yaml")
+
+
+@lru_cache(maxsize=1)
+def _variant_specs() -> dict[str, dict[str, Any]]:
+    """Material variants (variants.yaml): name -> {base, changes}."""
+    if not VARIANTS_PATH.exists():
+        return {}
+    with open(VARIANTS_PATH, encoding="utf-8") as fh:
+        data = yaml.safe_load(fh) or {}
     table = _default_materials()
-    if name not in table:
-        raise ValueError(f"unknown cutting material {name!r}; known materials: {', '.join(table)}")
-    return table[name]
+    for name, spec in data.items():
+        ok = isinstance(spec, dict) and spec.get("base") in table and isinstance(spec.get("changes"), dict)
+        if not ok:
+            raise ValueError(f"{VARIANTS_PATH.name}:{name}: a variant needs 'base' (one of "
+                             f"{', '.join(table)}) and a mapping 'changes'")
+    return data
+
+
+def variant_names() -> tuple[str, ...]:
+    return tuple(_variant_specs())
+
+
+def variant_base(name: str) -> str | None:
+    """The base vegetable of a material variant (None if `name` is not a variant)."""
+    spec = _variant_specs().get(name)
+    return None if spec is None else spec["base"]
+
+
+@cache
+def _variant_material(name: str) -> Material:
+    spec = _variant_specs()[name]
+    with open(MATERIALS_PATH, encoding="utf-8") as fh:
+        merged = dict(yaml.safe_load(fh)[spec["base"]])
+    for key, value in spec["changes"].items():
+        both_maps = isinstance(value, dict) and isinstance(merged.get(key), dict)
+        merged[key] = {**merged[key], **value} if both_maps else value
+    return material_from_spec(name, merged, f"{VARIANTS_PATH.name}:{name}")
+
+
+def material(name: str) -> Material:
+    """One packaged material by name (potato, cucumber, carrot, eggplant, or a variant of variants.yaml)."""
+    table = _default_materials()
+    if name in table:
+        return table[name]
+    if name in _variant_specs():
+        return _variant_material(name)
+    known = ", ".join((*table, *_variant_specs()))
+    raise ValueError(f"unknown cutting material {name!r}; known materials: {known}")

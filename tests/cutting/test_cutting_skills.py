@@ -86,3 +86,17 @@ def test_board_height_from_the_detection():
     assert board_height_m({"centre_m": [0.5, 0.0, 0.02]}) == 0.02
     with pytest.raises(ValueError, match="centre_m"):
         board_height_m({"class": "carrot"})
+
+
+def test_material_variant_is_its_base_with_changes():
+    from sim.cutting.materials import material, variant_base, variant_names
+
+    assert "carrot_woody" in variant_names() and variant_base("carrot_woody") == "carrot"
+    assert variant_base("carrot") is None
+    woody, fresh = material("carrot_woody"), material("carrot")
+    assert woody.name == "carrot_woody" and woody.shape == fresh.shape
+    assert woody.core.toughness_J_m2 > fresh.core.toughness_J_m2
+    assert woody.face_pressure_Pa > fresh.face_pressure_Pa
+    assert woody.toughness_J_m2 == fresh.toughness_J_m2  # unchanged fields come from the base
+    with pytest.raises(ValueError, match="carrot_woody"):
+        material("onion")  # the error lists the variants too

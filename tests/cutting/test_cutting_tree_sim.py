@@ -34,3 +34,15 @@ def test_lic_leaves_the_knife_embedded_and_says_why(tmp_path):
     first = report["attempts"][0]
     assert first["strategy"] == "saw" and first["status"] == "FAILURE"
     assert "embedded" in first["reason"]
+
+
+def test_woody_carrot_defeats_the_saw_and_the_selector_falls_back_to_chop(tmp_path):
+    code, report = _run(tmp_path, "carrot_woody", "aic")
+    assert code == 0 and report["status"] == "SUCCESS"
+    attempts = [(a["strategy"], a["status"]) for a in report["attempts"]]
+    assert attempts == [("saw", "FAILURE"), ("chop", "SUCCESS")]
+    assert report["metrics"]["task"]["material"] == "carrot_woody"
+    lines = (tmp_path / "carrot_woody-aic" / "trace.jsonl").read_text().splitlines()
+    trace = [json.loads(line) for line in lines]
+    kinds = [e["kind"] for t in trace for e in t.get("events", [])]
+    assert "strategy_result" in kinds and "strategy_attempt" in kinds
