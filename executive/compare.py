@@ -114,7 +114,8 @@ def check_request(request: ComparisonRequest) -> str:
 
 def load_documents(request: ComparisonRequest) -> dict[str, TreeDoc]:
     """Load and validate the tree once per object (before anything runs); raises ValidationError
-    with every problem of every object, or ComparisonError for a tree without a scene."""
+    with every problem of every object, or for a tree without a scene. Each run loads its own copy
+    again (`run_comparison`), so no state of one run's tree reaches the next."""
     names = request.objects or [None]
     docs: dict[str, TreeDoc] = {}
     problems: list[Problem] = []
@@ -191,7 +192,9 @@ def run_comparison(
         runs: list[dict[str, Any]] = []
         for index, (obj, mode, seed) in enumerate(combos, start=1):
             rel = run_folder_name(obj, mode, seed, request.seeds)
-            report = run(docs[obj], mode, seed, folder.path(rel),
+            # a fresh document per run: parsed conditions may keep state (e.g. a cut-through detector)
+            doc = docs[obj] if index == 1 else load_tree(request.tree, None if obj == NO_OBJECT else obj)
+            report = run(doc, mode, seed, folder.path(rel),
                          max_time_s=request.max_time_s, tick_hz=request.tick_hz)
             runs.append(run_entry(obj, mode, seed, rel, report))
             if progress is not None:

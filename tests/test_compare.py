@@ -74,11 +74,13 @@ class FakeRun:
 
     def __init__(self, fail_on: tuple[str, str] | None = None) -> None:
         self.calls: list[tuple[str, str, int]] = []
+        self.documents: list[object] = []
         self.fail_on = fail_on
 
     def __call__(self, doc, mode, seed, out_dir, *, max_time_s, tick_hz):
         obj = doc.object_name or "-"
         self.calls.append((obj, mode, seed))
+        self.documents.append(doc)
         if self.fail_on == (obj, mode):
             raise RuntimeError("simulated crash")
         ts = synthetic_timeseries(self.SCALE[mode] * (1.0 + 0.1 * seed))
@@ -270,6 +272,8 @@ def test_comparison_folder_layout_and_contents(tmp_path, cutting_like_tree):
                           objects=["potato", "carrot"]),
         str(out), run=fake)
     assert fake.calls == [(o, m, 0) for o in ("potato", "carrot") for m in ("hic", "aic", "lic")]
+    # every run gets its own tree document (parsed conditions may keep state between ticks)
+    assert len({id(doc) for doc in fake.documents}) == 6
     for obj in ("potato", "carrot"):
         for mode in ("hic", "aic", "lic"):
             assert (out / obj / mode / "report.json").exists()

@@ -201,9 +201,12 @@ def main(argv: list[str]) -> int:
           f"{'us/step':>8s} {'mj_step us':>10s} {'x floor':>8s}")
     splits: list[tuple[str, WallSplit]] = []
     slowest = float("inf")
-    runs = [(docs[0], True)] if not args.no_warmup else []
-    runs += [(doc, False) for doc in docs]
-    for doc, warmup in runs:
+    names = objects or [None]
+    runs = [(names[0], True)] if not args.no_warmup else []
+    runs += [(name, False) for name in names]
+    for index, (object_name, warmup) in enumerate(runs):
+        # a fresh document per run: parsed conditions may keep state (e.g. a cut-through detector)
+        doc = docs[0] if index == 0 else load_tree(str(tree), object_name)
         split, floor_us = measure_run(doc, args.mode, args.seed, args.max_time)
         name = (doc.object_name or doc.name) + (" (cold)" if warmup else "")
         rtf_wall = split.sim_s / split.wall_s if split.wall_s > 0 else float("inf")
