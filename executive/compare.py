@@ -237,6 +237,10 @@ def run_entry(obj: str, mode: str, seed: int, folder: str, report: dict[str, Any
         "sim_time_s": report.get("sim_time_s"),
         "wall_time_s": report.get("wall_time_s"),
         "metrics": report.get("metrics") or {},
+        "attempts": [
+            {"strategy": a.get("strategy"), "status": a.get("status"), "reason": a.get("reason") or ""}
+            for a in report.get("attempts") or []
+        ],
     }
 
 
@@ -318,6 +322,7 @@ def summarise(tree: str, runs: list[dict[str, Any]], modes: list[str], baseline:
                 "status": status,
                 "strategy": ", ".join(strategies) if strategies else None,
                 "reasons": [r["reason"] for r in group if r["reason"]],
+                "attempts": [a for r in group if r["status"] != "SUCCESS" for a in r.get("attempts", [])],
                 "folders": [r["folder"] for r in group],
                 "sim_time_s": _mean([r["sim_time_s"] for r in group]),
                 "metrics": {k: _mean([m[k] for m in per_run]) for k in per_run[0]},
@@ -426,6 +431,9 @@ def comparison_markdown(comparison: dict[str, Any]) -> str:
         for c in failed:
             reasons = "; ".join(dict.fromkeys(c["reasons"])) or "no reason recorded"
             lines.append(f"- {_label(c)}: {c['status']}: {reasons}")
+            for attempt in c.get("attempts", []):
+                why = f": {attempt['reason']}" if attempt["reason"] else ""
+                lines.append(f"  - {attempt['strategy']} {attempt['status']}{why}")
     disagree = [c for c in cells if c["status"] == "SUCCESS" and c["task"].get("cut_through") is False]
     if disagree:
         lines += ["", "## Success not confirmed by the simulator", ""]

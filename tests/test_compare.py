@@ -21,6 +21,7 @@ from executive.compare import (
     comparison_markdown,
     relative_change_pct,
     run_comparison,
+    run_entry,
     summarise,
 )
 from executive.comparison_plots import moving_rms, write_comparison_plots
@@ -62,8 +63,9 @@ def synthetic_timeseries(scale: float, n: int = 400, dt_s: float = 0.001) -> dic
 def report_for(ts: dict[str, np.ndarray], status: str = "SUCCESS", reason: str = "", **task) -> dict:
     metrics = compute_metrics(ts)
     metrics["task"] = task
+    attempts = [{"strategy": "slice", "status": status, "reason": reason, "selector": "cut"}]
     return {"status": status, "reason": reason, "strategy": "slice", "sim_time_s": float(ts["t"][-1]),
-            "wall_time_s": 0.01, "metrics": metrics}
+            "wall_time_s": 0.01, "metrics": metrics, "attempts": attempts}
 
 
 class FakeRun:
@@ -186,6 +188,9 @@ def test_table_numbers_are_the_reports_metrics_and_changes_follow_from_them():
         for key in ("force_mean_N", "force_max_N", "energy_J"):
             expected = 100.0 * (mine["metrics"][key] - base["metrics"][key]) / base["metrics"][key]
             assert change["change_pct"][key] == pytest.approx(expected, rel=1e-12)
+    assert "  - slice FAILURE: stalled" in comparison_markdown(
+        summarise("t.yaml", [run_entry("potato", "lic", 0, "potato/lic", report_for(
+            synthetic_timeseries(1.0), "FAILURE", "stalled"))], ["lic"], "lic"))
     aic_potato = next(c for c in changes if c["object"] == "potato" and c["comparison"] == "aic vs hic")
     # aic's synthetic torques and forces are half of hic's: -50 %
     assert aic_potato["force mean"] == "-50.0 %" and aic_potato["force max"] == "-50.0 %"
