@@ -379,6 +379,12 @@ def _row(values: list[str]) -> str:
     return "| " + " | ".join(v.replace("|", "/") for v in values) + " |"
 
 
+def _cut_disagrees(cell: dict[str, Any]) -> bool:
+    """True if the simulator's cut_through (ground truth) contradicts the tree's status."""
+    through = cell["task"].get("cut_through")
+    return isinstance(through, bool) and through != (cell["status"] == "SUCCESS")
+
+
 def _label(cell: dict[str, Any]) -> str:
     return cell["mode"] if cell["object"] == NO_OBJECT else f"{cell['object']} / {cell['mode']}"
 
@@ -434,12 +440,17 @@ def comparison_markdown(comparison: dict[str, Any]) -> str:
             for attempt in c.get("attempts", []):
                 why = f": {attempt['reason']}" if attempt["reason"] else ""
                 lines.append(f"  - {attempt['strategy']} {attempt['status']}{why}")
-    disagree = [c for c in cells if c["status"] == "SUCCESS" and c["task"].get("cut_through") is False]
+    disagree = [c for c in cells if _cut_disagrees(c)]
     if disagree:
-        lines += ["", "## Success not confirmed by the simulator", ""]
+        lines += ["", "## Status and the simulator's cut disagree", ""]
         for c in disagree:
-            lines.append(f"- {_label(c)}: the tree reported SUCCESS, but the simulator's cut is not through "
-                         f"(cut_fraction {format_number(c['task'].get('cut_fraction'))})")
+            if c["status"] == "SUCCESS":
+                lines.append(f"- {_label(c)}: the tree reported SUCCESS, but the simulator's cut is not "
+                             f"through (cut_fraction {format_number(c['task'].get('cut_fraction'))})")
+            else:
+                at = c["task"].get("cut_through_time_s")
+                lines.append(f"- {_label(c)}: the tree reported {c['status']}, but the simulator's cut is "
+                             f"through (at {format_number(at)} s of {format_number(c['sim_time_s'])} s)")
     lines += ["", "## Run folders", ""]
     for c in cells:
         lines.append(f"- {_label(c)}: " + ", ".join(f"`{f}/`" for f in c["folders"]))

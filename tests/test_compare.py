@@ -199,7 +199,7 @@ def test_table_numbers_are_the_reports_metrics_and_changes_follow_from_them():
     assert "lic FAILURE" in lic["comparison"]
     markdown = comparison_markdown(comparison)
     assert "potato / lic: FAILURE: stalled" in markdown
-    assert "Success not confirmed" not in markdown
+    assert "disagree" not in markdown
 
 
 def test_a_success_that_the_simulator_contradicts_is_flagged():
@@ -208,6 +208,9 @@ def test_a_success_that_the_simulator_contradicts_is_flagged():
     markdown = comparison_markdown(summarise("t.yaml", runs, ["hic", "aic"], "hic"))
     assert "- potato / aic: the tree reported SUCCESS, but the simulator's cut is not through" in markdown
     assert "- potato / hic: the tree reported" not in markdown
+    runs[0]["status"] = "FAILURE"
+    markdown = comparison_markdown(summarise("t.yaml", runs, ["hic", "aic"], "hic"))
+    assert "- potato / hic: the tree reported FAILURE, but the simulator's cut is through" in markdown
 
 
 def test_several_seeds_are_averaged_and_mixed_statuses_counted():
