@@ -11,9 +11,10 @@ while the reference sinks at `press_speed_m_s` to `press_depth_m` below the boar
 
 Returns RUNNING while cutting; SUCCESS when the cut is recognised as through (`CutThroughDetector`:
 blade at board height, board-contact force, stopped); FAILURE with a reason when the blade makes no
-downward progress for `stall_time_s` while the reference is below it (stuck in the material), after
-`continue_s` beyond the profile or `timeout_s`, or when the detection, model or calibration is unusable. Ends (success, failure or
-halt) with the controller holding the measured pose.
+downward progress for `stall_time_s` while the reference is below it (stuck in the material), when
+the cut is not through `continue_s` after the profile ended or after `timeout_s`, or when the
+detection, model or calibration is unusable. Ends (success, failure or halt) with the controller
+holding the measured pose.
 """
 
 from __future__ import annotations
