@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from executive.blackboard import Ref, resolve
 from executive.conditions import (
     Condition,
     ConditionError,
@@ -20,6 +21,7 @@ from executive.conditions import (
     _where,
     parse_fields,
     parse_key,
+    parse_number,
     register_condition,
 )
 from executive.errors import Location, Problems
@@ -91,29 +93,43 @@ class CutThrough(Condition):
 class TorqueAbove(Condition):
     kind = "torque_above"
     doc = ("Estimated external torque at the tool (norm of robot.state().wrench_external[3:]) above a "
-           "threshold in N m.")
-    syntax = "{torque_above: 8}"
+           "threshold in N m (a number or a blackboard key).")
+    syntax = "{torque_above: 8} or {torque_above: params.torque_limit_Nm}"
 
-    def __init__(self, threshold_Nm: float) -> None:
+    def __init__(self, threshold_Nm: float | Ref) -> None:
         self.threshold_Nm = threshold_Nm
 
     @classmethod
     def parse(cls, body: Any, loc: Location, problems: Problems) -> Condition | None:
-        if not isinstance(body, int | float) or isinstance(body, bool) or not body >= 0:
-            problems.add(loc, f"'torque_above' threshold must be a number >= 0 (N m), got {_show(body)}",
-                         f"write it as {cls.syntax}")
+        threshold = parse_number(body, loc, problems, "'torque_above' threshold (N m)")
+        if isinstance(threshold, float) and threshold < 0:
+            problems.add(loc, f"'torque_above' threshold must be >= 0 N m, got {threshold:g}")
             return None
-        return cls(float(body))
+        return None if threshold is None else cls(threshold)
+
+    def _threshold(self, ctx: Any) -> float:
+        value = resolve(self.threshold_Nm, ctx.blackboard)
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ConditionError(f"'torque_above' threshold {self.threshold_Nm!r} is {value!r}, not a number")
+        return float(value)
 
     def torque_Nm(self, ctx: Any) -> float:
         wrench = np.asarray(_robot_state(ctx, self.kind).wrench_external, dtype=float)
         return float(np.linalg.norm(wrench[3:]))
 
     def holds(self, ctx: Any) -> bool:
-        return self.torque_Nm(ctx) > self.threshold_Nm
+        return self.torque_Nm(ctx) > self._threshold(ctx)
 
     def reason(self, ctx: Any) -> str:
-        return f"torque {self.torque_Nm(ctx):.2f} N m > {self.threshold_Nm:g} N m"
+        return f"torque {self.torque_Nm(ctx):.2f} N m > {self._threshold(ctx):g} N m"
 
     def describe(self) -> str:
+        if isinstance(self.threshold_Nm, Ref):
+            return f"torque_above {self.threshold_Nm.key}"
         return f"torque_above {self.threshold_Nm:g} N m"
+
+    def reads(self) -> list[tuple[str, Location]]:
+        return [(self.threshold_Nm.key, self.loc)] if isinstance(self.threshold_Nm, Ref) else []
+
+    def number_reads(self) -> list[tuple[str, Location]]:
+        return self.reads()

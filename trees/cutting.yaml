@@ -35,7 +35,7 @@ root:
               monitor:
                 abort_if:
                   - {force_above: params.force_limit_N}
-                  - {torque_above: 10.0}
+                  - {torque_above: params.torque_limit_Nm}
                   - {left_workspace: workspace}
                 succeed_if: [cut_through]
                 child:
@@ -47,7 +47,7 @@ root:
               monitor:
                 abort_if:
                   - {force_above: params.force_limit_N}
-                  - {torque_above: 10.0}
+                  - {torque_above: params.torque_limit_Nm}
                   - {left_workspace: workspace}
                 succeed_if: [cut_through]
                 child:
@@ -59,7 +59,7 @@ root:
               monitor:
                 abort_if:
                   - {force_above: params.force_limit_N}
-                  - {torque_above: 10.0}
+                  - {torque_above: params.torque_limit_Nm}
                   - {left_workspace: workspace}
                 succeed_if: [cut_through]
                 child:

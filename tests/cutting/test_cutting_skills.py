@@ -100,3 +100,22 @@ def test_material_variant_is_its_base_with_changes():
     assert woody.toughness_J_m2 == fresh.toughness_J_m2  # unchanged fields come from the base
     with pytest.raises(ValueError, match="carrot_woody"):
         material("onion")  # the error lists the variants too
+
+
+def test_cut_through_and_torque_conditions_validate_their_bodies(tmp_path):
+    from executive.errors import ValidationError
+    from executive.loader import load_tree
+
+    tree = tmp_path / "bad.yaml"
+    tree.write_text(
+        "root:\n"
+        "  monitor:\n"
+        "    abort_if: [{torque_above: -1}]\n"
+        "    succeed_if: [{cut_through: {tolerance_mm: 1}}]\n"
+        "    child: succeed\n"
+    )
+    with pytest.raises(ValidationError) as err:
+        load_tree(tree)
+    text = str(err.value)
+    assert "unknown field 'tolerance_mm' in condition 'cut_through'" in text
+    assert "'torque_above' threshold must be >= 0 N m" in text
