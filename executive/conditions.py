@@ -51,6 +51,11 @@ class Condition:
         """True when the condition is met; `ctx` is the run's SkillContext."""
         raise NotImplementedError
 
+    def reset(self) -> None:
+        """Forget any state kept between checks (e.g. a dwell timer). Called when the node that checks
+        the condition starts (monitor, guard, condition leaf, FSM state), so a run, or a second
+        attempt within a run, never sees state from an earlier one. Stateless conditions: no-op."""
+
     def reason(self, ctx: Any) -> str:
         """Why it holds, with measured values, for the trace (called only when it holds)."""
         return self.describe()
@@ -516,6 +521,9 @@ class Not(Condition):
     def holds(self, ctx: Any) -> bool:
         return not self.inner.holds(ctx)
 
+    def reset(self) -> None:
+        self.inner.reset()
+
     def reason(self, ctx: Any) -> str:
         return f"not ({self.inner.describe()})"
 
@@ -547,6 +555,10 @@ class _Combination(Condition):
             for i, item in enumerate(body)
         ]
         return None if any(c is None for c in inner) else cls(inner)
+
+    def reset(self) -> None:
+        for condition in self.inner:
+            condition.reset()
 
     def reads(self) -> list[tuple[str, Location]]:
         return [read for c in self.inner for read in c.reads()]

@@ -64,6 +64,9 @@ class CutThrough(Condition):
                 values[name] = float(v)
         return None if key is None else cls(key, CutThroughParams(**values))
 
+    def reset(self) -> None:
+        self.detector.reset()
+
     def holds(self, ctx: Any) -> bool:
         state = _robot_state(ctx, self.kind)
         target = ctx.blackboard.get(self.target_key)

@@ -85,6 +85,9 @@ class Guard(PreCheckDecorator):
         super().__init__(name, child, ctx, events, path)
         self.condition = condition
 
+    def initialise(self) -> None:
+        self.condition.reset()
+
     def verdict(self) -> Status | None:
         if self.condition.holds(self.ctx):
             return None
@@ -113,6 +116,10 @@ class Monitor(PreCheckDecorator):
         super().__init__(name, child, ctx, events, path)
         self.abort_if, self.succeed_if = abort_if, succeed_if
         self.last_verdict = ""
+
+    def initialise(self) -> None:
+        for condition in (*self.abort_if, *self.succeed_if):
+            condition.reset()
 
     def verdict(self) -> Status | None:
         for verdict, conditions, status in (

@@ -40,6 +40,9 @@ class FiniteStateMachine(Composite):
     def _enter(self, state: str, reason: str, previous: str | None) -> Status:
         self.state = state
         self.visited.append(state)
+        for transition in self.states[state].transitions:
+            if transition.condition is not None:
+                transition.condition.reset()
         self.events.emit(
             "fsm_transition", self.path, **({"from": previous} if previous else {}), to=state, why=reason
         )

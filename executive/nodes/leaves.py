@@ -73,6 +73,9 @@ class ConditionLeaf(Behaviour):
         super().__init__(name)
         self.condition, self.ctx, self.events, self.path = condition, ctx, events, path
 
+    def initialise(self) -> None:
+        self.condition.reset()
+
     def update(self) -> Status:
         return Status.SUCCESS if self.condition.holds(self.ctx) else Status.FAILURE
 

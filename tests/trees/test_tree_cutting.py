@@ -115,12 +115,13 @@ def test_cut_through_ends_the_strategy_successfully(strategy):
     h.robot.set_force([0.0, 0.0, 12.0])  # the board pushes the blade up
     h.tick(8)  # the signature must last the dwell time (0.15 s = 15 ticks)
     h.assert_status(SKILLS[strategy], "RUNNING")
-    h.tick(10)
+    h.tick(7)
+    h.assert_status(SKILLS[strategy], "RUNNING")
+    h.tick()  # the 16th tick on the board: 0.15 s since the first
     h.assert_status(SKILLS[strategy], "INVALID")  # halted by the monitor's verdict
     assert h.assert_event("monitor", verdict="succeed")["reason"].startswith("cut through: blade 1.0 mm")
     assert h.attempts()[-1] == {**h.attempts()[-1], "strategy": strategy, "status": "SUCCESS"}
-    h.tick(2)
-    assert h.status().name == "SUCCESS"
+    assert h.status().name == "SUCCESS"  # the scripted lift succeeds in the same tick
     h.assert_status("lift", "SUCCESS")
 
 
