@@ -17,7 +17,7 @@ import numpy as np
 
 from executive.blackboard import KEY_PATTERN, Ref, resolve
 from executive.errors import Location, Problems, did_you_mean
-from executive.source import SourceMap, location_of
+from executive.source import SourceMap, location_of, report_unknown_keys
 
 __all__ = [
     "Condition",
@@ -172,16 +172,7 @@ def parse_fields(
             f"write it as {_CONDITIONS[kind].syntax}",
         )
         return None
-    ok = True
-    for field in body:
-        if field not in required and field not in optional:
-            where = body.where_key(field) if isinstance(body, SourceMap) else loc
-            problems.add(
-                where,
-                f"unknown field '{field}' in condition '{kind}'",
-                did_you_mean(field, required + optional),
-            )
-            ok = False
+    ok = report_unknown_keys(body, required + optional, loc, problems, context=f" in condition '{kind}'")
     for field in required:
         if field not in body:
             problems.add(

@@ -16,8 +16,8 @@ from typing import Any
 
 from executive.blackboard import Ref, resolve
 from executive.conditions import _is_number, _show, parse_key, parse_number
-from executive.errors import Location, Problems, did_you_mean
-from executive.source import SourceMap, location_of
+from executive.errors import Location, Problems
+from executive.source import SourceMap, location_of, report_unknown_keys
 
 
 @dataclass
@@ -82,10 +82,7 @@ def parse_decision(data: Any, loc: Location, problems: Problems) -> DecisionNode
         )
         return None
     allowed = ("on", "cases", "default", "threshold", "below", "above")
-    for key in data:
-        if key not in allowed:
-            where = data.where_key(key) if isinstance(data, SourceMap) else loc
-            problems.add(where, f"unknown field '{key}' in a decision test", did_you_mean(key, allowed))
+    report_unknown_keys(data, allowed, loc, problems, context=" in a decision test")
     if "on" not in data:
         problems.add(
             loc,

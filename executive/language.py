@@ -23,7 +23,7 @@ from executive.conditions import Condition, _is_number, _show, parse_condition
 from executive.decision import feature_reads, parse_decision, rankings
 from executive.errors import Location, Problems, did_you_mean
 from executive.node_types import FIELD_KINDS, NODE_TYPES, Field, NodeType
-from executive.source import SourceMap, location_of
+from executive.source import SourceMap, location_of, report_unknown_keys
 from skills.base import REQUIRED, Param, Skill, registered_skills
 
 __all__ = [
@@ -190,14 +190,8 @@ class TreeParser:
         spec.explicit_name = "name" in fields
         if node_type.name == "include":
             return self._include(fields, spec, body_loc)
-        declared = {f.name: f for f in node_type.fields}
-        for key in fields:
-            if key != "name" and key not in declared:
-                self.problems.add(
-                    _where_key(fields, key, body_loc),
-                    f"unknown field '{key}' for '{node_type.name}'",
-                    did_you_mean(key, [*declared, "name"]),
-                )
+        allowed = [*(f.name for f in node_type.fields), "name"]
+        report_unknown_keys(fields, allowed, body_loc, self.problems, context=f" for '{node_type.name}'")
         ok = True
         for f in node_type.fields:
             where = _where(fields, f.name, body_loc)
@@ -425,20 +419,14 @@ class TreeParser:
             seen[child.name] = child
 
     def _include(self, fields: dict, spec: NodeSpec, loc: Location) -> NodeSpec | None:
-        unknown = [k for k in fields if k not in ("file", "name")]
-        for key in unknown:
-            self.problems.add(
-                _where_key(fields, key, loc),
-                f"unknown field '{key}' for 'include'",
-                did_you_mean(key, ["file", "name"]),
-            )
+        known = report_unknown_keys(fields, ("file", "name"), loc, self.problems, context=" for 'include'")
         file = fields.get("file")
         if not isinstance(file, str) or not file:
             self.problems.add(
                 loc, f"include needs a file name, got {_show(file)}", "write `include: other.yaml`"
             )
             return None
-        if self.resolve_include is None or unknown:
+        if self.resolve_include is None or not known:
             return None
         included = self.resolve_include(
             file, _where(fields, "file", loc), spec.name if "name" in fields else ""
@@ -621,16 +609,14 @@ class TreeParser:
             skill.name, self._name(body, body_loc, default_name or skill.name), type_loc, skill=skill
         )
         spec.explicit_name = "name" in body
-        declared = {p.name: p for p in skill.params}
-        ok = True
-        for key in body:
-            if key != "name" and key not in declared:
-                self.problems.add(
-                    _where_key(body, key, body_loc),
-                    f"unknown parameter '{key}' for skill '{skill.name}'",
-                    did_you_mean(key, [*declared, "name"]),
-                )
-                ok = False
+        ok = report_unknown_keys(
+            body,
+            [*(p.name for p in skill.params), "name"],
+            body_loc,
+            self.problems,
+            what="parameter",
+            context=f" for skill '{skill.name}'",
+        )
         for param in skill.params:
             if param.name not in body:
                 if param.required:

@@ -19,7 +19,7 @@ from typing import Any
 from executive.conditions import _is_number, _show
 from executive.errors import Location, Problems, ValidationError, did_you_mean
 from executive.language import NodeSpec, TreeParser, _plain
-from executive.source import SourceMap, load_yaml_file
+from executive.source import SourceMap, load_yaml_file, report_unknown_keys
 
 TOP_LEVEL_FIELDS = {
     "name": "tree name (defaults to the file name)",
@@ -148,13 +148,7 @@ class _Loader:
     def header(self, data: SourceMap, path: str) -> dict[str, Any]:
         """Check the top-level fields of a tree file; returns the plain values."""
         out: dict[str, Any] = {}
-        for key in data:
-            if key not in TOP_LEVEL_FIELDS:
-                self.problems.add(
-                    data.where_key(key),
-                    f"unknown top-level field '{key}'",
-                    did_you_mean(key, TOP_LEVEL_FIELDS),
-                )
+        report_unknown_keys(data, TOP_LEVEL_FIELDS, data.loc, self.problems, what="top-level field")
         for key in ("name", "description", "scene"):
             if key in data and not isinstance(data[key], str):
                 self.problems.add(data.where(key), f"'{key}' must be text, got {_show(data[key])}")
@@ -211,16 +205,7 @@ class _Loader:
         if config is None:
             return
         allowed = [f.name for f in dataclasses.fields(config)]
-        ok = True
-        for key in controller:
-            if key not in allowed:
-                self.problems.add(
-                    controller.where_key(key),
-                    f"unknown controller setting '{key}'",
-                    did_you_mean(key, allowed),
-                )
-                ok = False
-        if ok:
+        if report_unknown_keys(controller, allowed, controller.loc, self.problems, what="controller setting"):
             try:
                 config(**_plain(controller))
             except (ValueError, TypeError) as exc:
@@ -319,11 +304,7 @@ def _merge_object(doc: TreeDoc, object_name: str, tree_data: SourceMap, problems
             f"an object file is a mapping (params, blackboard, strategy_order), got {_show(data)}",
         )
         return
-    for key in data:
-        if key not in OBJECT_FIELDS:
-            problems.add(
-                data.where_key(key), f"unknown object-file field '{key}'", did_you_mean(key, OBJECT_FIELDS)
-            )
+    report_unknown_keys(data, OBJECT_FIELDS, data.loc, problems, what="object-file field")
     params = data.get("params", {})
     if isinstance(params, SourceMap):
         for key, value in params.items():

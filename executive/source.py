@@ -7,11 +7,12 @@ keys, which plain YAML silently overwrites, are reported as problems.
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from typing import Any
 
 import yaml
 
-from executive.errors import Location, Problems
+from executive.errors import Location, Problems, did_you_mean
 
 
 class SourceMap(dict):
@@ -41,6 +42,23 @@ class SourceList(list):
 
 def location_of(value: Any, default: Location) -> Location:
     return getattr(value, "loc", default)
+
+
+def report_unknown_keys(
+    mapping: dict,
+    allowed: Collection[Any],
+    default: Location,
+    problems: Problems,
+    what: str = "field",
+    context: str = "",
+) -> bool:
+    """Report each key of `mapping` not in `allowed` as "unknown WHAT 'KEY'CONTEXT" at the key, with a
+    did-you-mean hint; True when every key is allowed. `default` locates keys of a plain dict."""
+    unknown = [key for key in mapping if key not in allowed]
+    for key in unknown:
+        where = mapping.where_key(key) if isinstance(mapping, SourceMap) else default
+        problems.add(where, f"unknown {what} '{key}'{context}", did_you_mean(key, allowed))
+    return not unknown
 
 
 def _mark(file: str, node: yaml.Node) -> Location:
