@@ -73,6 +73,17 @@ def _suffix(obj: str) -> str:
     return "" if obj == NO_OBJECT else f"_{obj}"
 
 
+def _runs(series: Series, obj: str, modes: list[str], *names: str) -> list[tuple[str, dict[str, np.ndarray]]]:
+    """(mode, timeseries) of `obj` for the modes, in order, whose timeseries have all of `names`."""
+    return [(m, series[(obj, m)]) for m in modes if (obj, m) in series and _has(series[(obj, m)], *names)]
+
+
+def _runs_per_object(series: Series, modes: list[str], *names: str):
+    """(object, its runs as `_runs` gives them) for every object with at least one such run."""
+    per_object = [(obj, _runs(series, obj, modes, *names)) for obj in _objects(series)]
+    return [(obj, runs) for obj, runs in per_object if runs]
+
+
 def _grid(plt, rows: int, cols: int, width: float, height: float):
     fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows), squeeze=False)
     return fig, axes
@@ -80,19 +91,16 @@ def _grid(plt, rows: int, cols: int, width: float, height: float):
 
 def interaction_force_figure(plt, series: Series, modes: list[str]):
     """Fig. 6: |F contact| over time, one panel per object, modes overlaid."""
-    objects = [o for o in _objects(series) if any(_has(series.get((o, m), {}), "F_contact") for m in modes)]
-    if not objects:
+    per_object = _runs_per_object(series, modes, "F_contact")
+    if not per_object:
         return None
-    cols = 2 if len(objects) > 1 else 1
-    rows = int(np.ceil(len(objects) / cols))
+    cols = 2 if len(per_object) > 1 else 1
+    rows = int(np.ceil(len(per_object) / cols))
     fig, axes = _grid(plt, rows, cols, 6.0, 3.0)
-    for ax in axes.flat[len(objects):]:
+    for ax in axes.flat[len(per_object):]:
         ax.set_visible(False)
-    for ax, obj in zip(axes.flat, objects, strict=False):
-        for mode in modes:
-            ts = series.get((obj, mode))
-            if ts is None or not _has(ts, "F_contact"):
-                continue
+    for ax, (obj, runs) in zip(axes.flat, per_object, strict=False):
+        for mode, ts in runs:
             ax.plot(ts["t"], contact_force_N(np.asarray(ts["F_contact"])), color=mode_colour(mode, modes),
                     lw=0.8, label=mode.upper())
         ax.set_title(_title(obj))
@@ -105,7 +113,7 @@ def interaction_force_figure(plt, series: Series, modes: list[str]):
 
 def joint_torques_figure(plt, series: Series, obj: str, modes: list[str]):
     """Fig. 7: the seven joint torques of one object over time, modes overlaid."""
-    runs = [(m, series[(obj, m)]) for m in modes if (obj, m) in series and _has(series[(obj, m)], "tau")]
+    runs = _runs(series, obj, modes, "tau")
     if not runs:
         return None
     joints = np.asarray(runs[0][1]["tau"]).shape[1]
@@ -127,7 +135,7 @@ def joint_torques_figure(plt, series: Series, obj: str, modes: list[str]):
 
 def position_stiffness_figure(plt, series: Series, obj: str, modes: list[str]):
     """Fig. 8: reproduced position (reference x_d dashed, tool x solid) and stiffness diagonal."""
-    runs = [(m, series[(obj, m)]) for m in modes if (obj, m) in series and _has(series[(obj, m)], "x")]
+    runs = _runs(series, obj, modes, "x")
     if not runs:
         return None
     fig, axes = _grid(plt, 2, 3, 4.5, 2.8)
@@ -154,15 +162,12 @@ def position_stiffness_figure(plt, series: Series, obj: str, modes: list[str]):
 
 def power_energy_figure(plt, series: Series, modes: list[str]):
     """Fig. 9: weighted joint power and cumulative energy per object, modes overlaid."""
-    objects = [o for o in _objects(series) if any(_has(series.get((o, m), {}), "tau", "dq") for m in modes)]
-    if not objects:
+    per_object = _runs_per_object(series, modes, "tau", "dq")
+    if not per_object:
         return None
-    fig, axes = _grid(plt, len(objects), 2, 6.0, 2.6)
-    for row, obj in enumerate(objects):
-        for mode in modes:
-            ts = series.get((obj, mode))
-            if ts is None or not _has(ts, "tau", "dq"):
-                continue
+    fig, axes = _grid(plt, len(per_object), 2, 6.0, 2.6)
+    for row, (obj, runs) in enumerate(per_object):
+        for mode, ts in runs:
             power = weighted_power_W(ts["tau"], ts["dq"])
             energy = cumulative_energy_J(ts["t"], power)
             colour = mode_colour(mode, modes)
@@ -183,15 +188,12 @@ def power_energy_figure(plt, series: Series, modes: list[str]):
 
 def smoothness_figure(plt, series: Series, modes: list[str]):
     """Fig. 10: joint torque variation rate and angular acceleration (norms over joints, moving RMS)."""
-    objects = [o for o in _objects(series) if any(_has(series.get((o, m), {}), "tau", "dq") for m in modes)]
-    if not objects:
+    per_object = _runs_per_object(series, modes, "tau", "dq")
+    if not per_object:
         return None
-    fig, axes = _grid(plt, len(objects), 2, 6.0, 2.6)
-    for row, obj in enumerate(objects):
-        for mode in modes:
-            ts = series.get((obj, mode))
-            if ts is None or not _has(ts, "tau", "dq"):
-                continue
+    fig, axes = _grid(plt, len(per_object), 2, 6.0, 2.6)
+    for row, (obj, runs) in enumerate(per_object):
+        for mode, ts in runs:
             t = np.asarray(ts["t"], dtype=float)
             window = _window(t)
             rate = np.linalg.norm(torque_rate_Nm_s(t, ts["tau"]), axis=1)
