@@ -1,4 +1,5 @@
-"""Benchmarks, one module per target (`executive/bench/<target>.py` exposing `main(argv) -> int`).
+"""Benchmarks, one module per target (`executive/bench/<target>.py` exposing `main(argv) -> int`);
+`timing.py` holds the timer they share.
 
 Modules are imported only when their target runs, so a missing optional dependency or a target whose
 module is not written yet gives a clear message instead of a traceback.

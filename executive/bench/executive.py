@@ -15,11 +15,11 @@ import argparse
 import operator
 import os
 import tempfile
-import time
 
 import py_trees
 from py_trees.common import ComparisonExpression
 
+from executive.bench.timing import best_time
 from executive.builder import build_tree
 from executive.clock import ManualClock
 from executive.loader import load_tree
@@ -96,16 +96,6 @@ def hand_built(groups: list[int]) -> py_trees.behaviour.Behaviour:
     return py_trees.composites.Sequence("sequence", memory=False, children=selectors)
 
 
-def _time_per_tick(tick, ticks: int, repeats: int) -> float:
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
-        for _ in range(ticks):
-            tick()
-        best = min(best, (time.perf_counter() - start) / ticks)
-    return best
-
-
 def measure(n_nodes: int, ticks: int, repeats: int, leaves_kind: str = "condition") -> dict[str, float]:
     groups = _shape(n_nodes)
     with tempfile.TemporaryDirectory() as folder:
@@ -131,8 +121,8 @@ def measure(n_nodes: int, ticks: int, repeats: int, leaves_kind: str = "conditio
     assert built.root.status == hand.status == py_trees.common.Status.SUCCESS
     yaml_s = hand_s = float("inf")
     for _ in range(repeats):  # interleaved, so load changes on the machine hit both alike
-        yaml_s = min(yaml_s, _time_per_tick(yaml_tick, ticks, 1))
-        hand_s = min(hand_s, _time_per_tick(hand.tick_once, ticks, 1))
+        yaml_s = min(yaml_s, best_time(yaml_tick, number=ticks, repeat=1))
+        hand_s = min(hand_s, best_time(hand.tick_once, number=ticks, repeat=1))
     return {
         "nodes": count,
         "yaml_us_per_node": yaml_s / count * 1e6,

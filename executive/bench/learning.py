@@ -20,6 +20,8 @@ import warnings
 
 import numpy as np
 
+from executive.bench.timing import best_time
+
 MULTI_PATTERN = ("Multi_Models_1", "Multi_Models_2", "Multi_Models_3", "Multi_Models_4")
 
 
@@ -101,18 +103,7 @@ def run_lasa(shapes: list[str] | None) -> int:
     return 0
 
 
-# ----- timing -----------------------------------------------------------------------------------
-def best_time(fn, *, number: int = 1, repeat: int = 5) -> float:
-    """Best mean seconds per call over `repeat` runs of `number` calls."""
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        best = min(best, (time.perf_counter() - t0) / number)
-    return best
-
-
+# ----- timing rows -------------------------------------------------------------------------------
 def row(label: str, ours_s: float, ref_s: float | None, ref_name: str, unit: str = "ms") -> str:
     scale = {"ms": 1e3, "us": 1e6}[unit]
     if ref_s is None:
