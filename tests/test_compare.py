@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from markdown_tables import markdown_table
 
 from executive.compare import (
     COMPARED_METRICS,
@@ -96,20 +97,6 @@ class FakeRun:
         return report
 
 
-def runs_table(markdown: str, section: str) -> list[dict[str, str]]:
-    """Rows of the table under `## section` as dicts keyed by the header."""
-    lines = markdown.splitlines()
-    start = next(i for i, line in enumerate(lines) if line.startswith(f"## {section}"))
-    rows = []
-    for line in lines[start + 1:]:
-        if line.startswith("## "):
-            break
-        if line.startswith("|"):
-            rows.append([c.strip() for c in line.strip("|").split("|")])
-    header, body = rows[0], rows[2:]
-    return [dict(zip(header, r, strict=True)) for r in body]
-
-
 @pytest.fixture
 def cutting_like_tree(tmp_path: Path) -> Path:
     tree = tmp_path / "wait_a_bit.yaml"
@@ -165,7 +152,7 @@ def _entries(modes=("hic", "aic", "lic"), objects=("potato", "carrot"), seeds=(0
 def test_table_numbers_are_the_reports_metrics_and_changes_follow_from_them():
     runs = _entries()
     comparison = summarise("trees/cutting.yaml", runs, ["hic", "aic", "lic"], "hic")
-    rows = runs_table(comparison_markdown(comparison), "Runs")
+    rows = markdown_table(comparison_markdown(comparison), "Runs")
     assert len(rows) == 6
     for row in rows:
         entry = next(r for r in runs if r["object"] == row["object"] and r["mode"] == row["mode"])
@@ -178,7 +165,7 @@ def test_table_numbers_are_the_reports_metrics_and_changes_follow_from_them():
         assert float(row["torque rate RMS [N m/s]"]) == pytest.approx(m["torque_rate_rms_Nm_s"], rel=1e-3)
         assert float(row["joint acc RMS [rad/s^2]"]) == pytest.approx(m["joint_acc_rms"], rel=1e-3)
         assert row["cut_through"] == ("yes" if entry["mode"] != "lic" else "no")
-    changes = runs_table(comparison_markdown(comparison), "Relative change")
+    changes = markdown_table(comparison_markdown(comparison), "Relative change")
     assert [(c["object"], c["comparison"].split(" (")[0]) for c in changes] == [
         ("potato", "aic vs hic"), ("potato", "lic vs hic"),
         ("carrot", "aic vs hic"), ("carrot", "lic vs hic")]
@@ -229,7 +216,7 @@ def test_metrics_missing_in_a_report_are_shown_as_dashes():
     runs = _entries(modes=("hic", "aic"), objects=("potato",))
     runs[1]["metrics"]["force_mean_N"] = None
     comparison = summarise("t.yaml", runs, ["hic", "aic"], "hic")
-    row = runs_table(comparison_markdown(comparison), "Runs")[1]
+    row = markdown_table(comparison_markdown(comparison), "Runs")[1]
     assert row["force mean [N]"] == "-"
     assert comparison["relative_change"][0]["change_pct"]["force_mean_N"] is None
     assert {key for key, _ in COMPARED_METRICS} == set(comparison["relative_change"][0]["change_pct"])
@@ -328,7 +315,7 @@ def test_a_tree_without_objects_has_no_object_level(tmp_path):
                                 str(tmp_path / "cmp"), run=FakeRun(), plots=False)
     assert (tmp_path / "cmp" / "hic" / "report.json").exists()
     assert comparison["objects"] == ["-"]
-    rows = runs_table((tmp_path / "cmp" / "comparison.md").read_text(), "Runs")
+    rows = markdown_table((tmp_path / "cmp" / "comparison.md").read_text(), "Runs")
     assert [r["mode"] for r in rows] == ["hic", "aic"] and "object" not in rows[0]
 
 

@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+from markdown_tables import markdown_table
 
 from executive.cli import main
 from executive.metrics import compute_metrics, overall_rms
@@ -24,18 +25,6 @@ root:
       - approach: {name: above_board, to: [0.5, 0.0, 0.25], orientation: [0.0, 1.0, 0.0, 0.0]}
       - approach: {name: left_front, to: [0.55, 0.05, 0.18]}
 """
-
-
-def _table(markdown: str, section: str) -> list[dict[str, str]]:
-    lines = markdown.splitlines()
-    start = next(i for i, line in enumerate(lines) if line.startswith(f"## {section}"))
-    rows = []
-    for line in lines[start + 1:]:
-        if line.startswith("## "):
-            break
-        if line.startswith("|"):
-            rows.append([c.strip() for c in line.strip("|").split("|")])
-    return [dict(zip(rows[0], r, strict=True)) for r in rows[2:]]
 
 
 @pytest.mark.slow
@@ -60,7 +49,7 @@ def test_compare_reach_under_hic_and_lic(tmp_path, capsys):
     with np.load(out / "hic" / "timeseries.npz") as hic, np.load(out / "lic" / "timeseries.npz") as lic:
         assert hic["K"][-1, 0, 0] == pytest.approx(10 * lic["K"][-1, 0, 0])
     markdown = (out / "comparison.md").read_text()
-    rows = {r["mode"]: r for r in _table(markdown, "Runs")}
+    rows = {r["mode"]: r for r in markdown_table(markdown, "Runs")}
     for mode, report in reports.items():
         m, row = report["metrics"], rows[mode]
         assert float(row["energy [J]"]) == pytest.approx(m["energy_J"], rel=1e-3)
@@ -75,7 +64,7 @@ def test_compare_reach_under_hic_and_lic(tmp_path, capsys):
     for key in ("energy_J", "torque_rate_rms_Nm_s", "joint_acc_rms"):
         expected = 100.0 * (lic_m[key] - hic_m[key]) / hic_m[key]
         assert change["change_pct"][key] == pytest.approx(expected, rel=1e-9)
-    changes = _table(markdown, "Relative change")
+    changes = markdown_table(markdown, "Relative change")
     assert changes[0]["energy"] == f"{change['change_pct']['energy_J']:+.1f} %"
     for name in ("fig6_interaction_force.png", "fig7_joint_torques.png", "fig8_position_stiffness.png",
                  "fig9_power_energy.png", "fig10_torque_rate_acceleration.png"):
