@@ -6,6 +6,7 @@ import argparse
 import os
 import sys
 
+from executive.commands.validate import print_problems
 from executive.errors import ValidationError
 
 
@@ -74,11 +75,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except ValidationError as exc:
-        for problem in exc.problems:
-            print(problem, file=sys.stderr)
-        count = len(exc.problems)
-        plural = "s" if count != 1 else ""
-        print(f"{args.tree}: {count} problem{plural} found; nothing was run", file=sys.stderr)
+        print_problems(args.tree, exc, "; nothing was run")
         return 1
     except ValueError as exc:
         print(f"error: {exc}; nothing was written", file=sys.stderr)

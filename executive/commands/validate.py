@@ -23,6 +23,14 @@ def add_parser(subparsers) -> None:
     p.set_defaults(run=run)
 
 
+def print_problems(tree: str, exc: ValidationError, outcome: str = "") -> None:
+    """Print every problem to stderr, then `TREE: N problems found` followed by `outcome`."""
+    for problem in exc.problems:
+        print(problem, file=sys.stderr)
+    count = len(exc.problems)
+    print(f"{tree}: {count} problem{'s' if count != 1 else ''} found{outcome}", file=sys.stderr)
+
+
 def load_or_report(tree: str, object_name: str | None):
     """The loaded TreeDoc, or None after printing every problem to stderr."""
     from executive.loader import load_tree
@@ -30,10 +38,7 @@ def load_or_report(tree: str, object_name: str | None):
     try:
         return load_tree(tree, object_name)
     except ValidationError as exc:
-        for problem in exc.problems:
-            print(problem, file=sys.stderr)
-        count = len(exc.problems)
-        print(f"{tree}: {count} problem{'s' if count != 1 else ''} found", file=sys.stderr)
+        print_problems(tree, exc)
         return None
 
 
