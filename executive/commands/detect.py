@@ -8,10 +8,7 @@ points), DIR/rgb.png and DIR/detections.json. The folder is written in full or n
 from __future__ import annotations
 
 import argparse
-import json
-import shutil
 import sys
-import tempfile
 from pathlib import Path
 
 DEFAULT_SCENE = "cutting_vegetable"
@@ -54,6 +51,7 @@ def _detector_config(path: str | None) -> dict | None:
 def run(args: argparse.Namespace) -> int:
     import cv2
 
+    from executive.output import RunFolder
     from perception.calibration.file import default_calibration_path, load_calibration
     from perception.detection import make_detector
     from perception.detection.draw import annotate
@@ -77,26 +75,20 @@ def run(args: argparse.Namespace) -> int:
         return 1
     finally:
         session.close()
-    out = Path(args.out)
-    tmp = Path(tempfile.mkdtemp(prefix=".detect-", dir=out.parent if out.parent.exists() else None))
-    try:
-        cv2.imwrite(str(tmp / "rgb.png"), rgb[:, :, ::-1])
-        cv2.imwrite(str(tmp / "annotated.png"), annotate(rgb, detections)[:, :, ::-1])
-        doc = {
-            "scene": args.scene,
-            "object": args.object,
-            "seed": args.seed,
-            "calibration": str(args.calibration or default_calibration_path(args.scene).name),
-            "detections": [d.as_dict() for d in detections],
-        }
-        (tmp / "detections.json").write_text(json.dumps(doc, indent=2))
-        if out.exists():
-            shutil.rmtree(out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        shutil.move(str(tmp), str(out))
-    finally:
-        if tmp.exists():
-            shutil.rmtree(tmp, ignore_errors=True)
+    with RunFolder(args.out) as folder:
+        cv2.imwrite(folder.path("rgb.png"), rgb[:, :, ::-1])
+        cv2.imwrite(folder.path("annotated.png"), annotate(rgb, detections)[:, :, ::-1])
+        folder.write_json(
+            "detections.json",
+            {
+                "scene": args.scene,
+                "object": args.object,
+                "seed": args.seed,
+                "calibration": str(args.calibration or default_calibration_path(args.scene).name),
+                "detections": [d.as_dict() for d in detections],
+            },
+        )
+        folder.commit()
     for d in detections:
         cp = d.cut_point_robot_m
         cut = "" if cp is None else f", cut point {[round(float(v), 4) for v in cp]}"
@@ -106,5 +98,5 @@ def run(args: argparse.Namespace) -> int:
         )
     if not detections:
         print("nothing detected on the board")
-    print(f"wrote {out}")
+    print(f"wrote {args.out}")
     return 0
