@@ -156,6 +156,28 @@ def parse_number(value: Any, loc: Location, problems: Problems, what: str) -> fl
     return None
 
 
+def parse_threshold(body: Any, loc: Location, problems: Problems, kind: str, unit: str) -> float | Ref | None:
+    """A threshold >= 0 in `unit`, or a blackboard reference string (checked when the condition runs)."""
+    threshold = parse_number(body, loc, problems, f"'{kind}' threshold ({unit})")
+    if isinstance(threshold, float) and threshold < 0:
+        problems.add(loc, f"'{kind}' threshold must be >= 0 {unit}, got {threshold:g}")
+        return None
+    return threshold
+
+
+def resolve_threshold(threshold: float | Ref, ctx: Any, kind: str) -> float:
+    """The threshold's number, read from the blackboard if it is a reference."""
+    value = resolve(threshold, ctx.blackboard)
+    if not _is_number(value):
+        raise ConditionError(f"'{kind}' threshold {threshold!r} is {value!r}, not a number")
+    return float(value)
+
+
+def ref_reads(value: Any, loc: Location) -> list[tuple[str, Location]]:
+    """[(key, loc)] when `value` is a blackboard reference, else []."""
+    return [(value.key, loc)] if isinstance(value, Ref) else []
+
+
 def parse_fields(
     body: Any,
     loc: Location,
@@ -222,10 +244,7 @@ class _ForceThreshold(Condition):
                 fields["threshold_N"], _where(body, "threshold_N", loc), problems, "threshold_N"
             )
             return None if threshold is None else cls(threshold, axis)
-        threshold = parse_number(body, loc, problems, f"'{cls.kind}' threshold (N)")
-        if isinstance(threshold, float) and threshold < 0:
-            problems.add(loc, f"'{cls.kind}' threshold must be >= 0 N, got {threshold:g}")
-            return None
+        threshold = parse_threshold(body, loc, problems, cls.kind, "N")
         return None if threshold is None else cls(threshold)
 
     def force_N(self, ctx: Any) -> float:
@@ -233,10 +252,7 @@ class _ForceThreshold(Condition):
         return float(np.linalg.norm(force)) if self.axis == "norm" else float(force[_AXES[self.axis]])
 
     def _threshold(self, ctx: Any) -> float:
-        value = resolve(self.threshold_N, ctx.blackboard)
-        if not _is_number(value):
-            raise ConditionError(f"'{self.kind}' threshold {self.threshold_N!r} is {value!r}, not a number")
-        return float(value)
+        return resolve_threshold(self.threshold_N, ctx, self.kind)
 
     def holds(self, ctx: Any) -> bool:
         return self.compare(self.force_N(ctx), self._threshold(ctx))
@@ -249,7 +265,7 @@ class _ForceThreshold(Condition):
         return f"{self.kind} {threshold}" + ("" if self.axis == "norm" else f" ({self.axis})")
 
     def reads(self) -> list[tuple[str, Location]]:
-        return [(self.threshold_N.key, self.loc)] if isinstance(self.threshold_N, Ref) else []
+        return ref_reads(self.threshold_N, self.loc)
 
     def number_reads(self) -> list[tuple[str, Location]]:
         return self.reads()
@@ -336,7 +352,7 @@ class LeftWorkspace(Condition):
         return f"tool at {np.round(position, 3).tolist()} m is outside [{low.tolist()}, {high.tolist()}]"
 
     def reads(self) -> list[tuple[str, Location]]:
-        return [(self.box.key, self.loc)] if isinstance(self.box, Ref) else []
+        return ref_reads(self.box, self.loc)
 
     def describe(self) -> str:
         if isinstance(self.box, Ref):
@@ -403,8 +419,7 @@ class Compare(_KeyCondition):
         )
 
     def reads(self) -> list[tuple[str, Location]]:
-        extra = [(self.value.key, self.loc)] if isinstance(self.value, Ref) else []
-        return [(self.key, self.loc), *extra]
+        return [(self.key, self.loc), *ref_reads(self.value, self.loc)]
 
     def number_reads(self) -> list[tuple[str, Location]]:
         return self.reads()

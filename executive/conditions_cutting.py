@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from executive.blackboard import Ref, resolve
+from executive.blackboard import Ref
 from executive.conditions import (
     Condition,
     ConditionError,
@@ -21,8 +21,10 @@ from executive.conditions import (
     _where,
     parse_fields,
     parse_key,
-    parse_number,
+    parse_threshold,
+    ref_reads,
     register_condition,
+    resolve_threshold,
 )
 from executive.errors import Location, Problems
 from skills.cutting.cut_through import CutThroughDetector, CutThroughParams, board_height_m
@@ -104,17 +106,11 @@ class TorqueAbove(Condition):
 
     @classmethod
     def parse(cls, body: Any, loc: Location, problems: Problems) -> Condition | None:
-        threshold = parse_number(body, loc, problems, "'torque_above' threshold (N m)")
-        if isinstance(threshold, float) and threshold < 0:
-            problems.add(loc, f"'torque_above' threshold must be >= 0 N m, got {threshold:g}")
-            return None
+        threshold = parse_threshold(body, loc, problems, cls.kind, "N m")
         return None if threshold is None else cls(threshold)
 
     def _threshold(self, ctx: Any) -> float:
-        value = resolve(self.threshold_Nm, ctx.blackboard)
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise ConditionError(f"'torque_above' threshold {self.threshold_Nm!r} is {value!r}, not a number")
-        return float(value)
+        return resolve_threshold(self.threshold_Nm, ctx, self.kind)
 
     def torque_Nm(self, ctx: Any) -> float:
         wrench = np.asarray(_robot_state(ctx, self.kind).wrench_external, dtype=float)
@@ -132,7 +128,7 @@ class TorqueAbove(Condition):
         return f"torque_above {self.threshold_Nm:g} N m"
 
     def reads(self) -> list[tuple[str, Location]]:
-        return [(self.threshold_Nm.key, self.loc)] if isinstance(self.threshold_Nm, Ref) else []
+        return ref_reads(self.threshold_Nm, self.loc)
 
     def number_reads(self) -> list[tuple[str, Location]]:
         return self.reads()
