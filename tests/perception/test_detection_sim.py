@@ -24,9 +24,10 @@ class FakeClock:
 
 
 def _frame(scene, seed=0, object_name=None):
+    """RGB, depth and scene info of one frame (the session is closed again)."""
     s = open_session(scene, seed=seed, object_name=object_name)
     try:
-        return s.camera.rgb(), s.camera.depth_m(), s.scene.info, s
+        return s.camera.rgb(), s.camera.depth_m(), s.scene.info
     finally:
         s.close()
 
@@ -42,7 +43,7 @@ def _errors(det, truth, detector):
 
 @pytest.mark.parametrize("kind, seed", [("potato", 3), ("carrot", 5)])
 def test_vegetable_class_box_and_cutting_points(kind, seed):
-    rgb, depth, info, _ = _frame("cutting_vegetable", seed, kind)
+    rgb, depth, info = _frame("cutting_vegetable", seed, kind)
     detector = make_detector(None, CAL)
     ds = detector.detect(rgb, depth)
     assert len(ds) == 1
@@ -60,7 +61,7 @@ def test_vegetable_class_box_and_cutting_points(kind, seed):
 
 
 def test_empty_board_gives_no_detection_and_the_skill_fails():
-    rgb, depth, _, _ = _frame("cutting_board")
+    rgb, depth, _ = _frame("cutting_board")
     assert make_detector(None, CAL).detect(rgb, depth) == []
     s = open_session("cutting_board")
     try:
@@ -91,7 +92,7 @@ def test_two_objects_are_both_detected_and_localised(scene_with):
             },
         ]
     )
-    rgb, depth, info, _ = _frame(scene)
+    rgb, depth, info = _frame(scene)
     detector = make_detector(None, CAL)
     ds = detector.detect(rgb, depth)
     assert sorted(d.class_name for d in ds) == ["cucumber", "potato"]
@@ -115,7 +116,7 @@ def test_object_partly_out_of_view(scene_with):
             }
         ]
     )
-    rgb, depth, _, _ = _frame(scene)
+    rgb, depth, _ = _frame(scene)
     # default workspace (the board): the object is outside it, nothing is reported
     assert make_detector(None, CAL).detect(rgb, depth) == []
     # a workspace over the table beside the board: the object is seen, but cut by the image border
@@ -167,7 +168,7 @@ def test_unknown_object_is_reported_as_unknown(scene_with):
             }
         ]
     )
-    rgb, depth, _, s = _frame(scene)
+    rgb, depth, _ = _frame(scene)
     ds = make_detector(None, CAL).detect(rgb, depth)
     assert len(ds) == 1 and ds[0].class_name == UNKNOWN
 
