@@ -19,7 +19,6 @@ Output folder (written into a temporary sibling and moved into place only when c
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from collections.abc import Callable
@@ -459,9 +458,3 @@ def comparison_markdown(comparison: dict[str, Any]) -> str:
         for name in comparison["plots"]:
             lines.append(f"![{name}](plots/{name})")
     return "\n".join(lines) + "\n"
-
-
-def load_comparison(folder: str) -> dict[str, Any]:
-    """comparison.json of a comparison folder."""
-    with open(os.path.join(folder, "comparison.json"), encoding="utf-8") as handle:
-        return json.load(handle)
