@@ -135,7 +135,8 @@ class GaussianClassifier:
         path = Path(path)
         if not path.is_file():
             raise ValueError(
-                f"classifier file {path} not found; train it with `python -m perception.detection.train`"
+                f"classifier file {path} not found; "
+                f"train it with `hybridtree bench perception --train --out {path}`"
             )
         with np.load(path, allow_pickle=False) as z:
             header = json.loads(str(z["header"]))
