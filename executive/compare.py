@@ -148,26 +148,15 @@ def run_folder_name(object_name: str, mode: str, seed: int, seeds: int) -> str:
 def simulate(doc: TreeDoc, mode: str, seed: int, out_dir: str, *, max_time_s: float | None,
              tick_hz: float | None) -> dict[str, Any]:
     """One run on a fresh simulation session, exactly as `hybridtree run` does it; returns the report."""
-    from executive.execute import execute
+    from executive.execute import execute_on_session
     from sim.session import open_session
 
     controller = dict(doc.controller)
     controller["mode"] = mode
     session = open_session(doc.scene, seed=seed, controller=controller, object_name=doc.object_name)
-    try:
-        return execute(
-            doc,
-            robot=session.robot,
-            camera=getattr(session, "camera", None),
-            out_dir=out_dir,
-            mode=mode,
-            seed=seed,
-            max_time_s=max_time_s,
-            tick_hz=tick_hz,
-            ground_truth=getattr(session, "ground_truth", None),
-        )
-    finally:
-        session.close()
+    return execute_on_session(
+        doc, session, out_dir=out_dir, mode=mode, seed=seed, max_time_s=max_time_s, tick_hz=tick_hz
+    )
 
 
 RunFunction = Callable[..., dict[str, Any]]

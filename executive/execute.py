@@ -1,7 +1,8 @@
 """One complete run of a tree on a backend: build, tick to the end, and write the output folder.
 
-`execute` is what `hybridtree run` calls after opening a simulation session; any backend with a
-`RobotBackend` interface (simulated or real) plugs in unchanged.
+`execute` is what `hybridtree run` and `hybridtree compare` call (through `execute_on_session`) after
+opening a simulation session; any backend with a `RobotBackend` interface (simulated or real) plugs in
+unchanged.
 """
 
 from __future__ import annotations
@@ -105,3 +106,18 @@ def execute(
     finally:
         if folder is not None and not folder.committed:
             folder.discard()
+
+
+def execute_on_session(doc: TreeDoc, session: Any, **options: Any) -> dict[str, Any]:
+    """`execute` on a simulation session's robot, camera and ground truth; the session is closed after.
+    `options` are execute's other keyword arguments (out_dir, mode, seed, ...)."""
+    try:
+        return execute(
+            doc,
+            robot=session.robot,
+            camera=getattr(session, "camera", None),
+            ground_truth=getattr(session, "ground_truth", None),
+            **options,
+        )
+    finally:
+        session.close()

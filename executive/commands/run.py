@@ -90,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 3
-    from executive.execute import execute
+    from executive.execute import execute_on_session
 
     out = args.out or os.path.join("runs", doc.name + (f"-{doc.object_name}" if doc.object_name else ""))
     try:
@@ -110,21 +110,16 @@ def run(args: argparse.Namespace) -> int:
             f"(mode {controller.get('mode', 'default')}, seed {args.seed})",
             file=sys.stderr,
         )
-    try:
-        report = execute(
-            doc,
-            robot=session.robot,
-            camera=getattr(session, "camera", None),
-            out_dir=out,
-            mode=controller.get("mode"),
-            seed=args.seed,
-            max_time_s=args.max_time,
-            tick_hz=args.tick_hz,
-            ground_truth=getattr(session, "ground_truth", None),
-            progress=None if args.quiet else _progress,
-        )
-    finally:
-        session.close()
+    report = execute_on_session(
+        doc,
+        session,
+        out_dir=out,
+        mode=controller.get("mode"),
+        seed=args.seed,
+        max_time_s=args.max_time,
+        tick_hz=args.tick_hz,
+        progress=None if args.quiet else _progress,
+    )
     strategy = f", strategy {report['strategy']}" if report.get("strategy") else ""
     reason = f" ({report['reason']})" if report.get("reason") else ""
     print(
