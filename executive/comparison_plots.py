@@ -27,6 +27,7 @@ from executive.metrics import (
     torque_rate_Nm_s,
     weighted_power_W,
 )
+from executive.plots import stiffness_diagonal
 
 MODE_COLOURS = {"hic": "tab:red", "aic": "tab:blue", "lic": "tab:green"}
 OTHER_COLOURS = ("tab:orange", "tab:purple", "tab:brown", "tab:pink", "tab:gray", "tab:olive", "tab:cyan")
@@ -148,8 +149,7 @@ def position_stiffness_figure(plt, series: Series, obj: str, modes: list[str]):
             axes[0, i].plot(ts["t"], np.asarray(ts["x"])[:, i], color=colour, lw=0.8,
                             label=f"{mode.upper()} tool")
             if _has(ts, "K"):
-                K = np.asarray(ts["K"])
-                diag = np.diagonal(K, axis1=1, axis2=2) if K.ndim == 3 else K.reshape(len(K), -1)
+                diag = stiffness_diagonal(ts["K"])
                 axes[1, i].plot(ts["t"], diag[:, i], color=colour, lw=0.8, label=mode.upper())
         axes[0, i].set_ylabel(f"{axis} [m]")
         axes[1, i].set_ylabel(f"K_{axis}{axis} [N/m]")

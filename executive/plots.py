@@ -7,6 +7,12 @@ import os
 import numpy as np
 
 
+def stiffness_diagonal(K: np.ndarray) -> np.ndarray:
+    """Per sample, the diagonal of N x 3 x 3 stiffness records (N x k records are taken as they are)."""
+    K = np.asarray(K, dtype=float)
+    return np.diagonal(K, axis1=1, axis2=2) if K.ndim == 3 else K.reshape(len(K), -1)
+
+
 def write_plots(ts: dict[str, np.ndarray], folder: str) -> list[str]:
     """Write the plots the timeseries allows into `folder`; returns the file names written."""
     if not ts or "t" not in ts or len(ts["t"]) == 0:
@@ -37,9 +43,8 @@ def write_plots(ts: dict[str, np.ndarray], folder: str) -> list[str]:
         axes[-1].set_xlabel("time [s]")
         save(fig, "position.png")
     if "K" in ts:
-        K = np.asarray(ts["K"], dtype=float)
         fig, ax = plt.subplots(figsize=(8, 3.5))
-        diag = np.diagonal(K, axis1=1, axis2=2) if K.ndim == 3 else K.reshape(len(t), -1)
+        diag = stiffness_diagonal(ts["K"])
         for i in range(diag.shape[1]):
             ax.plot(t, diag[:, i], label=f"K[{i},{i}]")
         ax.set_xlabel("time [s]")
