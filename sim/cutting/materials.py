@@ -48,6 +48,11 @@ class Material:
     shape: Shape
     skin: Skin | None = None
     core: Core | None = None
+    slice_ratio_max: float | None = None
+    """Cap on the effective slice/push ratio xi for this tissue (None: the model's numerical cap).
+    Fibrous, lignified tissue is not severed by the edge sliding along it: the fibres must be
+    crushed through, so a slicing or sawing motion lowers the press force far less than in soft,
+    brittle flesh."""
 
     def toughness_at(self, section: Section, y_m: np.ndarray, z_m: np.ndarray) -> np.ndarray:
         """Toughness G_c (J/m^2) at points (y, z) of a cross-section (arrays of equal shape).
@@ -93,7 +98,7 @@ def material_from_spec(name: str, spec: dict[str, Any], where: str = "") -> Mate
         raise ValueError(f"{where}: expected a mapping of material parameters, got {type(spec).__name__}")
     known = {
         "toughness_J_m2", "friction_coefficient", "face_pressure_Pa", "lateral_stiffness_N_m3",
-        "density_kg_m3", "shape", "skin", "core",
+        "density_kg_m3", "shape", "skin", "core", "slice_ratio_max",
     }
     unknown = set(spec) - known
     if unknown:
@@ -124,6 +129,8 @@ def material_from_spec(name: str, spec: dict[str, Any], where: str = "") -> Mate
         shape=shape_from_spec(spec["shape"], f"{where}.shape"),
         skin=skin,
         core=core,
+        slice_ratio_max=(_number(spec, "slice_ratio_max", where, strict=False)
+                         if spec.get("slice_ratio_max") is not None else None),
     )
 
 

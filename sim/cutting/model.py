@@ -188,12 +188,14 @@ MIN_EDGE_ACROSS = 0.2
 def model_params(material: Material, blade: Blade, numerics: CuttingNumerics) -> np.ndarray:
     """The fixed parameters of `cut_strips` (layout `sim.cutting.strips.PARAMS`)."""
     skin, core, n = material.skin, material.core, numerics
+    xi_max = n.slice_ratio_max if material.slice_ratio_max is None else min(n.slice_ratio_max,
+                                                                            material.slice_ratio_max)
     return np.array([
         0.5 * blade.edge_length_m, blade.height_m, material.toughness_J_m2,
         skin.toughness_J_m2 if skin else 0.0, skin.thickness_m if skin else 0.0,
         core.toughness_J_m2 if core else 0.0, core.radius_fraction if core else 0.0,
         2.0 * material.friction_coefficient * material.face_pressure_Pa, material.lateral_stiffness_N_m3,
-        n.edge_stiffness_N_m2, n.edge_damping_N_s_m2, n.feed_speed_min_m_s, n.slice_ratio_max,
+        n.edge_stiffness_N_m2, n.edge_damping_N_s_m2, n.feed_speed_min_m_s, xi_max,
         n.friction_speed_m_s, n.lateral_damping_s, n.final_ligament_m,
     ])
 
