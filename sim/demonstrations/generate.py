@@ -60,8 +60,10 @@ class StyleProfile:
 
 
 PROFILES: dict[str, StyleProfile] = {
-    # slicing: long draws, compliant along the draw so the edge glides, firm across the cut plane
-    "slice": StyleProfile(2, 0.07, 1.3, (350.0, 900.0, 600.0), 0.35, 0.65),
+    # slicing: the arm drives long draws along the edge (stiff along the draw, against the slicing
+    # force and face friction) and keeps the blade in the cut plane, while it lets the blade sink under
+    # a light, compliant press (Atkins: a light push with a long draw cuts with the least force)
+    "slice": StyleProfile(2, 0.07, 1.3, (900.0, 900.0, 600.0), 0.35, 0.65),
     # sawing: short strokes, stiffer along the edge to drive them, stiffest vertically to press
     "saw": StyleProfile(6, 0.035, 0.45, (600.0, 1000.0, 800.0), 0.4, 0.7),
 }
