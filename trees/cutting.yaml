@@ -8,8 +8,10 @@ scene: cutting_vegetable
 tick_hz: 100
 max_time_s: 60
 # joint_vs: the learned Cartesian stiffness mapped to joint space (Eq. 22-24); --mode aic uses it as
-# the Cartesian stiffness, --mode hic / lic replace it by the constants below (baselines)
-controller: {mode: aic, hic_stiffness_N_m: 3000.0, lic_stiffness_N_m: 150.0}
+# the Cartesian stiffness, --mode hic / lic replace it by the constants below (baselines).
+# damping_ratio 2 (every mode alike): an overdamped arm, as a braced human arm is while cutting, so
+# that the knife does not accelerate into the board when the material gives way at breakthrough
+controller: {mode: aic, damping_ratio: 2.0, hic_stiffness_N_m: 3000.0, lic_stiffness_N_m: 150.0}
 blackboard:
   workspace: {min: [0.2, -0.35, 0.0], max: [0.8, 0.35, 0.5]}
 params:
