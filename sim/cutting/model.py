@@ -34,7 +34,7 @@ import numpy as np
 
 from sim.cutting.materials import Material
 from sim.cutting.shapes import Section
-from sim.cutting.strips import cut_strips, empty_out
+from sim.cutting.strips import PARAMS, cut_strips, empty_out
 
 
 @dataclass(frozen=True)
@@ -224,6 +224,7 @@ class CuttingModel:
 
     def __post_init__(self) -> None:
         self._params = model_params(self.material, self.blade, self.numerics)
+        self._xi_max = float(self._params[PARAMS.index("xi_max")])  # numerical cap, or the tissue's if lower
 
     def reset(self) -> None:
         self.cuts.clear()
@@ -315,7 +316,7 @@ class CuttingModel:
         energy = float(out[14])
         self.fracture_energy_J += energy
         self.torn_energy_J += float(out[18])
-        xi_site = min(abs(v[1]) / max(-v[2], num.feed_speed_min_m_s), num.slice_ratio_max)
+        xi_site = min(abs(v[1]) / max(-v[2], num.feed_speed_min_m_s), self._xi_max)
         return CuttingStep(
             force_N=out[0:3].copy(),
             torque_Nm=out[3:6].copy(),

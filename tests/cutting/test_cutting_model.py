@@ -62,6 +62,24 @@ def test_slicing_reduces_push_force_by_one_plus_xi_squared(xi):
     assert r.force_N[1] < 0.0  # slice force opposes the slicing motion (+y)
 
 
+def test_material_slice_ratio_cap_limits_the_slicing_gain():
+    """A tissue's slice_ratio_max caps xi: slicing at xi = 3 then lowers the push only by 1 + cap^2."""
+    mat = frictionless("potato", slice_ratio_max=0.3)
+    sec = mat.shape.section(0.0)
+    v_feed = 0.03
+    model = CuttingModel(mat)
+    steps = drive(model, sec.z_top_m + 0.002, sec.z_center_m, v_feed, v_slice=3.0 * v_feed, y0=-0.045)
+    r = steps[-1][1]
+    g = mat.toughness_J_m2 * r.engaged_length_m
+    assert r.slice_ratio == pytest.approx(0.3)
+    assert r.push_N == pytest.approx(g / (1.0 + 0.09), rel=1e-6)
+
+
+def test_woody_carrot_variant_caps_the_slice_ratio():
+    assert material("carrot_woody").slice_ratio_max == pytest.approx(0.3)
+    assert material("carrot").slice_ratio_max is None
+
+
 def test_crack_front_only_moves_down_under_random_motion():
     rng = np.random.default_rng(3)
     model = CuttingModel(material("carrot"))
