@@ -109,11 +109,17 @@ def calibrate_session(session, log=None):
             "the scene has no calibration marker on the tool; add `- {type: tool_marker}` to its objects"
         )
     if session.camera is None:
-        raise ValueError("the scene has no camera to calibrate")
+        raise ValueError(
+            "the scene has no camera to calibrate; choose a scene with a `camera:` block "
+            "(e.g. --scene cutting_vegetable) or add one to the scene file"
+        )
     marker = info["tool_marker.spec"]
     views = collect_views(session.robot, session.camera, marker, calibration_poses(), log=log)
     if len(views) < 6:
-        raise ValueError(f"the marker was seen in only {len(views)} poses; at least 6 are needed")
+        raise ValueError(
+            f"the marker was seen in only {len(views)} poses; at least 6 are needed: check that the camera "
+            "looks at the workspace over the board and that nothing hides the tool marker"
+        )
     res = solve_eye_to_hand(
         views, marker.corners_marker(), info["tool_marker.T_tcp_marker"], session.camera.intrinsics
     )
