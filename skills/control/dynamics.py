@@ -93,26 +93,9 @@ class ArmDynamics:
         """TCP rotation (base frame) at the last update."""
         return self.homogeneous[:3, :3]
 
-    def gravity(self, q: np.ndarray) -> np.ndarray:
-        return pin.computeGeneralizedGravity(self.model, self._kin_data, q).copy()
-
-    def tool_pose(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """TCP position and rotation at `q` (does not touch the per-step terms)."""
-        pin.framesForwardKinematics(self.model, self._kin_data, q)
-        oMf = self._kin_data.oMf[self.frame]
-        return oMf.translation.copy(), oMf.rotation.copy()
-
     def kinematics_at(self, q: np.ndarray) -> tuple[list[list[float]], np.ndarray]:
         """TCP pose (4x4 as nested lists) and base-frame Jacobian at `q` (separate scratch data)."""
         d = self._kin_data
         pin.computeJointJacobians(self.model, d, q)
         H = pin.updateFramePlacement(self.model, d, self.frame).homogeneous.tolist()
         return H, pin.getFrameJacobian(self.model, d, self.frame, _LWA)
-
-    def tool_pose_and_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """TCP position, rotation and base-frame Jacobian at `q` (separate scratch data)."""
-        d = self._kin_data
-        J = pin.computeFrameJacobian(self.model, d, q, self.frame, _LWA)
-        pin.updateFramePlacement(self.model, d, self.frame)
-        oMf = d.oMf[self.frame]
-        return oMf.translation.copy(), oMf.rotation.copy(), J
