@@ -78,10 +78,7 @@ def joint_acceleration_rad_s2(t: np.ndarray, dq: np.ndarray) -> np.ndarray:
 
 def overall_rms(per_joint_rms: list[float] | None) -> float | None:
     """RMS over all joints from per-joint RMS values over the same samples (e.g. torque_rms_Nm)."""
-    if per_joint_rms is None:
-        return None
-    values = np.asarray(per_joint_rms, dtype=float)
-    return float(np.sqrt(np.mean(np.square(values)))) if values.size else 0.0
+    return None if per_joint_rms is None else _rms(np.asarray(per_joint_rms, dtype=float))
 
 
 def compute_metrics(ts: dict[str, np.ndarray] | None) -> dict[str, Any]:
