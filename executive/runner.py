@@ -68,7 +68,7 @@ class Runner:
 
     def active_node(self) -> str:
         tip = self.built.root.tip()
-        return getattr(tip, "path", tip.name if tip is not None else "-") if tip is not None else "-"
+        return "-" if tip is None else getattr(tip, "path", tip.name)
 
     def run(self) -> RunResult:
         root, clock = self.built.root, self.clock
