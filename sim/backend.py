@@ -65,8 +65,7 @@ class MujocoRobotBackend(RobotBackend):
         self._controller = controller
         self.tool = tool
         self.rng = rng
-        self.force_noise_N = force_noise_N
-        self.torque_noise_Nm = torque_noise_Nm
+        self._noise_std = np.array([force_noise_N] * 3 + [torque_noise_Nm] * 3, dtype=float)
         self.step_hooks = list(step_hooks or [])
         self._force_sources = [h for h in self.step_hooks if hasattr(type(h), "force_world_N")]
         """Step hooks that apply a force to the tool outside MuJoCo's contacts (e.g. the cutting model):
@@ -85,7 +84,7 @@ class MujocoRobotBackend(RobotBackend):
         self._is_tool_geom = np.asarray(model.geom_bodyid) == self._tool_body
         self._has_tool_geoms = bool(self._is_tool_geom.any())
         self._contact_force = np.zeros(6)
-        self._gravity = np.array(model.opt.gravity)
+        self._tool_weight_N = tool.mass_kg * np.array(model.opt.gravity)
         self.record_enabled = record
         self._rec = _Recorder({"t": (), "q": (7,), "dq": (7,), "tau": (7,), "x": (3,), "x_d": (3,),
                                "K": (3, 3), "F_contact": (3,)})
@@ -155,6 +154,16 @@ class MujocoRobotBackend(RobotBackend):
         return self._rec.arrays()
 
     # ------------------------------------------------------------------ sensing
+    @property
+    def force_noise_N(self) -> float:
+        """Standard deviation of the wrist sensor's force noise (fixed at construction)."""
+        return float(self._noise_std[0])
+
+    @property
+    def torque_noise_Nm(self) -> float:
+        """Standard deviation of the wrist sensor's torque noise (fixed at construction)."""
+        return float(self._noise_std[3])
+
     def wrench_estimate(self) -> np.ndarray:
         """External wrench on the tool (base frame, force at the TCP) from the wrist F/T sensor.
 
@@ -167,16 +176,15 @@ class MujocoRobotBackend(RobotBackend):
         R = d.site_xmat[self._ft_site].reshape(3, 3)
         f_meas = R @ d.sensordata[self._force_adr:self._force_adr + 3]
         t_meas = R @ d.sensordata[self._torque_adr:self._torque_adr + 3]
-        m = self.tool.mass_kg
         site_pos = d.site_xpos[self._ft_site]
         com = d.xipos[self._tool_body]
-        weight = m * self._gravity
+        weight = self._tool_weight_N
         f_ext = -f_meas - weight
         # torque about the sensor origin: t_meas + r_com x weight + t_ext_about_site = 0 (static)
         t_ext_site = -t_meas - np.cross(com - site_pos, weight)
         tcp = d.site_xpos[self._tcp_site]
         t_ext_tcp = t_ext_site - np.cross(tcp - site_pos, f_ext)
-        noise = self.rng.normal(0.0, 1.0, 6) * np.r_[[self.force_noise_N] * 3, [self.torque_noise_Nm] * 3]
+        noise = self.rng.normal(0.0, 1.0, 6) * self._noise_std
         return np.concatenate([f_ext, t_ext_tcp]) + noise
 
     def contact_force_on_tool(self) -> np.ndarray:
