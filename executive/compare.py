@@ -29,7 +29,7 @@ import numpy as np
 
 from executive.errors import Location, Problem, ValidationError
 from executive.loader import TreeDoc, controller_modes, load_tree
-from executive.metrics import overall_rms
+from executive.metrics import JOINT_POWER_WEIGHTS, overall_rms
 from executive.output import RunFolder
 
 COMPARED_METRICS: tuple[tuple[str, str], ...] = (
@@ -391,7 +391,7 @@ def comparison_markdown(comparison: dict[str, Any]) -> str:
         + f"; baseline {baseline}.",
         "Forces are the interaction forces on the tool (mean over samples in contact, and maximum); "
         "energy integrates the weighted joint power sum_i pi_i |tau_i omega_i| with "
-        "pi = [0.1, 0.4, 0.2, 0.15, 0.05, 0.05, 0.05]; RMS values are over joints and time."
+        f"pi = [{', '.join(f'{w:g}' for w in JOINT_POWER_WEIGHTS)}]; RMS values are over joints and time."
         + (" Numbers are means over the seeds." if len(seeds) > 1 else ""),
         "",
         "## Runs",
