@@ -20,17 +20,11 @@ import numpy as np
 from sim.backend import MujocoRobotBackend
 from sim.camera import MujocoCamera
 from sim.robot_model import build_pinocchio
-from sim.scene import Scene, build_scene
-from sim.scene import scene_names as _scene_names
+from sim.scene import Scene, build_scene, scene_names
 from sim.tools import get_tool
 from skills.control.controller import ControllerConfig, ImpedanceController
 
-__all__ = ["SimSession", "open_session", "scene_names"]
-
-
-def scene_names() -> list[str]:
-    """Names of the scene presets `open_session` accepts."""
-    return _scene_names()
+__all__ = ["SimSession", "open_session", "scene_names"]  # scene_names: the presets open_session accepts
 
 
 @dataclass
