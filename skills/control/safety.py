@@ -202,25 +202,9 @@ class ReferenceSmoother:
         return (sx - position[0], sy - position[1], sz - position[2], ex, ey, ez)
 
     @property
-    def v(self) -> np.ndarray:
-        return np.array(self._v)
-
-    @property
-    def omega(self) -> np.ndarray:
-        return np.array(self._om)
-
-    @property
     def twist(self) -> list[float]:
         """Smoothed desired twist (v, omega) as 6 floats."""
         return [*self._v, *self._om]
-
-    @property
-    def position_tuple(self) -> tuple[float, float, float]:
-        return self._p
-
-    @property
-    def quaternion_wxyz(self) -> tuple[float, float, float, float]:
-        return self._q
 
     def step(self, t_s: float) -> None:
         """Advance the smoothed reference to time `t_s` (one control period after the last call)."""
