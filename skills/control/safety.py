@@ -13,7 +13,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pinocchio as pin
+
+from skills.control.rotations import wxyz_from_rotation
 
 
 class TorqueLimiter:
@@ -119,12 +120,6 @@ def quat_to_matrix(q) -> np.ndarray:
     ])
 
 
-def matrix_to_quat(R: np.ndarray):
-    """(w, x, y, z) of a rotation matrix."""
-    c = pin.Quaternion(np.asarray(R, dtype=float)).coeffs()  # x, y, z, w
-    return (float(c[3]), float(c[0]), float(c[1]), float(c[2]))
-
-
 class ReferenceSmoother:
     """Second-order smoothing of pose, first-order smoothing of stiffness and feed-forward wrench.
 
@@ -149,7 +144,7 @@ class ReferenceSmoother:
         self.t_ref = t_s
         self._t_state = t_s
         self._p_ref = tuple(float(x) for x in p)
-        self._q_ref = matrix_to_quat(R)
+        self._q_ref = tuple(wxyz_from_rotation(R).tolist())
         self._v_ref = self._a_ref = self._w_ref = self._al_ref = zero
         self._moving = False
         self._p = self._p_ref
@@ -171,7 +166,7 @@ class ReferenceSmoother:
         self._p_ref = (f(p[0]), f(p[1]), f(p[2]))
         self._v_ref = (f(v[0]), f(v[1]), f(v[2]))
         self._a_ref = (f(a[0]), f(a[1]), f(a[2]))
-        self._q_ref = matrix_to_quat(R)
+        self._q_ref = tuple(wxyz_from_rotation(R).tolist())
         self._w_ref = (f(w[0]), f(w[1]), f(w[2]))
         self._al_ref = (f(alpha[0]), f(alpha[1]), f(alpha[2]))
         self._moving = any(self._v_ref) or any(self._a_ref) or any(self._w_ref) or any(self._al_ref)
