@@ -45,10 +45,11 @@ class BuiltTree:
 
     def active_strategy(self) -> str | None:
         """The strategy of the innermost running selector (else of the last one that ran), or None."""
-        running = [s for s in self.selectors() if s.status == py_trees.common.Status.RUNNING]
+        selectors = self.selectors()
+        running = [s for s in selectors if s.status == py_trees.common.Status.RUNNING]
         if running:
             return running[-1].active
-        ran = [s for s in self.selectors() if s.attempts or s.active]
+        ran = [s for s in selectors if s.attempts or s.active]
         return ran[-1].active if ran else None
 
     def attempts(self) -> list[dict[str, Any]]:
