@@ -119,7 +119,7 @@ class CuttingHook:
         """Cutting force applied to the knife in the last step (world frame), e.g. for recording."""
         return self._applied[:3].copy()
 
-    def ground_truth(self, m: mujoco.MjModel | None = None, d: mujoco.MjData | None = None) -> dict[str, Any]:
+    def ground_truth(self) -> dict[str, Any]:
         """Simulator truth about the cut, for metrics and reports only."""
         c = self.cutting
         return {
