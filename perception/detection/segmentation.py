@@ -16,7 +16,7 @@ import cv2
 import numpy as np
 
 from perception.camera import CameraIntrinsics
-from perception.transforms import apply
+from perception.projection import pixel_to_robot
 
 __all__ = ["Segment", "Workspace", "robot_points_image", "segment_objects"]
 
@@ -72,10 +72,8 @@ def robot_points_image(
     h, w = depth_m.shape
     v, u = np.mgrid[0:h, 0:w].astype(float)
     d = np.where(np.isfinite(depth_m) & (depth_m > 0), depth_m, np.nan)
-    x = (u - intrinsics.cx_px) * d / intrinsics.fx_px
-    y = (v - intrinsics.cy_px) * d / intrinsics.fy_px
-    P = np.stack([x, y, d], axis=-1).reshape(-1, 3)
-    return apply(T_robot_camera, P).reshape(h, w, 3)
+    uv = np.stack([u.ravel(), v.ravel()], axis=1)
+    return pixel_to_robot(intrinsics, T_robot_camera, uv, d.ravel()).reshape(h, w, 3)
 
 
 def smooth_depth(depth_m: np.ndarray) -> np.ndarray:
