@@ -65,14 +65,10 @@ def product_of_gaussians(means, covariances) -> tuple[np.ndarray, np.ndarray]:
             f"means {means.shape} and covariances {covariances.shape} do not match: "
             "expected (n_factors, ..., d) and (n_factors, ..., d, d)"
         )
-    d = means.shape[-1]
-    eye = np.broadcast_to(np.eye(d), covariances.shape)
-    L = np.linalg.cholesky(covariances)
-    L_inv = np.linalg.solve(L, eye)  # triangular factor of each precision
+    _, L_inv = lower_factor_inverse(covariances)  # triangular factor of each precision
     precisions = np.swapaxes(L_inv, -1, -2) @ L_inv
     precision = precisions.sum(axis=0)
     info = (precisions @ means[..., None]).sum(axis=0)
-    L_sum = np.linalg.cholesky(0.5 * (precision + np.swapaxes(precision, -1, -2)))
-    L_sum_inv = np.linalg.solve(L_sum, eye[0])
+    _, L_sum_inv = lower_factor_inverse(0.5 * (precision + np.swapaxes(precision, -1, -2)))
     cov = np.swapaxes(L_sum_inv, -1, -2) @ L_sum_inv
     return (cov @ info)[..., 0], 0.5 * (cov + np.swapaxes(cov, -1, -2))
