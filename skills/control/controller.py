@@ -43,7 +43,7 @@ import numpy as np
 from skills.control.damping import CriticalDamping
 from skills.control.dynamics import ArmDynamics, ArmModel
 from skills.control.kinematics import IkResult, solve_ik
-from skills.control.modes import CONTROLLER_MODES, DEFAULT_MODE
+from skills.control.modes import DEFAULT_MODE, check_mode
 from skills.control.reference import ImpedanceReference
 from skills.control.rotations import rotation_from_wxyz
 from skills.control.safety import ReferenceSmoother, TorqueLimiter
@@ -79,10 +79,7 @@ class ControllerConfig:
     """Bound on the reference acceleration estimated from consecutive references."""
 
     def __post_init__(self) -> None:
-        if self.mode not in CONTROLLER_MODES:
-            raise ValueError(
-                f"unknown controller mode {self.mode!r}; use one of {', '.join(CONTROLLER_MODES)}"
-            )
+        check_mode(self.mode)
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
             if f.name in ("mode", "damping_ratio") or value is None:
