@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from skills.learning._checks import as_samples
-from skills.learning.gaussian import LOG_2PI, lower_factor_inverse, spd_solve
+from skills.learning.gaussian import LOG_2PI, lower_factor_inverse
 from skills.learning.gmm import GMM
 
 
@@ -50,8 +50,9 @@ class GMR:
             log_priors = np.log(gmm.priors)
         for k, S in enumerate(gmm.covariances):
             S_II, S_OI = S[np.ix_(I, I)], S[np.ix_(O, I)]
-            L, self.L_inv[k] = lower_factor_inverse(S_II)
-            gain_T = spd_solve(S_II, S_OI.T)
+            L, L_inv = lower_factor_inverse(S_II)
+            self.L_inv[k] = L_inv
+            gain_T = L_inv.T @ (L_inv @ S_OI.T)  # S_II^-1 S_IO from the same factor
             self.gain[k] = gain_T.T
             C = S[np.ix_(O, O)] - S_OI @ gain_T
             self.cond_cov[k] = 0.5 * (C + C.T)
