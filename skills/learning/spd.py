@@ -149,7 +149,11 @@ def coords_transport(X, Y) -> np.ndarray:
     """
     Xs, _ = sqrt_pair(X)
     _, Yis = sqrt_pair(Y)
-    R = Yis @ transport_matrix(X, Y) @ Xs  # u -> R U R^T in matrix form
+    return rotation_coords_map(Yis @ transport_matrix(X, Y) @ Xs)  # u -> R U R^T in matrix form
+
+
+def rotation_coords_map(R) -> np.ndarray:
+    """Linear map of normal coordinates under K -> R K R^T: u -> mandel(R U R^T) (orthogonal)."""
     n = R.shape[-1]
     basis = unmandel(np.eye(mandel_dim(n)))
     return mandel(R @ basis @ R.T).T

@@ -17,19 +17,13 @@ from skills.learning.gaussian import product_of_gaussians
 from skills.learning.gmm import EMParams, initial_responsibilities
 from skills.learning.io import data_hash
 from skills.learning.manifolds import SPDSpace
+from skills.learning.spd import rotation_coords_map
 from skills.learning.spd_gmm import ManifoldGMM, ManifoldGMR, _m_step
 
 
 def rotate_stiffness(K, R):
     """K^(r) = R^T K R (world -> frame)."""
     return spd.symmetrise(np.swapaxes(R, -1, -2) @ K @ R)
-
-
-def rotation_coords_map(R) -> np.ndarray:
-    """Linear map of normal coordinates under K -> R K R^T: u -> mandel(R U R^T) (orthogonal)."""
-    n = R.shape[-1]
-    basis = spd.unmandel(np.eye(spd.mandel_dim(n)))
-    return spd.mandel(R @ basis @ R.T).T
 
 
 def spd_product_of_gaussians(means, covariances, *, tol=1e-10, max_iter=50):
