@@ -12,6 +12,10 @@ from __future__ import annotations
 
 from typing import Any
 
+from skills.params import KEY_PATTERN, Ref, resolve
+
+__all__ = ["KEY_PATTERN", "Blackboard", "Ref", "plain_copy", "read_path", "resolve"]
+
 _MISSING = object()
 
 
@@ -97,32 +101,3 @@ class Blackboard:
 
     def __repr__(self) -> str:
         return f"Blackboard({sorted(self._data)})"
-
-
-KEY_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_]+)*$"
-
-
-class Ref:
-    """A parameter value read from the blackboard when the node starts, e.g. "target.cut_point"."""
-
-    __slots__ = ("key",)
-
-    def __init__(self, key: str) -> None:
-        self.key = key
-
-    def resolve(self, blackboard: Blackboard) -> Any:
-        return blackboard.get(self.key)
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, Ref) and other.key == self.key
-
-    def __hash__(self) -> int:
-        return hash(("Ref", self.key))
-
-    def __repr__(self) -> str:
-        return f"Ref({self.key!r})"
-
-
-def resolve(value: Any, blackboard: Blackboard) -> Any:
-    """`value` itself, or the blackboard value it refers to."""
-    return value.resolve(blackboard) if isinstance(value, Ref) else value

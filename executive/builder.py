@@ -70,7 +70,8 @@ def build_tree(
     blackboard = Blackboard({**doc.blackboard, "params": dict(doc.params)})
     blackboard.take_changes()
     ctx = SkillContext(
-        clock=clock, blackboard=blackboard, robot=robot, camera=camera, models=models, params=dict(doc.params)
+        clock=clock, blackboard=blackboard, robot=robot, camera=camera, models=models,
+        params=dict(doc.params), scene=doc.scene,
     )
     built = BuiltTree(doc, None, ctx, Events(), {}, {})  # type: ignore[arg-type]
     built.root = _build(doc.root, built, replace)

@@ -31,6 +31,7 @@ from executive.errors import Location, Problem, ValidationError
 from executive.loader import TreeDoc, controller_modes, load_tree
 from executive.metrics import JOINT_POWER_WEIGHTS, overall_rms
 from executive.output import RunFolder
+from skills.tasks import registered_tasks
 
 COMPARED_METRICS: tuple[tuple[str, str], ...] = (
     ("force_mean_N", "force mean [N]"),
@@ -43,10 +44,16 @@ COMPARED_METRICS: tuple[tuple[str, str], ...] = (
 """Metrics in the table and in the relative changes: (key in a cell's metrics, column title).
 torque_rms_Nm is the RMS over all joints of the report's per-joint values."""
 
-TASK_COLUMNS: tuple[str, ...] = (
-    "cut_through", "cut_depth_m", "cut_fraction", "cut_through_time_s", "cutting_force_max_N",
-)
-"""Task metrics (report metrics.task) shown in the table when any run reports them."""
+def task_columns() -> tuple[str, ...]:
+    """Task metrics (report metrics.task) shown in the table when any run reports them: every
+    registered task's comparison columns."""
+    return tuple(c for task in registered_tasks().values() for c in task.comparison_columns)
+
+
+def contradictions(run: dict[str, Any]) -> list[str]:
+    """What the simulator's task records say against the run's status (one sentence per task)."""
+    found = (task.contradiction(run) for task in registered_tasks().values() if task.contradiction)
+    return [text for text in found if text]
 
 NO_OBJECT = "-"
 """Object name of the runs of a tree compared without objects."""
@@ -389,12 +396,6 @@ def _row(values: list[str]) -> str:
     return "| " + " | ".join(v.replace("|", "/") for v in values) + " |"
 
 
-def _cut_disagrees(run: dict[str, Any]) -> bool:
-    """True if the simulator's cut_through (ground truth) contradicts the run's status."""
-    through = (run["metrics"].get("task") or {}).get("cut_through")
-    return isinstance(through, bool) and through != (run["status"] == "SUCCESS")
-
-
 def _label(cell: dict[str, Any]) -> str:
     return cell["mode"] if cell["object"] == NO_OBJECT else f"{cell['object']} / {cell['mode']}"
 
@@ -423,18 +424,18 @@ def comparison_markdown(comparison: dict[str, Any]) -> str:
         "## Runs",
         "",
     ]
-    task_columns = [k for k in TASK_COLUMNS if any(k in c["task"] for c in cells)]
+    columns = [k for k in task_columns() if any(k in c["task"] for c in cells)]
     lead = (lambda c: [c["object"]]) if objects else (lambda c: [])
     titles = [title for _, title in COMPARED_METRICS]
     header = [*(["object"] if objects else []), "mode", "status", "strategy", *titles, "sim time [s]",
-              *task_columns]
+              *columns]
     lines += [_row(header), _row(["---"] * len(header))]
     for c in cells:
         lines.append(_row([
             *lead(c), c["mode"], c["status"], c["strategy"] or "-",
             *[format_number(c["metrics"][key]) for key, _ in COMPARED_METRICS],
             format_number(c["sim_time_s"]),
-            *[format_number(c["task"].get(k)) for k in task_columns],
+            *[format_number(c["task"].get(k)) for k in columns],
         ]))
     lines += ["", f"## Relative change against {baseline} (negative: lower than {baseline})", ""]
     if len(seeds) > 1:
@@ -460,19 +461,12 @@ def comparison_markdown(comparison: dict[str, Any]) -> str:
             for attempt in c.get("attempts", []):
                 why = f": {attempt['reason']}" if attempt["reason"] else ""
                 lines.append(f"  - {attempt['strategy']} {attempt['status']}{why}")
-    disagree = [r for r in comparison["runs"] if _cut_disagrees(r)]
+    disagree = [(r, text) for r in comparison["runs"] for text in contradictions(r)]
     if disagree:
-        lines += ["", "## Status and the simulator's cut disagree", ""]
-        for r in disagree:
-            task = r["metrics"]["task"]
+        lines += ["", "## Status and the simulator's task record disagree", ""]
+        for r, text in disagree:
             where = _label(r) + (f", seed {r['seed']}" if len(seeds) > 1 else "")
-            if r["status"] == "SUCCESS":
-                lines.append(f"- {where}: the tree reported SUCCESS, but the simulator's cut is not "
-                             f"through (cut_fraction {format_number(task.get('cut_fraction'))})")
-            else:
-                lines.append(f"- {where}: the tree reported {r['status']}, but the simulator's cut is "
-                             f"through (at {format_number(task.get('cut_through_time_s'))} s of "
-                             f"{format_number(r['sim_time_s'])} s)")
+            lines.append(f"- {where}: {text}")
     lines += ["", "## Run folders", ""]
     for c in cells:
         lines.append(f"- {_label(c)}: " + ", ".join(f"`{f}/`" for f in c["folders"]))

@@ -15,10 +15,31 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from executive.blackboard import Ref, resolve
-from executive.conditions import _is_number, _show, parse_key, parse_number
 from executive.errors import Location, Problems
+from executive.parameters import is_number as _is_number
+from executive.parameters import show as _show
 from executive.source import SourceMap, location_of, report_unknown_keys
+from skills.params import is_key
 
+
+def parse_key(value: Any, loc: Location, problems: Problems, what: str = "key") -> str | None:
+    """A blackboard key name (None, reported, otherwise)."""
+    if not is_key(value):
+        problems.add(loc, f"{what} must be a blackboard key such as 'target.width_m', got {_show(value)}",
+                     "keys are names separated by dots")
+        return None
+    return value
+
+
+def parse_number(value: Any, loc: Location, problems: Problems, what: str) -> float | Ref | None:
+    """A number, or a blackboard reference string (None, reported, otherwise)."""
+    if _is_number(value):
+        return float(value)
+    if is_key(value):
+        return Ref(value)
+    problems.add(loc, f"{what} must be a number or a blackboard key, got {_show(value)}",
+                 "e.g. 60 or params.force_limit_N")
+    return None
 
 @dataclass
 class Ranking:

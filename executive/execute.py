@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any
 
 from executive.builder import build_tree
@@ -21,20 +20,11 @@ from executive.runner import Progress, Runner
 from executive.trace import to_json
 
 
-def model_loader() -> Callable[[str], Any] | None:
-    """Loads trained models by name ("cutting/slice") from skills/models (None if the io module is absent)."""
-    try:
-        from skills.learning.io import load_model
-    except ImportError:
-        return None
-    import skills
+def model_loader() -> Callable[[str], Any]:
+    """Loads trained models by name ("cutting/slice") from the model store."""
+    from skills.model_store import model_store
 
-    root = Path(skills.__file__).parent / "models"
-
-    def load(name: str) -> Any:
-        return load_model(str(root / f"{name}.npz"))
-
-    return load
+    return model_store().load
 
 
 def execute(

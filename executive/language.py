@@ -16,21 +16,19 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
-
-from executive.blackboard import KEY_PATTERN, Ref
-from executive.blackboard import plain_copy as _plain
-from executive.conditions import Condition, _is_number, _show, parse_condition
+from executive.conditions import Condition, parse_condition
 from executive.decision import feature_reads, parse_decision, rankings
 from executive.errors import Location, Problems, did_you_mean
-from executive.node_types import FIELD_KINDS, NODE_TYPES, Field, NodeType
+from executive.node_types import NODE_TYPES, NodeType
+from executive.parameters import INVALID as _INVALID
+from executive.parameters import Collected, Owner, ParamParser
+from executive.parameters import show as _show
 from executive.source import SourceMap, location_of, report_unknown_keys
-from skills.base import REQUIRED, Param, Skill, registered_skills
+from skills.base import Skill, registered_skills
+from skills.params import Param
 
 __all__ = [
-    "FIELD_KINDS",
     "NODE_TYPES",
-    "Field",
     "NodeSpec",
     "NodeType",
     "StateSpec",
@@ -108,8 +106,8 @@ class TreeParser:
     ) -> None:
         self.problems = problems
         self.resolve_include = resolve_include
-        self.stored_models = stored_models
-        """The stored models as the model loader names them ("cutting/saw_position", ...); None: unchecked."""
+        self.params = ParamParser(problems, stored_models, self._structure)
+        """Parses every declared field (built-in, skill, condition) against its `Param`."""
         self.skills = registered_skills()
 
     # -- nodes -------------------------------------------------------------------------------------------
@@ -203,35 +201,19 @@ class TreeParser:
         spec.explicit_name = "name" in fields
         if node_type.name == "include":
             return self._include(fields, spec, body_loc)
-        allowed = [*(f.name for f in node_type.fields), "name"]
-        report_unknown_keys(fields, allowed, body_loc, self.problems, context=f" for '{node_type.name}'")
-        ok = True
-        for f in node_type.fields:
-            where = _where(fields, f.name, body_loc)
-            if f.name not in fields:
-                if f.default is REQUIRED:
-                    self.problems.add(
-                        type_loc,
-                        f"'{node_type.name}' is missing required field '{f.name}' ({f.doc})",
-                        f"add `{f.name}:` ({FIELD_KINDS[f.kind]})",
-                    )
-                    ok = False
-                else:
-                    spec.values[f.name] = f.default
-                continue
-            value = self._field(node_type.name, f, fields[f.name], where, spec)
-            if value is _INVALID:
-                ok = False
-            else:
-                spec.values[f.name] = value
+        values = self.params.fields(Owner("node", node_type.name), node_type.fields, fields, body_loc,
+                                    type_loc, spec, extra=("name",))
+        ok = values is not None
+        spec.values.update(values or {})
         if node_type.name == "fsm" and not self._initial_state_check(fields, body_loc):
             ok = False
         if not ok:
             return None
         return self._finish_builtin(spec, body_loc)
 
-    def _field(self, type_name: str, f: Field, value: Any, where: Location, spec: NodeSpec) -> Any:
-        kind = f.kind
+    def _structure(self, owner: Owner, f: Param, value: Any, where: Location, spec: Collected) -> Any:
+        """The tree language's structures (child nodes, decision, strategies, states); INVALID on problems."""
+        kind = f.type
         if kind == "node":
             child = self.node(value, where)
             if child is None:
@@ -247,7 +229,7 @@ class TreeParser:
                 )
                 return _INVALID
             if not value:
-                self.problems.add(where, f"'{type_name}' has no children", "add at least one child node")
+                self.problems.add(where, f"'{owner.name}' has no children", "add at least one child node")
                 return _INVALID
             children = [
                 self.node(item, value.where(i) if hasattr(value, "where") else where)
@@ -257,131 +239,12 @@ class TreeParser:
                 return _INVALID
             spec.children.extend(children)
             return children
-        if kind == "condition":
-            condition = parse_condition(value, where, self.problems)
-            if condition is not None and condition.keeps_state:
-                self.problems.add(where, _STATEFUL.format(what=f"a {type_name}", c=condition.describe()),
-                                  _STATEFUL_HINT)
-                return _INVALID
-            return _INVALID if condition is None else condition
-        if kind == "conditions":
-            items = value if isinstance(value, list) else [value]
-            conditions = [
-                parse_condition(item, value.where(i) if hasattr(value, "where") else where, self.problems)
-                for i, item in enumerate(items)
-            ]
-            return _INVALID if any(c is None for c in conditions) else conditions
         if kind == "decision":
             decision = parse_decision(value, where, self.problems)
             return _INVALID if decision is None else decision
         if kind == "strategies":
             return self._strategies(value, where, spec)
-        if kind == "states":
-            return self._states(value, where, spec)
-        if kind == "any":
-            return _plain(value)
-        if kind == "key":
-            if not isinstance(value, str) or not re.match(KEY_PATTERN, value):
-                self.problems.add(
-                    where, f"'{f.name}' must be a blackboard key name, got {_show(value)}", "e.g. key: target"
-                )
-                return _INVALID
-            return value
-        return self._scalar(f"'{f.name}' of '{type_name}'", kind, value, where, f.min, None, f.choices)
-
-    def _scalar(
-        self,
-        what: str,
-        kind: str,
-        value: Any,
-        where: Location,
-        low: float | None,
-        high: float | None,
-        choices: tuple[Any, ...] | None,
-        unit: str = "",
-        example: Any = None,
-    ) -> Any:
-        """Check a scalar/list value of a declared type; returns the value or _INVALID.
-        `example` (e.g. the declared default) is shown in the hint for a list of the wrong shape."""
-        unit_text = f" {unit}" if unit else ""
-        if value is None and kind == "strs":
-            return None
-        if kind == "bool":
-            if not isinstance(value, bool):
-                self.problems.add(where, f"{what} must be true or false, got {_show(value)}")
-                return _INVALID
-        elif kind in ("int", "float"):
-            if kind == "int" and not (isinstance(value, int) and not isinstance(value, bool)):
-                self.problems.add(where, f"{what} must be an integer, got {_show(value)}")
-                return _INVALID
-            if not _is_number(value):
-                self.problems.add(
-                    where,
-                    f"{what} must be a number{unit_text}, got {_show(value)}",
-                    "write a plain number; units are fixed by the parameter name/doc",
-                )
-                return _INVALID
-            if low is not None and value < low:
-                self.problems.add(
-                    where, f"{what} = {value}{unit_text} is below the minimum {low:g}{unit_text}"
-                )
-                return _INVALID
-            if high is not None and value > high:
-                self.problems.add(
-                    where, f"{what} = {value}{unit_text} is above the maximum {high:g}{unit_text}"
-                )
-                return _INVALID
-            value = float(value) if kind == "float" else value
-        elif kind in ("str", "model", "key"):
-            if not isinstance(value, str) or not value:
-                self.problems.add(where, f"{what} must be text, got {_show(value)}")
-                return _INVALID
-        elif kind in ("vec3", "quat", "floats"):
-            size = {"vec3": 3, "quat": 4}.get(kind)
-            if (
-                not isinstance(value, list)
-                or not all(_is_number(v) for v in value)
-                or (size and len(value) != size)
-            ):
-                shape = f"a list of {size} numbers" if size else "a list of numbers"
-                if isinstance(example, list | tuple) and (not size or len(example) == size):
-                    hint = f"e.g. {list(example)}"
-                else:
-                    hint = "e.g. [0.0, 0.0, 0.05]" if kind == "vec3" else ""
-                self.problems.add(
-                    where, f"{what} must be {shape}{' in' if unit else ''}{unit_text}, got {_show(value)}",
-                    hint,
-                )
-                return _INVALID
-            if kind == "quat" and np.linalg.norm(value) < 1e-9:
-                self.problems.add(where, f"{what} is a zero quaternion", "write w x y z, e.g. [1, 0, 0, 0]")
-                return _INVALID
-            for v in value:  # bounds apply to each number
-                if low is not None and v < low:
-                    bound = f"below the minimum {low:g}"
-                elif high is not None and v > high:
-                    bound = f"above the maximum {high:g}"
-                else:
-                    continue
-                self.problems.add(
-                    where, f"{what} = {_show(value)}{unit_text}: {v:g}{unit_text} is {bound}{unit_text}"
-                )
-                return _INVALID
-            value = [float(v) for v in value]
-        elif kind == "strs":
-            if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
-                self.problems.add(where, f"{what} must be a list of names, got {_show(value)}")
-                return _INVALID
-            value = list(value)
-        elif kind == "mapping":
-            if not isinstance(value, dict):
-                self.problems.add(where, f"{what} must be a mapping, got {_show(value)}")
-                return _INVALID
-            value = _plain(value)
-        if choices is not None and value not in choices:
-            self.problems.add(where, f"{what} = {_show(value)} is not allowed", did_you_mean(value, choices))
-            return _INVALID
-        return value
+        return self._states(value, where, spec)
 
     # -- built-in specifics ------------------------------------------------------------------------------
     def _finish_builtin(self, spec: NodeSpec, loc: Location) -> NodeSpec | None:
@@ -410,13 +273,12 @@ class TreeParser:
             spec.writes.append(v["key"])
         if spec.type == "strategy_selector":
             decision_strategy_check(spec, self.problems)
-        for f in ("if", "check", "abort_if", "succeed_if"):
-            items = v.get(f)
-            for condition in (
-                items if isinstance(items, list | tuple) else [items] if items is not None else []
-            ):
-                spec.reads.extend(condition.reads())
-                spec.number_reads.extend(condition.number_reads())
+        for f in ("if", "check"):  # checked once after each start (guard, condition leaf)
+            condition = v.get(f)
+            if condition is not None and condition.keeps_state:
+                message = _STATEFUL.format(what=f"a {spec.type}", c=condition.describe())
+                self.problems.add(condition.loc, message, _STATEFUL_HINT)
+                return None
         self._unique_child_names(spec)
         if spec.type == "parallel" and v["policy"] == "selected":
             names = {c.name for c in spec.children}
@@ -611,7 +473,8 @@ class TreeParser:
             self.problems.add(loc, "a transition needs `on: success|failure` and/or `if: CONDITION`")
             ok = False
         condition = (
-            parse_condition(item["if"], _where(item, "if", loc), self.problems) if "if" in item else None
+            parse_condition(item["if"], _where(item, "if", loc), self.problems, self.params)
+            if "if" in item else None
         )
         if "if" in item and condition is None:
             ok = False
@@ -645,33 +508,12 @@ class TreeParser:
             skill.name, self._name(body, body_loc, default_name or skill.name), type_loc, skill=skill
         )
         spec.explicit_name = "name" in body
-        ok = report_unknown_keys(
-            body,
-            [*(p.name for p in skill.params), "name"],
-            body_loc,
-            self.problems,
-            what="parameter",
-            context=f" for skill '{skill.name}'",
-        )
-        for param in skill.params:
-            if param.name not in body:
-                if param.required:
-                    self.problems.add(
-                        type_loc,
-                        f"skill '{skill.name}' is missing required "
-                        f"parameter '{param.name}' ({param.doc or param.type})",
-                        f"add `{param.name}:` ({_param_text(param)})",
-                    )
-                    ok = False
-                else:
-                    spec.values[param.name] = param.default
-                continue
-            spec.param_locs[param.name] = _where(body, param.name, body_loc)
-            value = self._param(skill, param, body[param.name], spec.param_locs[param.name], spec)
-            if value is _INVALID:
-                ok = False
-            else:
-                spec.values[param.name] = value
+        values = self.params.fields(Owner("skill", skill.name), skill.params, body, body_loc, type_loc, spec,
+                                    extra=("name",))
+        names = {p.name for p in skill.params}
+        spec.param_locs = {name: _where(body, name, body_loc) for name in body if name in names}
+        spec.values.update(values or {})
+        ok = values is not None
         for name in skill.writes:
             value = spec.values.get(name)
             if isinstance(value, str) and value not in spec.writes:
@@ -680,77 +522,6 @@ class TreeParser:
                 spec.record_fields[value] = tuple(skill.record_fields[name])
         return spec if ok else None
 
-    def _param(self, skill: type[Skill], param: Param, value: Any, where: Location, spec: NodeSpec) -> Any:
-        what = f"parameter '{param.name}' of '{skill.name}'"
-        if param.ref:
-            key = None
-            if isinstance(value, dict) and set(value) == {"ref"}:
-                key = value["ref"]
-            elif isinstance(value, str) and param.type not in ("str", "strs", "key", "model"):
-                key = value
-            if key is not None:
-                if not isinstance(key, str) or not re.match(KEY_PATTERN, key):
-                    self.problems.add(
-                        where,
-                        f"{what}: {_show(key)} is not a blackboard key",
-                        "write a key such as target.cut_point",
-                    )
-                    return _INVALID
-                spec.reads.append((key, where))
-                if param.type in ("float", "int"):
-                    spec.number_reads.append((key, where))
-                return Ref(key)
-        choices = None if param.type == "model" else param.choices  # a model's choices: extra words
-        value = self._scalar(
-            what, param.type, value, where, param.min, param.max, choices, param.unit, param.default
-        )
-        if value is _INVALID:
-            return value
-        if param.type == "key":
-            if not re.match(KEY_PATTERN, value):
-                self.problems.add(where, f"{what} must be a blackboard key name, got {_show(value)}")
-                return _INVALID
-            if value not in spec.writes:
-                spec.writes.append(value)
-        if param.type == "model":
-            return self._model(what, param, value, where)
-        return value
-
-    def _model(self, what: str, param: Param, value: str, where: Location) -> Any:
-        """A model name: one of the parameter's words (e.g. auto), or TASK/NAME whose files are stored."""
-        if param.choices and value in param.choices:
-            return value
-        words = f" (or {', '.join(map(str, param.choices))})" if param.choices else ""
-        if not re.match(r"^[\w\-]+/[\w\-]+$", value):
-            self.problems.add(
-                where, f"{what}: model names are TASK/NAME, got {_show(value)}", f"e.g. cutting/slice{words}"
-            )
-            return _INVALID
-        if self.stored_models is None:
-            return value
-        stored = set(self.stored_models())
-        missing = [f"skills/models/{f}.npz" for f in param.model_files(value) if f not in stored]
-        if not missing:
-            return value
-        task = value.split("/")[0]
-        available = _model_names(param, {f for f in stored if f.startswith(task + "/")})
-        tasks = sorted({f.split("/")[0] for f in stored})
-        hint = (
-            f"available {task} models: {', '.join(available)}{words}"
-            if available
-            else f"no {task} models are stored; tasks with models: {', '.join(tasks) or 'none'}{words}"
-        )
-        self.problems.add(where, f"{what}: unknown model '{value}' (no {', '.join(missing)})", hint)
-        return _INVALID
-
-
-class _Invalid:
-    def __repr__(self) -> str:
-        return "INVALID"
-
-
-_INVALID: Any = _Invalid()
-
 
 def _where(mapping: Any, key: str, default: Location) -> Location:
     return mapping.where(key) if isinstance(mapping, SourceMap) and key in mapping else default
@@ -758,28 +529,6 @@ def _where(mapping: Any, key: str, default: Location) -> Location:
 
 def _where_key(mapping: Any, key: str, default: Location) -> Location:
     return mapping.where_key(key) if isinstance(mapping, SourceMap) else default
-
-
-def _model_names(param: Param, stored: set[str]) -> list[str]:
-    """The model names whose files (`param.model_files`) are all among the stored ones."""
-    suffix = param.model_files("")[0]  # "_position" for the cutting models, "" for one file
-    names = {f[: len(f) - len(suffix)] for f in stored if f.endswith(suffix)}
-    return sorted(n for n in names if set(param.model_files(n)) <= stored)
-
-
-def _param_text(param: Param) -> str:
-    parts = [param.type + (f" in {param.unit}" if param.unit else "")]
-    if param.min is not None or param.max is not None:
-        parts.append(
-            f"range [{param.min if param.min is not None else '-inf'}, "
-            f"{param.max if param.max is not None else 'inf'}]"
-        )
-    if param.choices:
-        words = ", ".join(map(str, param.choices))
-        parts.append(("or " if param.type == "model" else "one of ") + words)
-    if param.ref:
-        parts.append("or a blackboard key")
-    return "; ".join(parts)
 
 
 def decision_strategy_check(spec: NodeSpec, problems: Problems) -> None:

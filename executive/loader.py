@@ -17,9 +17,11 @@ from pathlib import Path
 from typing import Any
 
 from executive.blackboard import Ref
-from executive.conditions import _is_number, _show
+from executive.blackboard import plain_copy as _plain
 from executive.errors import Location, Problems, ValidationError, did_you_mean
-from executive.language import NodeSpec, TreeParser, _plain
+from executive.language import NodeSpec, TreeParser
+from executive.parameters import is_number as _is_number
+from executive.parameters import show as _show
 from executive.source import SourceMap, load_yaml_file, report_unknown_keys
 
 MAX_TICK_HZ = 1000.0
@@ -28,7 +30,7 @@ MAX_TICK_HZ = 1000.0
 TOP_LEVEL_FIELDS = {
     "name": "tree name (defaults to the file name)",
     "description": "free text",
-    "scene": "simulation scene preset (sim/scenes/NAME.yaml)",
+    "scene": "simulation scene preset (`hybridtree nodes` lists them)",
     "tick_hz": "tree tick rate in Hz on the run clock (default 100)",
     "max_time_s": "run time limit in s of simulated time (default 60)",
     "controller": "controller settings: {mode: NAME, ...}; `--mode` overrides the mode",
@@ -90,34 +92,27 @@ def controller_config_type() -> type | None:
 
 
 @functools.lru_cache(maxsize=1)
-def scene_names() -> tuple[str, ...] | None:
-    """Known simulation scenes (sim.session.scene_names()), or None if the simulator is unavailable."""
-    try:
-        from sim.session import scene_names as names
+def scene_names() -> tuple[str, ...]:
+    """Known simulation scenes (sim.session.scene_names())."""
+    from sim.session import scene_names as names
 
-        return tuple(names())
-    except Exception:  # noqa: BLE001 (any import problem means: cannot check scenes)
-        return None
+    return tuple(names())
 
 
 @functools.cache
 def scene_run_objects(scene: str) -> tuple[str, ...] | None:
     """The objects (`--object NAME`) scene `scene` can place (sim.session.scene_run_objects), or None
-    if it places none or the simulator is unavailable."""
-    try:
-        from sim.session import scene_run_objects as names
+    if it places none. A scene preset that cannot be read raises ValueError saying why."""
+    from sim.session import scene_run_objects as names
 
-        return names(scene)
-    except Exception:  # noqa: BLE001 (any import or preset problem means: cannot check objects)
-        return None
+    return names(scene)
 
 
 def stored_models() -> list[str]:
-    """The models under skills/models/, as the model loader names them ("cutting/saw_position", ...)."""
-    import skills
+    """The model store's models, as skills load them ("cutting/saw_position", ...)."""
+    from skills.model_store import model_store
 
-    root = Path(skills.__file__).parent / "models"
-    return sorted(f"{f.parent.name}/{f.stem}" for f in root.glob("*/*.npz"))
+    return model_store().names()
 
 
 def object_file(tree_file: str, object_name: str) -> str:
@@ -220,7 +215,7 @@ class _Loader:
             self.check_controller(data["controller"])
         if "scene" in out:
             known = scene_names()
-            if known is not None and out["scene"] not in known:
+            if out["scene"] not in known:
                 self.problems.add(
                     data.where("scene"), f"unknown scene '{out['scene']}'", did_you_mean(out["scene"], known)
                 )
@@ -446,7 +441,14 @@ def _merge_object(
 
 def _check_object_kind(doc: TreeDoc, object_name: str, problems: Problems) -> None:
     """The scene can place the run's object (the object file's name is the kind it places)."""
-    known = scene_run_objects(doc.scene) if doc.scene and doc.object_name else None
+    if not (doc.scene and doc.object_name and doc.scene in scene_names()):
+        return
+    try:
+        known = scene_run_objects(doc.scene)
+    except ValueError as exc:
+        problems.add(Location(doc.file), f"scene '{doc.scene}' cannot be read: {exc}",
+                     "fix the scene preset, or choose another scene")
+        return
     if known is not None and doc.object_name not in known:
         problems.add(
             Location(object_file(doc.file, object_name)),
@@ -534,7 +536,7 @@ def _check_skill_values(doc: TreeDoc, problems: Problems) -> None:
         if node.skill is None:
             continue
         known = {k: v for k, v in node.values.items() if not isinstance(v, Ref)}
-        for problem in node.skill.check(known, doc.params):
+        for problem in node.skill.check(known, doc.params, doc.scene):
             problems.add(
                 node.param_locs.get(problem.param, node.loc),
                 f"parameter '{problem.param}' of '{node.type}': {problem.message}",

@@ -1,45 +1,14 @@
 """The catalogue of built-in node types: name, category, what each does and its declared fields.
 
-Declared once and used by the parser (`executive.language`), the README reference table and
-`hybridtree nodes`. Skill leaves are declared by their skills (`skills.base.Param`).
+Declared once, as `skills.params.Param`s like skill and condition parameters, and used by the parser
+(`executive.parameters`, `executive.language`), the README reference table and `hybridtree nodes`.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
-from skills.base import REQUIRED
-
-
-@dataclass(frozen=True)
-class Field:
-    """A declared field of a built-in node type (used for validation, the README table and `show`)."""
-
-    name: str
-    kind: str
-    default: Any = REQUIRED
-    doc: str = ""
-    min: float | None = None
-    choices: tuple[Any, ...] | None = None
-
-
-FIELD_KINDS = {
-    "node": "one child node",
-    "nodes": "list of child nodes",
-    "int": "integer",
-    "float": "number",
-    "bool": "true/false",
-    "str": "text",
-    "strs": "list of names",
-    "any": "any YAML value",
-    "key": "blackboard key",
-    "condition": "a condition",
-    "conditions": "list of conditions",
-    "decision": "decision tree",
-    "strategies": "mapping name -> node",
-    "states": "mapping name -> state",
-}
+from skills.params import REQUIRED, Param
 
 
 @dataclass(frozen=True)
@@ -49,14 +18,14 @@ class NodeType:
     name: str
     category: str
     doc: str
-    fields: tuple[Field, ...] = ()
+    fields: tuple[Param, ...] = ()
     shorthand: str | None = None
     """Field that a non-mapping body fills (e.g. `sequence: [a, b]` fills `children`)."""
 
 
-_CHILDREN = Field("children", "nodes", doc="child nodes, ticked in order")
-_CHILD = Field("child", "node", doc="the decorated child node")
-_MEMORY = Field(
+_CHILDREN = Param("children", "nodes", doc="child nodes, ticked in order")
+_CHILD = Param("child", "node", doc="the decorated child node")
+_MEMORY = Param(
     "memory",
     "bool",
     True,
@@ -87,15 +56,15 @@ NODE_TYPES: dict[str, NodeType] = {
             "Ticks every child every tick; FAILURE if any fails, SUCCESS by policy.",
             (
                 _CHILDREN,
-                Field(
+                Param(
                     "policy",
                     "str",
                     "all",
                     "success policy: all children, one child, or the selected ones",
                     choices=("all", "one", "selected"),
                 ),
-                Field("selected", "strs", None, "names of the children that must succeed (policy: selected)"),
-                Field(
+                Param("selected", "strs", None, "names of the children that must succeed (policy: selected)"),
+                Param(
                     "synchronise",
                     "bool",
                     False,
@@ -109,14 +78,14 @@ NODE_TYPES: dict[str, NodeType] = {
             "decorator",
             "Restarts the child after FAILURE, up to `attempts` attempts in total; "
             "FAILURE after the last failed attempt.",
-            (_CHILD, Field("attempts", "int", REQUIRED, "total attempts (>= 1)", min=1)),
+            (_CHILD, Param("attempts", "int", REQUIRED, "total attempts (>= 1)", min=1)),
         ),
         NodeType(
             "repeat",
             "decorator",
             "Restarts the child after SUCCESS until it succeeded `times` times "
             "(-1: forever; 0: SUCCESS at once, the child never runs); FAILURE as soon as it fails.",
-            (_CHILD, Field("times", "int", REQUIRED, "successes needed (-1 = repeat forever)", min=-1)),
+            (_CHILD, Param("times", "int", REQUIRED, "successes needed (-1 = repeat forever)", min=-1)),
         ),
         NodeType("inverter", "decorator", "Swaps SUCCESS and FAILURE of the child.", (_CHILD,), "child"),
         NodeType(
@@ -124,14 +93,14 @@ NODE_TYPES: dict[str, NodeType] = {
             "decorator",
             "FAILURE (halting the child) if the child still runs after `seconds` "
             "of run-clock (simulated) time.",
-            (_CHILD, Field("seconds", "float", REQUIRED, "limit in s of run time", min=0.0)),
+            (_CHILD, Param("seconds", "float", REQUIRED, "limit in s of run time", min=0.0)),
         ),
         NodeType(
             "guard",
             "decorator",
             "Ticks the child only while the condition holds; halts it and returns "
             "FAILURE when the condition is false at the start of a tick.",
-            (Field("if", "condition", REQUIRED, "condition checked every tick before the child"), _CHILD),
+            (Param("if", "condition", REQUIRED, "condition checked every tick before the child"), _CHILD),
         ),
         NodeType(
             "monitor",
@@ -141,22 +110,22 @@ NODE_TYPES: dict[str, NodeType] = {
             "`succeed_if` conditions (any holds -> halt child, SUCCESS) are checked.",
             (
                 _CHILD,
-                Field("abort_if", "conditions", (), "conditions that abort the child (FAILURE)"),
-                Field("succeed_if", "conditions", (), "conditions that end the child successfully"),
+                Param("abort_if", "conditions", (), "conditions that abort the child (FAILURE)"),
+                Param("succeed_if", "conditions", (), "conditions that end the child successfully"),
             ),
         ),
         NodeType(
             "wait",
             "leaf",
             "RUNNING until `seconds` of run time have passed since it started, then SUCCESS.",
-            (Field("seconds", "float", REQUIRED, "duration in s of run time", min=0.0),),
+            (Param("seconds", "float", REQUIRED, "duration in s of run time", min=0.0),),
             "seconds",
         ),
         NodeType(
             "condition",
             "leaf",
             "SUCCESS if the condition holds, FAILURE otherwise (one tick).",
-            (Field("check", "condition", REQUIRED, "the condition"),),
+            (Param("check", "condition", REQUIRED, "the condition"),),
             "check",
         ),
         NodeType(
@@ -164,8 +133,8 @@ NODE_TYPES: dict[str, NodeType] = {
             "leaf",
             "Writes a value to a blackboard key; SUCCESS.",
             (
-                Field("key", "key", REQUIRED, "blackboard key written"),
-                Field("value", "any", REQUIRED, "value stored (any YAML value)"),
+                Param("key", "key", REQUIRED, "blackboard key written"),
+                Param("value", "any", REQUIRED, "value stored (any YAML value)"),
             ),
         ),
         NodeType("succeed", "leaf", "Always SUCCESS.", ()),
@@ -175,7 +144,7 @@ NODE_TYPES: dict[str, NodeType] = {
             "include",
             "special",
             "Inserts the root node of another tree file (path relative to this file).",
-            (Field("file", "str", REQUIRED, "tree file to include"),),
+            (Param("file", "str", REQUIRED, "tree file to include"),),
             "file",
         ),
         NodeType(
@@ -185,8 +154,8 @@ NODE_TYPES: dict[str, NodeType] = {
             "best one, and after a FAILURE the next ranked one; FAILURE only when all ranked strategies "
             "failed. Decisions, reasons and attempts go to the trace and report.",
             (
-                Field("decide", "decision", REQUIRED, "decision tree over blackboard features (see below)"),
-                Field("strategies", "strategies", REQUIRED, "named strategy subtrees"),
+                Param("decide", "decision", REQUIRED, "decision tree over blackboard features (see below)"),
+                Param("strategies", "strategies", REQUIRED, "named strategy subtrees"),
             ),
         ),
         NodeType(
@@ -195,8 +164,8 @@ NODE_TYPES: dict[str, NodeType] = {
             "Finite-state machine: each state runs a node (usually one skill leaf); "
             "transitions fire on conditions or on the state's node result; a final state ends the FSM.",
             (
-                Field("initial", "str", REQUIRED, "name of the first state"),
-                Field("states", "states", REQUIRED, "named states (see below)"),
+                Param("initial", "str", REQUIRED, "name of the first state"),
+                Param("states", "states", REQUIRED, "named states (see below)"),
             ),
         ),
     )

@@ -4,8 +4,9 @@ so the README table, `hybridtree nodes` and validation can never disagree."""
 from __future__ import annotations
 
 from executive.conditions import condition_types
-from executive.language import FIELD_KINDS, NODE_TYPES
-from skills.base import REQUIRED, registered_skills
+from executive.language import NODE_TYPES
+from skills.base import registered_skills
+from skills.params import PARAM_TYPES, REQUIRED, Param
 
 
 def _default(value) -> str:
@@ -22,7 +23,7 @@ def node_table_markdown() -> str:
     rows = ["| node type | kind | what it does | fields (type, default) |", "|---|---|---|---|"]
     for node_type in NODE_TYPES.values():
         fields = "<br>".join(
-            f"`{f.name}` ({FIELD_KINDS[f.kind]}, {_default(f.default)})"
+            f"`{f.name}` ({PARAM_TYPES[f.type]}, {_default(f.default)})"
             + (f": one of {', '.join(map(str, f.choices))}" if f.choices else "")
             + (f": {f.doc}" if f.doc and not f.choices else "")
             for f in node_type.fields
@@ -45,22 +46,23 @@ def condition_table_markdown() -> str:
     return "\n".join(rows)
 
 
+def _param_line(p: Param) -> str:
+    unit = f" [{p.unit}]" if p.unit else ""
+    bounds = ""
+    if p.min is not None or p.max is not None:
+        bounds = f" range [{'' if p.min is None else p.min}, {'' if p.max is None else p.max}]"
+    words = ", ".join(map(str, p.choices or ()))
+    choices = f" one of {words}" if p.choices and p.type != "model" else ""
+    kind = f"{p.type} or {words}" if p.choices and p.type == "model" else p.type
+    ref = " (or a blackboard key)" if p.ref else ""
+    return f"    {p.name}: {kind}{unit}, {_default(p.default)}{bounds}{choices}{ref}  {p.doc}"
+
+
 def skills_text() -> str:
     lines = []
     for name, skill in sorted(registered_skills().items()):
         lines.append(f"{name}: {skill.doc}")
-        for p in skill.params:
-            unit = f" [{p.unit}]" if p.unit else ""
-            bounds = ""
-            if p.min is not None or p.max is not None:
-                bounds = f" range [{'' if p.min is None else p.min}, {'' if p.max is None else p.max}]"
-            words = ", ".join(map(str, p.choices or ()))
-            choices = f" one of {words}" if p.choices and p.type != "model" else ""
-            kind = f"{p.type} or {words}" if p.choices and p.type == "model" else p.type
-            ref = " (or a blackboard key)" if p.ref else ""
-            lines.append(
-                f"    {p.name}: {kind}{unit}, {_default(p.default)}{bounds}{choices}{ref}  {p.doc}"
-            )
+        lines += [_param_line(p) for p in skill.params]
     return "\n".join(lines) if lines else "(no skills registered)"
 
 
@@ -69,8 +71,10 @@ def reference_text() -> str:
     for node_type in NODE_TYPES.values():
         lines.append(f"{node_type.name} ({node_type.category}): {node_type.doc}")
         for f in node_type.fields:
-            lines.append(f"    {f.name}: {FIELD_KINDS[f.kind]}, {_default(f.default)}  {f.doc}")
+            lines.append(f"    {f.name}: {PARAM_TYPES[f.type]}, {_default(f.default)}  {f.doc}")
     lines += ["", "CONDITIONS"]
-    lines += [f"{cls.kind}: {cls.doc}\n    {cls.syntax}" for cls in condition_types().values()]
+    for cls in condition_types().values():
+        lines += [f"{cls.kind}: {cls.doc}", f"    syntax: {cls.syntax}"]
+        lines += [_param_line(p) for p in cls.params]
     lines += ["", "SKILLS", skills_text()]
     return "\n".join(lines) + "\n"

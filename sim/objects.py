@@ -6,7 +6,8 @@ has a builder that adds bodies/geoms to the MuJoCo spec. A module adds a new typ
     @register_object("vegetable", VegetableParams)
     def build_vegetable(ctx: BuildContext, p: VegetableParams) -> None: ...
 
-and one line in `OBJECT_MODULES` below. The parameters dataclass validates the YAML keys (unknown or
+and one line in `OBJECT_MODULES` below (or, for a task's objects, in its simulation package's
+`OBJECT_MODULES`, see `sim.tasks`). The parameters dataclass validates the YAML keys (unknown or
 missing keys raise a ValueError naming the object). Builders may register per-step hooks (contact
 models) and ground-truth reporters (metrics only, never exposed to skills) on the context.
 """
@@ -22,11 +23,9 @@ from typing import Any
 import mujoco
 import numpy as np
 
-OBJECT_MODULES: tuple[str, ...] = (
-    "sim.vegetables",
-    "sim.markers",
-)
-"""Modules that register more object types (imported when a scene is built)."""
+OBJECT_MODULES: tuple[str, ...] = ("sim.markers",)
+"""Modules that register more object types (imported when a scene is built); each task's simulation
+package adds its own (`sim.tasks.object_modules`)."""
 
 SCENE_CONTYPE = 2
 SCENE_CONAFFINITY = 3
@@ -93,7 +92,9 @@ def register_object(type_name: str, params_type: type, run_objects: RunObjects |
 
 
 def object_types() -> list[str]:
-    for module in OBJECT_MODULES:
+    from sim.tasks import object_modules
+
+    for module in (*OBJECT_MODULES, *object_modules()):
         import_module(module)
     return sorted(_BUILDERS)
 

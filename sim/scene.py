@@ -1,4 +1,4 @@
-"""Scenes from YAML presets in `sim/scenes/<name>.yaml`: robot + tool, objects, a fixed RGB-D camera.
+"""Scenes from YAML presets (`sim/scenes/NAME.yaml` or a task's `sim/tasks/TASK/scenes/`): robot, tool, objects, a camera.
 
 Preset keys (all but `objects` optional):
 
@@ -27,13 +27,34 @@ from sim.objects import BuildContext, build_object, run_objects
 from sim.robot_model import robot_spec
 from sim.tools import get_tool
 
-SCENES_DIR = Path(__file__).resolve().parent / "scenes"
 READY_Q = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785)
+
+
+def scene_files() -> dict[str, Path]:
+    """The shipped scene presets by name: `sim/scenes/` and every task's scenes folder (`sim.tasks`)."""
+    from sim.tasks import scene_dirs
+
+    files: dict[str, Path] = {}
+    for folder in scene_dirs():
+        for path in sorted(folder.glob("*.yaml")):
+            if path.stem in files:
+                raise RuntimeError(f"scene {path.stem!r} is defined twice: {files[path.stem]} and {path}")
+            files[path.stem] = path
+    return files
 
 
 def scene_names() -> list[str]:
     """Names of the shipped scene presets."""
-    return sorted(p.stem for p in SCENES_DIR.glob("*.yaml"))
+    return sorted(scene_files())
+
+
+def _shown(path: Path) -> str:
+    """A scene file as messages name it (relative to the project)."""
+    root = Path(__file__).resolve().parents[1]
+    try:
+        return str(path.resolve().relative_to(root))
+    except ValueError:
+        return str(path)
 
 
 @dataclass(frozen=True)
@@ -115,13 +136,14 @@ def _section(cls: type, values: Any, where: str):
 
 
 def load_preset(name: str) -> ScenePreset:
-    """Read and check `sim/scenes/<name>.yaml`; ValueError listing known scenes if absent."""
-    path = SCENES_DIR / f"{name}.yaml"
-    if not path.is_file():
-        raise ValueError(f"unknown scene {name!r}; known scenes: {', '.join(scene_names())}")
+    """Read and check the scene preset `name`; ValueError listing known scenes if absent."""
+    files = scene_files()
+    if name not in files:
+        raise ValueError(f"unknown scene {name!r}; known scenes: {', '.join(files)}")
+    path = files[name]
     with path.open() as f:
         raw = yaml.safe_load(f) or {}
-    where = f"sim/scenes/{path.name}"
+    where = _shown(path)
     if not isinstance(raw, dict):
         raise ValueError(f"{where}: a scene preset must be a mapping")
     allowed = {"name", "doc", "robot", "wrench_sensor", "camera", "objects"}
@@ -189,7 +211,7 @@ def scene_run_objects(name: str) -> tuple[str, ...] | None:
     """The run objects (`--object NAME`) scene preset `name` can place, or None if its objects do not
     depend on the run's object (the object file then only changes the tree's params)."""
     preset = load_preset(name)
-    return run_objects(preset.objects, f"sim/scenes/{preset.path.name}")
+    return run_objects(preset.objects, _shown(preset.path))
 
 
 def build_scene(name: str, *, object_name: str | None = None, seed: int = 0) -> Scene:
@@ -198,7 +220,7 @@ def build_scene(name: str, *, object_name: str | None = None, seed: int = 0) -> 
     spec = robot_spec(get_tool(preset.robot.tool))
     _add_environment(spec)
     ctx = BuildContext(spec=spec, object_name=object_name, rng=np.random.default_rng(seed))
-    where = f"sim/scenes/{preset.path.name}"
+    where = _shown(preset.path)
     for i, entry in enumerate(preset.objects):
         build_object(ctx, entry, f"{where}: objects[{i}]")
     if preset.camera is not None:

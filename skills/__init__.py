@@ -1,15 +1,5 @@
-"""Skill leaves. Importing this package registers every shipped skill (see `skills.base`)."""
+"""Skill leaves, conditions, control and learning.
 
-from importlib import import_module
-
-# One module per skill; add a module here when you add a skill.
-_SKILL_MODULES: tuple[str, ...] = (
-    "skills.approach",
-    "skills.detect",
-    "skills.slice",
-    "skills.saw",
-    "skills.chop",
-)
-
-for _module in _SKILL_MODULES:
-    import_module(_module)
+Skills and conditions register themselves when their modules are imported; `skills.tasks` lists the
+shared modules and the task packages, and `skills.base.registered_skills()` imports them on demand.
+"""

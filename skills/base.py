@@ -22,6 +22,8 @@ from typing import Any, Protocol, runtime_checkable
 
 from py_trees.common import Status
 
+from skills.params import REQUIRED, Param, ParamProblem
+
 __all__ = [
     "REQUIRED",
     "Clock",
@@ -34,70 +36,6 @@ __all__ = [
     "register_skill",
     "registered_skills",
 ]
-
-
-class _Required:
-    def __repr__(self) -> str:
-        return "REQUIRED"
-
-
-REQUIRED: Any = _Required()
-"""Default of a parameter that the YAML must give."""
-
-PARAM_TYPES = ("float", "int", "bool", "str", "vec3", "quat", "floats", "strs", "model", "key", "mapping")
-"""Parameter types a skill may declare.
-
-float/int/bool/str: scalars. vec3: 3 floats. quat: 4 floats, w x y z. floats/strs: lists.
-model: a trained model name TASK/NAME such as "cutting/slice", checked against skills/models/ when the
-tree is loaded (files NAME_PART.npz for each of the Param's `parts`, else NAME.npz); its `choices` are
-words accepted besides model names, which the skill resolves itself (e.g. "auto").
-key: a blackboard key this skill *writes*
-(e.g. `out: target`). mapping: a free-form dict. Any parameter with `ref=True` also accepts a
-blackboard reference string such as "target.cut_point", resolved when the skill starts.
-"""
-
-
-@dataclass(frozen=True)
-class Param:
-    """One declared parameter of a skill (name, type, default, unit, bounds, doc).
-
-    min/max bound a number, or each number of a vec3 / floats. parts: for a model parameter, the
-    files a model name stands for (NAME_PART.npz each; empty: NAME.npz).
-    """
-
-    name: str
-    type: str
-    default: Any = REQUIRED
-    doc: str = ""
-    unit: str = ""
-    min: float | None = None
-    max: float | None = None
-    choices: tuple[Any, ...] | None = None
-    ref: bool = False
-    parts: tuple[str, ...] = ()
-
-    def __post_init__(self) -> None:
-        if self.type not in PARAM_TYPES:
-            raise ValueError(f"parameter {self.name!r}: unknown type {self.type!r}; use one of {PARAM_TYPES}")
-        if self.parts and self.type != "model":
-            raise ValueError(f"parameter {self.name!r}: only a model parameter has parts")
-
-    def model_files(self, name: str) -> tuple[str, ...]:
-        """The model-loader names a model name stands for ("cutting/saw" -> "cutting/saw_position", ...)."""
-        return tuple(f"{name}_{part}" for part in self.parts) or (name,)
-
-    @property
-    def required(self) -> bool:
-        return self.default is REQUIRED
-
-
-@dataclass(frozen=True)
-class ParamProblem:
-    """What `Skill.check` found wrong with one parameter's value, and how to fix it."""
-
-    param: str
-    message: str
-    hint: str = ""
 
 
 @runtime_checkable
@@ -117,6 +55,7 @@ class SkillContext:
     camera: a `perception.camera.Camera`.
     models: a callable that loads a trained model by name ("cutting/slice").
     params: the run's merged per-object parameters (from trees/objects/<name>.yaml).
+    scene: the tree's scene name (e.g. for the camera calibration shipped with it), or None.
     """
 
     clock: Clock
@@ -125,6 +64,7 @@ class SkillContext:
     camera: Any = None
     models: Callable[[str], Any] | None = None
     params: Mapping[str, Any] = field(default_factory=dict)
+    scene: str | None = None
 
     @property
     def controller(self) -> Any:
@@ -154,12 +94,14 @@ class Skill:
         self.reason = ""
 
     @classmethod
-    def check(cls, values: Mapping[str, Any], params: Mapping[str, Any]) -> list[ParamProblem]:
+    def check(cls, values: Mapping[str, Any], params: Mapping[str, Any],
+              scene: str | None = None) -> list[ParamProblem]:
         """Checks made when the tree is loaded that the declared types cannot express (files,
         known classes, ...), so that a run never starts with values the skill would refuse.
 
         values: this leaf's parameters known before the run (defaults filled in, blackboard
-        references left out); params: the run's tree parameters (as `ctx.params`). Default: none.
+        references left out); params: the run's tree parameters (as `ctx.params`); scene: the
+        tree's scene name (as `ctx.scene`). Default: no problems.
         """
         return []
 
@@ -193,9 +135,10 @@ def register_skill(cls: type[Skill]) -> type[Skill]:
 
 
 def registered_skills() -> dict[str, type[Skill]]:
-    """All registered skills by name (imports the shipped skill modules first)."""
-    import skills  # noqa: F401  (importing the package registers the shipped skills)
+    """All registered skills by name (imports the shared skill modules and every task's first)."""
+    from skills.tasks import import_registered
 
+    import_registered()
     return dict(_REGISTRY)
 
 

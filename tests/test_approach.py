@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from sim.session import open_session
-from skills.approach import Approach
 from skills.base import SkillContext, Status, get_skill
-from skills.minimum_jerk import minimum_jerk
+from skills.motion.approach import Approach
+from skills.motion.minimum_jerk import minimum_jerk
 
 REPO = Path(__file__).resolve().parents[1]
 DOWN = [0.0, 1.0, 0.0, 0.0]  # tool z pointing down, tool x along base x

@@ -426,7 +426,7 @@ def test_detect_declares_the_fields_of_the_record_it_writes():
 
     from perception.boxes import OrientedBox
     from perception.detection.result import Detection
-    from skills.detect import Detect, detection_record
+    from skills.sensing.detect import Detect, detection_record
 
     box = OrientedBox(0.5, 0.0, 0.08, 0.03, 0.2)
     points = np.array([[0.48, 0.0, 0.03], [0.5, 0.0, 0.03], [0.52, 0.0, 0.03]])

@@ -109,12 +109,12 @@ def test_project_imports_follow_the_design_rules():
         ("skills.learning.gmr", "skills.learning.spd", True),
         ("skills.control.law", "skills.learning.gmr", True),
         ("skills.control.law", "perception.camera", False),
-        ("skills.approach", "sim.session", False),
-        ("skills.approach", "mujoco", False),
+        ("skills.motion.approach", "sim.session", False),
+        ("skills.motion.approach", "mujoco", False),
         ("perception.detect", "mujoco", False),
         ("sim.session", "mujoco", True),
         ("sim.session", "skills.control.backend", True),
-        ("sim.session", "skills.approach", False),
+        ("sim.session", "skills.motion.approach", False),
         ("sim.session", "executive.runner", False),
         ("skills.base", "executive.loader", False),
         ("executive.cli", "sim.session", True),
@@ -129,6 +129,6 @@ def test_rule_checker_itself(module, imported, allowed):
 def test_relative_imports_are_resolved(tmp_path):
     source = tmp_path / "model.py"
     source.write_text("from ..scene import build\nfrom . import tools\nimport mujoco\n")
-    found = {name for name, _ in _imports(source, "sim.cutting.model")}
-    assert {"sim.scene", "sim.scene.build", "sim.cutting", "sim.cutting.tools", "mujoco"} <= found
+    found = {name for name, _ in _imports(source, "sim.tasks.cutting.model")}
+    assert {"sim.scene", "sim.scene.build", "sim.tasks.cutting", "sim.tasks.cutting.tools", "mujoco"} <= found
     assert violations_of("executive.cli", "mujoco") == "only sim/ may import mujoco"

@@ -1,5 +1,6 @@
-"""Benchmarks, one module per target (`executive/bench/<target>.py` exposing `main(argv) -> int`);
-`timing.py` holds the timer they share.
+"""Benchmarks, one module per target (`executive/bench/<target>.py` exposing `main(argv) -> int`), and
+one per registered task (`executive/bench/task.py`: full runs of the task's bench tree); `timing.py`
+holds the timer they share.
 
 Modules are imported only when their target runs, so a missing optional dependency or a target whose
 module is not written yet gives a clear message instead of a traceback.
@@ -10,10 +11,22 @@ from __future__ import annotations
 import importlib
 import sys
 
-TARGETS: tuple[str, ...] = ("executive", "control", "learning", "perception", "cutting")
+TARGETS: tuple[str, ...] = ("executive", "control", "learning", "perception")
+"""Targets besides the tasks."""
+
+
+def targets() -> tuple[str, ...]:
+    """Every target: the fixed ones, then the registered tasks."""
+    from skills.tasks import registered_tasks
+
+    return (*TARGETS, *registered_tasks())
 
 
 def run_target(target: str, argv: list[str]) -> int:
+    if target not in TARGETS:
+        from executive.bench import task
+
+        return int(task.main(argv, target) or 0)
     module_name = f"executive.bench.{target}"
     try:
         module = importlib.import_module(module_name)

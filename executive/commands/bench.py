@@ -6,16 +6,17 @@ import argparse
 
 
 def add_parser(subparsers) -> None:
-    from executive.bench import TARGETS
+    from executive.bench import targets
 
+    names = targets()
     p = subparsers.add_parser(
         "bench",
         help="run a benchmark and print measured numbers",
         description="Run a benchmark; each prints measured numbers and ratios against a reference "
         "measured in the "
-        "same run. Targets: " + ", ".join(TARGETS) + ". Pass `--help` after the target for its own options.",
+        "same run. Targets: " + ", ".join(names) + ". Pass `--help` after the target for its own options.",
     )
-    p.add_argument("target", metavar="TARGET", choices=TARGETS, help="one of: " + ", ".join(TARGETS))
+    p.add_argument("target", metavar="TARGET", choices=names, help="one of: " + ", ".join(names))
     p.add_argument("args", nargs=argparse.REMAINDER, help="arguments passed to the benchmark")
     p.set_defaults(run=run)
 

@@ -1,19 +1,15 @@
-"""`hybridtree train TASK`: fit a task's skill models from its demonstrations and print fit quality.
+"""`hybridtree train TASK [task options]`: fit a task's skill models from its demonstrations.
 
-`hybridtree train cutting [--vegetables potato,carrot] [--data DIR] [--out DIR] [--no-eval]` fits the
-decoupled cutting model (paper 000 section 4.2) per vegetable and style, plus one pooled model per
-style, writes `<out>/<name>_position.npz` and `<out>/<name>_stiffness.npz` (default out:
-skills/models/cutting) and prints leave-one-out fit quality on the held-out demonstrations.
+The tasks and their options come from the task registry (`skills.tasks`): each task's training module
+adds its own options (`add_arguments`) and does the work (`run`).
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
-import time
-from pathlib import Path
+from importlib import import_module
 
-TASKS = ("cutting",)
+from skills.tasks import registered_tasks
 
 
 def add_parser(subparsers) -> None:
@@ -21,47 +17,17 @@ def add_parser(subparsers) -> None:
         "train",
         help="fit a task's skill models from its demonstrations (prints leave-one-out fit quality)",
         description="Fit the skill models of TASK from recorded demonstrations and write the model files. "
-        "cutting: TP-GMM position (4 components, frames start/end) and SPD-GMM stiffness (6 components, "
-        "camera frame) per vegetable and style, and one pooled model per style.",
+        "`hybridtree train TASK --help` lists the task's options.",
     )
-    p.add_argument("task", choices=TASKS, help="task to train")
-    p.add_argument("--vegetables", metavar="LIST", help="comma-separated subset (default: all, plus pooled)")
-    p.add_argument("--data", metavar="DIR", help="demonstration folder (default: the committed data set)")
-    p.add_argument("--out", metavar="DIR", help="model folder (default: skills/models/cutting)")
-    p.add_argument("--no-eval", action="store_true", help="skip the leave-one-out evaluation")
-    p.set_defaults(run=run)
+    tasks = p.add_subparsers(dest="task", metavar="TASK", required=True)
+    for name, task in registered_tasks().items():
+        if task.training is None:
+            continue
+        module = import_module(task.training)
+        sub = tasks.add_parser(name, help=task.doc, description=getattr(module, "DESCRIPTION", task.doc))
+        module.add_arguments(sub)
+        sub.set_defaults(run=module.run)
 
 
-def run(args: argparse.Namespace) -> int:
-    from skills.cutting import training
-
-    data_dir = Path(args.data) if args.data else training.DEFAULT_DATA_DIR
-    out_dir = Path(args.out) if args.out else training.DEFAULT_MODEL_DIR
-    vegetables = None
-    if args.vegetables is not None:
-        vegetables = [v.strip() for v in args.vegetables.split(",") if v.strip()]
-        if not vegetables:
-            print("error: --vegetables is empty (hint: name them, e.g. --vegetables potato,carrot, "
-                  "or leave the option out to train all)", file=sys.stderr)
-            return 2
-    try:
-        groups = training.groups(vegetables)
-        loaded = {name: [d for v, s in members for d in training.load_group(data_dir, v, s)]
-                  for name, members in groups.items()}
-    except (ValueError, FileNotFoundError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
-    if not args.no_eval:
-        print("leave-one-out fit quality (held-out demonstration reproduced from its own frames):")
-        print(f"{'model':<16} {'demos':>5} {'pos RMS mm':>10} {'max mm':>7} {'lowest mm':>9} "
-              f"{'K dist':>7} {'K rel err':>9}")
-    for name, demos in loaded.items():
-        start = time.perf_counter()
-        paths = training.train_group(demos, name, out_dir)
-        fit_s = time.perf_counter() - start
-        if not args.no_eval:
-            q = training.leave_one_out(demos)
-            print(f"{name:<16} {len(demos):>5} {q.position_rms_mm:>10.1f} {q.position_rms_mm_max:>7.1f} "
-                  f"{q.end_point_error_mm:>9.1f} {q.stiffness_distance:>7.3f} {q.stiffness_rel_error:>9.3f}")
-        print(f"  wrote {', '.join(str(p) for p in paths)} (fit {fit_s:.2f} s)", file=sys.stderr)
-    return 0
+def run(args: argparse.Namespace) -> int:  # pragma: no cover - each task's parser sets its own run
+    return args.run(args)

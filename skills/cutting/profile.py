@@ -18,7 +18,7 @@ import numpy as np
 from skills.cutting.frames import task_frames
 from skills.learning.tp_spd_gmm import TPSPDGMM
 from skills.learning.tpgmm import TPGMM
-from skills.minimum_jerk import minimum_jerk
+from skills.motion.minimum_jerk import minimum_jerk
 
 START_BLEND_S = 0.4
 """Time over which a reproduced profile is blended in from the tool's position at rest."""

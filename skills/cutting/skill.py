@@ -26,7 +26,6 @@ from typing import Any
 
 import numpy as np
 
-from skills import calibration
 from skills.base import Param, ParamProblem, Skill, Status
 from skills.control.reference import ImpedanceReference
 from skills.control.rotations import wxyz_from_rotation
@@ -34,6 +33,7 @@ from skills.cutting.cut_through import CutThroughDetector, CutThroughParams, boa
 from skills.cutting.frames import TOOL_FROM_CUT, cut_rotation
 from skills.cutting.landing import LandingLimit, LandingParams
 from skills.cutting.profile import CuttingProfile
+from skills.sensing import calibration
 
 COMMON_PARAMS: tuple[Param, ...] = (
     Param("target", "mapping", doc="the detection record (blackboard reference, e.g. target)", ref=True),
@@ -68,7 +68,7 @@ COMMON_PARAMS: tuple[Param, ...] = (
 
 def camera_rotation(ctx: Any, path: str = "") -> np.ndarray:
     """R_cam^rob from the calibration file (the stiffness model's frame), never the simulator's pose."""
-    return np.asarray(calibration.load(path, ctx.params).T_robot_camera, dtype=float)[:3, :3]
+    return np.asarray(calibration.load(path, ctx.params, ctx.scene).T_robot_camera, dtype=float)[:3, :3]
 
 
 class CuttingSkill(Skill):
@@ -77,9 +77,10 @@ class CuttingSkill(Skill):
     style = ""
 
     @classmethod
-    def check(cls, values: Mapping[str, Any], params: Mapping[str, Any]) -> list[ParamProblem]:
+    def check(cls, values: Mapping[str, Any], params: Mapping[str, Any],
+              scene: str | None = None) -> list[ParamProblem]:
         """The calibration file (read when the skill starts), before the run."""
-        return calibration.check_calibration(values, params)
+        return calibration.check_calibration(values, params, scene)
 
     def make_profile(self, start_m: np.ndarray, end_m: np.ndarray, R_cut: np.ndarray) -> CuttingProfile:
         raise NotImplementedError

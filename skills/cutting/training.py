@@ -30,8 +30,9 @@ POSITION_COMPONENTS = 4
 STIFFNESS_COMPONENTS = 6
 POSITION_FRAMES = ("start", "end")
 STIFFNESS_FRAMES = ("camera",)
-DEFAULT_DATA_DIR = Path(__file__).resolve().parents[2] / "sim" / "demonstrations" / "data" / "cutting"
-DEFAULT_MODEL_DIR = Path(__file__).resolve().parents[1] / "models" / "cutting"
+DEFAULT_DATA_DIR = Path(__file__).resolve().parent / "demonstrations"
+"""The committed demonstrations (written by `sim.tasks.cutting.demonstrator`)."""
+DEFAULT_MODEL_DIR = Path(__file__).resolve().parent / "models"
 
 
 def load_group(data_dir: Path, vegetable: str, style: str) -> list[Demonstration]:
@@ -43,7 +44,7 @@ def load_group(data_dir: Path, vegetable: str, style: str) -> list[Demonstration
     if not files:
         raise FileNotFoundError(
             f"no demonstrations {vegetable}_{style}_*.npz in {data_dir} (hint: generate them there with "
-            f"python -m sim.demonstrations.generate --seed 0 --out {data_dir})"
+            f"python -m sim.tasks.cutting.demonstrator --seed 0 --out {data_dir})"
         )
     demos = [load_demonstration(f) for f in files]
     for f, d in zip(files, demos, strict=True):

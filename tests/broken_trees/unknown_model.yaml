@@ -1,4 +1,4 @@
-# expect: 8:36 parameter 'model' of 'saw': unknown model 'cutting/nonexistent' (no skills/models/cutting/nonexistent_position.npz, skills/models/cutting/nonexistent_stiffness.npz) (hint: available cutting models: cutting/carrot_saw,
+# expect: 8:36 parameter 'model' of 'saw': unknown model 'cutting/nonexistent' (no skills/cutting/models/nonexistent_position.npz, skills/cutting/models/nonexistent_stiffness.npz) (hint: available cutting models: cutting/carrot_saw,
 # expect: 9:38 parameter 'model' of 'slice': model names are TASK/NAME, got 'slice' (hint: e.g. cutting/slice (or auto))
 name: unknown_model
 inputs: [target]

@@ -1,12 +1,12 @@
-"""Loading and validation of the cutting materials (sim/cutting/materials.yaml)."""
+"""Loading and validation of the cutting materials (sim/tasks/cutting/materials.yaml)."""
 
 from __future__ import annotations
 
 import pytest
 import yaml
 
-from sim.cutting.materials import load_materials, material, material_names
-from sim.cutting.shapes import Ellipsoid, TaperedCylinder
+from sim.tasks.cutting.materials import load_materials, material, material_names
+from sim.tasks.cutting.shapes import Ellipsoid, TaperedCylinder
 
 
 def test_packaged_materials_have_the_four_vegetables_with_their_layers():
@@ -24,7 +24,7 @@ def test_packaged_materials_have_the_four_vegetables_with_their_layers():
 
 
 def test_every_value_in_the_yaml_carries_a_comment():
-    from sim.cutting.materials import MATERIALS_PATH
+    from sim.tasks.cutting.materials import MATERIALS_PATH
 
     lines = MATERIALS_PATH.read_text(encoding="utf-8").splitlines()
     scalar_lines = [ln for ln in lines if ":" in ln and not ln.strip().startswith("#")

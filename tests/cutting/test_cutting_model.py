@@ -1,4 +1,4 @@
-"""Analytic checks of the fracture-energy cutting model (sim.cutting.model)."""
+"""Analytic checks of the fracture-energy cutting model (sim.tasks.cutting.model)."""
 
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from sim.cutting.materials import Core, Skin, material
-from sim.cutting.model import CuttingModel
-from sim.cutting.shapes import TaperedCylinder
+from sim.tasks.cutting.materials import Core, Skin, material
+from sim.tasks.cutting.model import CuttingModel
+from sim.tasks.cutting.shapes import TaperedCylinder
 
 # Edge along object y, blade faces normal to x, spine up: a blade cutting across the object.
 R_ACROSS = np.column_stack([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
@@ -237,7 +237,7 @@ def test_skin_and_core_layers_of_toughness():
 
 @pytest.mark.parametrize("name", ["potato", "cucumber", "carrot", "eggplant"])
 def test_reference_cut_work_matches_fracture_energy_with_layers(name):
-    from sim.cutting.reference import reference_cut
+    from sim.tasks.cutting.reference import reference_cut
 
     cut = reference_cut(material(name), slice_ratio=1.0, feed_m_s=0.03)
     assert cut.cut_through
@@ -249,7 +249,7 @@ def test_reference_cut_work_matches_fracture_energy_with_layers(name):
 
 @pytest.mark.parametrize("name", ["potato", "cucumber", "carrot", "eggplant"])
 def test_compiled_toughness_rule_is_the_materials_rule(name):
-    from sim.cutting.strips import toughness_at
+    from sim.tasks.cutting.strips import toughness_at
 
     mat = material(name)
     sec = mat.shape.section(0.0)

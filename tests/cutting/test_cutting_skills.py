@@ -118,7 +118,7 @@ def test_board_height_from_the_detection():
 
 
 def test_material_variant_is_its_base_with_changes():
-    from sim.cutting.materials import material, variant_base, variant_names
+    from sim.tasks.cutting.materials import material, variant_base, variant_names
 
     assert "carrot_woody" in variant_names() and variant_base("carrot_woody") == "carrot"
     assert variant_base("carrot") is None
@@ -146,5 +146,5 @@ def test_cut_through_and_torque_conditions_validate_their_bodies(tmp_path):
     with pytest.raises(ValidationError) as err:
         load_tree(tree)
     text = str(err.value)
-    assert "unknown field 'tolerance_mm' in condition 'cut_through'" in text
+    assert "unknown parameter 'tolerance_mm' in condition 'cut_through'" in text
     assert "'torque_above' threshold must be >= 0 N m" in text

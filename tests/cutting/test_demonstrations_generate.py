@@ -1,11 +1,12 @@
-"""Synthetic cutting demonstrations (sim.demonstrations.generate) and the committed data set."""
+"""Synthetic cutting demonstrations (sim.tasks.cutting.demonstrator) and the committed data set."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from sim.demonstrations.generate import DATA_DIR, STYLES, generate_demonstration, main, min_jerk
+from sim.tasks.cutting.demonstrator import STYLES, generate_demonstration, main, min_jerk
+from skills.cutting.training import DEFAULT_DATA_DIR as DATA_DIR
 from skills.learning.demonstration import load_demonstration, load_demonstrations
 
 

@@ -1,1 +1,1 @@
-description: an old, woody carrot (material variant carrot_woody, sim/cutting/variants.yaml) - looks like a carrot, so the tree saws first; its lignified core stops the saw and the selector falls back to chop
+description: an old, woody carrot (material variant carrot_woody, sim/tasks/cutting/variants.yaml) - looks like a carrot, so the tree saws first; its lignified core stops the saw and the selector falls back to chop

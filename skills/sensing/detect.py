@@ -20,8 +20,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from skills import calibration
 from skills.base import Param, ParamProblem, Skill, Status, register_skill
+from skills.sensing import calibration
 
 ANY = "any"
 
@@ -63,11 +63,12 @@ class Detect(Skill):
     record_fields = {"out": RECORD_FIELDS}
 
     @classmethod
-    def check(cls, values: Mapping[str, Any], params: Mapping[str, Any]) -> list[ParamProblem]:
+    def check(cls, values: Mapping[str, Any], params: Mapping[str, Any],
+              scene: str | None = None) -> list[ParamProblem]:
         """The calibration file, the detector configuration and the target class, before the run."""
         from perception.detection import DETECTOR_TYPES, detector_classes
 
-        problems = calibration.check_calibration(values, params)
+        problems = calibration.check_calibration(values, params, scene)
         try:
             classes = detector_classes(dict(values.get("detector") or {}))
         except (TypeError, ValueError) as exc:
@@ -92,7 +93,7 @@ class Detect(Skill):
             self.reason = "no camera in this run (the scene has none)"
             return Status.FAILURE
         try:
-            cal = calibration.load(self.p.get("calibration", ""), self.ctx.params)
+            cal = calibration.load(self.p.get("calibration", ""), self.ctx.params, self.ctx.scene)
             detector = make_detector(dict(self.p.get("detector") or {}), cal)
             detections = detector.detect(cam.rgb(), cam.depth_m())
         except ValueError as exc:

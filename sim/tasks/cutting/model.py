@@ -15,10 +15,10 @@ A blade in an existing cut (above the front) feels only face friction and the cu
 restraint. When every strip's front has reached the bottom of the section the object is cut
 through; below that the blade meets the board, which is the rigid-body simulator's job.
 
-The loop over the strips (`sim.cutting.strips`) is compiled with numba: a step costs a few tens of
+The loop over the strips (`sim.tasks.cutting.strips`) is compiled with numba: a step costs a few tens of
 microseconds, so the model can run at the physics rate.
 
-Frames. Everything is expressed in the object frame (see `sim.cutting.shapes`): x along the
+Frames. Everything is expressed in the object frame (see `sim.tasks.cutting.shapes`): x along the
 object's long axis, z up, origin on the board. The blade's edge site frame has its origin at the
 middle of the edge, its x axis along the edge, its z axis from the edge towards the spine and its
 y axis normal to the blade faces. The returned wrench is the one the material applies to the blade,
@@ -32,9 +32,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from sim.cutting.materials import Material
-from sim.cutting.shapes import Section
-from sim.cutting.strips import PARAMS, cut_strips, empty_out
+from sim.tasks.cutting.materials import Material
+from sim.tasks.cutting.shapes import Section
+from sim.tasks.cutting.strips import PARAMS, cut_strips, empty_out
 
 
 @dataclass(frozen=True)
@@ -186,7 +186,7 @@ MIN_EDGE_ACROSS = 0.2
 
 
 def model_params(material: Material, blade: Blade, numerics: CuttingNumerics) -> np.ndarray:
-    """The fixed parameters of `cut_strips` (layout `sim.cutting.strips.PARAMS`)."""
+    """The fixed parameters of `cut_strips` (layout `sim.tasks.cutting.strips.PARAMS`)."""
     skin, core, n = material.skin, material.core, numerics
     xi_max = n.slice_ratio_max if material.slice_ratio_max is None else min(n.slice_ratio_max,
                                                                             material.slice_ratio_max)

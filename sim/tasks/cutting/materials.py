@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from sim.cutting.shapes import Section, Shape, shape_from_spec
+from sim.tasks.cutting.shapes import Section, Shape, shape_from_spec
 
 MATERIALS_PATH = Path(__file__).with_name("materials.yaml")
 

@@ -32,7 +32,7 @@ from skills.control.rotations import (
     wxyz_from_rotation,
 )
 from skills.cutting.frames import cut_rotation
-from skills.minimum_jerk import minimum_jerk
+from skills.motion.minimum_jerk import minimum_jerk
 
 
 def _position_of(value: Any, what: str) -> tuple[np.ndarray, np.ndarray | None]:
@@ -88,7 +88,8 @@ class Approach(Skill):
     )
 
     @classmethod
-    def check(cls, values: Mapping[str, Any], params: Mapping[str, Any]) -> list[ParamProblem]:
+    def check(cls, values: Mapping[str, Any], params: Mapping[str, Any],
+              scene: str | None = None) -> list[ParamProblem]:
         """A literal `offset_along` must have a horizontal part (the offset frame's x), before the run."""
         along = values.get("offset_along")
         if along is None:

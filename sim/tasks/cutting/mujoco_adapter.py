@@ -24,8 +24,8 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from sim.cutting.materials import Material, material
-from sim.cutting.model import Blade, CuttingModel, CuttingNumerics, CuttingStep
+from sim.tasks.cutting.materials import Material, material
+from sim.tasks.cutting.model import Blade, CuttingModel, CuttingNumerics, CuttingStep
 from sim.tools import Tool, get_tool
 
 _EDGE_FROM_TCP = np.diag([1.0, -1.0, -1.0])
@@ -49,7 +49,7 @@ def rotation_z(yaw_rad: float) -> np.ndarray:
 class CuttingHook:
     """The per-step hook for one object: state of the cut plus the MuJoCo ids it needs.
 
-    object_rotation / object_position_m: pose of the object frame (sim.cutting.shapes: origin on the
+    object_rotation / object_position_m: pose of the object frame (sim.tasks.cutting.shapes: origin on the
     board under the object's centre, x along its long axis, z up) in the world; the object is fixed.
     """
 

@@ -1,6 +1,6 @@
 """Vegetables on the cutting board: potato, cucumber, carrot and eggplant (object type `vegetable`).
 
-Shapes and sizes are those of the cutting model (`sim/cutting/materials.yaml`, `sim.cutting.shapes`):
+Shapes and sizes are those of the cutting model (`sim/tasks/cutting/materials.yaml`, `sim.tasks.cutting.shapes`):
 the visual mesh is built from the same elliptic cross-sections, so what the camera sees is what the
 knife cuts. Object frame: origin on the board surface under the object's centre, x along the long
 axis, z up. Each vegetable gets a colour drawn around its typical colour (skin variation), the
@@ -25,9 +25,9 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from sim.cutting.materials import material, variant_base, variant_names
-from sim.cutting.shapes import Ellipsoid, Shape
 from sim.objects import BuildContext, register_object
+from sim.tasks.cutting.materials import material, variant_base, variant_names
+from sim.tasks.cutting.shapes import Ellipsoid, Shape
 
 __all__ = ["KINDS", "VegetableParams", "VegetableTruth", "vegetable_mesh"]
 
@@ -212,6 +212,6 @@ def build_vegetable(ctx: BuildContext, p: VegetableParams) -> None:
     _truths(ctx).append(truth)
     ctx.info[f"{p.name}.truth"] = truth
     if p.cuttable:
-        from sim.cutting.mujoco_adapter import add_cutting
+        from sim.tasks.cutting.mujoco_adapter import add_cutting
 
         add_cutting(ctx, material_name, position_m=position, yaw_rad=yaw, object_body=p.name)

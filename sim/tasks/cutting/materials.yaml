@@ -1,4 +1,4 @@
-# Cutting materials and shapes of the vegetables (read by sim/cutting/materials.py).
+# Cutting materials and shapes of the vegetables (read by sim/tasks/cutting/materials.py).
 #
 # Units: SI throughout (J/m^2, m, Pa, N/m^3, kg/m^3). Each value says where it comes from.
 #
@@ -26,7 +26,7 @@
 # Shapes: the object frame has its origin on the board surface under the centre of the object,
 # x along the object's long axis, z up; every cross-section across x is an ellipse resting on or
 # above the board. Sizes are those of typical supermarket produce; keep them aligned with the
-# vegetable models of the scenes (sim/vegetables.py).
+# vegetable models of the scenes (sim/tasks/cutting/vegetables.py).
 
 potato:
   # Dense, turgid, uniform starch parenchyma: the reference "homogeneous" material.

@@ -1,6 +1,6 @@
 """Reference cuts: the cutting model driven at constant feed (and slice) speed through each vegetable.
 
-    python -m sim.cutting.reference
+    python -m sim.tasks.cutting.reference
 
 prints, per vegetable and slice/push ratio xi, the peak and mean force against the feed, the
 fracture energy (toughness x cut area), the part of it from the last ligaments torn on reaching the
@@ -17,8 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.cutting.materials import Material, material, material_names
-from sim.cutting.model import CuttingModel
+from sim.tasks.cutting.materials import Material, material, material_names
+from sim.tasks.cutting.model import CuttingModel
 
 EDGE_ACROSS = np.column_stack([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
 """Edge along the object's y axis, spine up: a blade cutting straight across the object."""
@@ -81,7 +81,7 @@ def reference_cut(
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m sim.cutting.reference",
+    parser = argparse.ArgumentParser(prog="python -m sim.tasks.cutting.reference",
                                      description=__doc__.splitlines()[0])
     parser.add_argument("--xi", default="0,1,3", help="comma-separated slice/push ratios (default 0,1,3)")
     parser.add_argument("--feed", type=float, default=0.01, help="feed speed in m/s (default 0.01)")

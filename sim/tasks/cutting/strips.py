@@ -6,7 +6,7 @@ front, advances the front, and adds up the blade-face friction and the cut walls
 into a resultant force and a moment about the edge site. It runs at the physics rate (1 kHz), so it
 is compiled with numba when numba is available (a few microseconds per step instead of a few hundred
 for the same computation in array form); without numba the same code runs as plain Python, slowly.
-The physics is documented in `sim.cutting.model`; the outputs are laid out as in `OUT`.
+The physics is documented in `sim.tasks.cutting.model`; the outputs are laid out as in `OUT`.
 """
 
 from __future__ import annotations

@@ -13,12 +13,12 @@ on the board, start point, cutting point along the object, stroke length and cou
 of every segment, plus a small tremor. The stiffness is K(t) = alpha(t) * K_bar with K_bar SPD and
 anisotropic, its eigenvectors along the blade edge, the blade face normal (across the cut) and the
 vertical; alpha(t) is a muscle co-activation that rises with the cutting load, as EMG does. The force
-is what a wrist force sensor would measure: the fracture-energy cutting model (`sim.cutting.model`)
+is what a wrist force sensor would measure: the fracture-energy cutting model (`sim.tasks.cutting.model`)
 driven along the trajectory, plus the board's reaction once the blade is through (the hand's
 impedance pressing a little below the board: K_zz times the overshoot), plus sensor noise.
 
 Regenerate the committed data set with
-    python -m sim.demonstrations.generate --seed 0 --out sim/demonstrations/data/cutting
+    python -m sim.tasks.cutting.demonstrator --seed 0 --out skills/cutting/demonstrations
 """
 
 from __future__ import annotations
@@ -31,11 +31,11 @@ from pathlib import Path
 
 import numpy as np
 
-from sim.cutting.materials import material
-from sim.cutting.model import Blade, CuttingModel
+from sim.tasks.cutting.materials import material
+from sim.tasks.cutting.model import Blade, CuttingModel
 from skills.learning.demonstration import Demonstration, Frame, save_demonstration
 
-DATA_DIR = Path(__file__).resolve().parent / "data" / "cutting"
+
 STYLES: dict[str, str] = {"potato": "slice", "cucumber": "slice", "carrot": "saw", "eggplant": "saw"}
 """Cutting style demonstrated for each vegetable (paper 000, section 4)."""
 N_DEMOS = 4
@@ -138,13 +138,13 @@ class Scene:
 
 
 def cutting_scene() -> Scene:
-    """Board top and camera pose from the `cutting_board` scene preset (sim/scenes/cutting_board.yaml)."""
+    """Board top and camera pose from the `cutting_board` scene preset (sim/tasks/cutting/scenes/cutting_board.yaml)."""
     from sim.scene import load_preset
 
     preset = load_preset("cutting_board")
     boards = [o for o in preset.objects if o.get("type") == "board"]
     if not boards or preset.camera is None:
-        raise ValueError("sim/scenes/cutting_board.yaml: the demonstrator needs a board object and a camera")
+        raise ValueError("sim/tasks/cutting/scenes/cutting_board.yaml: the demonstrator needs a board object and a camera")
     board = boards[0]
     pos = np.array(board.get("pos_m", (0.5, 0.0, 0.0)), dtype=float)
     height = float(board.get("size_m", (0.4, 0.3, 0.02))[2])
@@ -289,7 +289,7 @@ def generate_demonstration(
         "object": vegetable,
         "style": style,
         "source": "synthetic",
-        "generator": "sim.demonstrations.generate",
+        "generator": "sim.tasks.cutting.demonstrator",
         "seed": int(seed),
         "index": int(index),
         "strokes": int(n_strokes),
@@ -322,13 +322,12 @@ def generate_all(seed: int, out_dir: str | Path, vegetables: list[str] | None = 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
-        prog="python -m sim.demonstrations.generate",
+        prog="python -m sim.tasks.cutting.demonstrator",
         description="Generate the synthetic cutting demonstrations (4 per vegetable and style).",
     )
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0, the committed set)")
-    parser.add_argument(
-        "--out", type=Path, default=DATA_DIR, help="output folder (default: the packaged data)"
-    )
+    parser.add_argument("--out", type=Path, required=True,
+                        help="output folder (the committed set is skills/cutting/demonstrations)")
     parser.add_argument("--objects", default=",".join(STYLES), help="comma-separated vegetables")
     parser.add_argument("--demos", type=int, default=N_DEMOS, help="demonstrations per vegetable")
     args = parser.parse_args(argv)

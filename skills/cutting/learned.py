@@ -1,18 +1,12 @@
-"""The `slice` skill: cut with long draws along the blade, reproduced from slicing demonstrations.
-
-Position by TP-GMR (frames: start point = the tool when the skill starts, end point = the detected
-cutting point on the board) and stiffness by SPD-GMR in the camera frame rotated to the robot frame
-(paper 000 Eq. 15-21); playback, cut-through recognition and stall detection as in
-`skills.cutting.skill`. Model "auto": cutting/<class>_slice, else the pooled cutting/slice.
-"""
+"""What slice and saw share: a cutting skill whose profile comes from a learned model of its style."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from skills.base import Param, register_skill
+from skills.base import Param
 from skills.cutting.profile import CuttingProfile, reproduce
-from skills.cutting.skill import COMMON_PARAMS, CuttingSkill, camera_rotation, load_cutting_model
+from skills.cutting.skill import CuttingSkill, camera_rotation, load_cutting_model
 from skills.cutting.training import MODEL_PARTS
 
 
@@ -28,11 +22,3 @@ class LearnedCut(CuttingSkill):
 MODEL_PARAM = Param("model", "model", default="auto", choices=("auto",), parts=MODEL_PARTS,
                     doc="cutting model TASK/NAME (files NAME_position.npz, NAME_stiffness.npz); "
                         "auto: by the detected class and this style")
-
-
-@register_skill
-class Slice(LearnedCut):
-    name = "slice"
-    style = "slice"
-    doc = "Slice through the detected object: learned position (TP-GMR) and stiffness (SPD-GMR) profiles."
-    params = (MODEL_PARAM, *COMMON_PARAMS)

@@ -1,10 +1,12 @@
-"""Benchmark: real-time factor of full cutting runs (detect to cut-through, no viewer) per vegetable.
+"""Benchmark: real-time factor of a task's full runs (its bench tree, no viewer) per object.
+
+`hybridtree bench TASK` for every registered task (`skills.tasks`), e.g. `hybridtree bench cutting`.
 
 Each run goes through the same path as `hybridtree run` (fresh simulation session, timeseries
 recorded, executive tick loop) but writes no output folder. Wall time is measured in this process
 and split into:
   physics + controller   `robot.advance` (controller, physics step, recording) minus the step hooks
-  cutting model          the cutting step hook (blade-vegetable interaction) inside each physics step
+  task model             the task's step hooks (e.g. the blade-vegetable interaction) in each physics step
   other step hooks       any other per-step hook of the scene
   rendering              camera images (`camera.rgb()` / `camera.depth_m()`), e.g. for detect
   tree ticks             the time between control periods: ticking the tree (skills, monitors,
@@ -16,7 +18,7 @@ its cost per simulated millisecond is the floor of any run (`full run / mj_step`
 above the floor the run is). Alongside the wall-clock factor, the factor by process CPU time is
 printed (it excludes time the OS gives to other processes on a shared machine).
 Before the measured runs, one warm-up run of the first object pays the process's one-time costs
-(imports of the perception stack, compilation of the cutting model's numba kernels, the first
+(imports of the perception stack, compilation of the task model's numba kernels, the first
 renderer set-up); its numbers are printed as "cold" (`--no-warmup` skips it).
 Target: real-time factor >= 2x on this machine.
 """
@@ -32,8 +34,7 @@ from typing import Any
 
 RTF_TARGET = 2.0
 REPO = Path(__file__).resolve().parents[2]
-DEFAULT_TREE = REPO / "trees" / "cutting.yaml"
-CATEGORIES = ("physics + controller", "cutting model", "other step hooks", "rendering", "tree ticks",
+CATEGORIES = ("physics + controller", "task model", "other step hooks", "rendering", "tree ticks",
               "setup + wrap-up")
 
 
@@ -64,16 +65,18 @@ class _Timed:
             self.split.seconds[self.category] += time.perf_counter() - t0
 
 
-def _is_cutting_hook(hook: Any) -> bool:
+def _is_task_hook(hook: Any) -> bool:
+    from sim.tasks import is_task_module
+
     module = getattr(type(hook), "__module__", "") or getattr(hook, "__module__", "") or ""
-    return module.startswith("sim.cutting")
+    return is_task_module(module)
 
 
 def instrument(session: Any, split: WallSplit) -> dict[str, float]:
     """Time the session's step hooks, camera renders and control periods; returns the tick-gap state."""
     robot = session.robot
     robot.step_hooks[:] = [
-        _Timed(h, split, "cutting model" if _is_cutting_hook(h) else "other step hooks")
+        _Timed(h, split, "task model" if _is_task_hook(h) else "other step hooks")
         for h in robot.step_hooks
     ]
     camera = getattr(session, "camera", None)
@@ -90,11 +93,11 @@ def instrument(session: Any, split: WallSplit) -> dict[str, float]:
         if gaps["first_entry"] is None:
             gaps["first_entry"] = t0
             gaps["render_before_s"] = split.seconds["rendering"]
-        hooks_before = split.seconds["cutting model"] + split.seconds["other step hooks"]
+        hooks_before = split.seconds["task model"] + split.seconds["other step hooks"]
         render_before = split.seconds["rendering"]
         advance(duration_s)
         t1 = time.perf_counter()
-        hooks = split.seconds["cutting model"] + split.seconds["other step hooks"] - hooks_before
+        hooks = split.seconds["task model"] + split.seconds["other step hooks"] - hooks_before
         split.seconds["physics + controller"] += (t1 - t0) - hooks
         gaps["advance_s"] += t1 - t0
         # rendering inside a control period (none without a viewer) stays in rendering
@@ -165,10 +168,13 @@ def default_objects(tree: Path) -> list[str]:
     return sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
 
 
-def main(argv: list[str]) -> int:
-    parser = argparse.ArgumentParser(prog="hybridtree bench cutting", description=__doc__.splitlines()[0])
+def main(argv: list[str], task: str) -> int:
+    from skills.tasks import get_task
+
+    default_tree = get_task(task).bench_tree
+    parser = argparse.ArgumentParser(prog=f"hybridtree bench {task}", description=__doc__.splitlines()[0])
     parser.add_argument("--tree", default=None,
-                        help="tree to run (default trees/cutting.yaml; e.g. trees/reach.yaml --objects none "
+                        help=f"tree to run (default {default_tree}; e.g. trees/reach.yaml --objects none "
                         "for a tree without objects)")
     parser.add_argument("--objects", default=None,
                         help="comma-separated objects (default: every objects/*.yaml next to the tree; "
@@ -179,11 +185,12 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--no-warmup", action="store_true",
                         help="skip the warm-up run (then the first run includes one-time process costs)")
     args = parser.parse_args(argv)
-    tree = Path(args.tree) if args.tree else DEFAULT_TREE
+    if args.tree is None and default_tree is None:
+        print(f"error: task {task} names no bench tree (hint: give one with --tree)", file=sys.stderr)
+        return 2
+    tree = Path(args.tree) if args.tree else REPO / default_tree
     if not tree.exists():
-        shown = args.tree or "trees/cutting.yaml"
-        hint = "" if args.tree else " (the cutting tree is not written yet; try --tree trees/reach.yaml)"
-        print(f"error: tree file not found: {shown}{hint}", file=sys.stderr)
+        print(f"error: tree file not found: {args.tree or default_tree}", file=sys.stderr)
         return 2
     from executive.errors import ValidationError
     from executive.loader import load_tree
@@ -200,7 +207,7 @@ def main(argv: list[str]) -> int:
         for problem in exc.problems:
             print(problem, file=sys.stderr)
         return 1
-    print(f"bench cutting: {tree.name}, mode {args.mode or 'from the tree'}, seed {args.seed}, no viewer, "
+    print(f"bench {task}: {tree.name}, mode {args.mode or 'from the tree'}, seed {args.seed}, no viewer, "
           f"no output files")
     print(f"{'object':17s} {'status':8s} {'sim s':>7s} {'wall s':>7s} {'RTF wall':>9s} {'RTF CPU':>8s} "
           f"{'us/step':>8s} {'mj_step us':>10s} {'x floor':>8s}")

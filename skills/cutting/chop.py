@@ -14,7 +14,7 @@ import numpy as np
 from skills.base import Param, register_skill
 from skills.cutting.profile import CuttingProfile
 from skills.cutting.skill import COMMON_PARAMS, CuttingSkill
-from skills.minimum_jerk import minimum_jerk
+from skills.motion.minimum_jerk import minimum_jerk
 
 
 @register_skill

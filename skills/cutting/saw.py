@@ -1,14 +1,14 @@
 """The `saw` skill: cut with short back-and-forth strokes, reproduced from sawing demonstrations.
 
-Same machinery as `slice` (skills.slice.LearnedCut, skills.cutting.skill) with the sawing models:
+Same machinery as `slice` (skills.cutting.learned.LearnedCut, skills.cutting.skill) with the sawing models:
 model "auto" is cutting/<class>_saw, else the pooled cutting/saw.
 """
 
 from __future__ import annotations
 
 from skills.base import register_skill
+from skills.cutting.learned import MODEL_PARAM, LearnedCut
 from skills.cutting.skill import COMMON_PARAMS
-from skills.slice import MODEL_PARAM, LearnedCut
 
 
 @register_skill

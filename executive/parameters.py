@@ -1,0 +1,371 @@
+"""One code path for every declared field of a tree: built-in node fields, skill and condition parameters.
+
+Each field is declared as a `skills.params.Param` (type, default, unit, bounds, choices, blackboard
+references). `ParamParser.fields` checks a YAML body against the declarations (unknown and missing
+fields, types, ranges, choices, model names, blackboard keys) and returns the values with defaults
+filled in; every problem is collected with its FILE:LINE:COL and a hint, never raised. Blackboard keys
+read and written are collected on the node being parsed (`Collected`), for the writer check.
+
+The tree language's structures (child nodes, decision trees, strategies, FSM states) are parsed by
+`executive.language.TreeParser`, which this parser hands those types to.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from executive.blackboard import plain_copy
+from executive.errors import Location, Problems, did_you_mean
+from executive.source import SourceMap, report_unknown_keys
+from skills.params import PARAM_TYPES, Param, ParamProblem, Ref, is_key
+
+__all__ = ["INVALID", "Collected", "Owner", "ParamParser", "is_number", "show"]
+
+STRUCTURES = ("node", "nodes", "decision", "strategies", "states")
+"""Types the tree parser handles (they hold nodes)."""
+
+
+def show(value: Any) -> str:
+    """A value as an error message quotes it (shortened)."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def is_number(value: Any) -> bool:
+    """A finite int or float (not a bool)."""
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+
+
+class _Invalid:
+    def __repr__(self) -> str:
+        return "INVALID"
+
+
+INVALID: Any = _Invalid()
+"""Returned for a value that had a problem (already reported)."""
+
+
+@dataclass
+class Collected:
+    """What parsing one node or condition found besides its values: keys read and written, children."""
+
+    reads: list[tuple[str, Location]] = field(default_factory=list)
+    number_reads: list[tuple[str, Location]] = field(default_factory=list)
+    """Keys among `reads` that must hold numbers."""
+    writes: list[str] = field(default_factory=list)
+    children: list[Any] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class Owner:
+    """Whose fields are parsed (a built-in node type, a skill or a condition kind), for the messages."""
+
+    kind: str
+    """"node", "skill" or "condition"."""
+    name: str
+    syntax: str = ""
+
+    def what(self, param: Param) -> str:
+        if self.kind == "node":
+            return f"'{param.name}' of '{self.name}'"
+        if self.kind == "skill":
+            return f"parameter '{param.name}' of '{self.name}'"
+        return f"parameter '{param.name}' of condition '{self.name}'"
+
+    def missing(self, param: Param) -> tuple[str, str]:
+        if self.kind == "node":
+            return (
+                f"'{self.name}' is missing required field '{param.name}' ({param.doc})",
+                f"add `{param.name}:` ({PARAM_TYPES[param.type]})",
+            )
+        if self.kind == "skill":
+            return (
+                f"skill '{self.name}' is missing required parameter '{param.name}' "
+                f"({param.doc or param.type})",
+                f"add `{param.name}:` ({param.text()})",
+            )
+        return f"condition '{self.name}' is missing '{param.name}'", f"write it as {self.syntax}"
+
+    def unknown(self) -> dict[str, str]:
+        """report_unknown_keys' wording for this owner."""
+        if self.kind == "node":
+            return {"context": f" for '{self.name}'"}
+        if self.kind == "skill":
+            return {"what": "parameter", "context": f" for skill '{self.name}'"}
+        return {"what": "parameter", "context": f" in condition '{self.name}'"}
+
+
+Structure = Callable[[Owner, Param, Any, Location, Collected], Any]
+"""Parses a structural value (child nodes, decision, strategies, states); INVALID on problems."""
+
+
+def _where(mapping: Any, key: str, default: Location) -> Location:
+    return mapping.where(key) if isinstance(mapping, SourceMap) and key in mapping else default
+
+
+class ParamParser:
+    """Checks values against their declarations, collecting problems (see the module doc)."""
+
+    def __init__(
+        self,
+        problems: Problems,
+        stored_models: Callable[[], Sequence[str]] | None = None,
+        structure: Structure | None = None,
+    ) -> None:
+        self.problems = problems
+        self.stored_models = stored_models
+        """The store's model names ("cutting/saw_position", ...); None: model names are not checked."""
+        self.structure = structure
+
+    def fields(
+        self,
+        owner: Owner,
+        params: Sequence[Param],
+        body: Mapping[str, Any],
+        body_loc: Location,
+        type_loc: Location,
+        collected: Collected,
+        extra: Sequence[str] = (),
+    ) -> dict[str, Any] | None:
+        """The values of `body` by parameter name, defaults filled in; None if any had a problem.
+
+        extra: keys the caller handles itself (e.g. `name`)."""
+        ok = report_unknown_keys(
+            body, [*(p.name for p in params), *extra], body_loc, self.problems, **owner.unknown()
+        )
+        values: dict[str, Any] = {}
+        for param in params:
+            if param.name not in body:
+                if param.required:
+                    message, hint = owner.missing(param)
+                    self.problems.add(type_loc, message, hint)
+                    ok = False
+                    continue
+                values[param.name] = param.default
+                if param.type == "read" and param.default is not None:
+                    collected.reads.append((param.default, body_loc))
+                continue
+            value = self.value(owner, param, body[param.name], _where(body, param.name, body_loc), collected)
+            if value is INVALID:
+                ok = False
+            else:
+                values[param.name] = value
+        return values if ok else None
+
+    def report(self, owner: Owner, found: list[ParamProblem], body: Any, loc: Location) -> bool:
+        """Add a declaration's own check results at their parameters' places; True if there were none."""
+        for problem in found:
+            self.problems.add(_where(body, problem.param, loc), problem.message, problem.hint)
+        return not found
+
+    def value(self, owner: Owner, param: Param, value: Any, where: Location, collected: Collected) -> Any:
+        """One value checked against its declaration; INVALID (reported) if it does not fit."""
+        what = owner.what(param)
+        kind = param.type
+        if kind in STRUCTURES:
+            return self.structure(owner, param, value, where, collected)
+        if kind in ("condition", "conditions"):
+            return self._conditions(owner, param, value, where, collected)
+        if param.ref:
+            key = None
+            if isinstance(value, dict) and set(value) == {"ref"}:
+                key = value["ref"]
+            elif isinstance(value, str) and kind not in ("str", "strs", "key", "read", "model"):
+                key = value
+            if key is not None:
+                if not is_key(key):
+                    self.problems.add(
+                        where,
+                        f"{what}: {show(key)} is not a blackboard key",
+                        "write a key such as target.cut_point",
+                    )
+                    return INVALID
+                collected.reads.append((key, where))
+                if kind in ("float", "int"):
+                    collected.number_reads.append((key, where))
+                return Ref(key)
+        if kind in ("key", "read"):
+            if not is_key(value):
+                self.problems.add(
+                    where,
+                    f"{what} must be a blackboard key such as 'target.width_m', got {show(value)}",
+                    "keys are names separated by dots",
+                )
+                return INVALID
+            if kind == "key":
+                if value not in collected.writes:
+                    collected.writes.append(value)
+            else:
+                collected.reads.append((value, where))
+            return value
+        choices = None if kind == "model" else param.choices  # a model's choices: extra words
+        value = self._scalar(what, param, value, where, choices)
+        if value is not INVALID and kind == "model":
+            return self._model(what, param, value, where)
+        return value
+
+    def _conditions(
+        self, owner: Owner, param: Param, value: Any, where: Location, collected: Collected
+    ) -> Any:
+        from executive.conditions import parse_condition
+
+        if param.type == "condition":
+            condition = parse_condition(value, where, self.problems, self)
+            if condition is None:
+                return INVALID
+            collected.reads.extend(condition.reads())
+            collected.number_reads.extend(condition.number_reads())
+            return condition
+        if owner.kind == "condition" and (not isinstance(value, list) or not value):
+            self.problems.add(
+                where,
+                f"'{owner.name}' needs a non-empty list of conditions, got {show(value)}",
+                f"write it as {owner.syntax}",
+            )
+            return INVALID
+        items = value if isinstance(value, list) else [value]
+        conditions = [
+            parse_condition(item, value.where(i) if hasattr(value, "where") else where, self.problems, self)
+            for i, item in enumerate(items)
+        ]
+        if any(c is None for c in conditions):
+            return INVALID
+        for condition in conditions:
+            collected.reads.extend(condition.reads())
+            collected.number_reads.extend(condition.number_reads())
+        return conditions
+
+    def _scalar(
+        self, what: str, param: Param, value: Any, where: Location, choices: tuple[Any, ...] | None
+    ) -> Any:
+        """A scalar or list value of a declared type; the value (converted) or INVALID."""
+        kind, low, high, unit, example = param.type, param.min, param.max, param.unit, param.default
+        unit_text = f" {unit}" if unit else ""
+        if value is None and kind == "strs":
+            return None
+        if kind == "bool":
+            if not isinstance(value, bool):
+                self.problems.add(where, f"{what} must be true or false, got {show(value)}")
+                return INVALID
+        elif kind in ("int", "float"):
+            if kind == "int" and not (isinstance(value, int) and not isinstance(value, bool)):
+                self.problems.add(where, f"{what} must be an integer, got {show(value)}")
+                return INVALID
+            if not is_number(value):
+                self.problems.add(
+                    where,
+                    f"{what} must be a number{unit_text}, got {show(value)}",
+                    "write a plain number; units are fixed by the parameter name/doc",
+                )
+                return INVALID
+            if low is not None and value < low:
+                self.problems.add(
+                    where, f"{what} = {value}{unit_text} is below the minimum {low:g}{unit_text}"
+                )
+                return INVALID
+            if high is not None and value > high:
+                self.problems.add(
+                    where, f"{what} = {value}{unit_text} is above the maximum {high:g}{unit_text}"
+                )
+                return INVALID
+            value = float(value) if kind == "float" else value
+        elif kind in ("str", "model"):
+            if not isinstance(value, str) or not value:
+                self.problems.add(where, f"{what} must be text, got {show(value)}")
+                return INVALID
+        elif kind in ("vec3", "quat", "floats"):
+            size = {"vec3": 3, "quat": 4}.get(kind)
+            if (
+                not isinstance(value, list)
+                or not all(is_number(v) for v in value)
+                or (size and len(value) != size)
+            ):
+                shape = f"a list of {size} numbers" if size else "a list of numbers"
+                if isinstance(example, list | tuple) and (not size or len(example) == size):
+                    hint = f"e.g. {list(example)}"
+                else:
+                    hint = "e.g. [0.0, 0.0, 0.05]" if kind == "vec3" else ""
+                self.problems.add(
+                    where,
+                    f"{what} must be {shape}{' in' if unit else ''}{unit_text}, got {show(value)}",
+                    hint,
+                )
+                return INVALID
+            if kind == "quat" and np.linalg.norm(value) < 1e-9:
+                self.problems.add(where, f"{what} is a zero quaternion", "write w x y z, e.g. [1, 0, 0, 0]")
+                return INVALID
+            for v in value:  # bounds apply to each number
+                if low is not None and v < low:
+                    bound = f"below the minimum {low:g}"
+                elif high is not None and v > high:
+                    bound = f"above the maximum {high:g}"
+                else:
+                    continue
+                self.problems.add(
+                    where, f"{what} = {show(value)}{unit_text}: {v:g}{unit_text} is {bound}{unit_text}"
+                )
+                return INVALID
+            value = [float(v) for v in value]
+        elif kind == "strs":
+            if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+                self.problems.add(where, f"{what} must be a list of names, got {show(value)}")
+                return INVALID
+            value = list(value)
+        elif kind == "values":
+            if not isinstance(value, list) or any(isinstance(v, dict | list) for v in value):
+                self.problems.add(where, f"{what} must be a list of plain values, got {show(value)}")
+                return INVALID
+            value = list(value)
+        elif kind == "mapping":
+            if not isinstance(value, dict):
+                self.problems.add(where, f"{what} must be a mapping, got {show(value)}")
+                return INVALID
+            value = plain_copy(value)
+        elif kind == "any":
+            value = plain_copy(value)
+        if choices is not None and value not in choices:
+            self.problems.add(where, f"{what} = {show(value)} is not allowed", did_you_mean(value, choices))
+            return INVALID
+        return value
+
+    def _model(self, what: str, param: Param, value: str, where: Location) -> Any:
+        """A model name: one of the parameter's words (e.g. auto), or TASK/NAME whose files are stored."""
+        from skills.model_store import MODEL_NAME_PATTERN, model_store
+
+        if param.choices and value in param.choices:
+            return value
+        words = f" (or {', '.join(map(str, param.choices))})" if param.choices else ""
+        if not MODEL_NAME_PATTERN.match(value):
+            self.problems.add(
+                where, f"{what}: model names are TASK/NAME, got {show(value)}", f"e.g. cutting/slice{words}"
+            )
+            return INVALID
+        if self.stored_models is None:
+            return value
+        stored = set(self.stored_models())
+        store = model_store()
+        missing = [store.describe(f) for f in param.model_files(value) if f not in stored]
+        if not missing:
+            return value
+        task = value.split("/")[0]
+        available = _model_names(param, {f for f in stored if f.startswith(task + "/")})
+        tasks = sorted({f.split("/")[0] for f in stored})
+        hint = (
+            f"available {task} models: {', '.join(available)}{words}"
+            if available
+            else f"no {task} models are stored; tasks with models: {', '.join(tasks) or 'none'}{words}"
+        )
+        self.problems.add(where, f"{what}: unknown model '{value}' (no {', '.join(missing)})", hint)
+        return INVALID
+
+
+def _model_names(param: Param, stored: set[str]) -> list[str]:
+    """The model names whose files (`param.model_files`) are all among the stored ones."""
+    suffix = param.model_files("")[0]  # "_position" for a model of several files, "" for one file
+    names = {f[: len(f) - len(suffix)] for f in stored if f.endswith(suffix)}
+    return sorted(n for n in names if set(param.model_files(n)) <= stored)

@@ -1,1 +1,0 @@
-"""Synthetic demonstrators: human-like demonstrations generated from the task physics."""

@@ -1,0 +1,185 @@
+"""Conditions on the robot's measured state: external force and torque at the tool, the workspace box.
+
+They read `ctx.robot.state()` (a `skills.control.backend.RobotState`): `wrench_external` (the estimated
+external wrench at the tool, base frame) and `tool_position_m`.
+"""
+
+from __future__ import annotations
+
+import operator
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import numpy as np
+
+from skills.conditions.base import Condition, ConditionError, register_condition, robot_state
+from skills.params import Param, ParamProblem, Ref
+
+_AXES = {"x": 0, "y": 1, "z": 2}
+
+
+class _ForceThreshold(Condition):
+    """Base of force_above / force_below: the estimated external force at the tool vs a threshold."""
+
+    params = (
+        Param("threshold_N", "float", unit="N", min=0.0, ref=True, doc="force threshold"),
+        Param(
+            "axis",
+            "str",
+            default="norm",
+            choices=("norm", "x", "y", "z"),
+            doc="the norm of the force, or one base-frame axis",
+        ),
+    )
+    shorthand = "threshold_N"
+    compare: Callable[[float, float], bool] = operator.gt
+    symbol = ">"
+
+    def __init__(self, threshold_N: float | Ref, axis: str = "norm") -> None:
+        self.threshold_N = threshold_N
+        self.axis = axis
+
+    def force_N(self, ctx: Any) -> float:
+        force = np.asarray(robot_state(ctx, self.kind).wrench_external, dtype=float)[:3]
+        return float(np.linalg.norm(force)) if self.axis == "norm" else float(force[_AXES[self.axis]])
+
+    def _threshold(self, ctx: Any) -> float:
+        return self.number("threshold_N", self.threshold_N, ctx)
+
+    def holds(self, ctx: Any) -> bool:
+        return self.compare(self.force_N(ctx), self._threshold(ctx))
+
+    def reason(self, ctx: Any) -> str:
+        return f"force ({self.axis}) {self.force_N(ctx):.1f} N {self.symbol} {self._threshold(ctx):g} N"
+
+    def describe(self) -> str:
+        threshold = self.threshold_N.key if isinstance(self.threshold_N, Ref) else f"{self.threshold_N:g} N"
+        return f"{self.kind} {threshold}" + ("" if self.axis == "norm" else f" ({self.axis})")
+
+
+@register_condition
+class ForceAbove(_ForceThreshold):
+    kind = "force_above"
+    doc = (
+        "Estimated external force at the tool (robot.state().wrench_external) above a threshold in N; "
+        "the norm by default, or one base-frame axis."
+    )
+    syntax = "{force_above: 60} or {force_above: {threshold_N: 20, axis: z}}"
+    compare = operator.gt
+    symbol = ">"
+
+
+@register_condition
+class ForceBelow(_ForceThreshold):
+    kind = "force_below"
+    doc = "Estimated external force at the tool below a threshold in N (norm, or one axis)."
+    syntax = "{force_below: 1.0}"
+    compare = operator.lt
+    symbol = "<"
+
+
+@register_condition
+class TorqueAbove(Condition):
+    kind = "torque_above"
+    doc = (
+        "Estimated external torque at the tool (norm of robot.state().wrench_external[3:]) above a "
+        "threshold in N m (a number or a blackboard key)."
+    )
+    syntax = "{torque_above: 8} or {torque_above: params.torque_limit_Nm}"
+    params = (Param("threshold_Nm", "float", unit="N m", min=0.0, ref=True, doc="torque threshold"),)
+    shorthand = "threshold_Nm"
+
+    def __init__(self, threshold_Nm: float | Ref) -> None:
+        self.threshold_Nm = threshold_Nm
+
+    def _threshold(self, ctx: Any) -> float:
+        return self.number("threshold_Nm", self.threshold_Nm, ctx)
+
+    def torque_Nm(self, ctx: Any) -> float:
+        wrench = np.asarray(robot_state(ctx, self.kind).wrench_external, dtype=float)
+        return float(np.linalg.norm(wrench[3:]))
+
+    def holds(self, ctx: Any) -> bool:
+        return self.torque_Nm(ctx) > self._threshold(ctx)
+
+    def reason(self, ctx: Any) -> str:
+        return f"torque {self.torque_Nm(ctx):.2f} N m > {self._threshold(ctx):g} N m"
+
+    def describe(self) -> str:
+        if isinstance(self.threshold_Nm, Ref):
+            return f"torque_above {self.threshold_Nm.key}"
+        return f"torque_above {self.threshold_Nm:g} N m"
+
+
+@register_condition
+class LeftWorkspace(Condition):
+    kind = "left_workspace"
+    doc = (
+        "The tool position is outside an axis-aligned box in the base frame: inline {min, max} in m, "
+        "or the name of a blackboard key holding such a mapping."
+    )
+    syntax = "{left_workspace: {min: [0.3, -0.3, 0.0], max: [0.7, 0.3, 0.5]}} or {left_workspace: board}"
+    params = (
+        Param("box", "read", default=None, doc="blackboard key holding {min, max}"),
+        Param("min", "vec3", default=None, unit="m", doc="lower corner of the box"),
+        Param("max", "vec3", default=None, unit="m", doc="upper corner of the box"),
+    )
+    shorthand = "box"
+
+    def __init__(
+        self,
+        box: str | None = None,
+        min: list[float] | None = None,  # noqa: A002
+        max: list[float] | None = None,
+    ) -> None:  # noqa: A002
+        self.box: tuple[np.ndarray, np.ndarray] | Ref = (
+            Ref(box) if box is not None else (np.array(min, dtype=float), np.array(max, dtype=float))
+        )
+
+    @classmethod
+    def check(cls, values: Mapping[str, Any]) -> list[ParamProblem]:
+        box, low, high = values.get("box"), values.get("min"), values.get("max")
+        if box is not None:
+            if low is not None or high is not None:
+                return [ParamProblem("box", "give either a blackboard key or min and max, not both")]
+            return []
+        if low is None or high is None:
+            missing = "max" if high is None and low is not None else "min"
+            return [
+                ParamProblem(
+                    missing, f"condition 'left_workspace' is missing '{missing}'", f"write it as {cls.syntax}"
+                )
+            ]
+        if any(lo >= hi for lo, hi in zip(low, high, strict=True)):
+            return [
+                ParamProblem(
+                    "min", f"workspace box min {list(low)} must be below max {list(high)} on every axis"
+                )
+            ]
+        return []
+
+    def _bounds(self, ctx: Any) -> tuple[np.ndarray, np.ndarray]:
+        if isinstance(self.box, Ref):
+            box = self.box.resolve(ctx.blackboard)
+            if not isinstance(box, dict) or "min" not in box or "max" not in box:
+                raise ConditionError(
+                    f"left_workspace: blackboard key '{self.box.key}' holds {box!r}, "
+                    "expected a mapping with min and max"
+                )
+            return np.asarray(box["min"], dtype=float), np.asarray(box["max"], dtype=float)
+        return self.box
+
+    def holds(self, ctx: Any) -> bool:
+        position = np.asarray(robot_state(ctx, self.kind).tool_position_m, dtype=float)
+        low, high = self._bounds(ctx)
+        return bool(np.any(position < low) or np.any(position > high))
+
+    def reason(self, ctx: Any) -> str:
+        position = np.asarray(robot_state(ctx, self.kind).tool_position_m, dtype=float)
+        low, high = self._bounds(ctx)
+        return f"tool at {np.round(position, 3).tolist()} m is outside [{low.tolist()}, {high.tolist()}]"
+
+    def describe(self) -> str:
+        if isinstance(self.box, Ref):
+            return f"left_workspace {self.box.key}"
+        return f"left_workspace [{self.box[0].tolist()}, {self.box[1].tolist()}]"

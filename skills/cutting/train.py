@@ -1,0 +1,59 @@
+"""`hybridtree train cutting`: fit the cutting skills' models from the demonstrations, print fit quality.
+
+`hybridtree train cutting [--vegetables potato,carrot] [--data DIR] [--out DIR] [--no-eval]` fits the
+decoupled cutting model (paper 000 section 4.2) per vegetable and style, plus one pooled model per
+style, writes `<out>/<name>_position.npz` and `<out>/<name>_stiffness.npz` (default out:
+skills/cutting/models) and prints leave-one-out fit quality on the held-out demonstrations.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+DESCRIPTION = ("cutting: TP-GMM position (4 components, frames start/end) and SPD-GMM stiffness "
+               "(6 components, camera frame) per vegetable and style, and one pooled model per style.")
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--vegetables", metavar="LIST", help="comma-separated subset (default: all, plus pooled)")
+    p.add_argument("--data", metavar="DIR", help="demonstration folder (default: the committed data set)")
+    p.add_argument("--out", metavar="DIR", help="model folder (default: skills/cutting/models)")
+    p.add_argument("--no-eval", action="store_true", help="skip the leave-one-out evaluation")
+
+
+def run(args: argparse.Namespace) -> int:
+    from skills.cutting import training
+
+    data_dir = Path(args.data) if args.data else training.DEFAULT_DATA_DIR
+    out_dir = Path(args.out) if args.out else training.DEFAULT_MODEL_DIR
+    vegetables = None
+    if args.vegetables is not None:
+        vegetables = [v.strip() for v in args.vegetables.split(",") if v.strip()]
+        if not vegetables:
+            print("error: --vegetables is empty (hint: name them, e.g. --vegetables potato,carrot, "
+                  "or leave the option out to train all)", file=sys.stderr)
+            return 2
+    try:
+        groups = training.groups(vegetables)
+        loaded = {name: [d for v, s in members for d in training.load_group(data_dir, v, s)]
+                  for name, members in groups.items()}
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    if not args.no_eval:
+        print("leave-one-out fit quality (held-out demonstration reproduced from its own frames):")
+        print(f"{'model':<16} {'demos':>5} {'pos RMS mm':>10} {'max mm':>7} {'lowest mm':>9} "
+              f"{'K dist':>7} {'K rel err':>9}")
+    for name, demos in loaded.items():
+        start = time.perf_counter()
+        paths = training.train_group(demos, name, out_dir)
+        fit_s = time.perf_counter() - start
+        if not args.no_eval:
+            q = training.leave_one_out(demos)
+            print(f"{name:<16} {len(demos):>5} {q.position_rms_mm:>10.1f} {q.position_rms_mm_max:>7.1f} "
+                  f"{q.end_point_error_mm:>9.1f} {q.stiffness_distance:>7.3f} {q.stiffness_rel_error:>9.3f}")
+        print(f"  wrote {', '.join(str(p) for p in paths)} (fit {fit_s:.2f} s)", file=sys.stderr)
+    return 0

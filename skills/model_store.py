@@ -1,0 +1,72 @@
+"""The model store: trained model names (TASK/NAME) and the files that hold them.
+
+Each task keeps its models in its package's models folder (`Task.models_dir`): the model
+"cutting/saw_position" is `skills/cutting/models/saw_position.npz`. The tree loader checks model names
+against the store, skills load models through it (`SkillContext.models`), training writes into it.
+"""
+
+from __future__ import annotations
+
+import functools
+import re
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+__all__ = ["MODEL_NAME_PATTERN", "ModelStore", "model_store"]
+
+MODEL_NAME_PATTERN = re.compile(r"^[\w\-]+/[\w\-]+$")
+"""TASK/NAME."""
+
+_PROJECT_ROOT = Path(__file__).resolve().parents[1]
+
+
+class ModelStore:
+    """Model names to files, one folder per task."""
+
+    def __init__(self, folders: Mapping[str, Path]) -> None:
+        self.folders = {task: Path(folder) for task, folder in folders.items()}
+
+    def path(self, name: str) -> Path:
+        """The file of model `name` (TASK/NAME); KeyError for a task without a models folder."""
+        if not MODEL_NAME_PATTERN.match(name):
+            raise ValueError(f"model names are TASK/NAME, got {name!r}")
+        task, model = name.split("/")
+        if task not in self.folders:
+            raise KeyError(
+                f"no task {task!r} keeps models; tasks with models: {', '.join(self.folders) or 'none'}"
+            )
+        return self.folders[task] / f"{model}.npz"
+
+    def names(self) -> list[str]:
+        """Every stored model's name ("cutting/saw_position", ...)."""
+        return sorted(
+            f"{task}/{f.stem}" for task, folder in self.folders.items() for f in folder.glob("*.npz")
+        )
+
+    def describe(self, name: str) -> str:
+        """Where model `name` is (or would be) stored, as messages show it (relative to the project)."""
+        try:
+            path = self.path(name)
+        except (KeyError, ValueError):
+            return name
+        try:
+            return str(path.relative_to(_PROJECT_ROOT))
+        except ValueError:
+            return str(path)
+
+    def load(self, name: str, expected_type: str | None = None) -> Any:
+        """The model `name`, loaded from its file (`skills.learning.io.load_model`)."""
+        from skills.learning.io import load_model
+
+        return load_model(str(self.path(name)), expected_type=expected_type)
+
+
+@functools.cache
+def model_store() -> ModelStore:
+    """The store of the registered tasks' models folders."""
+    from skills.tasks import registered_tasks
+
+    return ModelStore(
+        {name: t.models_dir for name, t in registered_tasks().items() if t.models_dir is not None}
+    )
