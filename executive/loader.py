@@ -91,7 +91,6 @@ def controller_config_type() -> type | None:
     return ControllerConfig if dataclasses.is_dataclass(ControllerConfig) else None
 
 
-@functools.lru_cache(maxsize=1)
 def scene_names() -> tuple[str, ...]:
     """Known simulation scenes (sim.session.scene_names())."""
     from sim.session import scene_names as names
@@ -99,7 +98,6 @@ def scene_names() -> tuple[str, ...]:
     return tuple(names())
 
 
-@functools.cache
 def scene_run_objects(scene: str) -> tuple[str, ...] | None:
     """The objects (`--object NAME`) scene `scene` can place (sim.session.scene_run_objects), or None
     if it places none. A scene preset that cannot be read raises ValueError saying why."""

@@ -74,8 +74,22 @@ def test_conditions_needing_a_robot_say_so():
             {"force_abvoe": 60},
             "test.yaml:3:5: error: unknown condition 'force_abvoe' (hint: did you mean 'force_above'?)",
         ),
-        ({"force_above": -1}, "test.yaml:3:5: error: 'force_above' threshold must be >= 0 N, got -1"),
-        ({"compare": {"key": "x", "op": "=>", "value": 1}}, "test.yaml:3:5: error: unknown comparison '=>'"),
+        (
+            {"force_above": -1},
+            "test.yaml:3:5: error: parameter 'threshold_N' of condition 'force_above' = -1 N is below the "
+            "minimum 0 N",
+        ),
+        (
+            {"force_above": {"threshold_N": -1, "axis": "z"}},  # the mapping form is bounded alike
+            "is below the minimum 0 N",
+        ),
+        (
+            {"compare": {"key": "x", "op": "=>", "value": 1}},
+            "test.yaml:3:5: error: parameter 'op' of condition 'compare' = '=>' is not allowed",
+        ),
+        ({"left_workspace": {"box": "b", "min": [0, 0, 0]}}, "either a blackboard key or min and max"),
+        ({"in": {"key": "x", "values": [[1]]}}, "must be a list of plain values"),
+        ({"all": []}, "'all' needs a non-empty list of conditions"),
         ({"compare": {"key": "x", "value": 1}}, "test.yaml:3:5: error: condition 'compare' is missing 'op'"),
         ({"left_workspace": {"min": [1, 0, 0], "max": [0, 1, 1]}}, "must be below max"),
         ({"exists": "not a key"}, "must be a blackboard key"),

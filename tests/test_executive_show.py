@@ -10,6 +10,7 @@ import pytest
 
 from executive.cli import main
 from executive.conditions import Condition, register_condition
+from skills.params import Param
 from executive.testing import Harness
 
 TREES = Path(__file__).parent / "trees"
@@ -69,17 +70,14 @@ class FakeCutThrough(Condition):
     kind = "fake_cut_through"
     doc = "test double"
     syntax = "fake_cut_through"
-    takes_body = False
+    params = (Param("depth", "read", default="cut_depth_m", doc="key holding the cut depth"),)
+    bare = True
 
-    @classmethod
-    def parse(cls, body, loc, problems):
-        return cls()
+    def __init__(self, depth: str = "cut_depth_m") -> None:
+        self.depth_key = depth
 
     def holds(self, ctx):
-        return bool(ctx.blackboard.get("cut_depth_m", 0.0) > 0.02)
-
-    def reads(self):
-        return [("cut_depth_m", self.loc)]
+        return bool(ctx.blackboard.get(self.depth_key, 0.0) > 0.02)
 
 
 def test_registered_condition_kinds_work_in_trees(tmp_path):

@@ -440,7 +440,7 @@ def test_detect_declares_the_fields_of_the_record_it_writes():
 
 
 def test_record_fields_are_checked_only_when_every_writer_declares_them(tmp_path):
-    detect = "root:\n  sequence:\n    - detect: {out: target}\n"
+    detect = "scene: cutting_vegetable\nroot:\n  sequence:\n    - detect: {out: target}\n"
     read = "    - approach: {to: target.cut_pont}\n"
     tree = tmp_path / "tree.yaml"
     tree.write_text(detect + read)

@@ -4,8 +4,11 @@
 - skills.control imports at most skills.learning;
 - skill leaves (skills.*) never import sim or mujoco;
 - nothing outside sim imports mujoco;
-- sim never imports executive or the skill leaves;
-- nothing imports executive except executive itself (and tests).
+- sim never imports executive or the skill leaves (it may read the task registry);
+- nothing imports executive except executive itself (and tests);
+- the executive imports no task package by name (it finds them through `skills.tasks`);
+- task packages (skills/TASK, sim/tasks/TASK) do not import each other's;
+- no import cycles between modules (imports at module level).
 
 Benchmarks (`executive.bench.*`) measure against references in the same process, so, like tests,
 they may import mujoco to time the bare `mj_step` baseline; every other rule applies to them.
@@ -54,7 +57,19 @@ def _within(name: str, prefix: str) -> bool:
     return name == prefix or name.startswith(prefix + ".")
 
 
-SKILL_SUPPORT = ("skills.base", "skills.learning", "skills.control")
+SKILL_SUPPORT = ("skills.base", "skills.learning", "skills.control", "skills.tasks")
+
+
+def _task_packages() -> dict[str, tuple[str, ...]]:
+    """Each registered task's packages (skills side, simulation side)."""
+    from skills.tasks import TASKS
+
+    return {e.name: tuple(p for p in (e.package, e.sim_package) if p) for e in TASKS}
+
+
+def _task_of(module: str) -> str | None:
+    return next((task for task, packages in _task_packages().items()
+                 if any(_within(module, p) for p in packages)), None)
 
 
 def violations_of(module: str, imported: str) -> str | None:
@@ -66,6 +81,11 @@ def violations_of(module: str, imported: str) -> str | None:
         return None
     if _within(imported, "executive") and not _within(module, "executive"):
         return "nothing outside executive imports executive"
+    imported_task = _task_of(imported)
+    if imported_task is not None and _within(module, "executive"):
+        return "the executive imports no task package by name (use the registry, skills.tasks)"
+    if imported_task is not None and _task_of(module) not in (None, imported_task):
+        return "task packages do not import each other (move what two tasks share to a shared package)"
     if _within(module, "skills.learning") and not _within(imported, "skills.learning"):
         return "skills.learning imports nothing of the project"
     if _within(module, "skills.control") and not any(
@@ -118,8 +138,13 @@ def test_project_imports_follow_the_design_rules():
         ("sim.session", "executive.runner", False),
         ("skills.base", "executive.loader", False),
         ("executive.cli", "sim.session", True),
-    ("executive.bench.control", "mujoco", True),
-    ("executive.runner", "mujoco", False),
+        ("executive.bench.control", "mujoco", True),
+        ("executive.runner", "mujoco", False),
+        ("executive.compare", "skills.cutting.metrics", False),
+        ("executive.compare", "skills.tasks", True),
+        ("sim.scene", "skills.tasks", True),
+        ("skills.motion.approach", "skills.cutting.frames", True),
+        ("sim.tasks.cutting.model", "skills.cutting.profile", False),
     ],
 )
 def test_rule_checker_itself(module, imported, allowed):
@@ -130,5 +155,69 @@ def test_relative_imports_are_resolved(tmp_path):
     source = tmp_path / "model.py"
     source.write_text("from ..scene import build\nfrom . import tools\nimport mujoco\n")
     found = {name for name, _ in _imports(source, "sim.tasks.cutting.model")}
-    assert {"sim.scene", "sim.scene.build", "sim.tasks.cutting", "sim.tasks.cutting.tools", "mujoco"} <= found
+    assert {"sim.tasks.scene", "sim.tasks.scene.build", "sim.tasks.cutting", "sim.tasks.cutting.tools",
+            "mujoco"} <= found
     assert violations_of("executive.cli", "mujoco") == "only sim/ may import mujoco"
+
+
+def test_a_task_package_importing_another_is_refused(monkeypatch):
+    from skills.tasks import TASKS, TaskEntry
+
+    monkeypatch.setattr("skills.tasks.TASKS", [*TASKS, TaskEntry("grating", "skills.grating", "sim.tasks.grating")])
+    assert "do not import each other" in violations_of("skills.grating.grate", "skills.cutting.frames")
+    assert "do not import each other" in violations_of("sim.tasks.grating.model", "sim.tasks.cutting.model")
+    assert violations_of("skills.grating.grate", "skills.grating.model") is None
+
+
+def _module_level_imports(path: Path) -> set[str]:
+    """Project modules imported when `path` is imported (module-level statements, not in functions)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    module = _module_name(path)
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    names = set()
+    for node in tree.body:
+        if isinstance(node, ast.Import):
+            names |= {alias.name for alias in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[: len(base) - node.level + 1]
+                target = ".".join([*base, node.module] if node.module else base)
+            else:
+                target = node.module or ""
+            names.add(target)
+            names |= {f"{target}.{alias.name}" for alias in node.names}
+    return names
+
+
+def test_no_import_cycles_between_modules():
+    modules = {_module_name(p): p for p in _files()}
+    graph = {m: {n for n in _module_level_imports(p) if n in modules and n != m} for m, p in modules.items()}
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    cycles: list[list[str]] = []
+
+    def visit(v: str) -> None:  # Tarjan's strongly connected components
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                cycles.append(sorted(component))
+
+    for v in graph:
+        if v not in index:
+            visit(v)
+    assert not cycles, "import cycles: " + "; ".join(" <-> ".join(c) for c in cycles)

@@ -91,7 +91,7 @@ def test_viewer_without_a_display_is_a_clear_error(monkeypatch):
 
 def test_unknown_scene_and_bad_controller_are_clear_errors():
     assert "cutting_board" in scene_names()
-    with pytest.raises(ValueError, match="known scenes: cutting_board"):
+    with pytest.raises(ValueError, match="known scenes: .*cutting_board"):
         open_session("kitchen")
     with pytest.raises(ValueError, match="unknown controller mode"):
         open_session("table", controller={"mode": "wobbly"})

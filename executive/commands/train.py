@@ -6,7 +6,6 @@ adds its own options (`add_arguments`) and does the work (`run`).
 
 from __future__ import annotations
 
-import argparse
 from importlib import import_module
 
 from skills.tasks import registered_tasks
@@ -19,7 +18,8 @@ def add_parser(subparsers) -> None:
         description="Fit the skill models of TASK from recorded demonstrations and write the model files. "
         "`hybridtree train TASK --help` lists the task's options.",
     )
-    tasks = p.add_subparsers(dest="task", metavar="TASK", required=True)
+    tasks = p.add_subparsers(dest="task", metavar="TASK", required=True,
+                             help="the task whose models to fit: " + ", ".join(registered_tasks()))
     for name, task in registered_tasks().items():
         if task.training is None:
             continue
@@ -29,5 +29,6 @@ def add_parser(subparsers) -> None:
         sub.set_defaults(run=module.run)
 
 
-def run(args: argparse.Namespace) -> int:  # pragma: no cover - each task's parser sets its own run
+def run(args) -> int:
+    """Each task's parser sets its own `run`; this one is reached only without a task."""
     return args.run(args)

@@ -48,6 +48,6 @@ def check_calibration(values: Mapping[str, Any], params: Mapping[str, Any],
         load(value, params, scene)
     except (TypeError, ValueError) as exc:  # TypeError: a YAML file whose values have the wrong types
         hint = ("a relative path is relative to the folder hybridtree runs in; without `calibration` "
-                "the shipped file is used")
+                "the file shipped for the tree's scene is used") if scene else ""
         return [ParamProblem("calibration", f"{exc}{source}", hint)]
     return []

@@ -1,8 +1,9 @@
-# expect: 12:22 blackboard key 'target.cut_pont' is read here, but the record 'target' written by detect has no field 'cut_pont' (hint: did you mean 'cut_point'?)
-# expect: 13:18 blackboard key 'target.clas' is read here, but the record 'target' written by detect has no field 'clas' (hint: did you mean 'class'?)
+# expect: 13:22 blackboard key 'target.cut_pont' is read here, but the record 'target' written by detect has no field 'cut_pont' (hint: did you mean 'cut_point'?)
+# expect: 14:33 blackboard key 'target.clas' is read here, but the record 'target' written by detect has no field 'clas' (hint: did you mean 'class'?)
 # A field of a record whose fields the writing skill declares (detect: class, cut_point, ...) is
 # checked before the run; records of unknown layout (inputs, `set` values) are not.
 name: unknown_record_field
+scene: cutting_vegetable
 inputs: [hint]
 root:
   sequence:

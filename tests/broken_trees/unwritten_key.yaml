@@ -1,4 +1,4 @@
-# expect: 7:9 blackboard key 'target.width_m' is read here but no node writes it
+# expect: 7:24 blackboard key 'target.width_m' is read here but no node writes it
 name: unwritten_key
 root:
   sequence:

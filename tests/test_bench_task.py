@@ -1,4 +1,4 @@
-"""`hybridtree bench cutting`: the wall-time split of a real (short) run adds up to the run's wall time."""
+"""`hybridtree bench TASK`: the wall-time split of a real (short) run adds up to the run's wall time."""
 
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ root: {sequence: [{wait: 0.3}, {succeed: {name: done}}]}
 
 
 def test_wall_split_adds_up_to_the_run_wall_time(tmp_path):
-    from executive.bench.cutting import CATEGORIES, measure_run
+    from executive.bench.task import CATEGORIES, measure_run
 
     tree = tmp_path / "hold_still.yaml"
     tree.write_text(TREE)
@@ -30,7 +30,7 @@ def test_wall_split_adds_up_to_the_run_wall_time(tmp_path):
     assert all(v >= 0 for v in split.seconds.values())
     assert sum(split.seconds.values()) == pytest.approx(split.wall_s, rel=1e-6)
     assert split.seconds["physics + controller"] > split.seconds["tree ticks"] > 0
-    assert split.seconds["cutting model"] == split.seconds["rendering"] == 0.0  # no knife, no camera
+    assert split.seconds["task model"] == split.seconds["rendering"] == 0.0  # no task model, no camera
 
 
 def test_bench_cutting_prints_the_factor_and_the_target(tmp_path, capsys):
