@@ -190,7 +190,7 @@ def run_comparison(
         runs: list[dict[str, Any]] = []
         for index, (obj, mode, seed) in enumerate(combos, start=1):
             rel = run_folder_name(obj, mode, seed, request.seeds)
-            # a fresh document per run: parsed conditions may keep state (e.g. a cut-through detector)
+            # a fresh document per run: parsed conditions may keep state (e.g. a dwell timer)
             doc = docs[obj] if index == 1 else load_tree(request.tree, None if obj == NO_OBJECT else obj)
             doc.max_strategy_attempts = None if request.fallback else 1
             report = run(doc, mode, seed, folder.path(rel),

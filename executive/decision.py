@@ -84,7 +84,7 @@ def parse_decision(data: Any, loc: Location, problems: Problems) -> DecisionNode
                 problems.add(
                     item_loc,
                     f"a ranked strategy list holds strategy names, got {_show(item)}",
-                    "write e.g. [slice, saw]",
+                    "write e.g. [fast, careful]",
                 )
                 return None
             if item in names:
@@ -99,7 +99,7 @@ def parse_decision(data: Any, loc: Location, problems: Problems) -> DecisionNode
         problems.add(
             loc,
             f"a decision is a strategy list or a test mapping, got {_show(data)}",
-            "write [slice, saw] or {on: target.class, cases: {...}}",
+            "write [fast, careful] or {on: target.class, cases: {...}}",
         )
         return None
     allowed = ("on", "cases", "default", "threshold", "below", "above")
@@ -126,7 +126,7 @@ def parse_decision(data: Any, loc: Location, problems: Problems) -> DecisionNode
             problems.add(
                 where("cases"),
                 f"cases must map feature values to decisions, got {_show(cases_data)}",
-                "e.g. cases: {carrot: [saw, chop], potato: slice}",
+                "e.g. cases: {small: [fast, careful], large: careful}",
             )
             return None
         cases = {
@@ -157,7 +157,7 @@ def parse_decision(data: Any, loc: Location, problems: Problems) -> DecisionNode
     problems.add(
         loc,
         "a decision test needs 'cases' (categorical) or 'threshold' with below/above (numeric)",
-        "e.g. {on: target.width_m, threshold: 0.04, below: slice, above: saw}",
+        "e.g. {on: target.width_m, threshold: 0.04, below: fast, above: careful}",
     )
     return None
 

@@ -330,7 +330,7 @@ class TreeParser:
             self.problems.add(
                 where,
                 f"strategies must map strategy names to subtrees, got {_show(value)}",
-                "e.g. strategies: {slice: {sequence: [...]}, saw: {...}}",
+                "e.g. strategies: {fast: {sequence: [...]}, careful: {...}}",
             )
             return _INVALID
         names = []

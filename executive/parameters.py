@@ -342,7 +342,8 @@ class ParamParser:
         words = f" (or {', '.join(map(str, param.choices))})" if param.choices else ""
         if not MODEL_NAME_PATTERN.match(value):
             self.problems.add(
-                where, f"{what}: model names are TASK/NAME, got {show(value)}", f"e.g. cutting/slice{words}"
+                where, f"{what}: model names are TASK/NAME, got {show(value)}",
+                f"e.g. {_example_model(param)}{words}",
             )
             return INVALID
         if self.stored_models is None:
@@ -362,6 +363,14 @@ class ParamParser:
         )
         self.problems.add(where, f"{what}: unknown model '{value}' (no {', '.join(missing)})", hint)
         return INVALID
+
+
+def _example_model(param: Param) -> str:
+    """A stored model's name for hints (TASK/NAME when none is stored)."""
+    from skills.model_store import model_store
+
+    names = _model_names(param, set(model_store().names()))
+    return names[-1] if names else "TASK/NAME"
 
 
 def _model_names(param: Param, stored: set[str]) -> list[str]:

@@ -1,4 +1,5 @@
-"""Scenes from YAML presets (`sim/scenes/NAME.yaml` or a task's `sim/tasks/TASK/scenes/`): robot, tool, objects, a camera.
+"""Scenes from YAML presets (`sim/scenes/NAME.yaml`, a task's `sim/tasks/TASK/scenes/NAME.yaml`):
+robot, tool, objects, a camera.
 
 Preset keys (all but `objects` optional):
 

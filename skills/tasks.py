@@ -24,6 +24,7 @@ __all__ = [
     "TASKS",
     "Task",
     "TaskEntry",
+    "camera_scene",
     "get_task",
     "import_registered",
     "register_task",
@@ -66,6 +67,9 @@ class Task:
     contradiction: given a run's report, a sentence when the simulator's task record contradicts
         the run's status (e.g. SUCCESS while the object is not cut), else None.
     bench_tree: the tree `hybridtree bench TASK` runs, relative to the project root.
+    benchmarks: more `hybridtree bench NAME` targets: NAME -> module with `main(argv) -> int` (a
+        benchmark may run the simulator, so it lives on the task's simulation side).
+    camera_scene: the scene `hybridtree calibrate` and `hybridtree detect` use by default.
     """
 
     name: str
@@ -77,7 +81,8 @@ class Task:
     comparison_columns: tuple[str, ...] = ()
     contradiction: Callable[[Mapping[str, Any]], str | None] | None = None
     bench_tree: str | None = None
-    extras: Mapping[str, Any] = field(default_factory=dict)
+    benchmarks: Mapping[str, str] = field(default_factory=dict)
+    camera_scene: str | None = None
 
 
 def register_task(entry: TaskEntry) -> None:
@@ -114,6 +119,11 @@ def registered_tasks() -> dict[str, Task]:
             )
         tasks[entry.name] = task
     return tasks
+
+
+def camera_scene() -> str | None:
+    """The default scene for calibration and detection: the first registered task's `camera_scene`."""
+    return next((t.camera_scene for t in registered_tasks().values() if t.camera_scene), None)
 
 
 def get_task(name: str) -> Task:

@@ -10,8 +10,8 @@ import pytest
 
 from executive.cli import main
 from executive.conditions import Condition, register_condition
-from skills.params import Param
 from executive.testing import Harness
+from skills.params import Param
 
 TREES = Path(__file__).parent / "trees"
 

@@ -163,7 +163,8 @@ def test_relative_imports_are_resolved(tmp_path):
 def test_a_task_package_importing_another_is_refused(monkeypatch):
     from skills.tasks import TASKS, TaskEntry
 
-    monkeypatch.setattr("skills.tasks.TASKS", [*TASKS, TaskEntry("grating", "skills.grating", "sim.tasks.grating")])
+    grating = TaskEntry("grating", "skills.grating", "sim.tasks.grating")
+    monkeypatch.setattr("skills.tasks.TASKS", [*TASKS, grating])
     assert "do not import each other" in violations_of("skills.grating.grate", "skills.cutting.frames")
     assert "do not import each other" in violations_of("sim.tasks.grating.model", "sim.tasks.cutting.model")
     assert violations_of("skills.grating.grate", "skills.grating.model") is None

@@ -11,23 +11,32 @@ from __future__ import annotations
 import importlib
 import sys
 
-TARGETS: tuple[str, ...] = ("executive", "control", "learning", "perception")
-"""Targets besides the tasks."""
+TARGETS: tuple[str, ...] = ("executive", "control", "learning")
+"""Targets besides the tasks'."""
+
+
+def task_benchmarks() -> dict[str, str]:
+    """The tasks' own benchmark targets (`Task.benchmarks`): name -> module."""
+    from skills.tasks import registered_tasks
+
+    return {name: module for t in registered_tasks().values() for name, module in t.benchmarks.items()}
 
 
 def targets() -> tuple[str, ...]:
-    """Every target: the fixed ones, then the registered tasks."""
+    """Every target: the fixed ones, the tasks' own, then one per registered task (its full runs)."""
     from skills.tasks import registered_tasks
 
-    return (*TARGETS, *registered_tasks())
+    return (*TARGETS, *task_benchmarks(), *registered_tasks())
 
 
 def run_target(target: str, argv: list[str]) -> int:
-    if target not in TARGETS:
+    from skills.tasks import registered_tasks
+
+    if target in registered_tasks():
         from executive.bench import task
 
         return int(task.main(argv, target) or 0)
-    module_name = f"executive.bench.{target}"
+    module_name = task_benchmarks().get(target, f"executive.bench.{target}")
     try:
         module = importlib.import_module(module_name)
     except ModuleNotFoundError as exc:

@@ -217,7 +217,7 @@ def main(argv: list[str], task: str) -> int:
     runs = [(names[0], True)] if not args.no_warmup else []
     runs += [(name, False) for name in names]
     for index, (object_name, warmup) in enumerate(runs):
-        # a fresh document per run: parsed conditions may keep state (e.g. a cut-through detector)
+        # a fresh document per run: parsed conditions may keep state (e.g. a dwell timer)
         doc = docs[0] if index == 0 else load_tree(str(tree), object_name)
         split, floor_us = measure_run(doc, args.mode, args.seed, args.max_time)
         name = (doc.object_name or doc.name) + (" (cold)" if warmup else "")

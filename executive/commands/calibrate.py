@@ -18,8 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from executive.commands import options
-
-DEFAULT_SCENE = "cutting_vegetable"
+from skills.tasks import camera_scene
 
 
 def add_parser(subparsers) -> None:
@@ -30,7 +29,8 @@ def add_parser(subparsers) -> None:
         "solve T_robot_camera by least squares and write the calibration file (default: the file "
         "shipped for the scene, perception/calibration/SCENE.yaml).",
     )
-    p.add_argument("--scene", default=DEFAULT_SCENE, help=f"scene preset (default {DEFAULT_SCENE})")
+    p.add_argument("--scene", default=camera_scene(),
+                   help=f"scene preset (default {camera_scene()}, the first task's camera scene)")
     p.add_argument(
         "--out", metavar="FILE", help="calibration file to write (default: the scene's shipped file)"
     )
@@ -113,7 +113,7 @@ def calibrate_session(session, log=None):
     if session.camera is None:
         raise ValueError(
             "the scene has no camera to calibrate; choose a scene with a `camera:` block "
-            "(e.g. --scene cutting_vegetable) or add one to the scene file"
+            f"(e.g. --scene {camera_scene()}) or add one to the scene file"
         )
     marker = info["tool_marker.spec"]
     views = collect_views(session.robot, session.camera, marker, calibration_poses(), log=log)

@@ -12,8 +12,7 @@ import sys
 from pathlib import Path
 
 from executive.commands import options
-
-DEFAULT_SCENE = "cutting_vegetable"
+from skills.tasks import camera_scene
 
 
 def add_parser(subparsers) -> None:
@@ -23,7 +22,8 @@ def add_parser(subparsers) -> None:
         description="Render one RGB-D frame of the scene, detect and classify the objects on the board, "
         "compute their cutting points, and write OUT/annotated.png, OUT/rgb.png and OUT/detections.json.",
     )
-    p.add_argument("--scene", default=DEFAULT_SCENE, help=f"scene preset (default {DEFAULT_SCENE})")
+    p.add_argument("--scene", default=camera_scene(),
+                   help=f"scene preset (default {camera_scene()}, the first task's camera scene)")
     p.add_argument(
         "--object", metavar="NAME", help="object placed in the scene (default: drawn from the seed)"
     )
@@ -96,12 +96,7 @@ def run(args: argparse.Namespace) -> int:
         )
         folder.commit()
     for d in detections:
-        cp = d.cut_point_robot_m
-        cut = "" if cp is None else f", cut point {[round(float(v), 4) for v in cp]}"
-        print(
-            f"{d.class_name} ({d.confidence:.2f}) at {[round(float(v), 4) for v in d.centre_robot_m]}, "
-            f"yaw {float(d.yaw_rad):.3f} rad{cut}" + (", partly out of view" if d.truncated else "")
-        )
+        print(d.summary())
     if not detections:
         print("nothing detected on the board")
     print(f"wrote {args.out}")

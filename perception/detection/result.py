@@ -56,6 +56,15 @@ class Detection:
     def yaw_rad(self) -> float | None:
         return None if self.box_board_m is None else self.box_board_m.theta_rad
 
+    def summary(self) -> str:
+        """One line for a terminal: class, confidence, centre, yaw and the cut point."""
+        cp = self.cut_point_robot_m
+        cut = "" if cp is None else f", cut point {[round(float(v), 4) for v in cp]}"
+        centre = [round(float(v), 4) for v in self.centre_robot_m]
+        edge = ", partly out of view" if self.truncated else ""
+        yaw = f"yaw {float(self.yaw_rad):.3f} rad"
+        return f"{self.class_name} ({self.confidence:.2f}) at {centre}, {yaw}{cut}{edge}"
+
     def as_dict(self) -> dict[str, Any]:
         """Plain-Python view for the blackboard and JSON (`class`, `box`, `cut_point`, ...)."""
 

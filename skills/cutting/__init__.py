@@ -17,4 +17,6 @@ TASK = Task(
     comparison_columns=COMPARISON_COLUMNS,
     contradiction=contradiction,
     bench_tree="trees/cutting.yaml",
+    benchmarks={"perception": "sim.tasks.cutting.perception_bench"},
+    camera_scene="cutting_vegetable",
 )

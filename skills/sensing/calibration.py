@@ -1,8 +1,8 @@
 """The camera calibration file the detect and cutting skills read, and its check at validation.
 
 The file is the skill's `calibration` parameter, else the run's `params.calibration`, else the one
-shipped for the tree's scene (`perception/calibration/SCENE.yaml`). A relative path is relative to the working directory, when the tree
-is validated as when the skill opens it.
+shipped for the tree's scene (`perception/calibration/SCENE.yaml`). A relative path is relative to
+the working directory, when the tree is validated as when the skill opens it.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The cutting model applied to the simulated knife (sim.tasks.cutting.mujoco_adapter) on the cutting board."""
+"""The cutting model applied to the simulated knife (sim.tasks.cutting.mujoco_adapter) on the board."""
 
 from __future__ import annotations
 
@@ -93,7 +93,7 @@ def test_an_object_that_collides_with_the_knife_is_refused():
 
 
 def test_knife_cuts_through_a_vegetable_of_the_vegetable_scene_across_its_axis():
-    """End to end with the scene's own vegetable (mesh, pose and cutting hook from sim.tasks.cutting.vegetables)."""
+    """End to end with the scene's own vegetable (mesh, pose and cutting hook from its object type)."""
     session = open_session("cutting_vegetable", object_name="eggplant", seed=1,
                            controller={"mode": "cartesian"})
     truth = session.scene.info["vegetable.truth"]

@@ -15,7 +15,8 @@ from perception.detection import UNKNOWN, make_detector
 from sim.session import open_session
 from skills.base import SkillContext, Status, get_skill
 
-CAL = load_calibration(default_calibration_path("cutting_vegetable"))
+SCENE = "cutting_vegetable"
+CAL = load_calibration(default_calibration_path(SCENE))
 
 
 class FakeClock:
@@ -65,7 +66,7 @@ def test_empty_board_gives_no_detection_and_the_skill_fails():
     assert make_detector(None, CAL).detect(rgb, depth) == []
     s = open_session("cutting_board")
     try:
-        skill = get_skill("detect")(SkillContext(FakeClock(), Blackboard(), camera=s.camera, scene="cutting_vegetable"), {})
+        skill = get_skill("detect")(SkillContext(FakeClock(), Blackboard(), camera=s.camera, scene=SCENE), {})
         skill.initialise()
         assert skill.update() == Status.FAILURE and "nothing detected" in skill.reason
     finally:
@@ -143,11 +144,12 @@ def test_object_over_the_board_edge_is_flagged_and_the_skill_refuses_it(scene_wi
         ds = make_detector(None, CAL).detect(s.camera.rgb(), s.camera.depth_m())
         assert len(ds) == 1 and ds[0].truncated
         bb = Blackboard()
-        skill = get_skill("detect")(SkillContext(FakeClock(), bb, camera=s.camera, scene="cutting_vegetable"), {"target": "any"})
+        ctx = SkillContext(FakeClock(), bb, camera=s.camera, scene=SCENE)
+        skill = get_skill("detect")(ctx, {"target": "any"})
         skill.initialise()
         assert skill.update() == Status.FAILURE and "partly out of view" in skill.reason
         skill = get_skill("detect")(
-            SkillContext(FakeClock(), bb, camera=s.camera, scene="cutting_vegetable"),
+            SkillContext(FakeClock(), bb, camera=s.camera, scene=SCENE),
             {"target": "any", "accept_truncated": True, "out": "target"},
         )
         skill.initialise()
@@ -177,7 +179,7 @@ def test_detect_skill_writes_the_detection_to_the_blackboard():
     s = open_session("cutting_vegetable", seed=2, object_name="eggplant")
     try:
         bb = Blackboard()
-        ctx = SkillContext(FakeClock(), bb, camera=s.camera, scene="cutting_vegetable")
+        ctx = SkillContext(FakeClock(), bb, camera=s.camera, scene=SCENE)
         skill = get_skill("detect")(ctx, {"target": "eggplant", "out": "target"})
         skill.initialise()
         assert skill.update() == Status.SUCCESS

@@ -28,9 +28,9 @@ def test_calibration_in_simulation_recovers_the_camera(tmp_path):
 
 
 def test_forty_scenes_meet_the_acceptance_numbers():
-    from executive.bench.perception import KINDS, evaluate_scene
     from perception.calibration.file import default_calibration_path, load_calibration
     from perception.detection import make_detector
+    from sim.tasks.cutting.perception_bench import KINDS, evaluate_scene
 
     det = make_detector(None, load_calibration(default_calibration_path("cutting_vegetable")))
     rows = [evaluate_scene(det, kind, seed) for kind in KINDS for seed in range(10)]

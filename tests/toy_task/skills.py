@@ -13,7 +13,8 @@ class ToyPress(Skill):
     name = "toy_press"
     doc = "Test task: sink the tool straight down at speed_m_s by travel_m, then hold for hold_s."
     params = (
-        Param("travel_m", "float", default=0.05, unit="m", min=0.0, max=0.2, doc="how far the reference sinks"),
+        Param("travel_m", "float", default=0.05, unit="m", min=0.0, max=0.2,
+              doc="how far the reference sinks"),
         Param("speed_m_s", "float", default=0.05, unit="m/s", min=0.001, max=0.2, doc="sinking speed"),
         Param("hold_s", "float", default=0.5, unit="s", min=0.0, doc="hold at the end, then SUCCESS"),
         Param("stiffness_N_m", "float", default=800.0, unit="N/m", min=1.0, max=5000.0,

@@ -35,7 +35,6 @@ from sim.tasks.cutting.materials import material
 from sim.tasks.cutting.model import Blade, CuttingModel
 from skills.learning.demonstration import Demonstration, Frame, save_demonstration
 
-
 STYLES: dict[str, str] = {"potato": "slice", "cucumber": "slice", "carrot": "saw", "eggplant": "saw"}
 """Cutting style demonstrated for each vegetable (paper 000, section 4)."""
 N_DEMOS = 4
@@ -138,13 +137,13 @@ class Scene:
 
 
 def cutting_scene() -> Scene:
-    """Board top and camera pose from the `cutting_board` scene preset (sim/tasks/cutting/scenes/cutting_board.yaml)."""
+    """Board top and camera pose from the `cutting_board` scene preset (this task's scenes folder)."""
     from sim.scene import load_preset
 
     preset = load_preset("cutting_board")
     boards = [o for o in preset.objects if o.get("type") == "board"]
     if not boards or preset.camera is None:
-        raise ValueError("sim/tasks/cutting/scenes/cutting_board.yaml: the demonstrator needs a board object and a camera")
+        raise ValueError("scene cutting_board: the demonstrator needs a board object and a camera")
     board = boards[0]
     pos = np.array(board.get("pos_m", (0.5, 0.0, 0.0)), dtype=float)
     height = float(board.get("size_m", (0.4, 0.3, 0.02))[2])

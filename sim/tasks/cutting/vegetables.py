@@ -1,6 +1,6 @@
 """Vegetables on the cutting board: potato, cucumber, carrot and eggplant (object type `vegetable`).
 
-Shapes and sizes are those of the cutting model (`sim/tasks/cutting/materials.yaml`, `sim.tasks.cutting.shapes`):
+Shapes and sizes are those of the cutting model (`materials.yaml`, `sim.tasks.cutting.shapes`):
 the visual mesh is built from the same elliptic cross-sections, so what the camera sees is what the
 knife cuts. Object frame: origin on the board surface under the object's centre, x along the long
 axis, z up. Each vegetable gets a colour drawn around its typical colour (skin variation), the

@@ -1,4 +1,5 @@
-"""`hybridtree bench perception`: detection accuracy on rendered scenes, and classifier training.
+"""`hybridtree bench perception` (the cutting task's): detection accuracy on rendered vegetable scenes,
+and training of the vegetable classifier.
 
 Evaluation (default): each vegetable at 10 seeded poses (scene `cutting_vegetable`: position within
 +-5 cm of the board centre, yaw in [-90, 90] deg), detected with the shipped calibration file (never
