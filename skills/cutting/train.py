@@ -26,9 +26,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from skills.cutting import training
+    from skills.model_store import model_store
 
     data_dir = Path(args.data) if args.data else training.DEFAULT_DATA_DIR
-    out_dir = Path(args.out) if args.out else training.DEFAULT_MODEL_DIR
+    out_dir = Path(args.out) if args.out else model_store().folders["cutting"]
     vegetables = None
     if args.vegetables is not None:
         vegetables = [v.strip() for v in args.vegetables.split(",") if v.strip()]

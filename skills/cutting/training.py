@@ -32,7 +32,6 @@ POSITION_FRAMES = ("start", "end")
 STIFFNESS_FRAMES = ("camera",)
 DEFAULT_DATA_DIR = Path(__file__).resolve().parent / "demonstrations"
 """The committed demonstrations (written by `sim.tasks.cutting.demonstrator`)."""
-DEFAULT_MODEL_DIR = Path(__file__).resolve().parent / "models"
 
 
 def load_group(data_dir: Path, vegetable: str, style: str) -> list[Demonstration]:

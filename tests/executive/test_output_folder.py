@@ -13,7 +13,7 @@ import pytest
 from executive.cli import main
 from executive.output import MARKER, OutputFolderError, RunFolder, check_output_folder
 
-REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def _write(final: str, text: str) -> None:

@@ -11,7 +11,7 @@ from skills.base import SkillContext, Status, get_skill
 from skills.motion.approach import Approach
 from skills.motion.minimum_jerk import minimum_jerk
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 DOWN = [0.0, 1.0, 0.0, 0.0]  # tool z pointing down, tool x along base x
 
 

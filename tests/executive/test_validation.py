@@ -22,7 +22,7 @@ from executive.errors import ValidationError
 from executive.loader import load_tree
 from executive.testing import ScriptedRobot
 
-TESTS = Path(__file__).parent
+TESTS = Path(__file__).resolve().parents[1]
 ROOT = TESTS.parent
 BROKEN = sorted(glob.glob(str(TESTS / "broken_trees" / "*.yaml")))
 EXAMPLES = sorted(glob.glob(str(TESTS / "trees" / "*.yaml")))

@@ -33,7 +33,7 @@ def test_wall_split_adds_up_to_the_run_wall_time(tmp_path):
     assert split.seconds["task model"] == split.seconds["rendering"] == 0.0  # no task model, no camera
 
 
-def test_bench_cutting_prints_the_factor_and_the_target(tmp_path, capsys):
+def test_bench_of_a_task_prints_the_factor_and_the_target(tmp_path, capsys):
     tree = tmp_path / "hold_still.yaml"
     tree.write_text(TREE)
     assert main(["bench", "cutting", "--tree", str(tree)]) == 0

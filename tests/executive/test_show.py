@@ -13,7 +13,7 @@ from executive.conditions import Condition, register_condition
 from executive.testing import Harness
 from skills.params import Param
 
-TREES = Path(__file__).parent / "trees"
+TREES = Path(__file__).resolve().parents[1] / "trees"
 
 
 def test_show_text_has_types_names_params_and_strategy_table(capsys):

@@ -38,7 +38,7 @@ from executive.metrics import (
 )
 from executive.output import MARKER
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 TREE = """
 name: wait_a_bit

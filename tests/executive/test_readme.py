@@ -7,7 +7,7 @@ import executive.conditions as conditions
 from executive.language import NODE_TYPES
 from executive.reference import node_table_markdown
 
-README_PATH = Path(__file__).resolve().parent.parent / "README.md"
+README_PATH = Path(__file__).resolve().parents[2] / "README.md"
 README = README_PATH.read_text(encoding="utf-8")
 
 
