@@ -53,3 +53,12 @@ def test_the_harness_example_runs_as_written(monkeypatch):
     assert tests, "the example defines no test function"
     for test in tests:
         test()
+
+
+def test_the_extending_example_runs_as_written(monkeypatch):
+    """The Extending section's skill, condition and tick test, executed verbatim."""
+    block = _block("extending")
+    code = block[block.index("```python") + len("```python"):]
+    code = code[:code.index("```")]
+    monkeypatch.chdir(README_PATH.parent)
+    exec(compile(code, "README.md (extending example)", "exec"), {})
