@@ -16,10 +16,9 @@ from collections.abc import Callable
 import mujoco
 import numpy as np
 
-from sim.robot_model import ARM_JOINTS
-from sim.tools import Tool
 from skills.control.backend import RobotBackend, RobotState
 from skills.control.controller import ImpedanceController
+from skills.control.robot import ARM_JOINTS, Tool
 
 
 class _Recorder:

@@ -16,7 +16,7 @@ import numpy as np
 
 from perception.calibration.marker import MarkerSpec
 from sim.objects import BuildContext, register_object
-from sim.tools import get_tool
+from skills.control.robot import get_tool
 
 __all__ = ["ToolMarkerParams", "marker_pose_in_tool"]
 

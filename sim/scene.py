@@ -25,7 +25,7 @@ import yaml
 
 from sim.objects import BuildContext, build_object, run_objects
 from sim.robot_model import robot_spec
-from sim.tools import get_tool
+from skills.control.robot import get_tool
 
 SCENES_DIR = Path(__file__).resolve().parent / "scenes"
 READY_Q = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785)

@@ -19,10 +19,9 @@ import numpy as np
 
 from sim.backend import MujocoRobotBackend
 from sim.camera import MujocoCamera
-from sim.robot_model import build_pinocchio
 from sim.scene import Scene, build_scene, scene_names, scene_run_objects
-from sim.tools import get_tool
 from skills.control.controller import ControllerConfig, ImpedanceController
+from skills.control.robot import build_pinocchio, get_tool
 
 # scene_names: the presets open_session accepts; scene_run_objects: the object names a preset accepts
 __all__ = ["SimSession", "open_session", "scene_names", "scene_run_objects"]

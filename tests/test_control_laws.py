@@ -5,10 +5,9 @@ import pinocchio as pin
 import pytest
 import scipy.linalg
 
-from sim.robot_model import build_pinocchio
-from sim.tools import get_tool
 from skills.control.damping import critical_damping
 from skills.control.dynamics import ArmDynamics
+from skills.control.robot import build_pinocchio, get_tool
 from skills.control.stiffness_mapping import JointStiffnessMap, map_level
 
 

@@ -5,11 +5,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from sim.robot_model import TORQUE_LIMITS_NM
 from sim.session import open_session
 from skills.control.controller import ControllerConfig
 from skills.control.modes import CONTROLLER_MODES
 from skills.control.reference import ImpedanceReference
+from skills.control.robot import TORQUE_LIMITS_NM
 from skills.control.safety import TorqueLimiter
 
 RATE_LIMIT_NM_S = 1000.0

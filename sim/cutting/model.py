@@ -41,7 +41,7 @@ from sim.cutting.strips import PARAMS, cut_strips, empty_out
 class Blade:
     """Knife blade geometry: straight edge of `edge_length_m`, face height `height_m` above the edge.
 
-    The defaults are the simulated kitchen knife (`sim.tools`: 16 cm long, 5 cm tall blade).
+    The defaults are the simulated kitchen knife (`skills.control.robot.tools`: 16 cm long, 5 cm tall blade).
     """
 
     edge_length_m: float = 0.16

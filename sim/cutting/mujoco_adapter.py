@@ -26,7 +26,7 @@ import numpy as np
 
 from sim.cutting.materials import Material, material
 from sim.cutting.model import Blade, CuttingModel, CuttingNumerics, CuttingStep
-from sim.tools import Tool, get_tool
+from skills.control.robot import Tool, get_tool
 
 _EDGE_FROM_TCP = np.diag([1.0, -1.0, -1.0])
 """TCP axes (z from the spine towards the edge) to the model's edge-site axes (z towards the spine)."""

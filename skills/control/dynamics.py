@@ -1,7 +1,7 @@
 """Rigid-body terms of the arm for one control step, computed once per step with pinocchio.
 
-`ArmModel` describes the arm (a pinocchio model with a tool-centre-point frame, torque and joint
-limits); the backend builds it (from the same URDF as its physics) and hands it to the controller.
+`ArmModel` describes the arm (a pinocchio model with a tool-centre-point frame, joint, torque and
+torque-rate limits); `skills.control.robot` builds it and a backend hands it to the controller.
 `ArmDynamics.update(q, dq)` fills every term the control laws use: the mass matrix M and its
 Cholesky factorisation, M^-1 J^T, the task-space inertia Lambda = (J M^-1 J^T)^-1, the non-linear
 effects (Coriolis + gravity), the TCP pose, the TCP Jacobian in the base frame, the TCP twist and
@@ -22,13 +22,16 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 @dataclass
 class ArmModel:
-    """A torque-controlled arm: pinocchio model, TCP frame id, torque and joint limits."""
+    """A torque-controlled arm: pinocchio model, TCP frame id, joint limits, torque and torque-rate
+    limits (the controller's always-on saturation), joint names (the backend's joint order)."""
 
     model: pin.Model
     tcp_frame_id: int
     torque_limits_Nm: np.ndarray
     q_min: np.ndarray
     q_max: np.ndarray
+    torque_rate_limit_Nm_s: float
+    joint_names: tuple[str, ...]
 
     @property
     def nq(self) -> int:

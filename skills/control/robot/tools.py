@@ -1,10 +1,11 @@
 """Tools mounted at the Panda flange (knife now; roller and gripper later).
 
-A tool is rigid and welded to the flange: its mass and inertia enter both the pinocchio dynamics
-model and the MuJoCo physics model, its geoms collide with the scene, and its tool-centre point (TCP)
-is the frame the impedance controller regulates. The tool frame is the flange frame (panda_link8:
-z along the last joint axis, pointing away from the arm) turned by `mount_yaw_rad` about z, like the
-Franka hand (-45 deg), so the Panda's usual ready pose has the tool axes aligned with the base axes.
+A tool is rigid and welded to the flange: its mass and inertia enter the controller's dynamics model
+(`build_pinocchio`) and the simulator's physics model, its geoms (simple primitives, plain data
+here) are the shapes the simulator collides with the scene, and its tool-centre point (TCP) is the
+frame the impedance controller regulates. The tool frame is the flange frame (panda_link8: z along
+the last joint axis, pointing away from the arm) turned by `mount_yaw_rad` about z, like the Franka
+hand (-45 deg), so the Panda's usual ready pose has the tool axes aligned with the base axes.
 Geoms, centre of mass, inertia and TCP are given in the tool frame.
 """
 

@@ -5,8 +5,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from sim.robot_model import ARM_JOINTS, TORQUE_LIMITS_NM, arm_urdf, build_pinocchio, robot_spec
-from sim.tools import get_tool, tool_names
+from sim.robot_model import mujoco_urdf, robot_spec
+from skills.control.robot import ARM_JOINTS, TORQUE_LIMITS_NM, arm_urdf, build_pinocchio, get_tool, tool_names
 
 READY_Q = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
 
@@ -26,9 +26,17 @@ def _random_states(robot, n=20, seed=0):
 
 
 def test_urdf_has_no_visuals_and_absolute_meshes():
-    text = arm_urdf()
-    assert "<visual" not in text and "package://" not in text and ".dae" not in text
-    assert "panda_hand" not in text
+    for text in (arm_urdf(), mujoco_urdf()):
+        assert "<visual" not in text and "package://" not in text and ".dae" not in text
+        assert "panda_hand" not in text
+    assert "<mujoco" not in arm_urdf()  # the controller's model has no simulator settings
+
+
+def test_robot_model_carries_the_limits_and_joint_names(models):
+    robot = models[0]
+    np.testing.assert_array_equal(robot.torque_limits_Nm, TORQUE_LIMITS_NM)
+    assert robot.torque_rate_limit_Nm_s == 1000.0
+    assert robot.joint_names == ARM_JOINTS
 
 
 def test_mujoco_model_structure(models):
