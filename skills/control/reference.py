@@ -1,7 +1,9 @@
 """`ImpedanceReference`: the contract between skills and the shared controller.
 
 A skill writes one of these (at the tree rate); the controller turns the latest one into torques at
-the control rate. Frames: everything in the robot base frame unless a name says otherwise.
+the control rate. Frames: everything in the robot base frame unless a name says otherwise. Every
+field is read by the controller or its laws; a law that needs more (e.g. the hybrid law's per-axis
+force/position weighting) adds its field with it.
 """
 
 from __future__ import annotations
@@ -24,8 +26,6 @@ class ImpedanceReference:
     stiffness_translational_N_m: 3x3 SPD; stiffness_rotational_Nm_rad: 3x3 SPD.
     damping_ratio: damping designed critical (1.0) for the actual task-space inertia.
     feedforward_wrench: 6 (force N, torque N m) added to the impedance wrench.
-    selection_lambda, selection_frame_R: optional hybrid force/position weighting (paper 003 Eq. 7):
-        per-axis lambda in [0, 1] expressed in frame R (3x3, columns = axes in base frame).
     nullspace_posture_q: optional 7 joint angles the null space is pulled towards.
     stiffness_peak_N_m: optional largest translational stiffness (N/m) the skill's profile reaches;
         joint_vs normalises Eq. 22 to it (see `skills.control.stiffness_mapping`).
@@ -39,7 +39,5 @@ class ImpedanceReference:
     stiffness_rotational_Nm_rad: np.ndarray = field(default_factory=lambda: np.diag([50.0] * 3))
     damping_ratio: float = 1.0
     feedforward_wrench: np.ndarray = field(default_factory=lambda: _zeros(6))
-    selection_lambda: np.ndarray | None = None
-    selection_frame_R: np.ndarray | None = None
     nullspace_posture_q: np.ndarray | None = None
     stiffness_peak_N_m: float | None = None
