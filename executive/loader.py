@@ -8,7 +8,6 @@ that are read but never written).
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import os
 import re
@@ -69,24 +68,11 @@ class TreeDoc:
         return list(self.root.walk())
 
 
-@functools.lru_cache(maxsize=1)
-def controller_modes() -> tuple[str, ...] | None:
-    """Valid controller modes (skills.control.modes.CONTROLLER_MODES), or None while it does not exist."""
-    try:
-        from skills.control.modes import CONTROLLER_MODES
-    except ImportError:
-        return None
-    return tuple(CONTROLLER_MODES)
+def controller_modes() -> tuple[str, ...]:
+    """The registered controller modes (skills.control.modes), built-ins first."""
+    from skills.control.modes import mode_names
 
-
-@functools.lru_cache(maxsize=1)
-def controller_config_type() -> type | None:
-    """skills.control's ControllerConfig dataclass (the `controller:` settings), or None if absent."""
-    try:
-        from skills.control.controller import ControllerConfig
-    except ImportError:
-        return None
-    return ControllerConfig if dataclasses.is_dataclass(ControllerConfig) else None
+    return tuple(mode_names())
 
 
 @functools.lru_cache(maxsize=1)
@@ -226,60 +212,27 @@ class _Loader:
                 )
         return out
 
-    def check_controller_settings(self, controller: SourceMap) -> None:
-        """Check the other controller keys against skills.control's ControllerConfig, when it exists.
-
-        Each setting the config rejects is reported at its own value; the config is then rebuilt
-        without it, so every bad setting is reported, not only the first."""
-        config = controller_config_type()
-        if config is None:
-            return
-        fields = {f.name: f for f in dataclasses.fields(config)}
-        report_unknown_keys(controller, fields, controller.loc, self.problems, what="controller setting")
-        settings = {k: _plain(v) for k, v in controller.items() if k in fields and k != "mode"}
-        while True:
-            try:
-                config(**settings)
-                return
-            except (ValueError, TypeError) as exc:
-                key = _named_setting(str(exc), settings)
-                if key is None:
-                    self.problems.add(controller.loc, f"controller settings: {exc}")
-                    return
-                self.problems.add(controller.where(key), str(exc), _default_hint(fields[key]))
-                del settings[key]
-
     def check_controller(self, controller: SourceMap) -> None:
-        if "mode" not in controller:
-            self.problems.add(
-                controller.loc, "controller settings need `mode:`", "e.g. controller: {mode: cartesian}"
-            )
-        else:
-            mode = controller["mode"]
-            modes = controller_modes()
-            if not isinstance(mode, str):
-                self.problems.add(
-                    controller.where("mode"), f"controller mode must be a name, got {_show(mode)}"
-                )
-            elif modes is not None and mode not in modes:
-                self.problems.add(
-                    controller.where("mode"), f"unknown controller mode '{mode}'", did_you_mean(mode, modes)
-                )
-        self.check_controller_settings(controller)
+        """Check the `controller:` mapping with skills.control's own settings classes; each problem is
+        reported at its own key or value (nested mappings included)."""
+        from skills.control.config import check_controller_mapping
+
+        for problem in check_controller_mapping(_plain(controller)):
+            self.problems.add(_setting_location(controller, problem.path, problem.at_key), problem.message,
+                              problem.hint)
 
 
-def _named_setting(message: str, settings: dict[str, Any]) -> str | None:
-    """The given setting an error message names first (None if it names none)."""
-    found = [(m.start(), key) for key in settings if (m := re.search(rf"\b{re.escape(key)}\b", message))]
-    return min(found)[1] if found else None
-
-
-def _default_hint(f: dataclasses.Field) -> str:
-    if f.default is None:
-        return f"remove `{f.name}` to keep the default"
-    if f.default is dataclasses.MISSING:
-        return ""
-    return f"e.g. {f.name}: {f.default} (the default)"
+def _setting_location(controller: SourceMap, path: tuple[str, ...], at_key: bool) -> Location:
+    """Where the setting at key path `path` (("hic", "stiffness_N_m")) is written; `at_key`: its key."""
+    if not path:
+        return controller.loc
+    node = controller
+    for key in path[:-1]:
+        child = node.get(key)
+        if not isinstance(child, SourceMap):
+            return node.where(key)
+        node = child
+    return node.where_key(path[-1]) if at_key else node.where(path[-1])
 
 
 def load_tree(path: str | os.PathLike, object_name: str | None = None) -> TreeDoc:

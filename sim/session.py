@@ -20,7 +20,8 @@ import numpy as np
 from sim.backend import MujocoRobotBackend
 from sim.camera import MujocoCamera
 from sim.scene import Scene, build_scene, scene_names, scene_run_objects
-from skills.control.controller import ControllerConfig, ImpedanceController
+from skills.control.config import ControllerConfig
+from skills.control.controller import ImpedanceController
 from skills.control.robot import build_pinocchio, get_tool
 
 # scene_names: the presets open_session accepts; scene_run_objects: the object names a preset accepts
@@ -89,14 +90,15 @@ def open_session(scene: str, *, seed: int = 0, controller: dict | None = None, o
                  viewer: bool = False, record: bool = True) -> SimSession:
     """Build scene preset `scene` and start the robot holding its initial pose.
 
-    controller: the tree's `controller:` mapping (`mode` plus `ControllerConfig` fields).
+    controller: the tree's `controller:` mapping (`skills.control.config`: mode, law, host settings,
+        one mapping per law / stiffness source).
     object_name: the run's object (e.g. "carrot"), passed to object builders that use it.
     record: keep the 1 kHz timeseries (benchmarks switch it off).
     viewer: open MuJoCo's passive viewer (needs a display), synced at about real time.
     Raises ValueError for an unknown scene (listing the known ones), bad controller parameters or a
     viewer without a display.
     """
-    config = ControllerConfig.from_mapping(controller, where="controller")
+    config = ControllerConfig.from_mapping(controller)
     built = build_scene(scene, object_name=object_name, seed=seed)
     model = built.model
     data = mujoco.MjData(model)

@@ -12,7 +12,7 @@ max_time_s: 60
 # --mode cartesian runs the learned profile through the Cartesian law instead.
 # damping_ratio 2 (every mode alike): an overdamped arm, as a braced human arm is while cutting, so
 # that the knife does not accelerate into the board when the material gives way at breakthrough
-controller: {mode: aic, law: joint, damping_ratio: 2.0, hic_stiffness_N_m: 3000.0, lic_stiffness_N_m: 150.0}
+controller: {mode: aic, law: joint, damping_ratio: 2.0, hic: {stiffness_N_m: 3000.0}, lic: {stiffness_N_m: 150.0}}
 blackboard:
   workspace: {min: [0.2, -0.35, 0.0], max: [0.8, 0.35, 0.5]}
 params:

@@ -133,13 +133,14 @@ def _realtime_scheduling() -> str:
 
 
 def main(argv: list[str]) -> int:
-    from skills.control.modes import CONTROLLER_MODES
+    from skills.control.modes import mode_names
 
+    modes = mode_names()
     parser = argparse.ArgumentParser(prog="hybridtree bench control", description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=3000, help="control steps measured per mode")
-    parser.add_argument("--modes", nargs="*", default=list(CONTROLLER_MODES), choices=CONTROLLER_MODES,
+    parser.add_argument("--modes", nargs="*", default=list(modes), choices=modes,
                         help="controller modes to measure (default: all)")
-    parser.add_argument("--reach-mode", default="cartesian", choices=CONTROLLER_MODES,
+    parser.add_argument("--reach-mode", default="cartesian", choices=modes,
                         help="controller mode of the reach run")
     parser.add_argument("--normal-scheduling", action="store_true",
                         help="measure under the normal time-sharing scheduler instead of SCHED_FIFO")

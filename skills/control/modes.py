@@ -1,32 +1,36 @@
 """Controller modes: the names a tree YAML (`controller: {mode: NAME}`) or `--mode` may choose.
 
-cartesian  Cartesian impedance with null-space posture (paper 001); stiffness from the reference.
-joint_vs   joint-space variable stiffness K_j = K_min + (K_jr - K_min)^2 / (K_max - K_min),
-           K_jr = J^T K J (paper 000 Eq. 22-24); stiffness from the reference.
-aic        adaptive impedance: the skill's (learned, varying) Cartesian stiffness is used as given.
-hic        constant high impedance baseline (reference stiffness replaced by a fixed high value).
-lic        constant low impedance baseline (reference stiffness replaced by a fixed low value).
-fixed      fixed impedance baseline: one constant stiffness chosen in the controller parameters.
+A mode is a stiffness source and a law (`skills.control.registry.ControllerMode`):
+
+cartesian  reference stiffness, Cartesian impedance with null-space posture (paper 001).
+joint_vs   reference stiffness, joint-space variable stiffness K_j = K_min + (K_jr - K_min)^2 /
+           (K_max - K_min), K_jr = J^T K J (paper 000 Eq. 22-24).
+aic        adaptive impedance: the skill's (learned, varying) stiffness, used as given.
+hic        constant high impedance baseline (the reference stiffness replaced by a high constant).
+lic        constant low impedance baseline (the reference stiffness replaced by a low constant).
+fixed      fixed impedance baseline: one constant stiffness chosen in the controller settings.
 position   stiff joint-space position control tracking the inverse-kinematics joints of the reference.
 
-aic, hic, lic and fixed choose the stiffness; the controller's `law` setting chooses how it is applied:
-`cartesian` (the Cartesian law, as mode cartesian) or `joint` (Eq. 22-24, as mode joint_vs), so a
-comparison of the three runs one law with three stiffness sources.
+aic, hic, lic and fixed choose the stiffness; the controller's `law` setting chooses how it is applied
+(`cartesian`, as mode cartesian, or `joint`, as mode joint_vs), so a comparison of the three runs one
+law with three stiffness sources. A new mode is one `register_mode` line.
 """
 
 from __future__ import annotations
 
-CONTROLLER_MODES: tuple[str, ...] = ("cartesian", "joint_vs", "aic", "hic", "lic", "fixed", "position")
-"""Valid controller mode names."""
+from skills.control.registry import ControllerMode, mode_names, register_mode
 
 DEFAULT_MODE = "cartesian"
 
-CONTROL_LAWS: tuple[str, ...] = ("cartesian", "joint")
-"""Laws for the stiffness-choosing modes (aic, hic, lic, fixed)."""
+for _mode in (
+    ControllerMode("cartesian", "reference", "cartesian", "Cartesian impedance, the reference's stiffness"),
+    ControllerMode("joint_vs", "reference", "joint", "joint variable stiffness, the reference's stiffness"),
+    ControllerMode("aic", "reference", None, "adaptive: the reference's stiffness, applied by `law`"),
+    ControllerMode("hic", "hic", None, "constant high stiffness, applied by `law`"),
+    ControllerMode("lic", "lic", None, "constant low stiffness, applied by `law`"),
+    ControllerMode("fixed", "fixed", None, "configured constant stiffness, applied by `law`"),
+    ControllerMode("position", "reference", "position", "joint position control (baseline)"),
+):
+    register_mode(_mode)
 
-
-def check_mode(mode: str) -> str:
-    """Return `mode` if valid, else raise ValueError listing the valid names."""
-    if mode not in CONTROLLER_MODES:
-        raise ValueError(f"unknown controller mode {mode!r}; use one of {', '.join(CONTROLLER_MODES)}")
-    return mode
+__all__ = ["DEFAULT_MODE", "ControllerMode", "mode_names", "register_mode"]

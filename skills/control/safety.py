@@ -128,6 +128,10 @@ class ReferenceSmoother:
     extrapolated with the reference's velocity and acceleration (at most `extrapolate_max_s`), so a
     reference sent at the tree rate gives a continuous target. The per-step arithmetic runs on
     Python floats (3- and 4-vectors are cheaper that way than as numpy arrays).
+
+    What the control laws read: `p`, `R`, `twist`, `pose_error(...)`, the smoothed stiffness `K`,
+    feed-forward wrench `F` (`F_active`: not settled at zero) and acceleration `a_ff`; every
+    underscored attribute is the filter's own state.
     """
 
     def __init__(self, dt_s: float, bandwidth_rad_s: float, stiffness_time_s: float,

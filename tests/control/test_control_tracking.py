@@ -12,6 +12,8 @@ import pytest
 from sim.session import open_session
 from skills.control.reference import ImpedanceReference
 
+pytestmark = pytest.mark.slow  # every test here steps MuJoCo
+
 CENTRE = np.array([0.45, 0.0, 0.35])
 RADIUS_M = 0.05
 OMEGA = 2.0 * np.pi * 0.5
@@ -103,7 +105,7 @@ def test_joint_variable_stiffness_deflects_by_its_joint_stiffness(axis):
     ctrl = session.robot.controller
     K_g = ctrl.smoother.K
     J = ctrl.dyn.J
-    K_j = ctrl._kj_map(J, K_g, ctrl._peak_ratio)
+    K_j = ctrl.law.stiffness_map(J, K_g, ctrl.targets.stiffness_peak_ratio)
     compliance = J[:3] @ np.linalg.solve(K_j, J[:3].T)
     expected = compliance @ force
     assert dx[axis] == pytest.approx(expected[axis], rel=0.05)

@@ -1,4 +1,5 @@
-"""Always-on safety: torque and torque-rate limits in every mode, smoothing of reference steps, hold."""
+"""Always-on safety: torque and torque-rate limits in every mode and law (the tests' toy law too),
+smoothing of reference steps, hold, settings errors."""
 
 import numpy as np
 import pytest
@@ -6,9 +7,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from sim.session import open_session
-from skills.control.controller import ControllerConfig
-from skills.control.modes import CONTROLLER_MODES
+from skills.control.config import ControllerConfig, stiffness_laws
 from skills.control.reference import ImpedanceReference
+from skills.control.registry import controller_mode, law_names, mode_names
 from skills.control.robot import TORQUE_LIMITS_NM
 from skills.control.safety import TorqueLimiter
 
@@ -33,14 +34,23 @@ def _random_quat(rng, base, max_angle):
                      w1 * y0 - x1 * z0 + y1 * w0 + z1 * x0, w1 * z0 + x1 * y0 - y1 * x0 + z1 * w0])
 
 
-MODES_AND_LAWS = [(mode, "cartesian") for mode in CONTROLLER_MODES] + [
-    (mode, "joint") for mode in ("aic", "hic", "lic", "fixed")]
+# every built-in mode with the default law, the modes that leave the law open with every other law
+# that applies a stiffness, and the tests' toy law (as its own mode, and as the law of hic)
+MODES_AND_LAWS = [(mode, "cartesian") for mode in mode_names()] + [
+    (mode, law) for mode in mode_names() if controller_mode(mode).law is None
+    for law in stiffness_laws() if law != "cartesian"] + [("toy", "cartesian"), ("hic", "toy")]
 
 
+def test_the_safety_cases_run_every_registered_law(toy_law):
+    run = {ControllerConfig(mode=mode, law=law).mode_law for mode, law in MODES_AND_LAWS}
+    assert run == set(law_names())
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize("mode, law", MODES_AND_LAWS)
 @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(seed=st.integers(0, 2**31 - 1))
-def test_torque_and_rate_limits_hold_under_random_references_and_wrenches(mode, law, seed):
+def test_torque_and_rate_limits_hold_under_random_references_and_wrenches(toy_law, mode, law, seed):
     rng = np.random.default_rng(seed)
     session = open_session("table", controller={"mode": mode, "law": law}, seed=seed % 1000)
     robot, ctrl, model = session.robot, session.robot.controller, session.model
@@ -90,6 +100,7 @@ def test_limiter_replaces_non_finite_torques_and_respects_both_limits():
     np.testing.assert_allclose(out - out2, np.ones(7))  # one step of 1 N m
 
 
+@pytest.mark.slow
 def test_reference_step_produces_no_torque_step():
     """With the rate limiter opened wide, smoothing alone keeps torque steps small after a 10 cm step."""
     session = open_session("table", controller={"mode": "cartesian", "torque_rate_limit_Nm_s": 1e9})
@@ -107,6 +118,7 @@ def test_reference_step_produces_no_torque_step():
     session.close()
 
 
+@pytest.mark.slow
 def test_hold_stops_the_tool_where_it_is_and_drops_the_feedforward_wrench():
     session = open_session("table")
     robot, ctrl = session.robot, session.robot.controller
@@ -130,28 +142,60 @@ def test_hold_stops_the_tool_where_it_is_and_drops_the_feedforward_wrench():
 def test_controller_config_errors_name_the_problem():
     with pytest.raises(ValueError, match="unknown controller mode 'stiff'"):
         ControllerConfig(mode="stiff")
-    with pytest.raises(ValueError, match=r"unknown key\(s\) \['stifness_N_m'\]"):
+    with pytest.raises(ValueError, match="unknown controller setting 'stifness_N_m'"):
         ControllerConfig.from_mapping({"mode": "hic", "stifness_N_m": 3})
-    with pytest.raises(ValueError, match="hic_stiffness_N_m must be a positive number"):
+    with pytest.raises(ValueError, match=r"settings of hic go in its own mapping: hic: \{stiffness_N_m"):
         ControllerConfig.from_mapping({"hic_stiffness_N_m": -1.0})
+    with pytest.raises(ValueError, match="controller.hic.stiffness_N_m must be a number > 0, got -1.0"):
+        ControllerConfig.from_mapping({"hic": {"stiffness_N_m": -1.0}})
     with pytest.raises(ValueError, match="controller.law must be one of cartesian, joint, got 'joints'"):
         ControllerConfig(mode="aic", law="joints")
-    with pytest.raises(ValueError, match="controller.damping_ratio must be a positive number, got 'high'"):
+    with pytest.raises(ValueError, match="controller.law must be one of cartesian, joint, got 'position'"):
+        ControllerConfig(mode="aic", law="position")  # position control applies no stiffness
+    with pytest.raises(ValueError, match="controller.damping_ratio must be a number > 0 or null, got 'high'"):
         ControllerConfig(damping_ratio="high")
-    with pytest.raises(ValueError, match="controller.damping_ratio must be a positive number, got 0"):
+    with pytest.raises(ValueError, match="controller.damping_ratio must be a number > 0 or null, got 0"):
         ControllerConfig(damping_ratio=0)
+    with pytest.raises(ValueError, match="controller.joint.stiffness_max_Nm_rad must exceed"):
+        ControllerConfig.from_mapping({"joint": {"stiffness_min_Nm_rad": 10.0, "stiffness_max_Nm_rad": 10.0}})
+    with pytest.raises(ValueError, match="controller.smoothing must be a mapping of settings, got 3"):
+        ControllerConfig.from_mapping({"smoothing": 3})
 
 
+def test_settings_are_nested_per_law_and_per_source():
+    config = ControllerConfig.from_mapping({"mode": "hic", "law": "joint", "hic": {"stiffness_N_m": 2500.0},
+                                            "joint": {"stiffness_max_Nm_rad": 1200.0},
+                                            "smoothing": {"bandwidth_rad_s": 15.0}})
+    assert config.mode_source == "hic" and config.mode_law == "joint"
+    assert config.section("hic").stiffness_N_m == 2500.0
+    assert config.section("hic").stiffness_rot_Nm_rad == 100.0  # its own default
+    assert config.section("lic").stiffness_N_m == 300.0  # not given: the defaults
+    assert config.section("joint").stiffness_max_Nm_rad == 1200.0
+    assert config.smoothing.bandwidth_rad_s == 15.0
+
+
+def test_the_robot_model_sets_the_torque_rate_limit_unless_the_settings_do():
+    from skills.control.controller import ImpedanceController
+    from skills.control.robot import build_pinocchio, get_tool
+
+    arm = build_pinocchio(get_tool("knife"))
+    assert ImpedanceController(arm).limiter.step_Nm == arm.torque_rate_limit_Nm_s * 0.001
+    wide = ImpedanceController(arm, ControllerConfig(torque_rate_limit_Nm_s=1e9))
+    assert wide.limiter.step_Nm == 1e9 * 0.001
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize("mode, law, expected", [
     ("aic", "joint", "joint"), ("hic", "joint", "joint"), ("aic", "cartesian", "cartesian"),
     ("joint_vs", "cartesian", "joint"), ("cartesian", "joint", "cartesian"),
     ("position", "joint", "position")])
 def test_the_law_follows_controller_law_only_for_the_stiffness_modes(mode, law, expected):
     session = open_session("table", controller={"mode": mode, "law": law})
-    assert session.robot.controller._law == expected
+    assert session.robot.controller.law.name == expected
     session.close()
 
 
+@pytest.mark.slow
 def test_the_joint_law_starts_without_a_jump():
     """Starting at a posture far from mid-range, the null-space pull starts from zero velocity (with a
     velocity step it reached 124 rad/s^2 and 2.5 N m per step; now about 5 rad/s^2 and 0.1 N m)."""

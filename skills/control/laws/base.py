@@ -1,0 +1,87 @@
+"""The control-law interface: what a law gets from the controller host and what it returns.
+
+The host (`skills.control.controller.ImpedanceController`) takes references, smooths them, picks the
+stiffness (a stiffness source) and enforces the torque and torque-rate limits; a law only turns the
+smoothed reference into joint torques, once per control period:
+
+    class MyLaw(ControlLaw):
+        name = "mine"                       # `controller: {law: mine}` / a mode's law; settings key
+
+        @dataclass(frozen=True)
+        class Config(Settings):             # `controller: {mine: {gain_1_s: 10.0}}`
+            gain_1_s: float = number(10.0, gt=0.0)
+
+        def reset(self, q): ...             # the backend (re)starts the loop at joints q
+        def compute(self, q, dq): ...       # -> tau (N m), before the safety limits
+
+    register_law(MyLaw)
+
+A law reads `self.context`: the arm model, the dynamics terms (`dynamics.update(q, dq)` is the law's
+to call, so it can skip what it does not need), the smoothed reference (`reference`: pose, twist,
+stiffness K, feed-forward wrench and acceleration) and the per-reference `targets` (damping ratio,
+null-space posture, stiffness peak ratio).
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+
+from skills.control.dynamics import ArmDynamics, ArmModel
+from skills.control.safety import ReferenceSmoother
+from skills.control.settings import NoSettings, Settings
+
+
+@dataclass
+class ReferenceTargets:
+    """What the host takes from the latest reference besides the smoothed pose and stiffness."""
+
+    posture_q: np.ndarray
+    """Null-space posture (rad), within the joint limits; mid-range when the reference has none."""
+    posture_list: list[float] = field(default_factory=list)
+    """`posture_q` as Python floats (per-step arithmetic on 7 joints is cheaper that way)."""
+    damping_ratio: float = 1.0
+    stiffness_peak_ratio: float | None = None
+    """Current / peak translational stiffness level of the skill's profile (None: unknown)."""
+
+    def __post_init__(self) -> None:
+        self.set_posture(self.posture_q)
+
+    def set_posture(self, posture_q: np.ndarray) -> None:
+        self.posture_q = posture_q
+        self.posture_list = posture_q.tolist()
+
+
+@dataclass
+class LawContext:
+    """Everything the host shares with its law."""
+
+    arm: ArmModel
+    dynamics: ArmDynamics
+    reference: ReferenceSmoother
+    targets: ReferenceTargets
+    dt_s: float
+
+
+class ControlLaw(ABC):
+    """One control law; see the module doc for the contract."""
+
+    name: ClassVar[str]
+    Config: ClassVar[type[Settings]] = NoSettings
+    applies_stiffness: ClassVar[bool] = True
+    """Whether the law applies the mode's stiffness (only such laws may be `controller.law`)."""
+
+    def __init__(self, context: LawContext, config: Settings) -> None:
+        self.context = context
+        self.config = config
+
+    @abstractmethod
+    def reset(self, q: np.ndarray) -> None:
+        """Forget the law's state: the loop (re)starts at joints `q` (the host has updated the dynamics)."""
+
+    @abstractmethod
+    def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        """Joint torques (N m) for this control period, before saturation and rate limiting."""

@@ -1,0 +1,95 @@
+"""Cartesian impedance with null-space posture (paper 001 Eq. 8-13, 19-31).
+
+    F   = K e + D (v_d - v) + F_ff + Lambda (a_d - J_dot dq)
+    tau = J^T F + N^T tau_n + C dq + g,   N^T = I - J^T Lambda J M^-1,
+    tau_n = M (K_o dQ/dq - 2 w_n dq),     Q = -1/2 sum ((q_i - q_post,i) / (q_max,i - q_min,i))^2
+
+with e = (p_d - p, log(R_d R^T)) and Lambda = (J M^-1 J^T)^-1 the actual task-space inertia. The
+stiffness K acts on the pose error directly (no Lambda-scaling of gains), so a static force F
+deflects the tool by K^-1 F in every configuration. The inertia is shaped by feed-forward only
+(Lambda a_d), and D is designed critical for the actual Lambda (see `skills.control.damping`).
+Lambda (with M^-1 J^T) and D vary slowly with q and are refreshed on alternate steps (500 Hz each);
+everything else, including M, C dq, g, J and the pose, is computed every step. The null-space
+posture gain K_o is w_n^2 (q_max - q_min)^2 per joint, i.e. a posture spring of natural frequency
+w_n. Settings: `controller: {cartesian: {nullspace_frequency_rad_s: 5.0}}`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from skills.control.damping import CriticalDamping
+from skills.control.laws.base import ControlLaw, LawContext
+from skills.control.settings import Settings, number
+
+
+class CartesianImpedance(ControlLaw):
+    """Cartesian impedance with null-space posture (see module doc)."""
+
+    name = "cartesian"
+
+    @dataclass(frozen=True)
+    class Config(Settings):
+        nullspace_frequency_rad_s: float = number(5.0, gt=0.0, doc="natural frequency w_n of the posture")
+
+    def __init__(self, context: LawContext, config: Config) -> None:
+        super().__init__(context, config)
+        arm, n = context.arm, context.arm.model.nv
+        self._damping6 = CriticalDamping(6, floor_rad_s=1.0)
+        q_range = arm.q_max - arm.q_min
+        inv_range_sq = 1.0 / (q_range * q_range)
+        w_n = config.nullspace_frequency_rad_s
+        self.K_o = (w_n * w_n) * q_range * q_range
+        self._posture_gain_list = (self.K_o * inv_range_sq).tolist()  # K_o dQ/dq = gain (q_post - q)
+        self._null_damping = 2.0 * w_n
+        self._ee = np.zeros(12)
+        self._KD = np.zeros((6, 12))
+        self._KD_K: np.ndarray | None = None
+        self._D: np.ndarray | None = None
+        self._phase = 0
+        self._inner = np.zeros(n)
+
+    def reset(self, q: np.ndarray) -> None:
+        self._D = None
+        self._phase = 0
+
+    def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        ctx = self.context
+        dyn, sm = ctx.dynamics, ctx.reference
+        # Lambda (with M^-1 J^T) and the damping designed on it change slowly with q: each is
+        # refreshed on alternate steps (500 Hz), which halves the cost of the two per step
+        self._phase ^= 1
+        first = self._D is None
+        dyn.update(q, dq, task_inertia=first or self._phase == 1)
+        if first or self._phase == 0 or sm.K is not self._KD_K:
+            self._D = self._damping6(sm.K, dyn.Lambda, ctx.targets.damping_ratio)
+        H = dyn.homogeneous_rows
+        e = sm.pose_error([H[0][3], H[1][3], H[2][3]], [H[0][:3], H[1][:3], H[2][:3]])
+        vx, vy, vz, ox, oy, oz = sm.twist
+        t = dyn.twist.tolist()
+        ee = self._ee  # (pose error, twist error) against [K | D]
+        ee[:] = (*e, vx - t[0], vy - t[1], vz - t[2], ox - t[3], oy - t[4], oz - t[5])
+        Lam = dyn.Lambda
+        KD = self._KD
+        if sm.K is not self._KD_K:  # the smoother replaces K only while it filters a change
+            KD[:, :6] = self._KD_K = sm.K
+        KD[:, 6:] = self._D
+        # null-space posture torque (Eq. 12-13), inner term on Python floats
+        g, dn, posture = self._posture_gain_list, self._null_damping, ctx.targets.posture_list
+        inner = self._inner
+        inner[:] = [gi * (pi - qi) - dn * vi
+                    for gi, pi, qi, vi in zip(g, posture, q.tolist(), dq.tolist(), strict=True)]
+        tau_n = dyn.M.dot(inner)
+        # N^T tau_n = tau_n - J^T Lambda (J M^-1 tau_n), folded into the task wrench
+        acc = sm.a_ff - dyn.drift
+        acc -= dyn.MinvJt.T.dot(tau_n)
+        F = KD.dot(ee)
+        if sm.F_active:
+            F += sm.F
+        F += Lam.dot(acc)
+        tau = dyn.J.T.dot(F)
+        tau += tau_n
+        tau += dyn.nle
+        return tau

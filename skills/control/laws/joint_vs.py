@@ -1,0 +1,83 @@
+"""Joint-space variable stiffness (paper 000 Eq. 22-24).
+
+The desired joints q_d follow the smoothed reference by closed-loop inverse kinematics (Eq. 24,
+`skills.control.laws.joint_reference`); the mode's Cartesian stiffness K becomes the joint stiffness
+K_j of Eq. 22 (`skills.control.stiffness_mapping`), with damping critical for the joint inertia M:
+
+    tau = K_j (q_d - q) + D_j (dq_d - dq) + M ddq_d + C dq + g + J^T F_ff      (Eq. 23)
+
+The inertial feed-forward M ddq_d (part of the compensating torque of Eq. 23) leaves the static
+stiffness unchanged. K_j and D_j vary slowly with q and are refreshed on alternate steps (500 Hz
+each). Settings: `controller: {joint: {stiffness_min_Nm_rad: 5.0, stiffness_max_Nm_rad: 1500.0,
+ik_gain_1_s: 200.0, nullspace_frequency_rad_s: 5.0}}`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from skills.control.damping import CriticalDamping
+from skills.control.laws.base import ControlLaw, LawContext
+from skills.control.laws.joint_reference import JointReference
+from skills.control.settings import Settings, number
+from skills.control.stiffness_mapping import JointStiffnessMap
+
+
+class JointVariableStiffness(ControlLaw):
+    """Joint variable stiffness tracking the IK joints of the reference (see module doc)."""
+
+    name = "joint"
+
+    @dataclass(frozen=True)
+    class Config(Settings):
+        stiffness_min_Nm_rad: float = number(5.0, gt=0.0, doc="K_min of Eq. 22")
+        stiffness_max_Nm_rad: float = number(1500.0, gt=0.0, doc="the robot's K_max of Eq. 22")
+        ik_gain_1_s: float = number(200.0, gt=0.0, doc="closed-loop IK gain of Eq. 24")
+        nullspace_frequency_rad_s: float = number(5.0, gt=0.0, doc="bandwidth of the posture pull")
+
+        def check(self) -> list[tuple[str, str, str]]:
+            low, high = self.stiffness_min_Nm_rad, self.stiffness_max_Nm_rad
+            if high <= low:
+                return [("stiffness_max_Nm_rad",
+                         f"{{name}} must exceed stiffness_min_Nm_rad ({low}), got {high}",
+                         "e.g. stiffness_max_Nm_rad: 1500.0 (the default)")]
+            return []
+
+    def __init__(self, context: LawContext, config: Config) -> None:
+        super().__init__(context, config)
+        n = context.arm.model.nv
+        self.joints = JointReference(context, config.ik_gain_1_s, config.nullspace_frequency_rad_s)
+        self.stiffness_map = JointStiffnessMap(n, config.stiffness_min_Nm_rad, config.stiffness_max_Nm_rad)
+        self._damping_n = CriticalDamping(n, floor_rad_s=1.0)
+        self._K_j: np.ndarray | None = None
+        self._D_j: np.ndarray | None = None
+        self._phase = 0
+
+    def reset(self, q: np.ndarray) -> None:
+        self.joints.reset(q)
+        self._K_j = self._D_j = None
+        self._phase = 0
+
+    def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        ctx = self.context
+        dyn, sm = ctx.dynamics, ctx.reference
+        dyn.update(q, dq, task_inertia=False)
+        joints = self.joints
+        dq_d = joints.advance()
+        eq = joints.q_d - q
+        edq = dq_d - dq
+        # K_j (Eq. 22 with K_jr = J^T K J) and its damping change slowly with q: each is refreshed
+        # on alternate steps (500 Hz), which halves the per-step cost of the two 7x7 eigenproblems
+        self._phase ^= 1
+        if self._K_j is None or self._phase:
+            self._K_j = self.stiffness_map(dyn.J, sm.K, ctx.targets.stiffness_peak_ratio)
+        if self._D_j is None or not self._phase:
+            self._D_j = self._damping_n(self._K_j, dyn.M, ctx.targets.damping_ratio)
+        K_j, D_j = self._K_j, self._D_j
+        # Eq. 23, plus the inertial feed-forward and the feed-forward wrench
+        tau = K_j.dot(eq) + D_j.dot(edq) + dyn.M.dot(joints.ddq_ff) + dyn.nle
+        if sm.F_active:
+            tau += dyn.J.T.dot(sm.F)
+        return tau

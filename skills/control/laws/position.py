@@ -1,0 +1,48 @@
+"""Joint position control (baseline): stiff computed torque tracking the IK joints of the reference.
+
+    tau = M (w^2 (q_d - q) + 2 w (dq_d - dq) + ddq_d) + C dq + g
+
+with q_d from closed-loop inverse kinematics of the smoothed reference (paper 000 Eq. 24,
+`skills.control.laws.joint_reference`). The reference stiffness is not used. Settings:
+`controller: {position: {frequency_rad_s: 30.0, ik_gain_1_s: 200.0, nullspace_frequency_rad_s: 5.0}}`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from skills.control.laws.base import ControlLaw, LawContext
+from skills.control.laws.joint_reference import JointReference
+from skills.control.settings import Settings, number
+
+
+class JointPosition(ControlLaw):
+    """Computed-torque joint position control (see module doc)."""
+
+    name = "position"
+    applies_stiffness = False
+
+    @dataclass(frozen=True)
+    class Config(Settings):
+        frequency_rad_s: float = number(30.0, gt=0.0, doc="closed-loop natural frequency w")
+        ik_gain_1_s: float = number(200.0, gt=0.0, doc="closed-loop IK gain of Eq. 24")
+        nullspace_frequency_rad_s: float = number(5.0, gt=0.0, doc="bandwidth of the posture pull")
+
+    def __init__(self, context: LawContext, config: Config) -> None:
+        super().__init__(context, config)
+        self.joints = JointReference(context, config.ik_gain_1_s, config.nullspace_frequency_rad_s)
+
+    def reset(self, q: np.ndarray) -> None:
+        self.joints.reset(q)
+
+    def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        dyn = self.context.dynamics
+        dyn.update(q, dq, task_inertia=False)
+        joints = self.joints
+        dq_d = joints.advance()
+        eq = joints.q_d - q
+        edq = dq_d - dq
+        w = self.config.frequency_rad_s
+        return dyn.M.dot((w * w) * eq + (2.0 * w) * edq + joints.ddq_ff) + dyn.nle
