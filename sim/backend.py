@@ -88,6 +88,8 @@ class MujocoRobotBackend(RobotBackend):
         self._rec = _Recorder({"t": (), "q": (7,), "dq": (7,), "tau": (7,), "x": (3,), "x_d": (3,),
                                "K": (3, 3), "F_contact": (3,)})
         self.steps = 0
+        self._state: RobotState | None = None
+        self._state_step = -1
         mujoco.mj_forward(model, data)
         controller.reset(self.now_s(), self._read_q(), self._read_dq())
         self._apply(controller.tau)
@@ -131,14 +133,18 @@ class MujocoRobotBackend(RobotBackend):
             self._record(t, q, dq, tau)
 
     def state(self) -> RobotState:
+        """The robot's state at this control instant: computed once per instant and shared by every
+        reader (conditions, skills, trace), with one wrench-sensor sample, as a real sensor gives."""
+        if self._state is not None and self._state_step == self.steps:
+            return self._state
         d, c = self.data, self._controller
-        q, dq = self._read_q().copy(), self._read_dq().copy()
+        q, dq = self._read_q(), self._read_dq()
         H, J = c.dyn.kinematics_at(q)
         H = np.array(H)
         p = H[:3, 3].copy()
         quat = np.zeros(4)
         mujoco.mju_mat2Quat(quat, H[:3, :3].flatten())
-        return RobotState(
+        state = RobotState(
             t_s=float(d.time),
             q=q,
             dq=dq,
@@ -148,6 +154,11 @@ class MujocoRobotBackend(RobotBackend):
             tool_twist=J @ dq,
             wrench_external=self.wrench_estimate(),
         )
+        for array in (state.q, state.dq, state.tau_commanded_Nm, state.tool_position_m,
+                      state.tool_orientation_wxyz, state.tool_twist, state.wrench_external):
+            array.flags.writeable = False  # shared by every reader of this instant
+        self._state, self._state_step = state, self.steps
+        return state
 
     def timeseries(self) -> dict[str, np.ndarray]:
         return self._rec.arrays()
@@ -175,16 +186,20 @@ class MujocoRobotBackend(RobotBackend):
         R = d.site_xmat[self._ft_site].reshape(3, 3)
         f_meas = R @ d.sensordata[self._force_adr:self._force_adr + 3]
         t_meas = R @ d.sensordata[self._torque_adr:self._torque_adr + 3]
-        site_pos = d.site_xpos[self._ft_site]
-        com = d.xipos[self._tool_body]
-        weight = self._tool_weight_N
-        f_ext = -f_meas - weight
-        # torque about the sensor origin: t_meas + r_com x weight + t_ext_about_site = 0 (static)
-        t_ext_site = -t_meas - np.cross(com - site_pos, weight)
-        tcp = d.site_xpos[self._tcp_site]
-        t_ext_tcp = t_ext_site - np.cross(tcp - site_pos, f_ext)
+        sx, sy, sz = d.site_xpos[self._ft_site].tolist()
+        cx, cy, cz = d.xipos[self._tool_body].tolist()
+        tx, ty, tz = d.site_xpos[self._tcp_site].tolist()
+        wx, wy, wz = self._tool_weight_N.tolist()
+        fx, fy, fz = (-f_meas - self._tool_weight_N).tolist()
+        mx, my, mz = (-t_meas).tolist()
+        # torque about the sensor origin: t_meas + r_com x weight + t_ext_about_site = 0 (static),
+        # then moved to the TCP: t_ext_tcp = t_ext_site - r_tcp x f_ext (cross products on floats)
+        rx, ry, rz = cx - sx, cy - sy, cz - sz
+        mx, my, mz = mx - (ry * wz - rz * wy), my - (rz * wx - rx * wz), mz - (rx * wy - ry * wx)
+        rx, ry, rz = tx - sx, ty - sy, tz - sz
+        mx, my, mz = mx - (ry * fz - rz * fy), my - (rz * fx - rx * fz), mz - (rx * fy - ry * fx)
         noise = self.rng.normal(0.0, 1.0, 6) * self._noise_std
-        return np.concatenate([f_ext, t_ext_tcp]) + noise
+        return np.array([fx, fy, fz, mx, my, mz]) + noise
 
     def contact_force_on_tool(self) -> np.ndarray:
         """Ground truth: total contact force (N, base frame) the scene applies to the tool."""

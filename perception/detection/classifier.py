@@ -16,6 +16,7 @@ confidence. Saved as .npz with a JSON header.
 
 from __future__ import annotations
 
+import functools
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -97,6 +98,13 @@ class GaussianClassifier:
             classes, mean, std, reject_quantile, tuple(int((lab == c).sum()) for c in classes)
         )
 
+    @functools.cached_property
+    def rejection_limit(self) -> float:
+        """The chi-square quantile `reject_quantile` for the number of features (squared distance)."""
+        from scipy.special import chdtri  # what scipy.stats.chi2.ppf evaluates, without importing scipy.stats
+
+        return float(chdtri(self.mean.shape[1], 1.0 - self.reject_quantile))
+
     def mahalanobis_sq(self, x: np.ndarray) -> np.ndarray:
         return np.sum(((np.asarray(x)[None, :] - self.mean) / self.std) ** 2, axis=1)
 
@@ -104,9 +112,7 @@ class GaussianClassifier:
         """(class or "unknown", confidence, squared Mahalanobis distance per class)."""
         d2 = self.mahalanobis_sq(x)
         scores = {c: float(v) for c, v in zip(self.classes, d2, strict=True)}
-        from scipy.stats import chi2  # imported here: 0.4 s, not needed to load a classifier (validation)
-
-        limit = chi2.ppf(self.reject_quantile, df=self.mean.shape[1])
+        limit = self.rejection_limit
         loglik = -0.5 * d2 - np.sum(np.log(self.std), axis=1)
         post = np.exp(loglik - loglik.max())
         post /= post.sum()
