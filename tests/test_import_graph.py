@@ -33,12 +33,13 @@ def _module_name(path: Path) -> str:
     return ".".join(parts)
 
 
-def _imports(path: Path, module: str | None = None) -> list[tuple[str, int]]:
+def _imports(path: Path, module: str | None = None, top_level: bool = False) -> list[tuple[str, int]]:
+    """(imported name, line) of every import in `path` (only module-level statements if `top_level`)."""
     tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
     module = module or _module_name(path)
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     found = []
-    for node in ast.walk(tree):
+    for node in (tree.body if top_level else ast.walk(tree)):
         if isinstance(node, ast.Import):
             found += [(alias.name, node.lineno) for alias in node.names]
         elif isinstance(node, ast.ImportFrom):
@@ -170,30 +171,10 @@ def test_a_task_package_importing_another_is_refused(monkeypatch):
     assert violations_of("skills.grating.grate", "skills.grating.model") is None
 
 
-def _module_level_imports(path: Path) -> set[str]:
-    """Project modules imported when `path` is imported (module-level statements, not in functions)."""
-    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
-    module = _module_name(path)
-    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
-    names = set()
-    for node in tree.body:
-        if isinstance(node, ast.Import):
-            names |= {alias.name for alias in node.names}
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")
-                base = base[: len(base) - node.level + 1]
-                target = ".".join([*base, node.module] if node.module else base)
-            else:
-                target = node.module or ""
-            names.add(target)
-            names |= {f"{target}.{alias.name}" for alias in node.names}
-    return names
-
-
 def test_no_import_cycles_between_modules():
     modules = {_module_name(p): p for p in _files()}
-    graph = {m: {n for n in _module_level_imports(p) if n in modules and n != m} for m, p in modules.items()}
+    graph = {m: {n for n, _ in _imports(p, top_level=True) if n in modules and n != m}
+             for m, p in modules.items()}
     index: dict[str, int] = {}
     low: dict[str, int] = {}
     stack: list[str] = []
