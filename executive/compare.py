@@ -179,30 +179,40 @@ def run_comparison(
     run: RunFunction = simulate,
     progress: Callable[[str], None] | None = None,
     plots: bool = True,
+    executor: Any = None,
 ) -> dict[str, Any]:
     """Validate everything, run every object x mode x seed, write the comparison folder; returns
-    comparison.json's content. A bad request raises before any run and writes nothing."""
+    comparison.json's content. A bad request raises before any run and writes nothing.
+
+    executor: where the runs execute (`executive.sweep`; default: one after the other here). Each
+    run loads its own copy of the tree, so the result does not depend on where it ran."""
+    from executive.sweep import RunJob, SequentialExecutor
+
     baseline = check_request(request)
     docs = load_documents(request)
     combos = [(obj, mode, seed) for obj in docs for mode in request.modes for seed in request.seed_list]
+    executor = executor or SequentialExecutor(run)
     folder = RunFolder(out_dir)
     try:
-        runs: list[dict[str, Any]] = []
-        for index, (obj, mode, seed) in enumerate(combos, start=1):
-            rel = run_folder_name(obj, mode, seed, request.seeds)
-            # a fresh document per run: parsed conditions may keep state (e.g. a dwell timer)
-            doc = docs[obj] if index == 1 else load_tree(request.tree, None if obj == NO_OBJECT else obj)
-            doc.max_strategy_attempts = None if request.fallback else 1
-            report = run(doc, mode, seed, folder.path(rel),
-                         max_time_s=request.max_time_s, tick_hz=request.tick_hz)
-            runs.append(run_entry(obj, mode, seed, rel, report))
+        jobs = [
+            RunJob(request.tree, None if obj == NO_OBJECT else obj, mode, seed,
+                   folder.path(run_folder_name(obj, mode, seed, request.seeds)),
+                   request.max_time_s, request.tick_hz, request.fallback)
+            for obj, mode, seed in combos
+        ]
+        entries: dict[int, dict[str, Any]] = {}
+        for done, (index, report) in enumerate(executor.results(jobs), start=1):
+            obj, mode, seed = combos[index]
+            entries[index] = run_entry(obj, mode, seed, run_folder_name(obj, mode, seed, request.seeds),
+                                       report)
             if progress is not None:
                 reason = f" ({report['reason']})" if report.get("reason") else ""
                 progress(
-                    f"[{index}/{len(combos)}] {obj if obj != NO_OBJECT else docs[obj].name} {mode} "
+                    f"[{done}/{len(combos)}] {obj if obj != NO_OBJECT else docs[obj].name} {mode} "
                     f"seed {seed}: {report['status']}{reason}, {report['sim_time_s']:.2f} s simulated, "
                     f"{report['wall_time_s']:.1f} s wall"
                 )
+        runs = [entries[i] for i in range(len(combos))]
         comparison = summarise(request.tree, runs, request.modes, baseline)
         comparison["fallback"] = request.fallback
         if plots:

@@ -18,6 +18,16 @@ def _names(text: str) -> list[str]:
     return names
 
 
+def _workers(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"--workers must be a whole number of at least 1, got '{text}'")
+    return value
+
+
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "compare",
@@ -53,6 +63,12 @@ def add_parser(subparsers) -> None:
                    help="let strategy selectors fall back to their next-ranked strategies (default: "
                    "each run tries only the first-ranked one, so all modes are compared on the same "
                    "strategy)")
+    p.add_argument("--workers", type=_workers, default=None, metavar="N",
+                   help="worker processes running the runs (default: one per core; 1: in this process); "
+                   "the results do not depend on it")
+    p.add_argument("--ray", nargs="?", const="", default=None, metavar="ADDRESS",
+                   help="run on a Ray cluster at ADDRESS (e.g. auto, ray://host:10001; no address: a local "
+                   "Ray instance); needs pip install -e '.[ray]'")
     p.add_argument("--quiet", action="store_true", help="no progress line per run on stderr")
     p.set_defaults(run=run)
 
@@ -76,8 +92,16 @@ def run(args: argparse.Namespace) -> int:
         print(f"error: the simulation backend is unavailable: cannot import sim.session ({exc})",
               file=sys.stderr)
         return 3
+    from executive.sweep import make_executor
+
     try:
-        comparison = run_comparison(request, out, progress=None if args.quiet else progress)
+        executor = make_executor(args.workers, args.ray or None, use_ray=args.ray is not None)
+    except RuntimeError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 3
+    try:
+        comparison = run_comparison(request, out, progress=None if args.quiet else progress,
+                                    executor=executor)
     except ComparisonError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
