@@ -23,9 +23,10 @@ def add_parser(subparsers) -> None:
     p.add_argument("--object", metavar="NAME", help="merge objects/NAME.yaml into the tree first")
     p.add_argument(
         "--format",
-        choices=("text", "dot", "svg", "png"),
+        choices=("text", "dot", "svg", "png", "btcpp"),
         default="text",
-        help="output format (default: text)",
+        help="output format (default: text); btcpp: BehaviorTree.CPP 4 XML with its TreeNodesModel, "
+        "for Groot2",
     )
     p.add_argument("--out", metavar="FILE", help="write to FILE instead of stdout (required for svg/png)")
     p.set_defaults(run=run)
@@ -44,6 +45,10 @@ def run(args: argparse.Namespace) -> int:
         return 2
     if args.format == "text":
         return _emit(render_text(doc), args.out)
+    if args.format == "btcpp":
+        from executive.btcpp import render_btcpp
+
+        return _emit(render_btcpp(doc), args.out)
     dot = render_dot(doc)
     if args.format == "dot":
         return _emit(dot, args.out)
