@@ -18,6 +18,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("run_dir", metavar="RUN", help="run output folder (or a trace.jsonl file)")
     p.add_argument("--at", type=float, metavar="S", help="show the node statuses at this run time in s")
     p.add_argument("--events", nargs="+", metavar="KIND", help="only these event kinds (e.g. monitor)")
+    p.add_argument("--plot", metavar="OUT.png",
+                   help="also draw the timeline: node statuses over time, the events, and the contact force "
+                   "and stiffness beneath on the same time axis (from RUN/timeseries.npz)")
     p.set_defaults(run=run)
 
 
@@ -45,6 +48,14 @@ def run(args: argparse.Namespace) -> int:
             print(f"warning: no '{kind}' events in this trace ({hint}{kinds})", file=sys.stderr)
     for line in timeline(entries, set(args.events) if args.events else None):
         print(line)
+    if args.plot:
+        from executive.timeline import write_timeline
+
+        try:
+            print(f"wrote {write_timeline(args.run_dir, args.plot)}")
+        except OSError as exc:
+            print(f"error: --plot {args.plot}: {exc.strerror or exc}", file=sys.stderr)
+            return 1
     statuses, entry = statuses_at(entries, args.at)
     if entry is None:
         print(f"no tick at or before t = {args.at} s (the first is at {entries[0]['t']} s)")
