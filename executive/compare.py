@@ -78,6 +78,8 @@ class ComparisonRequest:
     fallback: bool = False
     """False: each run tries only the strategy its decision ranks first, so every mode is compared on
     the same strategy (a fallback would compare different skills); True: the tree's full ranking."""
+    video: Any = None
+    """`executive.video.VideoOptions` (its path unused): every run records RUN/video.mp4."""
 
     @property
     def seed_list(self) -> list[int]:
@@ -156,16 +158,22 @@ def run_folder_name(object_name: str, mode: str, seed: int, seeds: int) -> str:
 
 # ---------------------------------------------------------------------------------------- running
 def simulate(doc: TreeDoc, mode: str, seed: int, out_dir: str, *, max_time_s: float | None,
-             tick_hz: float | None) -> dict[str, Any]:
-    """One run on a fresh simulation session, exactly as `hybridtree run` does it; returns the report."""
+             tick_hz: float | None, video: Any = None) -> dict[str, Any]:
+    """One run on a fresh simulation session, exactly as `hybridtree run` does it; returns the report.
+    video: `executive.video.VideoOptions`; the video goes to OUT_DIR/video.mp4."""
+    import dataclasses
+
     from executive.execute import execute_on_session
     from sim.session import open_session
 
     controller = dict(doc.controller)
     controller["mode"] = mode
     session = open_session(doc.scene, seed=seed, controller=controller, object_name=doc.object_name)
+    if video is not None:
+        video = dataclasses.replace(video, path=os.path.join(out_dir, "video.mp4"))
     return execute_on_session(
-        doc, session, out_dir=out_dir, mode=mode, seed=seed, max_time_s=max_time_s, tick_hz=tick_hz
+        doc, session, out_dir=out_dir, mode=mode, seed=seed, max_time_s=max_time_s, tick_hz=tick_hz,
+        video=video,
     )
 
 
@@ -197,7 +205,7 @@ def run_comparison(
         jobs = [
             RunJob(request.tree, None if obj == NO_OBJECT else obj, mode, seed,
                    folder.path(run_folder_name(obj, mode, seed, request.seeds)),
-                   request.max_time_s, request.tick_hz, request.fallback)
+                   request.max_time_s, request.tick_hz, request.fallback, video=request.video)
             for obj, mode, seed in combos
         ]
         entries: dict[int, dict[str, Any]] = {}

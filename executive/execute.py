@@ -8,7 +8,7 @@ unchanged.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from executive.builder import build_tree
@@ -40,17 +40,20 @@ def execute(
     tick_hz: float | None = None,
     ground_truth: Callable[[], dict[str, Any]] | None = None,
     progress: Callable[[Progress], None] | None = None,
+    observers: Sequence[Callable[[dict[str, Any]], None]] = (),
 ) -> dict[str, Any]:
     """Run `doc` on `robot` (clock = robot unless given) and return report.json's content.
 
     With `out_dir`, writes report.json, trace.jsonl, timeseries.npz and PNG plots atomically.
+    observers: called with every tick's trace entry (e.g. a video recorder); they must not change the run.
     """
     clock = clock if clock is not None else robot
     wall_start = time.perf_counter()
     built = build_tree(doc, clock=clock, robot=robot, camera=camera, models=model_loader())
     folder = RunFolder(out_dir) if out_dir else None
     try:
-        sink = folder.trace_writer() if folder else None
+        sinks = [*([folder.trace_writer()] if folder else []), *observers]
+        sink = (lambda entry: [f(entry) for f in sinks]) if sinks else None
         result = Runner(
             built, clock, tick_hz=tick_hz, max_time_s=max_time_s, trace_sink=sink, progress=progress
         ).run()
@@ -98,16 +101,29 @@ def execute(
             folder.discard()
 
 
-def execute_on_session(doc: TreeDoc, session: Any, **options: Any) -> dict[str, Any]:
+def execute_on_session(doc: TreeDoc, session: Any, video: Any = None, **options: Any) -> dict[str, Any]:
     """`execute` on a simulation session's robot, camera and ground truth; the session is closed after.
-    `options` are execute's other keyword arguments (out_dir, mode, seed, ...)."""
+    video: `executive.video.VideoOptions` to record the run; `options` are execute's other keyword
+    arguments (out_dir, mode, seed, ...)."""
+    recorder = None
+    done = False
     try:
-        return execute(
+        if video is not None:
+            from executive.video import VideoRecorder
+
+            title = f"{doc.name} {doc.object_name or ''} {options.get('mode') or doc.controller.get('mode')}"
+            recorder = VideoRecorder(session, video, title=" ".join(title.split()))
+            options["observers"] = [*options.get("observers", ()), recorder]
+        report = execute(
             doc,
             robot=session.robot,
             camera=getattr(session, "camera", None),
             ground_truth=getattr(session, "ground_truth", None),
             **options,
         )
+        done = True
+        return report
     finally:
+        if recorder is not None:
+            recorder.close(keep=done)
         session.close()

@@ -45,6 +45,8 @@ class RunJob:
     max_time_s: float | None = None
     tick_hz: float | None = None
     fallback: bool = False
+    video: Any = None
+    """`executive.video.VideoOptions` to record the run (RUN/video.mp4), or None."""
     tasks: tuple[TaskEntry, ...] = field(default_factory=lambda: tuple(TASKS))
     """The task registry when the job was made (tasks registered at run time reach the workers)."""
     sys_path: tuple[str, ...] = field(default_factory=lambda: tuple(sys.path))
@@ -57,8 +59,9 @@ def run_job(job: RunJob, run: RunFunction | None = None) -> dict[str, Any]:
 
     doc = load_tree(job.tree, job.object_name)
     doc.max_strategy_attempts = None if job.fallback else 1
+    extra = {"video": job.video} if job.video is not None else {}
     return (run or simulate)(doc, job.mode, job.seed, job.out_dir, max_time_s=job.max_time_s,
-                             tick_hz=job.tick_hz)
+                             tick_hz=job.tick_hz, **extra)
 
 
 def _adopt(job: RunJob) -> None:

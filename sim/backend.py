@@ -201,6 +201,14 @@ class MujocoRobotBackend(RobotBackend):
         noise = self.rng.normal(0.0, 1.0, 6) * self._noise_std
         return np.array([fx, fy, fz, mx, my, mz]) + noise
 
+    def force_on_tool_truth(self) -> np.ndarray:
+        """Ground truth: the total force (N, base frame) the scene applies to the tool, MuJoCo's
+        contacts and the step hooks' forces (e.g. a cutting model) alike; what F_contact records."""
+        total = self.contact_force_on_tool() if self.data.ncon else np.zeros(3)
+        for source in self._force_sources:
+            total += source.force_world_N
+        return total
+
     def contact_force_on_tool(self) -> np.ndarray:
         """Ground truth: total contact force (N, base frame) the scene applies to the tool."""
         d, m = self.data, self.model
@@ -249,7 +257,4 @@ class MujocoRobotBackend(RobotBackend):
         b["x"][i] = c.dyn.position
         b["x_d"][i] = c.smoother.p
         b["K"][i] = c.smoother.K[:3, :3]
-        if self.data.ncon:
-            b["F_contact"][i] = self.contact_force_on_tool()
-        for source in self._force_sources:
-            b["F_contact"][i] += source.force_world_N
+        b["F_contact"][i] = self.force_on_tool_truth()

@@ -69,6 +69,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--ray", nargs="?", const="", default=None, metavar="ADDRESS",
                    help="run on a Ray cluster at ADDRESS (e.g. auto, ray://host:10001; no address: a local "
                    "Ray instance); needs pip install -e '.[ray]'")
+    options.add_video_arguments(p, per_run=True)
     p.add_argument("--quiet", action="store_true", help="no progress line per run on stderr")
     p.set_defaults(run=run)
 
@@ -80,6 +81,12 @@ def run(args: argparse.Namespace) -> int:
         tree=args.tree, modes=args.modes, objects=args.objects, seed=args.seed, seeds=args.seeds,
         baseline=args.baseline, max_time_s=args.max_time, tick_hz=args.tick_hz, fallback=args.fallback,
     )
+    if args.video:
+        try:
+            request.video = options.video_options(args, path="video.mp4")
+        except ValueError as exc:
+            print(f"error: {exc}; nothing was run", file=sys.stderr)
+            return 2
     name = os.path.splitext(os.path.basename(args.tree))[0]
     out = args.out or os.path.join("runs", f"compare-{name}")
 

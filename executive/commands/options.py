@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 
 from executive.loader import MAX_TICK_HZ
 
@@ -42,3 +43,35 @@ def seed(text: str) -> int:
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be 0 or more, got {text}")
     return value
+
+
+def add_video_arguments(p, per_run: bool = False) -> None:
+    """`--video FILE.mp4 [--video-fps N] [--video-size WxH]` (see `executive.video`); per_run: `--video`
+    is a switch and every run of the command records RUN/video.mp4."""
+    if per_run:
+        p.add_argument("--video", action="store_true",
+                       help="record every run as OUT/.../video.mp4 (see hybridtree run --video)")
+    else:
+        p.add_argument("--video", metavar="FILE.mp4",
+                       help="record an offscreen rendering of the run with the active node, strategy and "
+                       "contact force overlaid (H.264 MP4)")
+    p.add_argument("--video-fps", type=float, default=25.0, metavar="N",
+                   help="video frames per second of run time (default 25)")
+    p.add_argument("--video-size", default="640x480", metavar="WxH",
+                   help="video frame size (default 640x480)")
+
+
+def video_options(args, path: str | None = None):
+    """The `executive.video.VideoOptions` of `args` (None without --video); ValueError on bad values."""
+    if not getattr(args, "video", None):
+        return None
+    path = path or args.video
+    from executive.video import VideoOptions, parse_size
+
+    if not path.lower().endswith(".mp4"):
+        raise ValueError(f"--video {path}: the video is an MP4 file (hint: end the name with .mp4)")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ValueError(f"--video {path}: the folder {folder} does not exist (hint: create it first)")
+    width, height = parse_size(args.video_size)
+    return VideoOptions(path, fps=args.video_fps, width=width, height=height)

@@ -54,6 +54,7 @@ def add_parser(subparsers) -> None:
         action="store_true",
         help="strategy selectors try only their first-ranked strategy (no fallback to the next)",
     )
+    options.add_video_arguments(p)
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(run=run)
 
@@ -101,7 +102,8 @@ def run(args: argparse.Namespace) -> int:
     out = args.out or os.path.join("runs", doc.name + (f"-{doc.object_name}" if doc.object_name else ""))
     try:
         check_output_folder(out)
-    except OutputFolderError as exc:
+        video = options.video_options(args)
+    except (OutputFolderError, ValueError) as exc:
         print(f"error: {exc}; nothing was run", file=sys.stderr)
         return 1
     try:
@@ -130,6 +132,7 @@ def run(args: argparse.Namespace) -> int:
         max_time_s=args.max_time,
         tick_hz=args.tick_hz,
         progress=None if args.quiet else _progress,
+        video=video,
     )
     strategy = f", strategy {report['strategy']}" if report.get("strategy") else ""
     reason = f" ({report['reason']})" if report.get("reason") else ""
@@ -138,6 +141,8 @@ def run(args: argparse.Namespace) -> int:
         f"{report['wall_time_s']:.1f} s wall"
         f"{strategy}; wrote {out}/"
     )
+    if video is not None:
+        print(f"wrote {video.path}")
     if report.get("error"):
         print(report["error"], file=sys.stderr)
     return 0 if report["status"] == "SUCCESS" else 1
