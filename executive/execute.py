@@ -101,19 +101,25 @@ def execute(
             folder.discard()
 
 
-def execute_on_session(doc: TreeDoc, session: Any, video: Any = None, **options: Any) -> dict[str, Any]:
+def execute_on_session(doc: TreeDoc, session: Any, video: Any = None, rerun: str | None = None,
+                       **options: Any) -> dict[str, Any]:
     """`execute` on a simulation session's robot, camera and ground truth; the session is closed after.
-    video: `executive.video.VideoOptions` to record the run; `options` are execute's other keyword
-    arguments (out_dir, mode, seed, ...)."""
-    recorder = None
+    video: `executive.video.VideoOptions` to film the run; rerun: a Rerun recording's path (.rrd);
+    `options` are execute's other keyword arguments (out_dir, mode, seed, ...)."""
+    recorders: list[Any] = []
     done = False
     try:
+        mode = options.get("mode") or doc.controller.get("mode")
+        title = " ".join(f"{doc.name} {doc.object_name or ''} {mode}".split())
         if video is not None:
             from executive.video import VideoRecorder
 
-            title = f"{doc.name} {doc.object_name or ''} {options.get('mode') or doc.controller.get('mode')}"
-            recorder = VideoRecorder(session, video, title=" ".join(title.split()))
-            options["observers"] = [*options.get("observers", ()), recorder]
+            recorders.append(VideoRecorder(session, video, title=title))
+        if rerun is not None:
+            from executive.rerun_recording import RerunRecording
+
+            recorders.append(RerunRecording(session, rerun, title=title))
+        options["observers"] = [*options.get("observers", ()), *recorders]
         report = execute(
             doc,
             robot=session.robot,
@@ -124,6 +130,6 @@ def execute_on_session(doc: TreeDoc, session: Any, video: Any = None, **options:
         done = True
         return report
     finally:
-        if recorder is not None:
+        for recorder in recorders:
             recorder.close(keep=done)
         session.close()

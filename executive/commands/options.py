@@ -75,3 +75,28 @@ def video_options(args, path: str | None = None):
         raise ValueError(f"--video {path}: the folder {folder} does not exist (hint: create it first)")
     width, height = parse_size(args.video_size)
     return VideoOptions(path, fps=args.video_fps, width=width, height=height)
+
+
+def add_rerun_argument(p) -> None:
+    """`--rerun FILE.rrd` (see `executive.rerun_recording`)."""
+    p.add_argument("--rerun", metavar="FILE.rrd",
+                   help="record the run for the Rerun viewer (tool pose, reference, force, stiffness, camera "
+                   "images, tree events on one timeline; open it with `rerun FILE.rrd`); needs "
+                   "pip install -e '.[rerun]'")
+
+
+def rerun_path(args) -> str | None:
+    """The checked `--rerun` path (None without it); ValueError saying what is wrong."""
+    path = getattr(args, "rerun", None)
+    if not path:
+        return None
+    if not path.lower().endswith(".rrd"):
+        raise ValueError(f"--rerun {path}: a Rerun recording is an .rrd file (hint: end the name with .rrd)")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ValueError(f"--rerun {path}: the folder {folder} does not exist (hint: create it first)")
+    try:
+        import rerun  # noqa: F401
+    except ImportError:
+        raise ValueError("--rerun needs the Rerun SDK: pip install -e '.[rerun]'") from None
+    return path

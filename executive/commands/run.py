@@ -55,6 +55,7 @@ def add_parser(subparsers) -> None:
         help="strategy selectors try only their first-ranked strategy (no fallback to the next)",
     )
     options.add_video_arguments(p)
+    options.add_rerun_argument(p)
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(run=run)
 
@@ -103,6 +104,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         check_output_folder(out)
         video = options.video_options(args)
+        rerun = options.rerun_path(args)
     except (OutputFolderError, ValueError) as exc:
         print(f"error: {exc}; nothing was run", file=sys.stderr)
         return 1
@@ -133,6 +135,7 @@ def run(args: argparse.Namespace) -> int:
         tick_hz=args.tick_hz,
         progress=None if args.quiet else _progress,
         video=video,
+        rerun=rerun,
     )
     strategy = f", strategy {report['strategy']}" if report.get("strategy") else ""
     reason = f" ({report['reason']})" if report.get("reason") else ""
@@ -141,8 +144,9 @@ def run(args: argparse.Namespace) -> int:
         f"{report['wall_time_s']:.1f} s wall"
         f"{strategy}; wrote {out}/"
     )
-    if video is not None:
-        print(f"wrote {video.path}")
+    for written in (video.path if video else None, rerun):
+        if written:
+            print(f"wrote {written}")
     if report.get("error"):
         print(report["error"], file=sys.stderr)
     return 0 if report["status"] == "SUCCESS" else 1

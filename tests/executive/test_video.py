@@ -53,3 +53,26 @@ def test_run_records_the_frames_asked_for_and_the_same_run(tmp_path):
     plain, filmed = (json.loads((tmp_path / d / "report.json").read_text()) for d in ("plain", "filmed"))
     assert plain["metrics"] == filmed["metrics"] and plain["ticks"] == filmed["ticks"]
     assert not list(tmp_path.glob(".video-*"))  # no temporary left behind
+
+
+@pytest.mark.slow
+def test_run_writes_a_rerun_recording_of_the_same_run(tmp_path):
+    pytest.importorskip("rerun")
+    import subprocess
+    import sys
+
+    tree = tmp_path / "hold.yaml"
+    tree.write_text(TREE)
+    recording = tmp_path / "hold.rrd"
+    assert main(["run", str(tree), "--out", str(tmp_path / "plain"), "--quiet"]) == 0
+    recorded_run = ["run", str(tree), "--out", str(tmp_path / "recorded"), "--quiet", "--rerun", str(recording)]
+    assert main(recorded_run) == 0
+    verify = subprocess.run([sys.executable, "-m", "rerun", "rrd", "verify", str(recording)],
+                            capture_output=True, text=True, check=False)
+    assert verify.returncode == 0, verify.stderr
+    printed = subprocess.run([sys.executable, "-m", "rerun", "rrd", "print", str(recording)],
+                             capture_output=True, text=True, check=False).stdout
+    for entity in ("/world/tool", "/world/reference", "/force/contact_N", "/stiffness/K_zz", "/tree/status"):
+        assert entity in printed
+    plain, recorded = (json.loads((tmp_path / d / "report.json").read_text()) for d in ("plain", "recorded"))
+    assert plain["metrics"] == recorded["metrics"]
