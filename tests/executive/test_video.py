@@ -65,8 +65,8 @@ def test_run_writes_a_rerun_recording_of_the_same_run(tmp_path):
     tree.write_text(TREE)
     recording = tmp_path / "hold.rrd"
     assert main(["run", str(tree), "--out", str(tmp_path / "plain"), "--quiet"]) == 0
-    recorded_run = ["run", str(tree), "--out", str(tmp_path / "recorded"), "--quiet", "--rerun", str(recording)]
-    assert main(recorded_run) == 0
+    out = str(tmp_path / "recorded")
+    assert main(["run", str(tree), "--out", out, "--quiet", "--rerun", str(recording)]) == 0
     verify = subprocess.run([sys.executable, "-m", "rerun", "rrd", "verify", str(recording)],
                             capture_output=True, text=True, check=False)
     assert verify.returncode == 0, verify.stderr
