@@ -135,7 +135,8 @@ def joint_torques_figure(plt, series: Series, obj: str, modes: list[str]):
 
 
 def position_stiffness_figure(plt, series: Series, obj: str, modes: list[str]):
-    """Fig. 8: reproduced position (reference x_d dashed, tool x solid) and stiffness diagonal."""
+    """Fig. 8: reproduced position (reference x_d dashed, tool x solid) and stiffness diagonal (the one
+    the tool sees solid, the mode's commanded one dashed, where they differ)."""
     runs = _runs(series, obj, modes, "x")
     if not runs:
         return None
@@ -150,7 +151,15 @@ def position_stiffness_figure(plt, series: Series, obj: str, modes: list[str]):
                             label=f"{mode.upper()} tool")
             if _has(ts, "K"):
                 diag = stiffness_diagonal(ts["K"])
-                axes[1, i].plot(ts["t"], diag[:, i], color=colour, lw=0.8, label=mode.upper())
+                applied = stiffness_diagonal(ts["K_applied"]) if _has(ts, "K_applied") else None
+                if applied is not None and np.isfinite(applied).any():
+                    # what the tool sees (e.g. HIC bounded by Eq. 22 to the joint range), the mode's dashed
+                    axes[1, i].plot(ts["t"], applied[:, i], color=colour, lw=0.8,
+                                    label=f"{mode.upper()} at the tool")
+                    axes[1, i].plot(ts["t"], diag[:, i], "--", color=colour, lw=0.6, alpha=0.7,
+                                    label=f"{mode.upper()} commanded")
+                else:
+                    axes[1, i].plot(ts["t"], diag[:, i], color=colour, lw=0.8, label=mode.upper())
         axes[0, i].set_ylabel(f"{axis} [m]")
         axes[1, i].set_ylabel(f"K_{axis}{axis} [N/m]")
         axes[1, i].set_xlabel("time [s]")

@@ -27,6 +27,24 @@ def model_loader() -> Callable[[str], Any]:
     return model_store().load
 
 
+MARKED_EVENTS = ("strategy_decision", "strategy_attempt", "strategy_result", "monitor", "fsm_transition")
+"""Trace events marked on the run's plots."""
+
+
+def event_label(event: dict[str, Any]) -> str:
+    """A few words for a plot mark."""
+    kind = event["kind"]
+    if kind == "strategy_decision":
+        return "ranked " + ", ".join(event.get("ranked", [])[:3])
+    if kind == "strategy_attempt":
+        return f"try {event.get('strategy')}"
+    if kind == "strategy_result":
+        return f"{event.get('strategy')} {event.get('status')}"
+    if kind == "monitor":
+        return f"{event.get('verdict')}: {event.get('condition')}"
+    return f"-> {event.get('to')}"
+
+
 def execute(
     doc: TreeDoc,
     *,
@@ -52,7 +70,10 @@ def execute(
     built = build_tree(doc, clock=clock, robot=robot, camera=camera, models=model_loader())
     folder = RunFolder(out_dir) if out_dir else None
     try:
-        sinks = [*([folder.trace_writer()] if folder else []), *observers]
+        marks: list[tuple[float, str]] = []
+        sinks = [*([folder.trace_writer()] if folder else []), *observers,
+                 lambda entry: marks.extend((entry["t"], event_label(e)) for e in entry.get("events", ())
+                                            if e["kind"] in MARKED_EVENTS)]
         sink = (lambda entry: [f(entry) for f in sinks]) if sinks else None
         result = Runner(
             built, clock, tick_hz=tick_hz, max_time_s=max_time_s, trace_sink=sink, progress=progress
@@ -92,7 +113,9 @@ def execute(
         if folder is not None:
             if timeseries:
                 folder.write_timeseries(timeseries)
-                report["plots"] = write_plots(timeseries, folder.tmp)
+                run = (doc.name, doc.object_name, report["mode"], f"seed {seed}")
+                title = " ".join(str(v) for v in run if v)
+                report["plots"] = write_plots(timeseries, folder.tmp, title=title, events=marks)
             folder.write_json("report.json", report)
             folder.commit()
         return report

@@ -86,7 +86,7 @@ class MujocoRobotBackend(RobotBackend):
         self._tool_weight_N = tool.mass_kg * np.array(model.opt.gravity)
         self.record_enabled = record
         self._rec = _Recorder({"t": (), "q": (7,), "dq": (7,), "tau": (7,), "x": (3,), "x_d": (3,),
-                               "K": (3, 3), "F_contact": (3,)})
+                               "K": (3, 3), "K_applied": (3, 3), "F_contact": (3,)})
         self.steps = 0
         self._state: RobotState | None = None
         self._state_step = -1
@@ -257,4 +257,5 @@ class MujocoRobotBackend(RobotBackend):
         b["x"][i] = c.dyn.position
         b["x_d"][i] = c.smoother.p
         b["K"][i] = c.smoother.K[:3, :3]
+        b["K_applied"][i] = c.applied_stiffness_N_m
         b["F_contact"][i] = self.force_on_tool_truth()

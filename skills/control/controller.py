@@ -162,3 +162,8 @@ class ImpedanceController:
     @property
     def stiffness_translational_N_m(self) -> np.ndarray:
         return self.smoother.K[:3, :3]
+
+    @property
+    def applied_stiffness_N_m(self) -> np.ndarray:
+        """The translational stiffness the tool sees (see `ControlLaw.applied_stiffness_N_m`)."""
+        return self.law.applied_stiffness_N_m()

@@ -85,3 +85,10 @@ class ControlLaw(ABC):
     @abstractmethod
     def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         """Joint torques (N m) for this control period, before saturation and rate limiting."""
+
+    def applied_stiffness_N_m(self) -> np.ndarray:
+        """The translational stiffness the tool sees (3x3, base frame) at the last step: a static
+        force F at the tool deflects it by the inverse of this times F. Default: the mode's stiffness
+        (a law that applies it as it is); laws that shape it (e.g. a joint-range bound) say otherwise.
+        NaN where the law has no stiffness (position control)."""
+        return self.context.reference.K[:3, :3]

@@ -54,6 +54,7 @@ class JointVariableStiffness(ControlLaw):
         self._K_j: np.ndarray | None = None
         self._D_j: np.ndarray | None = None
         self._phase = 0
+        self._applied: tuple[np.ndarray, np.ndarray] | None = None
 
     def reset(self, q: np.ndarray) -> None:
         self.joints.reset(q)
@@ -81,3 +82,15 @@ class JointVariableStiffness(ControlLaw):
         if sm.F_active:
             tau += dyn.J.T.dot(sm.F)
         return tau
+
+    def applied_stiffness_N_m(self) -> np.ndarray:
+        """(J_v K_j^-1 J_v^T)^-1: the stiffness of Eq. 22's K_j seen at the tool (rotations free), which
+        differs from the mode's K where Eq. 22 bounds it to the joint range. Computed when K_j changes."""
+        K_j = self._K_j
+        if K_j is None:
+            return super().applied_stiffness_N_m()
+        if self._applied is None or self._applied[0] is not K_j:
+            J_v = self.context.dynamics.J[:3]
+            compliance = J_v @ np.linalg.solve(K_j, J_v.T)
+            self._applied = (K_j, np.linalg.inv(compliance))
+        return self._applied[1]

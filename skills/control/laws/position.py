@@ -34,6 +34,10 @@ class JointPosition(ControlLaw):
         super().__init__(context, config)
         self.joints = JointReference(context, config.ik_gain_1_s, config.nullspace_frequency_rad_s)
 
+    def applied_stiffness_N_m(self) -> np.ndarray:
+        """Position control has no stiffness to speak of: NaN."""
+        return np.full((3, 3), np.nan)
+
     def reset(self, q: np.ndarray) -> None:
         self.joints.reset(q)
 
