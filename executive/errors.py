@@ -6,19 +6,34 @@ understand, so a user can jump straight to the offending line.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class Use:
+    """Where a named subtree is used (`use: {tree: NAME}`); a location inside the instance carries it."""
+
+    name: str
+    loc: Location
+    definition: Location
 
 
 @dataclass(frozen=True)
 class Location:
-    """A position in a source file; line and column are 1-based."""
+    """A position in a source file; line and column are 1-based. `via`: the subtree uses (outermost
+    first) through which this position, written in a subtree definition, was reached."""
 
     file: str
     line: int = 1
     col: int = 1
+    via: tuple[Use, ...] = field(default=(), compare=False, repr=False)
 
     def __str__(self) -> str:
         return f"{self.file}:{self.line}:{self.col}"
+
+    def plain(self) -> Location:
+        """The position alone, without the uses that reached it."""
+        return Location(self.file, self.line, self.col) if self.via else self
 
 
 @dataclass(frozen=True)
@@ -49,7 +64,19 @@ class Problems:
         self.items: list[Problem] = []
 
     def add(self, loc: Location, message: str, hint: str = "") -> None:
-        problem = Problem(loc, message, hint)
+        """Add a problem; one found inside a subtree instance is reported at the definition and, once
+        more, at every use that reached it."""
+        if loc.via:
+            inner = loc.via[-1]
+            self._add(Problem(loc.plain(), f"{message} (in subtree '{inner.name}')", hint))
+            for use in loc.via:
+                self._add(Problem(use.loc.plain(), f"in subtree '{use.name}' (defined at "
+                                  f"{_short(use.definition, use.loc)}): "
+                                  f"{message} (at {_short(loc, use.loc)})", hint))
+            return
+        self._add(Problem(loc, message, hint))
+
+    def _add(self, problem: Problem) -> None:
         if problem not in self.items:
             self.items.append(problem)
 
@@ -59,6 +86,11 @@ class Problems:
     def raise_if_any(self) -> None:
         if self.items:
             raise ValidationError(self.items)
+
+
+def _short(loc: Location, seen_from: Location) -> str:
+    """`line 12:9` for a position in the same file as `seen_from`, else FILE:LINE:COL."""
+    return f"line {loc.line}:{loc.col}" if loc.file == seen_from.file else str(loc.plain())
 
 
 def did_you_mean(word: str, options, listed_by: str = "") -> str:

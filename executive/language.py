@@ -80,6 +80,11 @@ class NodeSpec:
     """The declared first-level fields of the mappings written to keys in `writes` (`Skill.record_fields`)."""
     param_locs: dict[str, Location] = field(default_factory=dict)
     """Where each skill parameter given in the YAML is (for `Skill.check` after parsing)."""
+    valid: bool = True
+    """False for a node with problems (already reported): kept, with what could be parsed, so the
+    checks of the whole tree still run in the same pass; such a tree is never built."""
+    unparsed_texts: frozenset[str] = frozenset()
+    """Of a node that could not be parsed at all: every text in its YAML (a key it may write)."""
 
     def walk(self):
         yield self
@@ -88,6 +93,8 @@ class NodeSpec:
 
 
 IncludeResolver = Callable[[str, Location, str], "NodeSpec | None"]
+UseResolver = Callable[[dict, Location, str], "NodeSpec | None"]
+"""(the `use` node's fields, their location, its explicit name or '') -> the instance's root node."""
 
 
 _STATEFUL = ("{c} holds only after several checks (it keeps state, e.g. a dwell time), but {what} needs "
@@ -103,9 +110,11 @@ class TreeParser:
         problems: Problems,
         resolve_include: IncludeResolver | None = None,
         stored_models: Callable[[], list[str]] | None = None,
+        resolve_use: UseResolver | None = None,
     ) -> None:
         self.problems = problems
         self.resolve_include = resolve_include
+        self.resolve_use = resolve_use
         self.params = ParamParser(problems, stored_models, self._structure)
         """Parses every declared field (built-in, skill, condition) against its `Param`."""
         self.skills = registered_skills()
@@ -114,7 +123,16 @@ class TreeParser:
     MAX_DEPTH = 200
     """Deeper trees are rejected (and would exhaust Python's recursion limit when ticked)."""
 
+    def child(self, data: Any, loc: Location, default_name: str | None = None) -> NodeSpec:
+        """A node; one that could not be parsed at all (reported) becomes an invalid placeholder."""
+        node = self.node(data, loc, default_name)
+        if node is None:
+            node = NodeSpec("invalid", default_name or "invalid", location_of(data, loc), valid=False,
+                            unparsed_texts=frozenset(_texts(data)))
+        return node
+
     def node(self, data: Any, loc: Location, default_name: str | None = None) -> NodeSpec | None:
+        """The node (`valid` False when it had problems), or None if it could not be parsed at all."""
         self.depth = getattr(self, "depth", 0) + 1
         try:
             if self.depth > self.MAX_DEPTH:
@@ -201,6 +219,8 @@ class TreeParser:
         spec.explicit_name = "name" in fields
         if node_type.name == "include":
             return self._include(fields, spec, body_loc)
+        if node_type.name == "use":
+            return self._use(fields, spec, body_loc)
         values = self.params.fields(Owner("node", node_type.name), node_type.fields, fields, body_loc,
                                     type_loc, spec, extra=("name",))
         ok = values is not None
@@ -208,16 +228,15 @@ class TreeParser:
         if node_type.name == "fsm" and not self._initial_state_check(fields, body_loc):
             ok = False
         if not ok:
-            return None
+            spec.valid = False
+            return spec
         return self._finish_builtin(spec, body_loc)
 
     def _structure(self, owner: Owner, f: Param, value: Any, where: Location, spec: Collected) -> Any:
         """The tree language's structures (child nodes, decision, strategies, states); INVALID on problems."""
         kind = f.type
         if kind == "node":
-            child = self.node(value, where)
-            if child is None:
-                return _INVALID
+            child = self.child(value, where)
             spec.children.append(child)
             return child
         if kind == "nodes":
@@ -232,11 +251,9 @@ class TreeParser:
                 self.problems.add(where, f"'{owner.name}' has no children", "add at least one child node")
                 return _INVALID
             children = [
-                self.node(item, value.where(i) if hasattr(value, "where") else where)
+                self.child(item, value.where(i) if hasattr(value, "where") else where)
                 for i, item in enumerate(value)
             ]
-            if any(c is None for c in children):
-                return _INVALID
             spec.children.extend(children)
             return children
         if kind == "decision":
@@ -253,22 +270,22 @@ class TreeParser:
             if v["policy"] == "selected":
                 if not v["selected"]:
                     self.problems.add(loc, "parallel policy 'selected' needs `selected: [child names]`")
-                    return None
+                    return _invalid(spec)
             elif v["selected"]:
                 self.problems.add(
                     loc, "`selected` is only used with policy: selected", "remove it or set policy"
                 )
-                return None
+                return _invalid(spec)
             if v["synchronise"] and v["policy"] == "one":
                 self.problems.add(loc, "synchronise only applies to the policies all and selected")
-                return None
+                return _invalid(spec)
         if spec.type == "monitor" and not v["abort_if"] and not v["succeed_if"]:
             self.problems.add(
                 loc,
                 "monitor has neither abort_if nor succeed_if conditions",
                 "add e.g. abort_if: [{force_above: 60}]",
             )
-            return None
+            return _invalid(spec)
         if spec.type == "set":
             spec.writes.append(v["key"])
         if spec.type == "strategy_selector":
@@ -278,7 +295,7 @@ class TreeParser:
             if condition is not None and condition.keeps_state:
                 message = _STATEFUL.format(what=f"a {spec.type}", c=condition.describe())
                 self.problems.add(condition.loc, message, _STATEFUL_HINT)
-                return None
+                return _invalid(spec)
         self._unique_child_names(spec)
         if spec.type == "parallel" and v["policy"] == "selected":
             names = {c.name for c in spec.children}
@@ -325,6 +342,19 @@ class TreeParser:
         )
         return included
 
+    def _use(self, fields: dict, spec: NodeSpec, loc: Location) -> NodeSpec | None:
+        """`use: {tree: NAME, args: {...}}`: an instance of a subtree defined in this file."""
+        known = report_unknown_keys(fields, ("tree", "args", "name"), loc, self.problems,
+                                    context=" for 'use'")
+        tree = fields.get("tree")
+        if not isinstance(tree, str) or not tree:
+            self.problems.add(_where(fields, "tree", loc), f"use needs a subtree name, got {_show(tree)}",
+                              "write `use: {tree: NAME, args: {...}}` with NAME under `subtrees:`")
+            return None
+        if self.resolve_use is None or not known:
+            return None
+        return self.resolve_use(fields, spec.loc, spec.name if "name" in fields else "")
+
     def _strategies(self, value: Any, where: Location, spec: NodeSpec) -> Any:
         if not isinstance(value, dict) or not value:
             self.problems.add(
@@ -339,11 +369,10 @@ class TreeParser:
             if not isinstance(name, str) or not re.match(_NAME_PATTERN, name):
                 self.problems.add(sub_loc, f"strategy name must be a word, got {_show(name)}")
                 continue
-            child = self.node(sub, sub_loc, default_name=name)
-            if child is not None:
-                child.name = name  # the strategy's subtree is addressed by the strategy name
-                spec.children.append(child)
-                names.append(name)
+            child = self.child(sub, sub_loc, default_name=name)
+            child.name = name  # the strategy's subtree is addressed by the strategy name
+            spec.children.append(child)
+            names.append(name)
         return names if len(names) == len(value) else _INVALID
 
     def _states(self, value: Any, where: Location, spec: NodeSpec) -> Any:
@@ -425,11 +454,8 @@ class TreeParser:
             )
             ok = False
         else:
-            state.node = self.node(body["do"], _where(body, "do", loc), default_name=name)
-            if state.node is None:
-                ok = False
-            else:
-                spec.children.append(state.node)
+            state.node = self.child(body["do"], _where(body, "do", loc), default_name=name)
+            spec.children.append(state.node)
         transitions = body.get("transitions", [])
         if not isinstance(transitions, list) or not transitions:
             self.problems.add(
@@ -520,7 +546,26 @@ class TreeParser:
                 spec.writes.append(value)
             if isinstance(value, str) and name in skill.record_fields:
                 spec.record_fields[value] = tuple(skill.record_fields[name])
-        return spec if ok else None
+        spec.valid = ok
+        return spec
+
+
+def _invalid(spec: NodeSpec) -> NodeSpec:
+    spec.valid = False
+    return spec
+
+
+def _texts(value: Any):
+    """Every text (key or value) in a YAML structure."""
+    if isinstance(value, str):
+        yield value
+    elif isinstance(value, dict):
+        for key, item in value.items():
+            yield from _texts(key)
+            yield from _texts(item)
+    elif isinstance(value, list):
+        for item in value:
+            yield from _texts(item)
 
 
 def _where(mapping: Any, key: str, default: Location) -> Location:

@@ -21,6 +21,7 @@ from executive.language import NodeSpec, TreeParser
 from executive.parameters import is_number as _is_number
 from executive.parameters import show as _show
 from executive.source import SourceMap, load_yaml_file, report_unknown_keys
+from executive.subtrees import Subtree, instantiate, parse_subtrees
 
 MAX_TICK_HZ = 1000.0
 """The tree ticks at most once per control step (the controller runs at 1 kHz)."""
@@ -35,6 +36,7 @@ TOP_LEVEL_FIELDS = {
     "inputs": "blackboard keys provided from outside the tree (e.g. by perception or by a test)",
     "blackboard": "initial blackboard values",
     "params": "tree parameters with defaults; object files override them; read as params.NAME",
+    "subtrees": "named subtrees with declared arguments, used as nodes: `use: {tree: NAME, args: {...}}`",
     "root": "the root node",
 }
 OBJECT_FIELDS = {
@@ -114,9 +116,49 @@ class _Loader:
         self.extra_params: dict[str, Any] = {}
         self.sources: dict[str, Location] = {}
         """Where each initial blackboard value and parameter (dotted key, `params.NAME`) was set."""
+        self.subtrees: dict[str, dict[str, Subtree]] = {}
+        """The subtrees each tree file defines, by file."""
+        self.uses: list[tuple[str, str]] = []
+        """The subtrees (file, name) being instantiated, outermost first (for cycles)."""
 
     def parser(self) -> TreeParser:
-        return TreeParser(self.problems, resolve_include=self.include, stored_models=stored_models)
+        return TreeParser(self.problems, resolve_include=self.include, stored_models=stored_models,
+                          resolve_use=self.use)
+
+    def define_subtrees(self, data: SourceMap, path: str) -> None:
+        if "subtrees" in data:
+            self.subtrees[path] = parse_subtrees(data["subtrees"], data.where("subtrees"), self.problems)
+
+    def use(self, fields: dict, loc: Location, name: str) -> NodeSpec | None:
+        """An instance of the subtree `fields["tree"]` defined in the file of `loc`."""
+        tree = fields["tree"]
+        tree_loc = fields.where("tree") if isinstance(fields, SourceMap) and "tree" in fields else loc
+        defined = self.subtrees.get(loc.file, {})
+        if tree not in defined:
+            self.problems.add(tree_loc, f"no subtree named '{tree}' in this file",
+                              did_you_mean(tree, defined) if defined
+                              else "define it under `subtrees:` at the top of the file")
+            return None
+        key = (loc.file, tree)
+        if key in self.uses:
+            chain = " -> ".join([n for _, n in self.uses[self.uses.index(key):]] + [tree])
+            self.problems.add(tree_loc, f"subtree cycle: {chain}",
+                              "a subtree cannot use itself, directly or not")
+            return None
+        args_loc = fields.where("args") if isinstance(fields, SourceMap) and "args" in fields else loc
+        subtree = defined[tree]
+        instance = instantiate(subtree, fields.get("args"), args_loc, loc, self.problems)
+        if instance is None:
+            return None
+        self.uses.append(key)
+        try:
+            node = self.parser().child(instance, getattr(instance, "loc", subtree.root_loc))
+        finally:
+            self.uses.pop()
+        if name:
+            node.name = name
+            node.explicit_name = True
+        return node
 
     def include(self, file: str, loc: Location, name: str) -> NodeSpec | None:
         path = os.path.normpath(os.path.join(os.path.dirname(loc.file), file))
@@ -131,6 +173,7 @@ class _Loader:
         try:
             if isinstance(data, dict) and "root" in data:
                 header = self.header(data, path)
+                self.define_subtrees(data, path)
                 self.extra_inputs += header.get("inputs", [])
                 for key, value in header.get("blackboard", {}).items():
                     self.extra_blackboard.setdefault(key, value)
@@ -245,13 +288,13 @@ def load_tree(path: str | os.PathLike, object_name: str | None = None) -> TreeDo
         )
         problems.raise_if_any()
     header = loader.header(data, path)
+    loader.define_subtrees(data, path)
+    loader.stack.append(os.path.normpath(path))
     if "root" not in data:
         problems.add(data.loc, "the tree has no `root:` node", "add `root:` with the top node")
-        problems.raise_if_any()
-    loader.stack.append(os.path.normpath(path))
-    root = loader.parser().node(data["root"], data.where("root"))
-    if root is None:
-        problems.raise_if_any()
+        root = NodeSpec("invalid", "root", data.loc, valid=False)
+    else:
+        root = loader.parser().child(data["root"], data.where("root"))
     name = header.get("name") or Path(path).stem
     doc = TreeDoc(
         file=path,
@@ -355,8 +398,11 @@ def _merge_object(
     for node in doc.root.walk():
         if node.type == "strategy_selector":
             selectors.setdefault(node.name, []).append(node)
+    unparsed = _unparsed_texts(doc)
     for selector_name, ranked in order.items():
         where = order.where(selector_name)
+        if selector_name not in selectors and selector_name in unparsed:
+            continue  # perhaps the name of a node that could not be parsed (reported there)
         if selector_name not in selectors:
             problems.add(
                 order.where_key(selector_name),
@@ -374,6 +420,8 @@ def _merge_object(
             )
             continue
         ranked = [ranked] if isinstance(ranked, str) else ranked
+        if "strategies" not in selectors[selector_name][0].values:
+            continue  # a selector whose strategies had problems (reported there)
         defined = selectors[selector_name][0].values["strategies"]
         if not isinstance(ranked, list) or not ranked or not all(isinstance(s, str) for s in ranked):
             problems.add(where, f"strategy order must be a list of strategy names, got {_show(ranked)}")
@@ -406,6 +454,11 @@ def _check_object_kind(doc: TreeDoc, object_name: str, problems: Problems) -> No
             "the object file's name must be a kind of object the scene knows",
             f"objects of scene {doc.scene}: {', '.join(known)}",
         )
+
+
+def _unparsed_texts(doc: TreeDoc) -> set[str]:
+    """Every text in the YAML of the nodes that could not be parsed (keys they may write or names)."""
+    return {text for node in doc.root.walk() for text in node.unparsed_texts}
 
 
 def _assign_paths(node: NodeSpec, path: str) -> None:
@@ -465,7 +518,7 @@ def _record_fields(doc: TreeDoc) -> dict[str, tuple[set[str], set[str]]]:
     (`Skill.record_fields`), and the key is neither an input nor an initial value. Writes of a field
     (`set: {key: target.note}`) add that field; other keys are not checked."""
     records: dict[str, tuple[set[str], set[str]]] = {}
-    unknown = set(doc.inputs) | set(doc.blackboard)
+    unknown = set(doc.inputs) | set(doc.blackboard) | _unparsed_texts(doc)
     for node in doc.root.walk():
         for key in node.writes:
             head, _, rest = key.partition(".")
@@ -483,7 +536,7 @@ def _record_fields(doc: TreeDoc) -> dict[str, tuple[set[str], set[str]]]:
 def _check_skill_values(doc: TreeDoc, problems: Problems) -> None:
     """Each skill's own checks of its parameter values (`Skill.check`: files, known classes, ...)."""
     for node in doc.root.walk():
-        if node.skill is None:
+        if node.skill is None or not node.valid:
             continue
         known = {k: v for k, v in node.values.items() if not isinstance(v, Ref)}
         for problem in node.skill.check(known, doc.params, doc.scene):
@@ -498,6 +551,7 @@ def _check_keys(doc: TreeDoc, problems: Problems) -> None:
     """Every blackboard key read somewhere must be written by a node, set initially, or be an input;
     a field of a record whose fields are declared must be one of them."""
     written = set(doc.inputs) | set(doc.blackboard) | {"params"}
+    unparsed = _unparsed_texts(doc)
     for node in doc.root.walk():
         written.update(key.split(".")[0] for key in node.writes)
     records = _record_fields(doc)
@@ -521,7 +575,7 @@ def _check_keys(doc: TreeDoc, problems: Problems) -> None:
                         f"'{key}' reads tree parameter '{param}', which is not declared",
                         did_you_mean(param, doc.params) if doc.params else "declare it under `params:`",
                     )
-            elif head not in written:
+            elif head not in written and head not in unparsed:
                 close = did_you_mean(head, written - {"params"})
                 hint = (
                     close

@@ -148,6 +148,17 @@ NODE_TYPES: dict[str, NodeType] = {
             "file",
         ),
         NodeType(
+            "use",
+            "special",
+            "Inserts an instance of a subtree defined under `subtrees:` in this file, with its "
+            "arguments put in (see Subtrees).",
+            (
+                Param("tree", "str", REQUIRED, "name of the subtree"),
+                Param("args", "mapping", None, "argument values by name"),
+            ),
+            "tree",
+        ),
+        NodeType(
             "strategy_selector",
             "special",
             "Task-oriented decision tree -> ranked strategies; runs the "
