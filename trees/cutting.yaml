@@ -18,6 +18,24 @@ blackboard:
 params:
   force_limit_N: 80.0          # abort a strategy above this estimated tool force
   torque_limit_Nm: 10.0        # ... or above this estimated tool torque
+# One guarded cut, used by every strategy: approach above the cut, then cut with the given skill inside
+# condition monitors (force, torque, workspace) until the knife is through.
+subtrees:
+  guarded_cut:
+    args:
+      cut: {type: node, doc: the cutting skill leaf}
+    root:
+      monitor:
+        abort_if:
+          - {force_above: params.force_limit_N}
+          - {torque_above: params.torque_limit_Nm}
+          - {left_workspace: workspace}
+        succeed_if: [cut_through]
+        child:
+          sequence:
+            - approach: {name: above_cut, to: target.cut_point, offset: [-0.11, 0.0, 0.13],
+                         offset_along: target.cutting_direction, orientation: target.cut_quat_wxyz}
+            - $cut
 root:
   sequence:
     name: cutting
@@ -34,40 +52,7 @@ root:
               eggplant: [saw, chop, slice]
             default: [saw, chop]
           strategies:
-            slice:
-              monitor:
-                abort_if:
-                  - {force_above: params.force_limit_N}
-                  - {torque_above: params.torque_limit_Nm}
-                  - {left_workspace: workspace}
-                succeed_if: [cut_through]
-                child:
-                  sequence:
-                    - approach: {name: above_cut, to: target.cut_point, offset: [-0.11, 0.0, 0.13],
-                                 offset_along: target.cutting_direction, orientation: target.cut_quat_wxyz}
-                    - slice: {target: target}
-            saw:
-              monitor:
-                abort_if:
-                  - {force_above: params.force_limit_N}
-                  - {torque_above: params.torque_limit_Nm}
-                  - {left_workspace: workspace}
-                succeed_if: [cut_through]
-                child:
-                  sequence:
-                    - approach: {name: above_cut, to: target.cut_point, offset: [-0.11, 0.0, 0.13],
-                                 offset_along: target.cutting_direction, orientation: target.cut_quat_wxyz}
-                    - saw: {target: target}
-            chop:
-              monitor:
-                abort_if:
-                  - {force_above: params.force_limit_N}
-                  - {torque_above: params.torque_limit_Nm}
-                  - {left_workspace: workspace}
-                succeed_if: [cut_through]
-                child:
-                  sequence:
-                    - approach: {name: above_cut, to: target.cut_point, offset: [-0.11, 0.0, 0.13],
-                                 offset_along: target.cutting_direction, orientation: target.cut_quat_wxyz}
-                    - chop: {target: target}
+            slice: {use: {tree: guarded_cut, args: {cut: {slice: {target: target}}}}}
+            saw: {use: {tree: guarded_cut, args: {cut: {saw: {target: target}}}}}
+            chop: {use: {tree: guarded_cut, args: {cut: {chop: {target: target}}}}}
       - approach: {name: lift, to: target.cut_point, offset: [0.0, 0.0, 0.06]}
