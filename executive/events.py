@@ -11,6 +11,8 @@ class Events:
 
     def __init__(self) -> None:
         self.pending: list[dict[str, Any]] = []
+        self.halt_cause = ""
+        """Why the whole tree is being halted (set by the runner around the halt; "" otherwise)."""
 
     def emit(self, kind: str, node: str, **data: Any) -> None:
         self.pending.append({"kind": kind, "node": node, **data})
@@ -27,6 +29,11 @@ class Events:
             if event.get("reason") and (node == path or node.startswith(prefix)):
                 return str(event["reason"])
         return ""
+
+    def cause_of_halt(self) -> str:
+        """Why a node is being halted now: the run's cause, else the latest reason of this tick (the
+        verdict, timeout or guard that stopped its subtree), else its parent's own decision."""
+        return self.halt_cause or self.last_reason() or "stopped by its parent node"
 
     def last_reason(self) -> str:
         """The most recent reason reported by any node in this tick ("" if none)."""

@@ -16,6 +16,8 @@ def _default(value) -> str:
         return "-"
     if isinstance(value, bool):
         return str(value).lower()
+    if isinstance(value, str) and not value:
+        return '""'
     return str(value)
 
 
@@ -46,7 +48,30 @@ def condition_table_markdown() -> str:
     return "\n".join(rows)
 
 
+def skill_table_markdown() -> str:
+    """Every registered skill with its parameters (type [unit], default, range or choices, doc)."""
+    rows = ["| skill | what it does | parameters (type [unit], default) |", "|---|---|---|"]
+    for name, skill in sorted(registered_skills().items()):
+        params = "<br>".join(f"`{p.name}` {_param_cell(p)}" for p in skill.params)
+        rows.append(f"| `{name}` | {_cell(skill.doc)} | {params or '-'} |")
+    return "\n".join(rows)
+
+
+def _param_cell(p: Param) -> str:
+    return _cell(f"({_param_summary(p)})" + (f": {p.doc}" if p.doc else ""))
+
+
+def _cell(text: str) -> str:
+    """Text for one Markdown table cell (no `|`, no line breaks)."""
+    return " ".join(str(text).split()).replace("|", "\\|")
+
+
 def _param_line(p: Param) -> str:
+    return f"    {p.name}: {_param_summary(p)}  {p.doc}"
+
+
+def _param_summary(p: Param) -> str:
+    """`vec3 [m], required (or a blackboard key)`: type, unit, default, bounds, choices."""
     unit = f" [{p.unit}]" if p.unit else ""
     bounds = ""
     if p.min is not None or p.max is not None:
@@ -55,7 +80,7 @@ def _param_line(p: Param) -> str:
     choices = f" one of {words}" if p.choices and p.type != "model" else ""
     kind = f"{p.type} or {words}" if p.choices and p.type == "model" else p.type
     ref = " (or a blackboard key)" if p.ref else ""
-    return f"    {p.name}: {kind}{unit}, {_default(p.default)}{bounds}{choices}{ref}  {p.doc}"
+    return f"{kind}{unit}, {_default(p.default)}{bounds}{choices}{ref}"
 
 
 def skills_text() -> str:

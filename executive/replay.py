@@ -61,17 +61,28 @@ def describe_event(event: dict[str, Any]) -> str:
         text = f"{details.get('verdict')}: {details.get('reason')}"
     elif kind == "fsm_transition":
         text = f"{details.get('from', '-')} -> {details.get('to')} ({details.get('why')})"
+    elif kind == "halted":
+        text = details.get("cause") or "no cause recorded"
     else:
         text = details.get("reason") or ", ".join(f"{k}={v}" for k, v in details.items())
     return f"{node}: {kind}: {text}"
 
 
-def timeline(entries: list[dict[str, Any]], kinds: set[str] | None = None) -> list[str]:
+def timeline(
+    entries: list[dict[str, Any]], kinds: set[str] | None = None, until_s: float | None = None
+) -> list[str]:
+    """One line per event (of `kinds`, if given) up to time `until_s` (None: the end); for a time past
+    the end of the run the last line says so."""
     lines = []
     for entry in entries:
+        if until_s is not None and entry["t"] > until_s + 1e-9:
+            break
         for event in entry.get("events", ()):
             if kinds is None or event["kind"] in kinds:
                 lines.append(f"t = {entry['t']:8.3f} s  tick {entry['tick']:6d}  {describe_event(event)}")
+    if until_s is not None and entries and until_s > entries[-1]["t"] + 1e-9:
+        lines.append(f"t = {until_s:g} s is past the end of the run (last tick {entries[-1]['tick']} at "
+                     f"t = {entries[-1]['t']:.3f} s): every event is shown, and the statuses at the end")
     return lines
 
 

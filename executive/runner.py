@@ -67,6 +67,15 @@ class Runner:
             self.trace_sink(entry)
         return entry
 
+    def _halt(self, cause: str) -> None:
+        """Halt the whole tree; halted leaves record `cause`."""
+        events = self.built.events
+        events.halt_cause = cause
+        try:
+            self.built.root.stop(Status.INVALID)
+        finally:
+            events.halt_cause = ""
+
     def active_node(self) -> str:
         tip = self.built.root.tip()
         return "-" if tip is None else getattr(tip, "path", tip.name)
@@ -95,13 +104,13 @@ class Runner:
                         Progress(clock.now_s() - start_s, self.active_node(), self.built.active_strategy())
                     )
                 if clock.now_s() - start_s >= self.max_time_s - 1e-9:
-                    root.stop(Status.INVALID)
-                    self._emit(tick)
                     status, reason = "TIMEOUT", f"max_time_s = {self.max_time_s:g} s of run time reached"
+                    self._halt(reason)
+                    self._emit(tick)
                     break
         except Exception as exc:  # noqa: BLE001 (a run reports the error instead of losing the output)
             try:
-                root.stop(Status.INVALID)
+                self._halt(f"the run stopped on {type(exc).__name__}")
             except Exception:  # noqa: BLE001
                 pass
             termination.raise_if_requested(exc)  # a signal that a library turned into an error: stop

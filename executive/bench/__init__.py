@@ -45,7 +45,7 @@ def run_target(target: str, argv: list[str]) -> int:
         else:
             print(
                 f"error: benchmark '{target}' needs the package '{exc.name}', which is not installed "
-                f"(install the test extra: pip install -e '.[test]')",
+                f"(install the bench extra: pip install -e '.[bench]')",
                 file=sys.stderr,
             )
         return 3

@@ -43,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
             hint = f"did you mean '{close[0]}'? " if close else ""
             kinds = f"kinds in it: {', '.join(sorted(present))}" if present else "it has no events"
             print(f"warning: no '{kind}' events in this trace ({hint}{kinds})", file=sys.stderr)
-    for line in timeline(entries, set(args.events) if args.events else None):
+    for line in timeline(entries, set(args.events) if args.events else None, until_s=args.at):
         print(line)
     statuses, entry = statuses_at(entries, args.at)
     if entry is None:

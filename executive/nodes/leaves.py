@@ -63,7 +63,8 @@ class SkillLeaf(Behaviour):
         if skill is not None:
             skill.terminate(new_status)
             if new_status == Status.INVALID:
-                self.events.emit("halted", self.path)
+                # `cause`, not `reason`: the failure reasons of strategies and runs stay their own
+                self.events.emit("halted", self.path, cause=self.events.cause_of_halt())
 
 
 class ConditionLeaf(Behaviour):

@@ -19,7 +19,8 @@ UNKNOWN = "unknown"
 class Detection:
     """One detected object.
 
-    box_px: oriented box in the image (x_m, y_m, w, h, theta), pixels (OpenCV minAreaRect / YOLO-OBB).
+    box_px: oriented box in the image, pixels (OpenCV minAreaRect / YOLO-OBB); its fields hold pixels
+        although the box type names them x_m, y_m (`as_dict` writes x_px, y_px, w_px, h_px, theta_rad).
     box_board_m: oriented box in the board plane, robot frame x-y in metres, theta = yaw about z.
     centre_robot_m: box centre on the board surface (robot frame); size_m: length, width, height.
     cutting_points_robot_m: n x 3 points on the top surface along the box (Eq. 12-13), robot frame.
@@ -74,7 +75,7 @@ class Detection:
         return {
             "class": self.class_name,
             "confidence": float(self.confidence),
-            "box_px": self.box_px.as_dict(),
+            "box_px": _pixel_box(self.box_px),
             "box_board_m": None if self.box_board_m is None else self.box_board_m.as_dict(),
             "centre_m": lst(self.centre_robot_m),
             "yaw_rad": self.yaw_rad,
@@ -88,3 +89,9 @@ class Detection:
             "class_scores": {k: float(v) for k, v in self.class_scores.items()},
             "features": {k: float(v) for k, v in self.features.items()},
         }
+
+
+def _pixel_box(box: OrientedBox) -> dict[str, float]:
+    """An image box with pixel key names (centre x, y, width, height in px; angle in rad)."""
+    return {"x_px": float(box.x_m), "y_px": float(box.y_m), "w_px": float(box.w), "h_px": float(box.h),
+            "theta_rad": float(box.theta_rad)}
