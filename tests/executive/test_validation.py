@@ -107,8 +107,8 @@ def _cutting_tree_with(folder: Path, old: str, new: str) -> tuple[Path, int]:
 # (text in trees/cutting.yaml, its replacement, expected error)
 CUTTING_MISTAKES = {
     "model": (
-        "- saw: {target: target}",
-        "- saw: {target: target, model: cutting/nonexistent}",
+        "{saw: {target: target}}",
+        "{saw: {target: target, model: cutting/nonexistent}}",
         "unknown model 'cutting/nonexistent'",
     ),
     "target class": (
@@ -127,13 +127,13 @@ CUTTING_MISTAKES = {
         "calibration file /nope.yaml not found",
     ),
     "chop stiffness": (
-        "- chop: {target: target}",
-        "- chop: {target: target, stiffness_N_m: [800.0, 1500.0]}",
+        "{chop: {target: target}}",
+        "{chop: {target: target, stiffness_N_m: [800.0, 1500.0]}}",
         "parameter 'stiffness_N_m' of 'chop' must be a list of 3 numbers in N/m, got [800.0, 1500.0]",
     ),
     "chop calibration": (
-        "- chop: {target: target}",
-        "- chop: {target: target, calibration: nope.yaml}",
+        "{chop: {target: target}}",
+        "{chop: {target: target, calibration: nope.yaml}}",
         "parameter 'calibration' of 'chop': calibration file nope.yaml not found",
     ),
 }
@@ -169,8 +169,9 @@ def test_an_object_the_scene_cannot_place_stops_validate_and_run(tmp_path, no_si
     (tmp_path / "objects" / "empty.yaml").write_text("description: nothing on the board\n")
     expected = (
         f"{tmp_path / 'objects' / 'empty.yaml'}:1:1: error: scene 'cutting_vegetable' cannot place "
-        "object 'empty': the object file's name must be a kind of object the scene knows (hint: objects "
-        "of scene cutting_vegetable: potato, cucumber, carrot, eggplant, carrot_woody)"
+        "object 'empty': the object file's name is taken as the kind of object to place, and the scene "
+        "knows no such kind (hint: objects of scene cutting_vegetable: potato, cucumber, carrot, eggplant, "
+        "carrot_woody; for a variant under a new name, add `kind: KIND` to the object file)"
     )
     assert main(["validate", str(tree), "--object", "empty"]) == 1
     assert expected in capsys.readouterr().err.splitlines()
