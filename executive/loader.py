@@ -41,6 +41,7 @@ TOP_LEVEL_FIELDS = {
 }
 OBJECT_FIELDS = {
     "description": "free text",
+    "kind": "the kind of object the scene places (default: the file's name); the file names the variant",
     "params": "overrides of the tree's params",
     "blackboard": "initial blackboard values for this object (e.g. its class and size)",
     "strategy_order": "per strategy_selector name, a ranked list that replaces its decision",
@@ -62,6 +63,10 @@ class TreeDoc:
     blackboard: dict[str, Any] = field(default_factory=dict)
     params: dict[str, Any] = field(default_factory=dict)
     object_name: str | None = None
+    """The run's object: the object file's name (a variant, e.g. carrot_long)."""
+    object_kind: str | None = None
+    """What the scene places for it (the object file's `kind:`, default its name, e.g. carrot)."""
+    object_kind_loc: Location | None = field(default=None, repr=False)
     strategy_order: dict[str, list[str]] = field(default_factory=dict)
     max_strategy_attempts: int | None = None
     """Run option: every strategy_selector tries at most this many ranked strategies (None: all);
@@ -69,6 +74,11 @@ class TreeDoc:
 
     def nodes(self) -> list[NodeSpec]:
         return list(self.root.walk())
+
+    @property
+    def scene_object(self) -> str | None:
+        """The object the scene places (`object_kind`, else `object_name`)."""
+        return self.object_kind or self.object_name
 
 
 def controller_modes() -> tuple[str, ...]:
@@ -365,6 +375,14 @@ def _merge_object(
         )
         return
     report_unknown_keys(data, OBJECT_FIELDS, data.loc, problems, what="object-file field")
+    if "kind" in data:
+        kind = data["kind"]
+        if isinstance(kind, str) and re.match(r"^[\w\-]+$", kind):
+            doc.object_kind = kind
+            doc.object_kind_loc = data.where("kind")
+        else:
+            problems.add(data.where("kind"), f"'kind' must be the name of an object kind, got {_show(kind)}",
+                         "e.g. kind: carrot")
     params = data.get("params", {})
     if isinstance(params, SourceMap):
         for key, value in params.items():
@@ -438,7 +456,7 @@ def _merge_object(
 
 
 def _check_object_kind(doc: TreeDoc, object_name: str, problems: Problems) -> None:
-    """The scene can place the run's object (the object file's name is the kind it places)."""
+    """The scene can place the run's object (the object file's `kind:`, else its name)."""
     if not (doc.scene and doc.object_name and doc.scene in scene_names()):
         return
     try:
@@ -447,12 +465,18 @@ def _check_object_kind(doc: TreeDoc, object_name: str, problems: Problems) -> No
         problems.add(Location(doc.file), f"scene '{doc.scene}' cannot be read: {exc}",
                      "fix the scene preset, or choose another scene")
         return
-    if known is not None and doc.object_name not in known:
+    if known is not None and doc.scene_object not in known:
+        if doc.object_kind is not None:
+            problems.add(doc.object_kind_loc or Location(object_file(doc.file, object_name)),
+                         f"scene '{doc.scene}' cannot place objects of kind '{doc.object_kind}'",
+                         did_you_mean(doc.object_kind, known))
+            return
         problems.add(
             Location(object_file(doc.file, object_name)),
-            f"scene '{doc.scene}' cannot place object '{doc.object_name}': "
-            "the object file's name must be a kind of object the scene knows",
-            f"objects of scene {doc.scene}: {', '.join(known)}",
+            f"scene '{doc.scene}' cannot place object '{doc.object_name}': the object file's name is "
+            "taken as the kind of object to place, and the scene knows no such kind",
+            f"objects of scene {doc.scene}: {', '.join(known)}; for a variant under a new name, "
+            "add `kind: KIND` to the object file",
         )
 
 

@@ -13,6 +13,7 @@ The tree language's structures (child nodes, decision trees, strategies, FSM sta
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -334,11 +335,24 @@ class ParamParser:
         return value
 
     def _model(self, what: str, param: Param, value: str, where: Location) -> Any:
-        """A model name: one of the parameter's words (e.g. auto), or TASK/NAME whose files are stored."""
-        from skills.model_store import MODEL_NAME_PATTERN, model_store
+        """A model name: one of the parameter's words (e.g. auto), TASK/NAME whose files are stored, or
+        the path of a model file (see `skills.model_store.is_model_path`)."""
+        from skills.model_store import MODEL_NAME_PATTERN, is_model_path, model_path_base, model_store
 
         if param.choices and value in param.choices:
             return value
+        if is_model_path(value):
+            base = model_path_base(value, param.model_files(""))
+            files = [f"{base}{part}.npz" for part in param.model_files("")]
+            missing = [f for f in files if not os.path.isfile(f)]
+            if missing:
+                self.problems.add(where, f"{what}: no model file {', '.join(missing)}",
+                                  "a relative path is relative to the folder hybridtree runs in"
+                                  + ("; a model of several files is named by its common prefix, e.g. "
+                                     f"DIR/NAME for DIR/NAME{param.model_files('')[0]}.npz"
+                                     if len(param.model_files("")) > 1 else ""))
+                return INVALID
+            return base
         words = f" (or {', '.join(map(str, param.choices))})" if param.choices else ""
         if not MODEL_NAME_PATTERN.match(value):
             self.problems.add(

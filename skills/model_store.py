@@ -8,12 +8,13 @@ against the store, skills load models through it (`SkillContext.models`), traini
 from __future__ import annotations
 
 import functools
+import os
 import re
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-__all__ = ["MODEL_NAME_PATTERN", "ModelStore", "model_store"]
+__all__ = ["MODEL_NAME_PATTERN", "ModelStore", "is_model_path", "model_path_base", "model_store"]
 
 MODEL_NAME_PATTERN = re.compile(r"^[\w\-]+/[\w\-]+$")
 """TASK/NAME."""
@@ -21,14 +22,43 @@ MODEL_NAME_PATTERN = re.compile(r"^[\w\-]+/[\w\-]+$")
 _PROJECT_ROOT = Path(__file__).resolve().parents[1]
 
 
+def is_model_path(value: str) -> bool:
+    """A `model:` value naming a file rather than TASK/NAME: it ends in .npz or starts with `.`, `/` or
+    `~` (`./runs/models/carrot_saw`, `~/models/carrot_saw_position.npz`)."""
+    return value.endswith(".npz") or value.startswith((".", "/", "~"))
+
+
+def model_path_base(value: str, parts: tuple[str, ...]) -> str:
+    """The absolute path of a model given by file, without `.npz` and without a part's suffix (a model
+    of several files, e.g. `_position` and `_stiffness`, is named by their common prefix)."""
+    path = os.path.abspath(os.path.expanduser(value))
+    path = path.removesuffix(".npz")
+    for part in parts:
+        if part and path.endswith(part):
+            return path[: -len(part)]
+    return path
+
+
 class ModelStore:
     """Model names to files, one folder per task."""
 
     def __init__(self, folders: Mapping[str, Path]) -> None:
         self.folders = {task: Path(folder) for task, folder in folders.items()}
+        self.first: list[Path] = []
+        """User model folders searched first (`--models DIR`): TASK/NAME is DIR/NAME.npz there."""
+
+    def search_first(self, folders: list[str | Path]) -> None:
+        """Look for TASK/NAME as NAME.npz in these folders first (the run's `--models DIR`)."""
+        self.first = [Path(f) for f in folders]
 
     def path(self, name: str) -> Path:
-        """The file of model `name` (TASK/NAME); KeyError for a task without a models folder."""
+        """The file of model `name` (TASK/NAME, or an absolute path without .npz); KeyError for a task
+        without a models folder."""
+        if os.path.isabs(name):
+            return Path(name + ".npz")
+        for folder in self.first:
+            if MODEL_NAME_PATTERN.match(name) and (folder / f"{name.split('/')[1]}.npz").is_file():
+                return folder / f"{name.split('/')[1]}.npz"
         if not MODEL_NAME_PATTERN.match(name):
             raise ValueError(f"model names are TASK/NAME, got {name!r}")
         task, model = name.split("/")
@@ -40,9 +70,10 @@ class ModelStore:
 
     def names(self) -> list[str]:
         """Every stored model's name ("cutting/saw_position", ...)."""
-        return sorted(
-            f"{task}/{f.stem}" for task, folder in self.folders.items() for f in folder.glob("*.npz")
-        )
+        stored = {f"{task}/{f.stem}" for task, folder in self.folders.items() for f in folder.glob("*.npz")}
+        user = [f.stem for folder in self.first for f in folder.glob("*.npz")]
+        stored |= {f"{task}/{stem}" for task in self.folders for stem in user}
+        return sorted(stored)
 
     def describe(self, name: str) -> str:
         """Where model `name` is (or would be) stored, as messages show it (relative to the project)."""

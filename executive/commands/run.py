@@ -7,7 +7,7 @@ import os
 import sys
 
 from executive.commands import options
-from executive.commands.validate import load_or_report
+from executive.commands.validate import add_models_option, load_or_report, use_model_folders
 
 
 def add_parser(subparsers) -> None:
@@ -54,6 +54,7 @@ def add_parser(subparsers) -> None:
         action="store_true",
         help="strategy selectors try only their first-ranked strategy (no fallback to the next)",
     )
+    add_models_option(p)
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(run=run)
 
@@ -64,6 +65,8 @@ def _progress(progress) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if not use_model_folders(args.models):
+        return 2
     doc = load_or_report(args.tree, args.object)
     if doc is None:
         return 1
@@ -109,7 +112,7 @@ def run(args: argparse.Namespace) -> int:
             doc.scene,
             seed=args.seed,
             controller=controller or None,
-            object_name=doc.object_name,
+            object_name=doc.scene_object,
             viewer=args.viewer,
         )
     except ValueError as exc:

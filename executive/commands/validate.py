@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from executive.errors import ValidationError
@@ -20,7 +21,27 @@ def add_parser(subparsers) -> None:
     p.add_argument(
         "--object", metavar="NAME", help="merge objects/NAME.yaml (next to the tree) into the tree"
     )
+    add_models_option(p)
     p.set_defaults(run=run)
+
+
+def add_models_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--models", metavar="DIR", action="append", default=[],
+                   help="a model folder searched first (repeatable): model TASK/NAME is DIR/NAME.npz there, "
+                        "e.g. the folder `hybridtree train TASK --out DIR` wrote")
+
+
+def use_model_folders(folders: list[str]) -> bool:
+    """Search `--models` folders first; False (after an error on stderr) if one is not a folder."""
+    from skills.model_store import model_store
+
+    for folder in folders:
+        if not os.path.isdir(folder):
+            print(f"error: --models {folder}: no such folder (hint: give the folder holding the .npz "
+                  "model files)", file=sys.stderr)
+            return False
+    model_store().search_first(folders)
+    return True
 
 
 def print_problems(tree: str, exc: ValidationError, outcome: str = "") -> None:
@@ -43,6 +64,8 @@ def load_or_report(tree: str, object_name: str | None):
 
 
 def run(args: argparse.Namespace) -> int:
+    if not use_model_folders(args.models):
+        return 2
     failed = 0
     for tree in args.tree:
         doc = load_or_report(tree, args.object)
