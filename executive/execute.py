@@ -40,10 +40,12 @@ def execute(
     tick_hz: float | None = None,
     ground_truth: Callable[[], dict[str, Any]] | None = None,
     progress: Callable[[Progress], None] | None = None,
+    watch: Callable[[dict[str, Any]], None] | None = None,
 ) -> dict[str, Any]:
     """Run `doc` on `robot` (clock = robot unless given) and return report.json's content.
 
     With `out_dir`, writes report.json, trace.jsonl, timeseries.npz and PNG plots atomically.
+    `watch` sees every trace entry after it is written (live progress; it must not change them).
     """
     clock = clock if clock is not None else robot
     wall_start = time.perf_counter()
@@ -51,6 +53,8 @@ def execute(
     folder = RunFolder(out_dir) if out_dir else None
     try:
         sink = folder.trace_writer() if folder else None
+        if watch is not None:
+            sink = _chain(sink, watch)
         result = Runner(
             built, clock, tick_hz=tick_hz, max_time_s=max_time_s, trace_sink=sink, progress=progress
         ).run()
@@ -96,6 +100,17 @@ def execute(
     finally:
         if folder is not None and not folder.committed:
             folder.discard()
+
+
+def _chain(
+    first: Callable[[dict[str, Any]], None] | None, then: Callable[[dict[str, Any]], None]
+) -> Callable[[dict[str, Any]], None]:
+    def sink(entry: dict[str, Any]) -> None:
+        if first is not None:
+            first(entry)
+        then(entry)
+
+    return sink
 
 
 def execute_on_session(doc: TreeDoc, session: Any, **options: Any) -> dict[str, Any]:

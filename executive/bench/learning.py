@@ -284,11 +284,24 @@ def main(argv: list[str] | None = None) -> int:
     numpy_call = best_time(lambda: small @ small, number=20000)
     print(f"machine: one 3x3 numpy matmul takes {numpy_call * 1e6:.2f} us here (numpy call overhead; "
           "the single-query paths are a few dozen such calls)")
-    print(f"{'benchmark':44s} {'ours':>15s} {'reference':>15s} {'ref/ours':>9s}")
-    lines = bench_em(args.quick)
-    gmr_lines, gmr_stats = bench_gmr(args.quick)
-    spd_lines, spd_stats = bench_spd_gmr(args.quick)
-    for line in lines + gmr_lines + spd_lines + bench_dmp(args.quick) + bench_dtw(args.quick):
+    print(f"{'benchmark':44s} {'ours':>15s} {'reference':>15s} {'ref/ours':>9s}", flush=True)
+    from executive.progress import ItemProgress
+
+    live = ItemProgress(5, "benchmarks")
+    try:
+        lines = bench_em(args.quick)
+        live.step("measured EM fits")
+        gmr_lines, gmr_stats = bench_gmr(args.quick)
+        live.step("measured GMR")
+        spd_lines, spd_stats = bench_spd_gmr(args.quick)
+        live.step("measured SPD-GMR")
+        dmp_lines = bench_dmp(args.quick)
+        live.step("measured DMP")
+        dtw_lines = bench_dtw(args.quick)
+        live.step("measured DTW")
+    finally:
+        live.close()
+    for line in lines + gmr_lines + spd_lines + dmp_lines + dtw_lines:
         print(line, flush=True)
     print(f"\nsingle-query latency targets: GMR {gmr_stats['gmr_single_us']:.1f} us (target <= 20 us), "
           f"SPD-GMR {spd_stats['spd_gmr_single_us']:.1f} us (target <= 100 us)")

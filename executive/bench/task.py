@@ -216,6 +216,9 @@ def main(argv: list[str], task: str) -> int:
     names = objects or [None]
     runs = [(names[0], True)] if not args.no_warmup else []
     runs += [(name, False) for name in names]
+    from executive.progress import ItemProgress
+
+    live = ItemProgress(len(runs), "runs")
     for index, (object_name, warmup) in enumerate(runs):
         # a fresh document per run: parsed conditions may keep state (e.g. a dwell timer)
         doc = docs[0] if index == 0 else load_tree(str(tree), object_name)
@@ -232,6 +235,8 @@ def main(argv: list[str], task: str) -> int:
               flush=True)
         if split.status != "SUCCESS" and split.reason:
             print(f"{'':17s} reason: {split.reason}")
+        live.step(f"{name}: {split.status}")
+    live.close()
     print()
     print("wall time split (s, and % of the run's wall time):")
     print(f"{'object':17s} " + " ".join(f"{c:>22s}" for c in CATEGORIES))

@@ -67,8 +67,13 @@ def run(args: argparse.Namespace) -> int:
     name = os.path.splitext(os.path.basename(args.tree))[0]
     out = args.out or os.path.join("runs", f"compare-{name}")
 
-    def progress(line: str) -> None:
-        print(line, file=sys.stderr, flush=True)
+    from executive.progress import ItemProgress
+
+    runs = max(1, len(request.objects)) * len(request.modes) * len(request.seed_list)
+    live = ItemProgress(runs, "runs") if not args.quiet else None
+
+    def progress(line: str) -> None:  # called once after each run
+        live.step(line)
 
     try:
         import sim.session  # noqa: F401 (checked up front: the comparison runs in simulation)
@@ -77,7 +82,11 @@ def run(args: argparse.Namespace) -> int:
               file=sys.stderr)
         return 3
     try:
-        comparison = run_comparison(request, out, progress=None if args.quiet else progress)
+        try:
+            comparison = run_comparison(request, out, progress=None if args.quiet else progress)
+        finally:
+            if live is not None:
+                live.close()
     except ComparisonError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -59,11 +59,6 @@ def add_parser(subparsers) -> None:
     p.set_defaults(run=run)
 
 
-def _progress(progress) -> None:
-    strategy = f"  strategy {progress.strategy}" if progress.strategy else ""
-    print(f"  t = {progress.t_s:7.2f} s  {progress.active}{strategy}", file=sys.stderr, flush=True)
-
-
 def run(args: argparse.Namespace) -> int:
     if not use_model_folders(args.models):
         return 2
@@ -124,20 +119,27 @@ def run(args: argparse.Namespace) -> int:
             f"(mode {controller.get('mode', 'default')}, seed {args.seed})",
             file=sys.stderr,
         )
-    report = execute_on_session(
-        doc,
-        session,
-        out_dir=out,
-        mode=controller.get("mode"),
-        seed=args.seed,
-        max_time_s=args.max_time,
-        tick_hz=args.tick_hz,
-        progress=None if args.quiet else _progress,
-    )
+    from executive.progress import RunProgress, final_line
+
+    live = None if args.quiet else RunProgress(args.max_time or doc.max_time_s)
+    try:
+        report = execute_on_session(
+            doc,
+            session,
+            out_dir=out,
+            mode=controller.get("mode"),
+            seed=args.seed,
+            max_time_s=args.max_time,
+            tick_hz=args.tick_hz,
+            progress=None if live is None else live.tick,
+            watch=None if live is None else live.entry,
+        )
+    finally:
+        if live is not None:
+            live.close()
     strategy = f", strategy {report['strategy']}" if report.get("strategy") else ""
-    reason = f" ({report['reason']})" if report.get("reason") else ""
     print(
-        f"{report['status']}{reason} after {report['sim_time_s']:.2f} s simulated, "
+        f"{final_line(report)} after {report['sim_time_s']:.2f} s simulated, "
         f"{report['wall_time_s']:.1f} s wall"
         f"{strategy}; wrote {out}/"
     )

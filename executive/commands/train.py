@@ -26,7 +26,19 @@ def add_parser(subparsers) -> None:
         module = import_module(task.training)
         sub = tasks.add_parser(name, help=task.doc, description=getattr(module, "DESCRIPTION", task.doc))
         module.add_arguments(sub)
-        sub.set_defaults(run=module.run)
+        sub.set_defaults(run=_with_progress(module.run))
+
+
+def _with_progress(train):
+    """The task's `run(args)`, given `args.item_progress`: ItemProgress(total, what) with step(line) and
+    close(), for per-item progress with the time left (the task packages do not import the executive)."""
+    from executive.progress import ItemProgress
+
+    def run(args) -> int:
+        args.item_progress = ItemProgress
+        return train(args)
+
+    return run
 
 
 def run(args) -> int:

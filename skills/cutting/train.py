@@ -48,13 +48,29 @@ def run(args: argparse.Namespace) -> int:
         print("leave-one-out fit quality (held-out demonstration reproduced from its own frames):")
         print(f"{'model':<16} {'demos':>5} {'pos RMS mm':>10} {'max mm':>7} {'lowest mm':>9} "
               f"{'K dist':>7} {'K rel err':>9}")
+    live = args.item_progress(len(loaded), "models") if getattr(args, "item_progress", None) else None
+    try:
+        _train(loaded, out_dir, args.no_eval, live)
+    finally:
+        if live is not None:
+            live.close()
+    return 0
+
+
+def _train(loaded: dict, out_dir: Path, no_eval: bool, live) -> None:
+    """Fit and write each group's model (and its leave-one-out quality unless `no_eval`)."""
+    from skills.cutting import training
+
     for name, demos in loaded.items():
         start = time.perf_counter()
         paths = training.train_group(demos, name, out_dir)
         fit_s = time.perf_counter() - start
-        if not args.no_eval:
+        if not no_eval:
             q = training.leave_one_out(demos)
             print(f"{name:<16} {len(demos):>5} {q.position_rms_mm:>10.1f} {q.position_rms_mm_max:>7.1f} "
                   f"{q.end_point_error_mm:>9.1f} {q.stiffness_distance:>7.3f} {q.stiffness_rel_error:>9.3f}")
-        print(f"  wrote {', '.join(str(p) for p in paths)} (fit {fit_s:.2f} s)", file=sys.stderr)
-    return 0
+        line = f"  wrote {', '.join(str(p) for p in paths)} (fit {fit_s:.2f} s)"
+        if live is not None:
+            live.step(line)
+        else:
+            print(line, file=sys.stderr)
