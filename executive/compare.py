@@ -168,7 +168,7 @@ def simulate(doc: TreeDoc, mode: str, seed: int, out_dir: str, *, max_time_s: fl
 
     controller = dict(doc.controller)
     controller["mode"] = mode
-    session = open_session(doc.scene, seed=seed, controller=controller, object_name=doc.object_name)
+    session = open_session(doc.scene, seed=seed, controller=controller, object_name=doc.scene_object)
     if video is not None:
         video = dataclasses.replace(video, path=os.path.join(out_dir, "video.mp4"))
     return execute_on_session(

@@ -46,7 +46,7 @@ def run(args: argparse.Namespace) -> int:
             hint = f"did you mean '{close[0]}'? " if close else ""
             kinds = f"kinds in it: {', '.join(sorted(present))}" if present else "it has no events"
             print(f"warning: no '{kind}' events in this trace ({hint}{kinds})", file=sys.stderr)
-    for line in timeline(entries, set(args.events) if args.events else None):
+    for line in timeline(entries, set(args.events) if args.events else None, until_s=args.at):
         print(line)
     if args.plot:
         from executive.timeline import write_timeline

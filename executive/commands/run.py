@@ -7,7 +7,7 @@ import os
 import sys
 
 from executive.commands import options
-from executive.commands.validate import load_or_report
+from executive.commands.validate import add_models_option, load_or_report, use_model_folders
 
 
 def add_parser(subparsers) -> None:
@@ -56,16 +56,14 @@ def add_parser(subparsers) -> None:
     )
     options.add_video_arguments(p)
     options.add_rerun_argument(p)
+    add_models_option(p)
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(run=run)
 
 
-def _progress(progress) -> None:
-    strategy = f"  strategy {progress.strategy}" if progress.strategy else ""
-    print(f"  t = {progress.t_s:7.2f} s  {progress.active}{strategy}", file=sys.stderr, flush=True)
-
-
 def run(args: argparse.Namespace) -> int:
+    if not use_model_folders(args.models):
+        return 2
     doc = load_or_report(args.tree, args.object)
     if doc is None:
         return 1
@@ -113,7 +111,7 @@ def run(args: argparse.Namespace) -> int:
             doc.scene,
             seed=args.seed,
             controller=controller or None,
-            object_name=doc.object_name,
+            object_name=doc.scene_object,
             viewer=args.viewer,
         )
     except ValueError as exc:
@@ -125,22 +123,29 @@ def run(args: argparse.Namespace) -> int:
             f"(mode {controller.get('mode', 'default')}, seed {args.seed})",
             file=sys.stderr,
         )
-    report = execute_on_session(
-        doc,
-        session,
-        out_dir=out,
-        mode=controller.get("mode"),
-        seed=args.seed,
-        max_time_s=args.max_time,
-        tick_hz=args.tick_hz,
-        progress=None if args.quiet else _progress,
-        video=video,
-        rerun=rerun,
-    )
+    from executive.progress import RunProgress, final_line
+
+    live = None if args.quiet else RunProgress(args.max_time or doc.max_time_s)
+    try:
+        report = execute_on_session(
+            doc,
+            session,
+            out_dir=out,
+            mode=controller.get("mode"),
+            seed=args.seed,
+            max_time_s=args.max_time,
+            tick_hz=args.tick_hz,
+            progress=None if live is None else live.tick,
+            observers=[] if live is None else [live.entry],
+            video=video,
+            rerun=rerun,
+        )
+    finally:
+        if live is not None:
+            live.close()
     strategy = f", strategy {report['strategy']}" if report.get("strategy") else ""
-    reason = f" ({report['reason']})" if report.get("reason") else ""
     print(
-        f"{report['status']}{reason} after {report['sim_time_s']:.2f} s simulated, "
+        f"{final_line(report)} after {report['sim_time_s']:.2f} s simulated, "
         f"{report['wall_time_s']:.1f} s wall"
         f"{strategy}; wrote {out}/"
     )
