@@ -26,6 +26,11 @@ def _value(value: Any) -> str:
 
 def key_params(spec: NodeSpec) -> str:
     """`name=value` for the parameters worth seeing (not children, not defaults of skills)."""
+    return " ".join(key_param_items(spec))
+
+
+def key_param_items(spec: NodeSpec, conditions: bool = True) -> list[str]:
+    """`key_params`, one item per parameter (conditions: include a monitor's abort_if / succeed_if)."""
     parts = []
     defaults = {p.name: p.default for p in spec.skill.params} if spec.skill else {}
     for key, value in spec.values.items():
@@ -33,7 +38,7 @@ def key_params(spec: NodeSpec) -> str:
             continue
         if spec.skill is not None and key in defaults and value == defaults[key]:
             continue
-        if key in ("abort_if", "succeed_if") and not value:
+        if key in ("abort_if", "succeed_if") and (not value or not conditions):
             continue
         if key in ("abort_if", "succeed_if"):
             parts.append(f"{key}=[" + "; ".join(c.describe() for c in value) + "]")
@@ -41,7 +46,7 @@ def key_params(spec: NodeSpec) -> str:
             parts.append(f"initial={value}")
         else:
             parts.append(f"{key}={_value(value)}")
-    return " ".join(parts)
+    return parts
 
 
 def decision_lines(node: Any, indent: str = "") -> list[str]:
@@ -69,6 +74,13 @@ def decision_lines(node: Any, indent: str = "") -> list[str]:
     return lines
 
 
+def strategy_table_lines(doc: TreeDoc, spec: NodeSpec) -> list[str]:
+    """A strategy selector's decision table (and the object file's order, if it replaces it)."""
+    order = doc.strategy_order.get(spec.name)
+    head = "strategy table" + (f" (object file order: {', '.join(order)})" if order else "") + ":"
+    return [head, *("  " + line for line in decision_lines(spec.values["decide"]))]
+
+
 def render_text(doc: TreeDoc) -> str:
     header = [f"tree {doc.name} ({doc.file})"]
     settings = [f"tick_hz={doc.tick_hz:g}", f"max_time_s={doc.max_time_s:g}"]
@@ -92,13 +104,7 @@ def render_text(doc: TreeDoc) -> str:
         lines.append(f"{prefix}{branch}{label}" + (f"  {params}" if params else ""))
         child_prefix = prefix + ("" if top else ("   " if last else "│  "))
         if spec.type == "strategy_selector":
-            order = doc.strategy_order.get(spec.name)
-            lines.append(
-                f"{child_prefix}│  strategy table"
-                + (" (object file order: " + ", ".join(order) + ")" if order else "")
-                + ":"
-            )
-            lines.extend(f"{child_prefix}│    {line}" for line in decision_lines(spec.values["decide"]))
+            lines.extend(f"{child_prefix}│  {line}" for line in strategy_table_lines(doc, spec))
         if spec.type == "fsm":
             for state in spec.values["states"].values():
                 if state.final:
@@ -140,6 +146,27 @@ def _dot_escape(text: str) -> str:
     return text.replace("\\", "\\\\").replace('"', '\\"')
 
 
+def _dot_label(lines: list[str], width: int = 44) -> str:
+    """Lines for a DOT label, each wrapped at word boundaries (never cut), escaped and left-aligned."""
+    import textwrap
+
+    out = []
+    for line in lines:
+        indent = len(line) - len(line.lstrip())
+        out += textwrap.wrap(line, width, subsequent_indent=" " * (indent + 2), break_long_words=False,
+                             break_on_hyphens=False) or [""]
+    return "".join(_dot_escape(line) + "\\l" for line in out)
+
+
+def _param_lines(spec: NodeSpec) -> list[str]:
+    """One line per shown parameter (`key_params`), every condition of a monitor on its own line."""
+    lines = []
+    for key in ("abort_if", "succeed_if"):
+        for condition in spec.values.get(key) or ():
+            lines.append(f"{key}: {condition.describe()}")
+    return lines + key_param_items(spec, conditions=False)
+
+
 def render_dot(doc: TreeDoc) -> str:
     lines = [
         f'digraph "{_dot_escape(doc.name)}" {{',
@@ -150,10 +177,11 @@ def render_dot(doc: TreeDoc) -> str:
     ids: dict[str, str] = {}
     for i, spec in enumerate(doc.root.walk()):
         ids[spec.path] = f"n{i}"
-        label = spec.name if spec.name == spec.type else f"{spec.name}\\n[{spec.type}]"
-        params = key_params(spec)
-        if params:
-            label += "\\n" + _dot_escape(params[:80])
+        text = [spec.name if spec.name == spec.type else f"{spec.name} [{spec.type}]"]
+        text += _param_lines(spec)
+        if spec.type == "strategy_selector":
+            text += strategy_table_lines(doc, spec)
+        label = _dot_label(text)
         shape = _SHAPES.get(spec.type, "box" if spec.children else "ellipse")
         style = ', style=filled, fillcolor="#e8f0ff"' if spec.skill is not None else ""
         lines.append(f'  n{i} [label="{label}", shape={shape}{style}];')

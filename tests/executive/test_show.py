@@ -104,3 +104,17 @@ def test_bare_word_for_a_condition_with_a_body_is_an_error(tmp_path, capsys):
 def test_script_pattern_matching_nothing_lists_paths(pattern):
     with pytest.raises(ValueError, match="match no node; paths are"):
         Harness(TREES / "nodes.yaml", scripts={pattern: "S"})
+
+
+def test_the_diagram_keeps_every_label_whole_with_monitor_conditions_and_the_decision_table():
+    from executive.loader import load_tree
+    from executive.show import render_dot
+
+    dot = render_dot(load_tree(Path(__file__).resolve().parents[2] / "trees" / "cutting.yaml"))
+    text = dot.replace("\\l", " ").replace("  ", " ")
+    assert "offset_along=target.cutting_direction" in text  # wrapped at words, never cut
+    for condition in ("abort_if: force_above params.force_limit_N", "left_workspace workspace",
+                      "succeed_if: cut_through"):
+        assert condition in text
+    assert "strategy table:" in text
+    assert "if target.class == carrot: -> saw, chop, slice" in " ".join(text.split())
