@@ -39,7 +39,24 @@ class DMPParams:
     """DMP hyper-parameters; defaults from paper 001 Table 1 (N = 100, alpha_z = 80, beta_z = 20,
     tau_s = 1). `regularisation` is the ridge coefficient relative to the mean diagonal of the
     regression's normal matrix: it keeps the weights of the last (small-phase) basis functions from
-    growing so large that the forcing term still pushes after the movement's duration."""
+    growing so large that the forcing term still pushes after the movement's duration.
+
+    The names follow paper 001 (Ijspeert et al. 2013). movement_primitives names the same
+    quantities differently, and its `alpha_z` is a different gain (use `from_movement_primitives`):
+
+    ==========================  =====================================  ==========================
+    here                        meaning                                movement_primitives DMP
+    ==========================  =====================================  ==========================
+    alpha_z                     transformation-system damping gain     alpha_y (default 25)
+    beta_z                      transformation-system stiffness gain   beta_y (default 6.25)
+    alpha_x                     canonical-system decay (phase)         alpha_z (-ln 0.01)
+    n_basis                     basis functions per dimension          n_weights_per_dim (10)
+    regularisation              ridge coefficient (relative)           imitate(regularization_
+                                                                       coefficient=...) (absolute)
+    scale_forcing=False         forcing term not scaled by (g - y0)    its only variant
+    tau_s * duration            temporal scaling tau                   execution_time
+    ==========================  =====================================  ==========================
+    """
 
     n_basis: int = 100
     alpha_z: float = 80.0
@@ -60,6 +77,28 @@ class DMPParams:
                 raise ValueError(f"{name} must be positive; got {getattr(self, name)}")
         if not 0 < self.basis_overlap < 1:
             raise ValueError(f"basis_overlap must be in (0, 1); got {self.basis_overlap}")
+
+    @classmethod
+    def from_movement_primitives(cls, *, alpha_y: float = 25.0, beta_y: float = 6.25,
+                                 alpha_z: float | None = None, n_weights_per_dim: int = 10,
+                                 regularization_coefficient: float = 0.0, **kwargs) -> DMPParams:
+        """Parameters named as movement_primitives' `DMP(...)` and `imitate(...)` take them (with
+        its defaults), for its variant: forcing term not scaled by (g - y0). Its alpha_y / beta_y
+        are our alpha_z / beta_z and its alpha_z (canonical system) is our alpha_x.
+        `regularization_coefficient` maps to `regularisation` only for 0 (it is absolute there,
+        relative here). Other keywords are DMPParams fields."""
+        if regularization_coefficient != 0.0:
+            raise ValueError("movement_primitives' regularization_coefficient is absolute and ours "
+                             "(regularisation) is relative to the normal matrix; pass regularisation=... "
+                             "instead of a non-zero regularization_coefficient")
+        clash = {"alpha_x", "beta_z", "n_basis"} & set(kwargs)
+        if clash or "alpha_z" in kwargs:
+            raise ValueError(f"give movement_primitives' names (alpha_y, beta_y, alpha_z, n_weights_per_dim) "
+                             f"here, not ours: {sorted(clash)}")
+        kwargs.setdefault("scale_forcing", False)
+        kwargs.setdefault("regularisation", 0.0)
+        return cls(n_basis=n_weights_per_dim, alpha_z=alpha_y, beta_z=beta_y,
+                   alpha_x=float(np.log(100.0)) if alpha_z is None else alpha_z, **kwargs)
 
 
 class DMP:

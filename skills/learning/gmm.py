@@ -17,6 +17,7 @@ from skills.learning.gaussian import LOG_2PI, lower_factor_inverse
 from skills.learning.io import data_hash
 
 INIT_METHODS = ("kmeans++", "time", "random")
+REG_MODES = ("relative", "absolute")
 
 
 @dataclass(frozen=True)
@@ -24,9 +25,15 @@ class EMParams:
     """Hyper-parameters of the EM fit.
 
     init: "kmeans++" (seeded k-means++ then Lloyd iterations, on standardised data), "time" (equal
-    slices of the first column, e.g. time) or "random" (random responsibilities).
-    reg_covar: added to each covariance diagonal, relative to that feature's variance in the data.
-    tol: stop when the mean log-likelihood per sample improves by less than this.
+    slices of the first column, e.g. time) or "random" (random responsibilities); `GMM.fit` can
+    instead start from given parameters or responsibilities (its `init` argument).
+    tol: stop when the mean log-likelihood per sample improves by less than this (finite, >= 0; 0
+    runs until the likelihood stops increasing or max_iter).
+    reg_covar: added to each covariance diagonal (finite, >= 0). With reg_mode="relative" (the
+    default) it is relative to that feature's variance in the data, so the fit is invariant to
+    feature scaling (see `covariance_regularisation`); scikit-learn's GaussianMixture(reg_covar=...)
+    and gmr add an absolute value in the data's units instead: reg_mode="absolute" does that
+    (reg_covar * I, nothing else), and matches scikit-learn's EM step for step.
     """
 
     n_components: int
@@ -35,14 +42,20 @@ class EMParams:
     tol: float = 1e-6
     reg_covar: float = 1e-6
     seed: int = 0
+    reg_mode: str = "relative"
 
     def __post_init__(self):
         check_positive_int(self.n_components, "n_components")
         check_positive_int(self.max_iter, "max_iter")
         if self.init not in INIT_METHODS:
             raise ValueError(f"init must be one of {INIT_METHODS}; got {self.init!r}")
-        if not self.reg_covar >= 0.0:
-            raise ValueError(f"reg_covar must be >= 0; got {self.reg_covar}")
+        if not (np.isfinite(self.reg_covar) and self.reg_covar >= 0.0):
+            raise ValueError(f"reg_covar must be finite and >= 0; got {self.reg_covar}")
+        if not (np.isfinite(self.tol) and self.tol >= 0.0):
+            raise ValueError(f"tol must be finite and >= 0 (a log-likelihood improvement per sample); "
+                             f"got {self.tol}")
+        if self.reg_mode not in REG_MODES:
+            raise ValueError(f"reg_mode must be one of {REG_MODES}; got {self.reg_mode!r}")
 
 
 def component_log_densities(X: np.ndarray, means: np.ndarray, covariances: np.ndarray) -> np.ndarray:
@@ -107,20 +120,37 @@ class GMM:
 
     # ----- fitting -------------------------------------------------------------------------------
     @classmethod
-    def fit(cls, X, params: EMParams | int, *, covariance_blocks=None, unit_groups=(), **kwargs) -> GMM:
-        """Fit a GMM to samples X (n_samples, n_features) by EM; `params` may be an int n_components.
+    def fit(cls, X, params: EMParams | int, *, covariance_blocks=None, unit_groups=(), init=None,
+            **kwargs) -> GMM:
+        """Fit a GMM to samples X (n_samples, n_features) by EM; `params` may be an int n_components
+        (then keyword arguments go to EMParams, e.g. init="time").
+
+        init: where EM starts, instead of `params.init`: a GMM, or a mapping with "means" (K, d) and
+        optionally "priors" (or "weights", K) and "covariances" (K, d, d) (EM starts with an E-step
+        from these, like scikit-learn's weights_init / means_init / precisions_init; missing
+        priors are uniform, missing covariances are the data's regularised covariance), or an
+        (n_samples, K) array of responsibilities (EM starts with an M-step). A string is the
+        initialisation method (as EMParams.init).
 
         covariance_blocks: optional sizes of consecutive feature blocks; covariances are then kept
         block-diagonal (the task-parameterised GMM uses one block per frame, so the blocks share
         one set of responsibilities).
         unit_groups: lists of feature indices that share a unit (see `covariance_regularisation`).
         """
+        if isinstance(init, str):
+            kwargs["init"], init = init, None
         if not isinstance(params, EMParams):
             params = EMParams(n_components=params, **kwargs)
+        elif kwargs:
+            raise TypeError(f"give either EMParams or keyword arguments, not both: {sorted(kwargs)}")
         K = params.n_components
         X = as_samples(X, "X", min_samples=max(2 * K, K + 1))
-        resp = initial_responsibilities(X, params)
-        reg = covariance_regularisation(X, params.reg_covar, unit_groups)
+        reg = regularisation(X, params, unit_groups)
+        given = None
+        if init is None:
+            resp = initial_responsibilities(X, params)
+        else:
+            resp, given = _initial_state(X, init, K, reg)
         mask = None
         if covariance_blocks is not None:
             if sum(covariance_blocks) != X.shape[1]:
@@ -131,7 +161,7 @@ class GMM:
             for size in covariance_blocks:
                 mask[start:start + size, start:start + size] = True
                 start += size
-        model = cls(*_m_step(X, resp, reg, mask))
+        model = cls(*(_m_step(X, resp, reg, mask) if given is None else given))
         model.em_params = params
         model.training_data_hash = data_hash(X)
         prev = -np.inf
@@ -182,6 +212,51 @@ class GMM:
     @classmethod
     def from_arrays(cls, header: dict, arrays: dict) -> GMM:
         return cls(arrays["priors"], arrays["means"], arrays["covariances"])
+
+
+def regularisation(X: np.ndarray, params: EMParams, unit_groups=()) -> np.ndarray:
+    """The diagonal term (n_features,) EM adds to every covariance, as `params.reg_mode` says."""
+    if params.reg_mode == "absolute":
+        return np.full(X.shape[1], float(params.reg_covar))
+    return covariance_regularisation(X, params.reg_covar, unit_groups)
+
+
+def _initial_state(X: np.ndarray, init, K: int, reg: np.ndarray):
+    """(responsibilities, None) or (None, (priors, means, covariances)) from `GMM.fit`'s init."""
+    n, d = X.shape
+    if isinstance(init, GMM):
+        init = {"priors": init.priors, "means": init.means, "covariances": init.covariances}
+    if isinstance(init, dict):
+        unknown = set(init) - {"priors", "weights", "means", "covariances"}
+        if unknown or "means" not in init or ("priors" in init and "weights" in init):
+            raise ValueError(f"init must give 'means' and optionally 'priors' (or 'weights') and "
+                             f"'covariances'; got keys {sorted(init)}")
+        means = np.asarray(init["means"], float)
+        if means.shape != (K, d) or not np.isfinite(means).all():
+            raise ValueError(f"init means must be finite with shape ({K}, {d}); got {means.shape}")
+        priors = np.asarray(init.get("priors", init.get("weights", np.full(K, 1.0 / K))), float)
+        if priors.shape != (K,) or not np.all(priors > 0) or not np.isfinite(priors).all():
+            raise ValueError(f"init priors must be {K} positive numbers; got {priors}")
+        if "covariances" in init:
+            covs = np.asarray(init["covariances"], float)
+            if covs.shape != (K, d, d):
+                raise ValueError(f"init covariances must have shape ({K}, {d}, {d}); got {covs.shape}")
+            try:
+                np.linalg.cholesky(covs)
+            except np.linalg.LinAlgError:
+                raise ValueError("init covariances must be symmetric positive definite") from None
+        else:
+            Xc = X - X.mean(0)
+            covs = np.repeat((Xc.T @ Xc / n + np.diag(reg))[None], K, axis=0)
+        return None, (priors / priors.sum(), means.copy(), covs.copy())
+    resp = np.asarray(init, float)
+    if resp.shape != (n, K) or not np.isfinite(resp).all() or np.any(resp < 0):
+        raise ValueError(f"init must be a GMM, a dict of parameters, or non-negative responsibilities of "
+                         f"shape ({n}, {K}); got {type(init).__name__} of shape {np.shape(init)}")
+    total = resp.sum(1, keepdims=True)
+    if np.any(total <= 0):
+        raise ValueError("init responsibilities: every sample needs a positive responsibility")
+    return resp / total, None
 
 
 def covariance_regularisation(X: np.ndarray, reg_covar: float, unit_groups=()) -> np.ndarray:

@@ -63,6 +63,7 @@ class GMR:
         self._mu_aug = np.hstack([self.mu_out, np.ones((K, 1))])
         self._gain_cat = np.ascontiguousarray(self.gain.transpose(1, 0, 2).reshape(O.size, K * dI))
         self._scalar_in = dI == 1
+        self._in_shape = (dI,)
         self._half_prec = -0.5 * self.L_inv[:, 0, 0] ** 2
         self._mu_in0 = self.mu_in[:, 0].copy()
         self._gain_aug = np.hstack([self.gain[:, :, 0], np.zeros((K, 1))])
@@ -75,9 +76,21 @@ class GMR:
     def n_outputs(self) -> int:
         return self.out_idx.size
 
+    def _queries(self, X_in) -> np.ndarray:
+        """Queries as (n_points, n_inputs): a 1-D array is n_points scalar queries of a one-input
+        model, or one query of a multi-input model when its length is n_inputs."""
+        X_in = np.asarray(X_in, dtype=float)
+        if X_in.ndim == 1 and self.n_inputs > 1:
+            if X_in.size != self.n_inputs:
+                raise ValueError(
+                    f"X_in has shape {X_in.shape}, but this model has {self.n_inputs} inputs: give one "
+                    f"query as an array of {self.n_inputs} values or many as (n_points, {self.n_inputs})")
+            X_in = X_in[None]
+        return as_samples(X_in, "X_in", n_features=self.n_inputs)
+
     def weights(self, X_in) -> np.ndarray:
-        """Responsibilities h_k(x_in) of each component, shape (n_points, K)."""
-        X_in = as_samples(X_in, "X_in", n_features=self.n_inputs)
+        """Responsibilities h_k(x_in) of each component, shape (n_points, K). X_in as in `predict`."""
+        X_in = self._queries(X_in)
         D = X_in[:, None, :] - self.mu_in[None]
         return self._weights(D)
 
@@ -89,8 +102,11 @@ class GMR:
         return w / w.sum(1, keepdims=True)
 
     def predict(self, X_in, return_covariance: bool = False):
-        """Conditional means (n_points, n_out) and optionally covariances (n_points, n_out, n_out)."""
-        X_in = as_samples(X_in, "X_in", n_features=self.n_inputs)
+        """Conditional means (n_points, n_out) and optionally covariances (n_points, n_out, n_out).
+
+        X_in is (n_points, n_in); a 1-D array is n_points scalar queries when the model has one input
+        and one query (a batch of one) when its length is the number of inputs."""
+        X_in = self._queries(X_in)
         D = X_in[:, None, :] - self.mu_in[None]
         h = self._weights(D)
         cm = self.mu_out[None] + np.einsum("koi,nki->nko", self.gain, D)
@@ -104,17 +120,29 @@ class GMR:
     def predict_one(self, x_in) -> np.ndarray:
         """Conditional mean for a single query (n_in,) or a scalar: the per-tick fast path.
 
-        Assumes a finite query of the right size (use `predict` for checked batch calls).
+        The query's size is checked (a wrongly sized array raises); its values are assumed finite
+        (use `predict` for fully checked calls).
         """
         if self._scalar_in:
-            x = x_in if type(x_in) is float else float(np.asarray(x_in, float).reshape(-1)[0])
+            if type(x_in) is float:
+                x = x_in
+            else:
+                arr = np.asarray(x_in, float)
+                if arr.size != 1:
+                    raise ValueError(f"this model has one input: give a scalar query (or a 1-element "
+                                     f"array); got shape {arr.shape} (use predict for many queries)")
+                x = float(arr.reshape(-1)[0])
             d = x - self._mu_in0
             w = np.exp(d * d * self._half_prec + self._shift)
             total = w @ self._mu_aug + (w * d) @ self._gain_aug
             if total[-1] > 1e-200:
                 return total[:-1] / total[-1]
             return self.predict(np.array([[x]]))[0]
-        D = x_in - self.mu_in
+        D = np.asarray(x_in, float)
+        if D.shape != self._in_shape:
+            raise ValueError(f"this model has {self.n_inputs} inputs: give one query of shape "
+                             f"{self._in_shape}; got shape {D.shape} (use predict for many queries)")
+        D = D - self.mu_in
         Z = self.L_inv @ D[:, :, None]
         w = np.exp(self._shift - 0.5 * (Z * Z).sum((1, 2)))
         total = w @ self._mu_aug

@@ -130,6 +130,27 @@ def distance(X, Y) -> np.ndarray:
     return np.sqrt((np.log(_positive(w)) ** 2).sum(-1))
 
 
+def normal_to_ambient_map(X) -> np.ndarray:
+    """The matrix J (..., m, m) with mandel(X^1/2 U X^1/2) = J mandel(U): it maps normal coordinates
+    at X to ambient tangent coordinates at X (a covariance C in normal coordinates is J C J^T in
+    ambient ones, the form pbdlib-style SPD models store)."""
+    return _congruence_map(sqrtm(np.asarray(X, float)))
+
+
+def ambient_to_normal_map(X) -> np.ndarray:
+    """The inverse of `normal_to_ambient_map`: mandel(X^-1/2 V X^-1/2) = J^-1 mandel(V)."""
+    return _congruence_map(invsqrtm(np.asarray(X, float)))
+
+
+def _congruence_map(G) -> np.ndarray:
+    """The matrix of U -> G U G^T in Mandel coordinates, for symmetric G (..., n, n)."""
+    n = G.shape[-1]
+    m = mandel_dim(n)
+    basis = unmandel(np.eye(m))  # (m, n, n), the j-th Mandel basis matrix
+    images = G[..., None, :, :] @ basis @ np.swapaxes(G, -1, -2)[..., None, :, :]
+    return np.swapaxes(mandel(images), -1, -2)
+
+
 def transport_matrix(X, Y) -> np.ndarray:
     """E = (Y X^-1)^1/2 = X^1/2 (X^-1/2 Y X^-1/2)^1/2 X^-1/2: parallel transport is V -> E V E^T."""
     Xs, Xis = sqrt_pair(X)

@@ -21,7 +21,7 @@ from scipy.special import logsumexp
 from skills.learning import spd
 from skills.learning._checks import as_samples
 from skills.learning.gaussian import LOG_2PI, lower_factor_inverse, spd_solve
-from skills.learning.gmm import EMParams, covariance_regularisation, initial_responsibilities
+from skills.learning.gmm import EMParams, initial_responsibilities, regularisation
 from skills.learning.io import data_hash
 from skills.learning.manifolds import EuclideanSpace, SPDSpace
 
@@ -76,7 +76,7 @@ class ManifoldGMM:
         features = np.hstack([T, space.to_coords_world(Y)])
         resp = initial_responsibilities(features, params)
         shared = [range(d_in, features.shape[1])] if isinstance(space, SPDSpace) else []  # tangent coords
-        reg = covariance_regularisation(features, params.reg_covar, shared)
+        reg = regularisation(features, params, shared)
         model = cls(space, *_m_step(space, T, Y, resp, reg, d_in))
         model.em_params = params
         model.training_data_hash = data_hash(T, Y)
@@ -110,6 +110,29 @@ class ManifoldGMM:
         norm = logsumexp(weighted, axis=1, keepdims=True)
         return weighted - norm, float(norm.mean())
 
+    # ----- conversion to ambient tangent coordinates -------------------------------------------
+    def ambient_covariances(self) -> np.ndarray:
+        """Covariances (K, d_in + m, d_in + m) with the output block in ambient coordinates:
+        mandel(Log_{M_k}(Y)) = mandel(M_k^1/2 logm(M_k^-1/2 Y M_k^-1/2) M_k^1/2), the tangent vectors
+        of pbdlib-style SPD models (and pyriemann's log_map_riemann(Y, M_k, C12=True)), instead of
+        the normal coordinates mandel(logm(M_k^-1/2 Y M_k^-1/2)) stored here (in which the metric is
+        Euclidean). Both use this project's Mandel order (`spd.mandel`)."""
+        return _map_output_block(self.covariances, self.mu_out, self.n_inputs, self.space, inverse=False)
+
+    @classmethod
+    def from_ambient(cls, priors, mu_in, mu_out, ambient_covariances, space=None) -> ManifoldGMM:
+        """A model from covariances whose output block is in ambient coordinates at each mean (the
+        inverse of `ambient_covariances`)."""
+        mu_out = np.asarray(mu_out, float)
+        if space is None:
+            n = mu_out.shape[-1]
+            space = SPDSpace(n) if mu_out.ndim == 3 else EuclideanSpace(n)
+        covs = np.asarray(ambient_covariances, float)
+        priors = np.asarray(priors, float)
+        n_inputs = covs.shape[-1] - (spd.mandel_dim(space.n) if isinstance(space, SPDSpace) else space.dim)
+        return cls(space, priors, np.asarray(mu_in, float).reshape(priors.size, n_inputs), mu_out,
+                   _map_output_block(covs, mu_out, n_inputs, space, inverse=True))
+
     # ----- serialisation -------------------------------------------------------------------------
     def to_arrays(self):
         hyper = None if self.em_params is None else asdict(self.em_params)
@@ -122,6 +145,22 @@ class ManifoldGMM:
     def from_arrays(cls, header, arrays):
         return cls(make_space(header["space"], header["output_dim"]), arrays["priors"], arrays["mu_in"],
                    arrays["mu_out"], arrays["covariances"])
+
+
+def _map_output_block(covs, mu_out, d_in, space, inverse: bool) -> np.ndarray:
+    """C -> J C J^T with J = diag(I, normal-to-ambient map at each mean) (or its inverse)."""
+    covs = np.asarray(covs, float)
+    if not isinstance(space, SPDSpace):
+        return covs.copy()
+    m = covs.shape[-1] - d_in
+    if covs.ndim != 3 or covs.shape[1] != covs.shape[2] or m != spd.mandel_dim(space.n):
+        raise ValueError(f"covariances must be (K, {d_in} + {spd.mandel_dim(space.n)}, same); "
+                         f"got {covs.shape}")
+    J = np.zeros(covs.shape)
+    J[:, :d_in, :d_in] = np.eye(d_in)
+    J[:, d_in:, d_in:] = (spd.ambient_to_normal_map if inverse else spd.normal_to_ambient_map)(mu_out)
+    out = J @ covs @ np.swapaxes(J, 1, 2)
+    return 0.5 * (out + np.swapaxes(out, 1, 2))
 
 
 def _m_step(space, T, Y, resp, reg, d_in, previous_means=None):
@@ -156,10 +195,21 @@ it stays near 1e-4. Stiffnesses far beyond this ratio are not physical."""
 class ManifoldGMR:
     """E[output | input] for a ManifoldGMM, with the output covariance in normal coordinates."""
 
-    def __init__(self, model: ManifoldGMM, *, tol: float = 1e-9, max_iter: int = 30):
+    def __init__(self, model: ManifoldGMM, *, tol: float = 1e-9, max_iter: int = 30,
+                 tol_one: float = 1e-3):
+        """tol: `predict` stops when the largest normal coordinate of the update is below it;
+        tol_one: `predict_one`'s default stop (largest |eigenvalue| of the update; both measures
+        are within a factor n of each other and of the update's affine-invariant length). They
+        differ on purpose: the per-tick path stops after about 3
+        iterations at 1e-3, within about 5e-5 of the fixed point (a stiffness changes by 0.005 %),
+        while the batch path iterates to 1e-9; pass tol_one=tol (or predict_one(t, tol=...)) when
+        the two must agree to rounding."""
+        for name, value in (("tol", tol), ("tol_one", tol_one)):
+            if not (np.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be finite and positive; got {value}")
         self.model = model
         self.space = model.space
-        self.tol, self.max_iter = tol, max_iter
+        self.tol, self.max_iter, self.tol_one = tol, max_iter, tol_one
         d_in = model.n_inputs
         S = model.covariances
         S_II, S_OI = S[:, :d_in, :d_in], S[:, d_in:, :d_in]
@@ -271,7 +321,7 @@ class ManifoldGMR:
             return h @ self.model.mu_out
         return spd.expm(np.einsum("nk,nkij->nij", h, spd.logm(self.model.mu_out)[None] + spd.unmandel(shift)))
 
-    def predict_one(self, t: float, tol: float = 1e-3) -> np.ndarray:
+    def predict_one(self, t: float, tol: float | None = None) -> np.ndarray:
         """SPD output for one scalar input: the per-tick fast path.
 
         Same iteration as `predict`, written for one query: the estimate is kept as a square-root
@@ -281,7 +331,10 @@ class ManifoldGMR:
         eigenvalue is below `tol`; the iteration contracts by a factor of about 0.05 per step, so the
         result is then within about 0.05 * tol (affine-invariant distance) of the fixed point.
         The start is the log-Euclidean combination of the component predictions.
+        tol defaults to the regressor's `tol_one` (1e-3; see the constructor for why it differs from
+        `predict`'s).
         """
+        tol = self.tol_one if tol is None else tol
         if self._shift_mats is None:
             return self.predict(np.atleast_2d(t))[0]
         if _predict_one_compiled is not None:

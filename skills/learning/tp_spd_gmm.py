@@ -14,7 +14,7 @@ from scipy.special import logsumexp
 from skills.learning import spd
 from skills.learning._checks import as_samples
 from skills.learning.gaussian import product_of_gaussians
-from skills.learning.gmm import EMParams, covariance_regularisation, initial_responsibilities
+from skills.learning.gmm import EMParams, initial_responsibilities, regularisation
 from skills.learning.io import data_hash
 from skills.learning.manifolds import SPDSpace
 from skills.learning.spd import rotation_coords_map
@@ -80,7 +80,7 @@ class TPSPDGMM:
         resp = initial_responsibilities(np.hstack([T] + coords), params)
         # per frame, on its own [t, tangent coordinates] (the coordinates share a unit)
         tangent = [range(1, 1 + space.coord_dim)]
-        regs = [covariance_regularisation(np.hstack([T, u]), params.reg_covar, tangent) for u in coords]
+        regs = [regularisation(np.hstack([T, u]), params, tangent) for u in coords]
         models = [ManifoldGMM(space, *_m_step(space, T, Y, resp, reg, 1))
                   for Y, reg in zip(local, regs, strict=True)]
         prev = -np.inf

@@ -124,6 +124,42 @@ class TPGMM:
         mu, cov = product_of_gaussians(np.stack(means), np.stack(covs))
         return (mu, cov) if return_covariance else mu
 
+    # ----- the per-frame layout (pbdlib / Calinon's TP-GMM) --------------------------------------
+    def to_frame_layout(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(priors (K,), means (D, F, K), covariances (D, D, F, K)) with D = 1 + dim ([time,
+        position in frame j]): the layout of pbdlib's TP-GMM. Copies; the cross-frame blocks of
+        the stacked GMM are zero by construction and are not part of it."""
+        K, F, D = self.gmm.n_components, self.n_frames, 1 + self.dim
+        means = self.gmm.means.reshape(K, F, D).transpose(2, 1, 0).copy()
+        covs = np.empty((D, D, F, K))
+        for j in range(F):
+            sl = slice(j * D, (j + 1) * D)
+            covs[:, :, j, :] = self.gmm.covariances[:, sl, sl].transpose(1, 2, 0)
+        return self.gmm.priors.copy(), means, covs
+
+    @classmethod
+    def from_frame_layout(cls, priors, means, covariances) -> TPGMM:
+        """A TPGMM from the per-frame layout: priors (K,), means (D, F, K), covariances (D, D, F, K)
+        with D = 1 + dim and time first in every frame (restacked into one GMM with block-diagonal
+        covariances, time repeated per frame, as `fit` builds it)."""
+        priors = np.asarray(priors, float).ravel()
+        means = np.asarray(means, float)
+        covs = np.asarray(covariances, float)
+        if means.ndim != 3 or covs.shape != means.shape[:1] + means.shape:
+            raise ValueError(f"means must be (D, F, K) and covariances (D, D, F, K); got {means.shape} and "
+                             f"{covs.shape}")
+        D, F, K = means.shape
+        if priors.shape != (K,):
+            raise ValueError(f"priors must have {K} entries (one per component); got {priors.shape}")
+        if D < 2:
+            raise ValueError(f"each frame needs time and at least one position coordinate; got D = {D}")
+        stacked = np.zeros((K, F * D, F * D))
+        for j in range(F):
+            sl = slice(j * D, (j + 1) * D)
+            stacked[:, sl, sl] = covs[:, :, j, :].transpose(2, 0, 1)
+        gmm = GMM(priors, means.transpose(2, 1, 0).reshape(K, F * D), stacked)
+        return cls(gmm, F, D - 1)
+
     def to_arrays(self):
         header, arrays = self.gmm.to_arrays()
         header.update(n_frames=self.n_frames, dim=self.dim)
