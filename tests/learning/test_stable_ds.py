@@ -5,9 +5,9 @@ import warnings
 import numpy as np
 import pytest
 
-from executive.bench.learning import evaluate_lasa_shape, lasa_shape_names, load_lasa
+from executive.bench.learning import evaluate_lasa_shape, lasa_failures, lasa_shape_names, load_lasa
 from skills.learning.io import load_model, save_model
-from skills.learning.stable_ds import LPVDS, LPVDSParams
+from skills.learning.stable_ds import LPVDS, LPVDSParams, arrival_time, box_starts, select_model
 
 
 def _spiral_demos():
@@ -57,21 +57,31 @@ def test_lasa_loader_reads_the_bundled_data():
     np.testing.assert_allclose(pos[-1], 0.0, atol=1e-9)
 
 
-@pytest.mark.parametrize("shape", ["Angle", "Worm"])
+@pytest.mark.parametrize("shape", ["Angle", "NShape"])
 def test_lasa_shapes_train_1_4_test_5_7(shape):
-    r = evaluate_lasa_shape(shape, candidates=(8,))
+    """One K and the default margin; NShape's demonstration 7 used to crawl back for 5 T."""
+    r = evaluate_lasa_shape(shape, candidates=(8,), margins=(LPVDSParams().margin,))
     print(r)
     assert r["final_distance_max"] < 1.0  # mm
     assert r["direction_error_deg"] < 20
     assert r["dtw_rms"] < 5.0  # mm
+    assert r["distance_at_2T"] < 1.0 and r["arrival_T"] < 2.0  # on time from the held-out starts
+    assert r["random_distance_at_5T"] < 1.0  # and from random starts in 1.5x the data's box
+
+
+HARD_LASA_SHAPES = ("Angle", "Leaf_1", "NShape", "RShape", "Sharpc", "Snake", "Trapezoid", "WShape")
+"""The shapes that arrived late before the rate margin, or are the slowest or least accurate since."""
 
 
 @pytest.mark.slow
-def test_all_26_lasa_shapes_reach_the_target():
-    """Fixed K = 8 to keep it short; `hybridtree bench learning --lasa` also chooses K (README table)."""
-    results = [evaluate_lasa_shape(name, candidates=(8,)) for name in lasa_shape_names()]
-    assert all(r["final_distance_max"] < 1.0 for r in results)
-    assert np.mean([r["direction_error_deg"] for r in results]) < 25
+@pytest.mark.parametrize("shape", HARD_LASA_SHAPES)
+def test_hard_lasa_shapes_arrive_on_time(shape):
+    """The selection of `hybridtree bench learning --lasa` (which checks all 26 shapes the same way,
+    docs/learning.md): every rollout within 1 mm of the target by 2 T from the held-out starts and by
+    5 T from random starts in 1.5x the data's box, and no shape metric far off its table entry."""
+    r = evaluate_lasa_shape(shape)
+    assert not lasa_failures([r])
+    assert r["dtw_rms"] < 14.0 and r["direction_error_deg"] < 35  # mm, deg; worst shape Leaf_1: 13.1, 32.7
 
 
 def _resting_demos():
@@ -92,9 +102,11 @@ def test_demonstrations_resting_at_the_goal_keep_a_stability_margin():
     assert np.median(speed) == 0  # the median over all samples would give eps = 0
     moving = speed > 0.01 * speed.max()
     rate = np.median(speed[moving]) / np.median(distance[moving])
-    eps = params.margin * rate * np.linalg.eigvalsh(model.P).min()
-    assert eps > 0
-    assert model.lyapunov_rates().max() <= -2 * eps * (1 - 1e-6)  # A^T P + P A <= -2 eps I
+    c = params.margin * rate
+    assert c > 0
+    assert model.contraction_rates().max() <= -c * (1 - 1e-9)  # sym(R A R^-1) <= -c I
+    Q = np.swapaxes(model.A, 1, 2) @ model.P + model.P @ model.A  # hence A^T P + P A <= -2 c P
+    assert np.linalg.eigvalsh(Q + 2 * c * (1 - 1e-9) * model.P).max() <= 1e-12 * np.abs(Q).max()
     traj = model.rollout(positions[0][0], dt_s=0.01, max_time_s=100)
     assert np.linalg.norm(traj[-1] - model.attractor) < model.arrival_tol
     with pytest.raises(ValueError, match="velocities are all zero"):
@@ -133,3 +145,56 @@ def test_a_three_dimensional_fit_runs_its_optimiser_without_warnings():
         warnings.simplefilter("error")  # Powell used to warn that it ignores xatol / fatol
         model = LPVDS.fit([p, p + 0.01], [v, v])
     assert np.linalg.norm(model.rollout(p[0], 0.01)[-1] - model.attractor) < 0.05
+
+
+def _linear_model(rate: float, dim: int = 2) -> LPVDS:
+    """One component, A = -rate I, P = I: |x(t)| = exp(-rate t) |x(0)|."""
+    from skills.learning.gmm import GMM
+
+    gmm = GMM(np.ones(1), np.zeros((1, dim)), np.eye(dim)[None])
+    return LPVDS(gmm, -rate * np.eye(dim)[None], np.eye(dim), np.zeros(dim), arrival_tol=0.1)
+
+
+def test_rollout_to_a_time_limit_and_the_arrival_time_of_an_analytic_system():
+    model = _linear_model(0.5)
+    x0 = np.array([[10.0, 0.0], [0.0, 40.0]])
+    stopped = model.rollout(x0, dt_s=0.01, max_time_s=30.0)
+    timed = model.rollout(x0, dt_s=0.01, max_time_s=30.0, stop_on_arrival=False)
+    assert len(timed) == 3001 and len(stopped) < len(timed)
+    np.testing.assert_array_equal(stopped, timed[: len(stopped)])  # the same steps
+    t = 0.01 * np.arange(len(timed))
+    np.testing.assert_allclose(np.linalg.norm(timed, axis=2), np.exp(-0.5 * t)[:, None] * [10.0, 40.0],
+                               rtol=1e-8)  # RK4 at dt = 0.01
+    arrival = arrival_time(timed, model.attractor, 0.01, radius=1.0)
+    np.testing.assert_allclose(arrival, 2 * np.log([10.0, 40.0]), atol=0.011)  # exp(-t/2) d0 = 1
+    assert np.isinf(arrival_time(timed[:100], model.attractor, 0.01, radius=1.0)).all()  # not yet
+    assert model.contraction_rates() == pytest.approx([-0.5])
+
+
+def test_rate_margin_guarantees_the_contraction_rate():
+    demos = _spiral_demos()
+    pos, vel = [p for p, _ in demos], [v for _, v in demos]
+    slow = LPVDS.fit(pos, vel, params=LPVDSParams(n_components=5, margin=0.02))
+    fast = LPVDS.fit(pos, vel, params=LPVDSParams(n_components=5, margin=0.5))
+    assert fast.contraction_rates().max() < 0.5 * slow.contraction_rates().max() < 0
+    starts = np.random.default_rng(1).uniform(-100, 100, size=(8, 2))
+    c = -fast.contraction_rates().max()
+    traj = fast.rollout(starts, dt_s=0.01, max_time_s=5.0, stop_on_arrival=False)
+    R = np.linalg.cholesky(fast.P).T
+    dP = np.linalg.norm((traj - fast.attractor) @ R.T, axis=2)  # distance in the P-metric
+    t = 0.01 * np.arange(len(traj))
+    assert np.all(dP <= np.exp(-c * t)[:, None] * dP[0] * (1 + 1e-6))
+    with pytest.raises(ValueError, match="margin must be positive"):
+        LPVDS.fit(pos, vel, params=LPVDSParams(n_components=5, margin=0.0))
+
+
+def test_model_selection_prefers_models_that_arrive_on_time():
+    demos = _spiral_demos()
+    pos, vel = [p[::4] for p, _ in demos], [v[::4] for _, v in demos]
+    dt = 4 * 0.01
+    model, scores = select_model(pos, vel, dt_s=dt, candidates=(4,), margins=(0.02, 0.5), sample_dt_s=dt)
+    assert set(scores) == {(4, 0.02), (4, 0.5)}
+    T = dt * (len(pos[0]) - 1)
+    for x0 in (np.array([p[0] for p in pos]), box_starts(pos)):
+        traj = model.rollout(x0, dt, max_time_s=4.5 * T, stop_on_arrival=False)
+        assert np.all(np.linalg.norm(traj[-1] - model.attractor, axis=1) < model.arrival_tol)
