@@ -58,6 +58,7 @@ def run(args: argparse.Namespace) -> int:
     from perception.calibration.file import default_calibration_path, load_calibration
     from perception.detection import make_detector
     from perception.detection.draw import annotate
+    from perception.projection import project_robot_points
     from sim.scene import load_preset
     from sim.session import open_session
 
@@ -83,7 +84,10 @@ def run(args: argparse.Namespace) -> int:
         session.close()
     with RunFolder(args.out) as folder:
         cv2.imwrite(folder.path("rgb.png"), rgb[:, :, ::-1])
-        cv2.imwrite(folder.path("annotated.png"), annotate(rgb, detections)[:, :, ::-1])
+        def project(points):
+            return project_robot_points(cal.intrinsics, cal.T_robot_camera, points)
+
+        cv2.imwrite(folder.path("annotated.png"), annotate(rgb, detections, project)[:, :, ::-1])
         folder.write_json(
             "detections.json",
             {
