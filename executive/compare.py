@@ -163,7 +163,8 @@ def simulate(doc: TreeDoc, mode: str, seed: int, out_dir: str, *, max_time_s: fl
 
     controller = dict(doc.controller)
     controller["mode"] = mode
-    session = open_session(doc.scene, seed=seed, controller=controller, object_name=doc.object_name)
+    session = open_session(doc.scene, seed=seed, controller=controller, object_name=doc.object_name,
+                           object_values=doc.blackboard)
     return execute_on_session(
         doc, session, out_dir=out_dir, mode=mode, seed=seed, max_time_s=max_time_s, tick_hz=tick_hz
     )

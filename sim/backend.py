@@ -80,7 +80,15 @@ class MujocoRobotBackend(RobotBackend):
         self._tcp_site = model.site("tcp").id
         self._force_adr = model.sensor_adr[model.sensor("ft_force").id]
         self._torque_adr = model.sensor_adr[model.sensor("ft_torque").id]
-        self._is_tool_geom = np.asarray(model.geom_bodyid) == self._tool_body
+        in_tool = [b == self._tool_body for b in range(model.nbody)]
+        for b in range(model.nbody):  # bodies below the tool (a roller's wheel) belong to it
+            parent = b
+            while parent and not in_tool[b]:
+                parent = int(model.body_parentid[parent])
+                in_tool[b] = parent == self._tool_body
+        self._is_tool_geom = np.asarray(in_tool)[np.asarray(model.geom_bodyid)]
+        self._tool_has_bodies = bool(sum(in_tool) > 1)
+        """A tool with bodies of its own (a wheel): its centre of mass is the subtree's."""
         self._has_tool_geoms = bool(self._is_tool_geom.any())
         self._contact_force = np.zeros(6)
         self._tool_weight_N = tool.mass_kg * np.array(model.opt.gravity)
@@ -187,7 +195,8 @@ class MujocoRobotBackend(RobotBackend):
         f_meas = R @ d.sensordata[self._force_adr:self._force_adr + 3]
         t_meas = R @ d.sensordata[self._torque_adr:self._torque_adr + 3]
         sx, sy, sz = d.site_xpos[self._ft_site].tolist()
-        cx, cy, cz = d.xipos[self._tool_body].tolist()
+        com = d.subtree_com[self._tool_body] if self._tool_has_bodies else d.xipos[self._tool_body]
+        cx, cy, cz = com.tolist()
         tx, ty, tz = d.site_xpos[self._tcp_site].tolist()
         wx, wy, wz = self._tool_weight_N.tolist()
         fx, fy, fz = (-f_meas - self._tool_weight_N).tolist()

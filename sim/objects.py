@@ -46,6 +46,8 @@ class BuildContext:
     ground_truth_factories: called with (model, data) after compiling; each returns a function
         giving a dict of ground-truth values for reports.
     info: free-form facts builders publish for others (e.g. board top height).
+    object_values: the run's initial blackboard (the tree's, merged with the object file's), for
+        objects an object file describes by values rather than by name (e.g. a plate's vertices).
     """
 
     spec: mujoco.MjSpec
@@ -54,6 +56,7 @@ class BuildContext:
     step_hook_factories: list[HookFactory] = field(default_factory=list)
     ground_truth_factories: list[GroundTruthFactory] = field(default_factory=list)
     info: dict[str, Any] = field(default_factory=dict)
+    object_values: dict[str, Any] | None = None
 
     @property
     def world(self) -> mujoco.MjsBody:

@@ -16,6 +16,7 @@ import mujoco
 import numpy as np
 
 from skills.control.robot import ARM_JOINTS, FLANGE_LINK, TCP_FRAME, TORQUE_LIMITS_NM, Tool, arm_urdf
+from skills.control.robot.tools import ToolWheel
 
 ROBOT_CONTYPE = 1
 ROBOT_CONAFFINITY = 0
@@ -47,9 +48,15 @@ def robot_spec(tool: Tool, timestep_s: float = 0.001) -> mujoco.MjSpec:
     half = tool.mount_yaw_rad / 2.0
     body = flange.add_body(name="tool", quat=[np.cos(half), 0.0, 0.0, np.sin(half)])
     body.explicitinertial = True
-    body.mass = tool.mass_kg
-    body.ipos = list(tool.com_m)
-    body.inertia = list(tool.inertia_diag_kg_m2)
+    if tool.wheel is None:
+        body.mass = tool.mass_kg
+        body.ipos = list(tool.com_m)
+        body.inertia = list(tool.inertia_diag_kg_m2)
+    else:
+        body.mass = tool.frame_mass_kg
+        body.ipos = list(tool.frame_com_m)
+        body.inertia = list(tool.frame_inertia_diag_kg_m2)
+        _add_wheel(body, tool.wheel)
     for g in tool.geoms:
         geom = body.add_geom(name=g.name, pos=list(g.pos), rgba=list(g.rgba))
         geom.type = {
@@ -78,3 +85,21 @@ def robot_spec(tool: Tool, timestep_s: float = 0.001) -> mujoco.MjSpec:
             gainprm=[1.0] + [0.0] * 9,
         )
     return spec
+
+
+def _add_wheel(tool_body: mujoco.MjsBody, wheel: ToolWheel) -> None:
+    """The wheel as a body on a frictionless hinge along tool y (its z axis), capsule-shaped."""
+    c = np.cos(-np.pi / 4)
+    body = tool_body.add_body(name=wheel.name, pos=list(wheel.pos_m), quat=[c, -c, 0.0, 0.0])  # z -> tool y
+    body.explicitinertial = True
+    body.mass = wheel.mass_kg
+    body.ipos = [0.0, 0.0, 0.0]
+    body.inertia = [wheel.transverse_inertia_kg_m2, wheel.transverse_inertia_kg_m2, wheel.axial_inertia_kg_m2]
+    body.add_joint(name=f"{wheel.name}_axle", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0.0, 0.0, 1.0])
+    geom = body.add_geom(name=wheel.name, rgba=list(wheel.rgba))
+    geom.type = mujoco.mjtGeom.mjGEOM_CAPSULE
+    geom.size = [wheel.radius_m, 0.5 * wheel.width_m, 0.0]
+    geom.contype = ROBOT_CONTYPE
+    geom.conaffinity = ROBOT_CONAFFINITY
+    geom.mass = 0.0
+    geom.density = 0.0

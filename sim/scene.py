@@ -215,12 +215,15 @@ def scene_run_objects(name: str) -> tuple[str, ...] | None:
     return run_objects(preset.objects, _shown(preset.path))
 
 
-def build_scene(name: str, *, object_name: str | None = None, seed: int = 0) -> Scene:
-    """Build and compile the scene preset `name` (objects may depend on `object_name` and `seed`)."""
+def build_scene(name: str, *, object_name: str | None = None, seed: int = 0,
+                object_values: dict[str, Any] | None = None) -> Scene:
+    """Build and compile the scene preset `name` (objects may depend on `object_name`, `seed` and
+    `object_values`, the run's initial blackboard)."""
     preset = load_preset(name)
     spec = robot_spec(get_tool(preset.robot.tool))
     _add_environment(spec)
-    ctx = BuildContext(spec=spec, object_name=object_name, rng=np.random.default_rng(seed))
+    ctx = BuildContext(spec=spec, object_name=object_name, rng=np.random.default_rng(seed),
+                       object_values=object_values)
     where = _shown(preset.path)
     for i, entry in enumerate(preset.objects):
         build_object(ctx, entry, f"{where}: objects[{i}]")

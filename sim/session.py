@@ -87,19 +87,22 @@ def _viewer_hook(model: mujoco.MjModel, data: mujoco.MjData):
 
 
 def open_session(scene: str, *, seed: int = 0, controller: dict | None = None, object_name: str | None = None,
-                 viewer: bool = False, record: bool = True) -> SimSession:
+                 viewer: bool = False, record: bool = True,
+                 object_values: dict[str, Any] | None = None) -> SimSession:
     """Build scene preset `scene` and start the robot holding its initial pose.
 
     controller: the tree's `controller:` mapping (`skills.control.config`: mode, law, host settings,
         one mapping per law / stiffness source).
     object_name: the run's object (e.g. "carrot"), passed to object builders that use it.
+    object_values: the run's initial blackboard (tree + object file), for objects an object file
+        describes by values (a plate's vertices).
     record: keep the 1 kHz timeseries (benchmarks switch it off).
     viewer: open MuJoCo's passive viewer (needs a display), synced at about real time.
     Raises ValueError for an unknown scene (listing the known ones), bad controller parameters or a
     viewer without a display.
     """
     config = ControllerConfig.from_mapping(controller)
-    built = build_scene(scene, object_name=object_name, seed=seed)
+    built = build_scene(scene, object_name=object_name, seed=seed, object_values=object_values)
     model = built.model
     data = mujoco.MjData(model)
     preset = built.preset
@@ -121,6 +124,10 @@ def open_session(scene: str, *, seed: int = 0, controller: dict | None = None, o
         step_hooks=hooks,
         record=record,
     )
+    for hook in hooks:  # hooks that measure against the controller (e.g. tracking while in contact)
+        bind = getattr(hook, "bind_robot", None)
+        if bind is not None:
+            bind(robot)
     camera = MujocoCamera(model, data, preset.camera) if preset.camera is not None else None
     return SimSession(scene=built, model=model, data=data, robot=robot, camera=camera,
                       ground_truth_sources=sources, viewer=window)

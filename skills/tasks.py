@@ -44,6 +44,7 @@ class TaskEntry:
 
 TASKS: list[TaskEntry] = [
     TaskEntry("cutting", "skills.cutting", "sim.tasks.cutting"),
+    TaskEntry("layup", "skills.layup", "sim.tasks.layup"),
 ]
 """The registered tasks (add a line here when you add a task)."""
 

@@ -136,7 +136,8 @@ def measure_run(doc: Any, mode: str | None, seed: int, max_time_s: float | None)
     controller = dict(doc.controller)
     if mode:
         controller["mode"] = mode
-    session = open_session(doc.scene, seed=seed, controller=controller or None, object_name=doc.object_name)
+    session = open_session(doc.scene, seed=seed, controller=controller or None, object_name=doc.object_name,
+                           object_values=doc.blackboard)
     split = WallSplit()
     try:
         floor_us = bare_step_us(session, 2000)

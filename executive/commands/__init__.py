@@ -12,4 +12,5 @@ COMMAND_MODULES: tuple[str, ...] = (
     "executive.commands.detect",
     "executive.commands.compare",
     "executive.commands.train",
+    "executive.commands.teleop",
 )

@@ -110,6 +110,7 @@ def run(args: argparse.Namespace) -> int:
             seed=args.seed,
             controller=controller or None,
             object_name=doc.object_name,
+            object_values=doc.blackboard,
             viewer=args.viewer,
         )
     except ValueError as exc:

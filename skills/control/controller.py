@@ -31,6 +31,20 @@ from skills.control.rotations import rotation_from_wxyz
 from skills.control.safety import ReferenceSmoother, TorqueLimiter
 
 
+def _explicit_damping(D: np.ndarray | None) -> np.ndarray | None:
+    """A reference's explicit translational damping, checked (3x3, symmetric PSD, finite)."""
+    if D is None:
+        return None
+    D = np.asarray(D, dtype=float)
+    if D.shape != (3, 3) or not np.isfinite(D).all():
+        raise ValueError(f"reference damping_translational_N_s_m must be a finite 3x3 matrix, got shape {D.shape}")
+    D = 0.5 * (D + D.T)
+    if np.linalg.eigvalsh(D).min() < 0.0:
+        raise ValueError("reference damping_translational_N_s_m must be positive semi-definite "
+                         "(hint: diag(100, 100, 150) N s/m as in paper 001)")
+    return D
+
+
 class ImpedanceController:
     """The shared controller hosted by a robot backend (see module doc)."""
 
@@ -98,6 +112,7 @@ class ImpedanceController:
         else:
             targets.set_posture(self._q_mid.copy())
         targets.stiffness_peak_ratio = self.source.peak_ratio(ref, K)
+        targets.damping_translational = _explicit_damping(ref.damping_translational_N_s_m)
         self.smoother.set_target(t, p, v, acc[:3], R, w, acc[3:], K, F)
         self._reference = ref
 

@@ -29,6 +29,10 @@ class ImpedanceReference:
     nullspace_posture_q: optional 7 joint angles the null space is pulled towards.
     stiffness_peak_N_m: optional largest translational stiffness (N/m) the skill's profile reaches;
         joint_vs normalises Eq. 22 to it (see `skills.control.stiffness_mapping`).
+    damping_translational_N_s_m: optional explicit 3x3 symmetric positive semi-definite
+        translational damping (N s/m, base frame), e.g. paper 001's D = diag(100, 100, 150); it
+        replaces the translational block of the damping the `cartesian` law designs from
+        `damping_ratio` (the rotational block keeps the design). None (default): designed damping.
     """
 
     position_m: np.ndarray
@@ -41,3 +45,4 @@ class ImpedanceReference:
     feedforward_wrench: np.ndarray = field(default_factory=lambda: _zeros(6))
     nullspace_posture_q: np.ndarray | None = None
     stiffness_peak_N_m: float | None = None
+    damping_translational_N_s_m: np.ndarray | None = None

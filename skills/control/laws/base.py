@@ -46,6 +46,8 @@ class ReferenceTargets:
     damping_ratio: float = 1.0
     stiffness_peak_ratio: float | None = None
     """Current / peak translational stiffness level of the skill's profile (None: unknown)."""
+    damping_translational: np.ndarray | None = None
+    """Explicit 3x3 translational damping (N s/m) from the reference, or None (designed damping)."""
 
     def __post_init__(self) -> None:
         self.set_posture(self.posture_q)

@@ -7,7 +7,11 @@
 with e = (p_d - p, log(R_d R^T)) and Lambda = (J M^-1 J^T)^-1 the actual task-space inertia. The
 stiffness K acts on the pose error directly (no Lambda-scaling of gains), so a static force F
 deflects the tool by K^-1 F in every configuration. The inertia is shaped by feed-forward only
-(Lambda a_d), and D is designed critical for the actual Lambda (see `skills.control.damping`).
+(Lambda a_d), and D is designed critical for the actual Lambda (see `skills.control.damping`);
+a reference with an explicit translational damping (`damping_translational_N_s_m`, e.g. the paper's
+D = diag(100, 100, 150) N s/m) replaces the translational block of that design (and the cross
+terms), the rotational block staying designed. Zero stiffness along an axis (collaboration) leaves
+that axis to the damping alone.
 Lambda (with M^-1 J^T) and D vary slowly with q and are refreshed on alternate steps (500 Hz each);
 everything else, including M, C dq, g, J and the pose, is computed every step. The null-space
 posture gain K_o is w_n^2 (q_max - q_min)^2 per joint, i.e. a posture spring of natural frequency
@@ -65,6 +69,11 @@ class CartesianImpedance(ControlLaw):
         dyn.update(q, dq, task_inertia=first or self._phase == 1)
         if first or self._phase == 0 or sm.K is not self._KD_K:
             self._D = self._damping6(sm.K, dyn.Lambda, ctx.targets.damping_ratio)
+            D_t = ctx.targets.damping_translational
+            if D_t is not None:  # explicit translational damping (e.g. paper 001's D), see the doc
+                self._D[:3, :3] = D_t
+                self._D[:3, 3:] = 0.0
+                self._D[3:, :3] = 0.0
         H = dyn.homogeneous_rows
         e = sm.pose_error([H[0][3], H[1][3], H[2][3]], [H[0][:3], H[1][:3], H[2][:3]])
         vx, vy, vz, ox, oy, oz = sm.twist

@@ -1,4 +1,4 @@
-"""Tools mounted at the Panda flange (knife now; roller and gripper later).
+"""Tools mounted at the Panda flange: the knife (cutting) and the layup roller.
 
 A tool is rigid and welded to the flange: its mass and inertia enter the controller's dynamics model
 (`build_pinocchio`) and the simulator's physics model, its geoms (simple primitives, plain data
@@ -7,6 +7,13 @@ frame the impedance controller regulates. The tool frame is the flange frame (pa
 the last joint axis, pointing away from the arm) turned by `mount_yaw_rad` about z, like the Franka
 hand (-45 deg), so the Panda's usual ready pose has the tool axes aligned with the base axes.
 Geoms, centre of mass, inertia and TCP are given in the tool frame.
+
+A tool may carry a wheel (`ToolWheel`, the layup roller): a cylinder on a frictionless axle, a body
+of its own with a hinge in the simulator. A free wheel transmits no torque about its axle, so the
+inertia the arm carries is the rigid inertia of the tool with the wheel's axial moment removed
+(the Schur complement of the wheel's spin coordinate in the full mass matrix); that composite is
+`Tool.mass_kg / com_m / inertia_diag_kg_m2` (pinocchio), while the simulator gets the frame parts
+(`Tool.frame_*`) and the wheel with its full inertia on its hinge.
 """
 
 from __future__ import annotations
@@ -30,6 +37,32 @@ class ToolGeom:
 
 
 @dataclass(frozen=True)
+class ToolWheel:
+    """A cylinder free to spin on an axle along tool y, centred at `pos_m` (tool frame).
+
+    Its collision shape is a capsule: the cylindrical part of length `width_m` presses the ply,
+    the rounded ends (radius `radius_m`) keep the edges from digging in.
+    """
+
+    name: str
+    mass_kg: float
+    radius_m: float
+    width_m: float
+    pos_m: tuple[float, float, float]
+    rgba: tuple[float, float, float, float] = (0.2, 0.2, 0.22, 1.0)
+
+    @property
+    def axial_inertia_kg_m2(self) -> float:
+        """Moment of inertia about the axle (solid cylinder)."""
+        return 0.5 * self.mass_kg * self.radius_m**2
+
+    @property
+    def transverse_inertia_kg_m2(self) -> float:
+        """Moment of inertia about a diameter through the centre (solid cylinder)."""
+        return self.mass_kg * (3.0 * self.radius_m**2 + self.width_m**2) / 12.0
+
+
+@dataclass(frozen=True)
 class Tool:
     """A rigid tool: inertia (about its centre of mass, tool axes), geoms and TCP offset."""
 
@@ -42,6 +75,12 @@ class Tool:
     mount_yaw_rad: float = -np.pi / 4
     geoms: tuple[ToolGeom, ...] = field(default_factory=tuple)
     doc: str = ""
+    wheel: ToolWheel | None = None
+    """A wheel spinning freely on its axle (its rigid part is included in the inertia above)."""
+    frame_mass_kg: float | None = None
+    frame_com_m: tuple[float, float, float] | None = None
+    frame_inertia_diag_kg_m2: tuple[float, float, float] | None = None
+    """With a wheel: the inertia of the tool without the wheel (the simulator's tool body)."""
 
     def __post_init__(self) -> None:
         if self.mass_kg <= 0.0:
@@ -96,7 +135,41 @@ def _knife() -> Tool:
     )
 
 
-_TOOL_BUILDERS: dict[str, Callable[[], Tool]] = {"knife": _knife}
+def _roller() -> Tool:
+    """A composite layup roller: a holder along flange z and a wheel on an axle along tool y.
+
+    The wheel (radius 25 mm, 40 mm wide, 0.15 kg) rolls along tool x; with tool z pointing into the
+    plate the TCP is the middle of the wheel's contact line, 13.5 cm from the flange.
+    """
+    holder_half = (0.015, 0.03, 0.04)
+    holder_pos = (0.0, 0.0, 0.04)
+    m_holder = 0.2
+    wheel = ToolWheel("roller_wheel", mass_kg=0.15, radius_m=0.025, width_m=0.04, pos_m=(0.0, 0.0, 0.11))
+    frame_inertia = _box_inertia(m_holder, holder_half)
+    mass = m_holder + wheel.mass_kg
+    com = (m_holder * np.array(holder_pos) + wheel.mass_kg * np.array(wheel.pos_m)) / mass
+    # composite about the common centre of mass; the wheel without its axial (tool y) moment
+    wheel_rigid = np.array([wheel.transverse_inertia_kg_m2, 0.0, wheel.transverse_inertia_kg_m2])
+    inertia = np.zeros(3)
+    for m, own, pos in ((m_holder, frame_inertia, holder_pos), (wheel.mass_kg, wheel_rigid, wheel.pos_m)):
+        d = np.array(pos) - com
+        inertia += own + m * (d @ d - d * d)
+    return Tool(
+        name="roller",
+        mass_kg=mass,
+        com_m=tuple(float(c) for c in com),
+        inertia_diag_kg_m2=tuple(float(i) for i in inertia),
+        tcp_pos_m=(0.0, 0.0, wheel.pos_m[2] + wheel.radius_m),
+        geoms=(ToolGeom("roller_holder", "box", holder_half, holder_pos, (0.15, 0.15, 0.15, 1.0)),),
+        doc="layup roller, axle along tool y, TCP at the middle of the wheel's contact line",
+        wheel=wheel,
+        frame_mass_kg=m_holder,
+        frame_com_m=holder_pos,
+        frame_inertia_diag_kg_m2=tuple(float(i) for i in frame_inertia),
+    )
+
+
+_TOOL_BUILDERS: dict[str, Callable[[], Tool]] = {"knife": _knife, "roller": _roller}
 
 
 def register_tool(name: str, builder: Callable[[], Tool]) -> None:
