@@ -165,8 +165,20 @@ def measure_run(doc: Any, mode: str | None, seed: int, max_time_s: float | None)
 
 
 def default_objects(tree: Path) -> list[str]:
+    """Every objects/*.yaml next to the tree that validates with it (other tasks' objects do not)."""
+    from executive.errors import ValidationError
+    from executive.loader import load_tree
+
     folder = tree.parent / "objects"
-    return sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
+    names = sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
+    valid = []
+    for name in names:
+        try:
+            load_tree(str(tree), name)
+        except ValidationError:
+            continue
+        valid.append(name)
+    return valid
 
 
 def main(argv: list[str], task: str) -> int:

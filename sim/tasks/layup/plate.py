@@ -8,7 +8,7 @@ contact (normal force, friction, the wheel spinning); a step hook turns the norm
 ply's contact patch and pressure (`sim.tasks.layup.ply`) and consolidates or damages the cells under
 it. Ground truth (`metrics.task`): coverage, damaged_fraction, contact_force_mean_N, and while the
 roller touches the ply tracking_max_m / orientation_max_rad (tool pose against the controller's
-desired pose), rolling_fraction (how much of the rolling was without slip).
+desired pose), rolling_fraction (share of the rolling without slip, sampled every 10th step).
 """
 
 from __future__ import annotations
@@ -113,6 +113,9 @@ class PlyContact:
         self.log: list[tuple[float, ...]] = []
         """Per step in contact: t, tcp xyz, desired xyz, orientation error (3), normal force, pressure."""
         self.keep_log = False
+        self._last_press: tuple[np.ndarray, int] | None = None
+        self._roll_phase = 0
+        self._vel = np.zeros(6)
 
     def bind_robot(self, robot: Any) -> None:
         """The backend hosting the controller (its desired pose is what tracking is measured against)."""
@@ -121,45 +124,59 @@ class PlyContact:
     def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         if self.wheel_geom < 0 or data.ncon == 0:
             return
-        normal, weighted = 0.0, np.zeros(3)
+        con = data.contact
+        g1, g2 = con.geom1, con.geom2
         pg, wg = self.plate_geom, self.wheel_geom
-        for i in range(data.ncon):
-            con = data.contact[i]
-            if {con.geom1, con.geom2} == {pg, wg}:
-                mujoco.mj_contactForce(model, data, i, self._f6)
-                normal += self._f6[0]
-                weighted += self._f6[0] * con.pos
+        hits = np.flatnonzero(((g1 == pg) & (g2 == wg)) | ((g1 == wg) & (g2 == pg)))
+        if hits.size == 0:
+            return
+        normal, wx, wy, wz = 0.0, 0.0, 0.0, 0.0
+        f6, pos = self._f6, con.pos
+        for i in hits.tolist():
+            mujoco.mj_contactForce(model, data, i, f6)
+            f = float(f6[0])
+            px, py, pz = pos[i].tolist()
+            normal += f
+            wx, wy, wz = wx + f * px, wy + f * py, wz + f * pz
         if normal < CONTACT_MIN_N:
             return
-        centre = self.geo.to_plate(weighted / normal)
-        R_tool = data.xmat[self.tool_body].reshape(3, 3)
-        roll = (R_tool[:, 0] @ self.geo.rotation)[:2]
-        axle = (R_tool[:, 1] @ self.geo.rotation)[:2]
-        roll /= np.linalg.norm(roll)
-        axle /= np.linalg.norm(axle)
-        a, pressure = contact_patch(normal, self.radius_m, self.width_m, self.grid.params)
-        self.grid.press(centre[:2], roll, axle, a, self.width_m, pressure)
         self.force_sum_N += normal
         self.contact_steps += 1
+        a, pressure = contact_patch(normal, self.radius_m, self.width_m, self.grid.params)
         self.pressure_max_Pa = max(self.pressure_max_Pa, pressure)
-        self._rolling(data, R_tool)
+        centre = self.geo.to_plate(np.array([wx, wy, wz]) / normal)[:2]
+        band = self.grid.band(pressure)
+        last = self._last_press
+        # the patch moves about 0.1 mm per step: press again once it has moved a quarter cell, or
+        # at once when the pressure leaves its band (so a damaging step is never skipped)
+        if last is None or band != last[1] or abs(centre - last[0]).max() > 0.25 * self.grid.params.cell_m:
+            R_tool = data.xmat[self.tool_body].reshape(3, 3)
+            roll = (R_tool[:, 0] @ self.geo.rotation)[:2]
+            axle = (R_tool[:, 1] @ self.geo.rotation)[:2]
+            # the patch swept the gap since the last press in the same band: cover it too
+            same = last is not None and band == last[1]
+            mid = 0.5 * (centre + last[0]) if same else centre
+            half = a + (0.5 * float(np.linalg.norm(centre - last[0])) if same else 0.0)
+            self.grid.press(mid, roll / np.linalg.norm(roll), axle / np.linalg.norm(axle), half,
+                            self.width_m, pressure)
+            self._last_press = (centre, band)
+        self._rolling(data)
         if self.controller is not None:
             self._tracking(data, normal, pressure)
 
-    def _rolling(self, data: mujoco.MjData, R_tool: np.ndarray) -> None:
-        """Rolling without slip: the wheel's rim speed matches the tool's speed along its rolling axis."""
-        v = float(R_tool[:, 0] @ self.controller_velocity(data))
-        if abs(v) < 0.01:
+    def _rolling(self, data: mujoco.MjData) -> None:
+        """Rolling without slip (checked every 10th step): the rim speed matches the TCP's speed."""
+        self._roll_phase = (self._roll_phase + 1) % 10
+        if self._roll_phase or self.axle_dof < 0:
+            return
+        vel = self._vel
+        mujoco.mj_objectVelocity(self.model, data, mujoco.mjtObj.mjOBJ_SITE, self.tcp_site, vel, 0)
+        v = float(np.linalg.norm(vel[3:]))
+        if v < 0.01:
             return
         self.moving_steps += 1
-        spin = float(data.qvel[self.axle_dof]) if self.axle_dof >= 0 else 0.0
-        if abs(abs(spin) * self.radius_m - abs(v)) < 0.1 * abs(v):
+        if abs(abs(float(data.qvel[self.axle_dof])) * self.radius_m - v) < 0.1 * v:
             self.rolling_steps += 1
-
-    def controller_velocity(self, data: mujoco.MjData) -> np.ndarray:
-        vel = np.zeros(6)
-        mujoco.mj_objectVelocity(self.model, data, mujoco.mjtObj.mjOBJ_SITE, self.tcp_site, vel, 0)
-        return vel[3:]
 
     def _tracking(self, data: mujoco.MjData, normal: float, pressure: float) -> None:
         c = self.controller
@@ -167,14 +184,16 @@ class PlyContact:
         x_d = c.desired_position_m
         R = data.site_xmat[self.tcp_site].reshape(3, 3)
         E = c.desired_rotation @ R.T
-        quat = np.zeros(4)
-        mujoco.mju_mat2Quat(quat, E.flatten())
-        err = np.zeros(3)
-        mujoco.mju_quat2Vel(err, quat, 1.0)
+        # rotation vector of E (the orientation error log(R_d R^T)), small-angle safe
+        angle = float(np.arccos(min(1.0, max(-1.0, 0.5 * (E[0, 0] + E[1, 1] + E[2, 2] - 1.0)))))
+        axis = np.array([E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]])
+        err = axis * (0.5 if angle < 1e-9 else angle / (2.0 * np.sin(angle)))
         e_p = float(np.linalg.norm(x_d - x))
-        e_o = float(np.linalg.norm(err))
-        self.tracking_max_m = max(self.tracking_max_m, e_p)
-        self.orientation_max_rad = max(self.orientation_max_rad, e_o)
+        e_o = angle
+        if e_p > self.tracking_max_m:
+            self.tracking_max_m = e_p
+        if e_o > self.orientation_max_rad:
+            self.orientation_max_rad = e_o
         if self.keep_log:
             self.log.append((float(data.time), *x.tolist(), *x_d.tolist(), *err.tolist(), normal, pressure))
 

@@ -91,6 +91,11 @@ class PlyGrid:
         elif pressure_Pa >= p.pressure_min_Pa:
             self.consolidated[i0:i1, j0:j1] |= under
 
+    def band(self, pressure_Pa: float) -> int:
+        """-1 below the consolidation band, 0 inside it, 1 above it (damaging)."""
+        p = self.params
+        return -1 if pressure_Pa < p.pressure_min_Pa else (1 if pressure_Pa > p.pressure_max_Pa else 0)
+
     @property
     def coverage(self) -> float:
         """Fraction of the ply's cells consolidated and not damaged."""
