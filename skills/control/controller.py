@@ -31,11 +31,24 @@ from skills.control.rotations import rotation_from_wxyz
 from skills.control.safety import ReferenceSmoother, TorqueLimiter
 
 
+_LAST_DAMPING: list = [None, None]
+"""The last explicit damping checked and its checked value (skills resend the same one every tick)."""
+
+
 def _explicit_damping(D: np.ndarray | None) -> np.ndarray | None:
     """A reference's explicit translational damping, checked (3x3, symmetric PSD, finite)."""
     if D is None:
         return None
     D = np.asarray(D, dtype=float)
+    last, checked = _LAST_DAMPING
+    if last is not None and last.shape == D.shape and np.array_equal(last, D):
+        return checked
+    _LAST_DAMPING[0] = D.copy()
+    _LAST_DAMPING[1] = _check_damping(D)
+    return _LAST_DAMPING[1]
+
+
+def _check_damping(D: np.ndarray) -> np.ndarray:
     if D.shape != (3, 3) or not np.isfinite(D).all():
         raise ValueError(f"reference damping_translational_N_s_m must be a finite 3x3 matrix, got shape {D.shape}")
     D = 0.5 * (D + D.T)

@@ -10,7 +10,8 @@ normal to the plate, the null space pulled to mid-range (Eq. 12-13).
 While it rolls it estimates coverage from what the robot observes: the share of the planned stroke
 length rolled with the measured normal force inside [force_min_N, force_max_N]; it writes `out`
 (default `layup`): strokes, strokes_done, coverage_estimate, tracking_max_m and orientation_max_rad
-(commanded vs measured pose while in contact), force_mean_N.
+(commanded vs measured pose while in contact), force_mean_N; the record is rewritten each time a
+stroke begins and at the end.
 
 Returns RUNNING while rolling; SUCCESS after the final lift; FAILURE with a reason when the plate
 record or the model is unusable. Ends (success, failure or halt) with the controller holding.
@@ -117,6 +118,7 @@ class Layup(Skill):
         self._track_max = self._orient_max = 0.0
         self._done = -1
         self._last_uv: np.ndarray | None = None
+        self._write()
         self._send(0)
 
     def _orientation(self, t: float) -> tuple[np.ndarray, np.ndarray]:
@@ -148,7 +150,8 @@ class Layup(Skill):
             self._write()
             return Status.SUCCESS
         self._send(i)
-        self._write()
+        if self._done != self._written:  # the record changes when a stroke has been rolled
+            self._write()
         return Status.RUNNING
 
     def _observe(self, i: int) -> None:
@@ -172,6 +175,7 @@ class Layup(Skill):
         self._last_uv = uv
 
     def _write(self) -> None:
+        self._written = self._done
         self.ctx.blackboard.set(self.p["out"], {
             "strokes": len(self.strokes),
             "strokes_done": self._done + 1,
