@@ -27,22 +27,44 @@ def add_parser(subparsers) -> None:
     )
     p.add_argument("tree", metavar="TREE", help="tree YAML file, e.g. trees/layup.yaml")
     p.add_argument("--device", choices=DEVICES, default="keyboard", help="input device (default keyboard)")
-    p.add_argument("--script", metavar="FILE", help="--device script: a YAML operator script or a recorded "
-                   "NAME.inputs.npz")
+    p.add_argument(
+        "--script",
+        metavar="FILE",
+        help="--device script: a YAML operator script or a recorded NAME.inputs.npz",
+    )
     p.add_argument("--object", metavar="NAME", help="object file to merge (e.g. big_plate)")
     p.add_argument("--seed", type=options.seed, default=0, metavar="N", help="simulation seed (default 0)")
     p.add_argument("--record", metavar="DIR", help="record the session as a demonstration in DIR")
     p.add_argument("--name", default="teleop", help="recording name (default teleop)")
-    p.add_argument("--task", default=None, help="task named in the recording's metadata (default: the tree's name)")
-    p.add_argument("--speed", type=float, default=0.1, metavar="M_S",
-                   help="desired-pose speed at full deflection (default 0.1 m/s)")
-    p.add_argument("--free-axes", default="x", help="axes without stiffness in collaboration mode (default x)")
-    p.add_argument("--max-time", type=options.positive_seconds, default=600.0, metavar="S",
-                   help="end after S s of simulated time (default 600)")
-    p.add_argument("--fast", action="store_true",
-                   help="do not pace at real time (default for --device script)")
-    p.add_argument("--viewer", choices=("auto", "on", "off"), default="auto",
-                   help="MuJoCo viewer: auto opens it where a display exists (default)")
+    p.add_argument(
+        "--task", default=None, help="task named in the recording's metadata (default: the tree's name)"
+    )
+    p.add_argument(
+        "--speed",
+        type=float,
+        default=0.1,
+        metavar="M_S",
+        help="desired-pose speed at full deflection (default 0.1 m/s)",
+    )
+    p.add_argument(
+        "--free-axes", default="x", help="axes without stiffness in collaboration mode (default x)"
+    )
+    p.add_argument(
+        "--max-time",
+        type=options.positive_seconds,
+        default=600.0,
+        metavar="S",
+        help="end after S s of simulated time (default 600)",
+    )
+    p.add_argument(
+        "--fast", action="store_true", help="do not pace at real time (default for --device script)"
+    )
+    p.add_argument(
+        "--viewer",
+        choices=("auto", "on", "off"),
+        default="auto",
+        help="MuJoCo viewer: auto opens it where a display exists (default)",
+    )
     p.set_defaults(run=run)
 
 
@@ -85,8 +107,14 @@ def run(args: argparse.Namespace) -> int:
 
     viewer = args.viewer == "on" or (args.viewer == "auto" and bool(os.environ.get("DISPLAY")))
     try:
-        session = open_session(doc.scene, seed=args.seed, controller=dict(doc.controller) or None,
-                               object_name=doc.object_name, object_values=doc.blackboard, viewer=viewer)
+        session = open_session(
+            doc.scene,
+            seed=args.seed,
+            controller=dict(doc.controller) or None,
+            object_name=doc.object_name,
+            object_values=doc.blackboard,
+            viewer=viewer,
+        )
     except ValueError as exc:
         device.close()
         print(f"error: cannot open scene '{doc.scene}': {exc}", file=sys.stderr)
@@ -95,20 +123,34 @@ def run(args: argparse.Namespace) -> int:
         built = build_tree(doc, clock=session.robot, robot=session.robot, models=model_loader())
         realtime = not args.fast and args.device != "script"
         stream = sys.stderr if sys.stderr.isatty() else None
-        loop = TeleopLoop(session.robot, device, built,
-                          TeleopParams(speed_m_s=args.speed, free_axes=axes, realtime=realtime,
-                                       max_time_s=args.max_time), tick_hz=doc.tick_hz, stream=stream)
+        loop = TeleopLoop(
+            session.robot,
+            device,
+            built,
+            TeleopParams(speed_m_s=args.speed, free_axes=axes, realtime=realtime, max_time_s=args.max_time),
+            tick_hz=doc.tick_hz,
+            stream=stream,
+        )
         record = loop.run()
     finally:
         device.close()
         session.close()
-    print(f"teleop ended after {record.t[-1] if record.t else 0.0:.2f} s simulated "
-          f"(modes used: {', '.join(sorted(set(record.mode)))}; tree: {loop.tree_status})")
+    print(
+        f"teleop ended after {record.t[-1] if record.t else 0.0:.2f} s simulated "
+        f"(modes used: {', '.join(sorted(set(record.mode)))}; tree: {loop.tree_status})"
+    )
     if args.record:
         from executive.teleop.recorder import write_recording
 
-        meta = {"task": args.task or doc.name, "object": doc.object_name or "", "source": f"teleop:{args.device}",
-                "tree": doc.file, "scene": doc.scene, "seed": args.seed, "object_values": _plain(doc.blackboard)}
+        meta = {
+            "task": args.task or doc.name,
+            "object": doc.object_name or "",
+            "source": f"teleop:{args.device}",
+            "tree": doc.file,
+            "scene": doc.scene,
+            "seed": args.seed,
+            "object_values": _plain(doc.blackboard),
+        }
         path = write_recording(record, args.record, args.name, meta)
         print(f"recorded {len(record.t)} samples: {path} (+ {args.name}.inputs.npz)")
     return 0

@@ -19,11 +19,31 @@ import tty
 from executive.teleop.device import DeviceInput
 
 MOTION_KEYS = {
-    "w": (0, 1.0), "s": (0, -1.0), "a": (1, 1.0), "d": (1, -1.0), "r": (2, 1.0), "f": (2, -1.0),
-    "i": (3, 1.0), "k": (3, -1.0), "j": (4, 1.0), "l": (4, -1.0), "u": (5, 1.0), "o": (5, -1.0),
+    "w": (0, 1.0),
+    "s": (0, -1.0),
+    "a": (1, 1.0),
+    "d": (1, -1.0),
+    "r": (2, 1.0),
+    "f": (2, -1.0),
+    "i": (3, 1.0),
+    "k": (3, -1.0),
+    "j": (4, 1.0),
+    "l": (4, -1.0),
+    "u": (5, 1.0),
+    "o": (5, -1.0),
 }
-COMMAND_KEYS = {"\t": "next", "n": "next", "\x1b[Z": "previous", "p": "previous", "+": "up", "=": "up",
-                "-": "down", "0": "zero", "x": "quit", "\x03": "quit"}
+COMMAND_KEYS = {
+    "\t": "next",
+    "n": "next",
+    "\x1b[Z": "previous",
+    "p": "previous",
+    "+": "up",
+    "=": "up",
+    "-": "down",
+    "0": "zero",
+    "x": "quit",
+    "\x03": "quit",
+}
 
 
 class KeyboardDevice:
@@ -34,8 +54,10 @@ class KeyboardDevice:
     def __init__(self, fd: int | None = None, hold_s: float = 0.12, first_hold_s: float = 0.6) -> None:
         self.fd = sys.stdin.fileno() if fd is None else fd
         if not os.isatty(self.fd):
-            raise ValueError("the keyboard device needs a terminal (stdin is not a tty); use --device script "
-                             "for unattended runs")
+            raise ValueError(
+                "the keyboard device needs a terminal (stdin is not a tty); use --device script "
+                "for unattended runs"
+            )
         self._saved = termios.tcgetattr(self.fd)
         tty.setcbreak(self.fd)
         self.hold_s, self.first_hold_s = hold_s, first_hold_s

@@ -71,8 +71,16 @@ def _rotation_exp(r: np.ndarray) -> np.ndarray:
 class TeleopLoop:
     """One teleoperation session on a robot backend (see module doc)."""
 
-    def __init__(self, robot: Any, device: InputDevice, built: Any, params: TeleopParams,
-                 tick_hz: float = 100.0, panel: ControllerPanel | None = None, stream: TextIO | None = None) -> None:
+    def __init__(
+        self,
+        robot: Any,
+        device: InputDevice,
+        built: Any,
+        params: TeleopParams,
+        tick_hz: float = 100.0,
+        panel: ControllerPanel | None = None,
+        stream: TextIO | None = None,
+    ) -> None:
         self.robot, self.device, self.built, self.params = robot, device, built, params
         self.dt = 1.0 / tick_hz
         self.panel = panel or ControllerPanel()
@@ -127,13 +135,17 @@ class TeleopLoop:
             self.p_d[free] = x[free]
             v[free] = 0.0
             K[free] = 0.0
-        self.robot.controller.set_reference(ImpedanceReference(
-            position_m=self.p_d.copy(), orientation_wxyz=wxyz_from_rotation(self.R_d),
-            linear_velocity_m_s=v, angular_velocity_rad_s=w,
-            stiffness_translational_N_m=np.diag(K),
-            stiffness_rotational_Nm_rad=np.eye(3) * self.panel.stiffness_rot_Nm_rad,
-            damping_translational_N_s_m=np.diag(self.panel.damping_N_s_m),
-        ))
+        self.robot.controller.set_reference(
+            ImpedanceReference(
+                position_m=self.p_d.copy(),
+                orientation_wxyz=wxyz_from_rotation(self.R_d),
+                linear_velocity_m_s=v,
+                angular_velocity_rad_s=w,
+                stiffness_translational_N_m=np.diag(K),
+                stiffness_rotational_Nm_rad=np.eye(3) * self.panel.stiffness_rot_Nm_rad,
+                damping_translational_N_s_m=np.diag(self.panel.damping_N_s_m),
+            )
+        )
 
     def tick(self, t_s: float) -> bool:
         """One tick; False when the session ends (device finished or quit)."""
@@ -157,9 +169,15 @@ class TeleopLoop:
         state = self.robot.state()
         r = self.record
         r.t.append(t_s)
-        r.x.append(np.asarray(ref.position_m, dtype=float).copy() if ref is not None else state.tool_position_m.copy())
-        r.q.append(np.asarray(ref.orientation_wxyz if ref is not None else state.tool_orientation_wxyz, dtype=float)
-                   / np.linalg.norm(ref.orientation_wxyz if ref is not None else state.tool_orientation_wxyz))
+        r.x.append(
+            np.asarray(ref.position_m, dtype=float).copy()
+            if ref is not None
+            else state.tool_position_m.copy()
+        )
+        r.q.append(
+            np.asarray(ref.orientation_wxyz if ref is not None else state.tool_orientation_wxyz, dtype=float)
+            / np.linalg.norm(ref.orientation_wxyz if ref is not None else state.tool_orientation_wxyz)
+        )
         r.K.append(np.asarray(self.robot.controller.stiffness_translational_N_m, dtype=float).copy())
         r.F.append(np.asarray(state.wrench_external[:3], dtype=float).copy())
         r.x_measured.append(np.asarray(state.tool_position_m, dtype=float).copy())
@@ -181,8 +199,15 @@ class TeleopLoop:
             if self.stream is not None and t >= next_panel:
                 next_panel = t + 0.1
                 state = self.robot.state()
-                self.panel.show(self.stream, self.panel.line(self.mode, t, state.wrench_external[:3],
-                                                             np.diag(self.robot.controller.stiffness_translational_N_m)))
+                self.panel.show(
+                    self.stream,
+                    self.panel.line(
+                        self.mode,
+                        t,
+                        state.wrench_external[:3],
+                        np.diag(self.robot.controller.stiffness_translational_N_m),
+                    ),
+                )
         if self.stream is not None:
             self.stream.write("\n")
         return self.record

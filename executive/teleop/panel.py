@@ -57,8 +57,10 @@ class ControllerPanel:
             text = f"{name} {value:.0f} {unit}"
             cells.append(f"[{text}]" if k == self.selected else text)
         f = np.asarray(force_N, dtype=float)
-        return (f"t {t_s:6.2f} s  {mode:13s} F {np.linalg.norm(f):5.1f} N ({f[0]:+5.1f} {f[1]:+5.1f} "
-                f"{f[2]:+5.1f})  " + "  ".join(cells))
+        return (
+            f"t {t_s:6.2f} s  {mode:13s} F {np.linalg.norm(f):5.1f} N ({f[0]:+5.1f} {f[1]:+5.1f} "
+            f"{f[2]:+5.1f})  " + "  ".join(cells)
+        )
 
     def show(self, stream: TextIO, text: str) -> None:
         stream.write("\r\x1b[K" + text)

@@ -26,10 +26,17 @@ def write_recording(record: TeleopRecord, folder: str | Path, name: str, meta: d
     x = np.array(record.x)
     measured = np.array(record.x_measured)
     demo = Demonstration(
-        t=np.array(record.t), x=x, q=np.array(record.q), K=np.array(record.K), F=np.array(record.F),
-        meta={**meta, "x_is": "commanded pose (impedance equilibrium)",
-              "measured_deviation_max_m": float(np.linalg.norm(measured - x, axis=1).max()),
-              "modes": sorted(set(record.mode))},
+        t=np.array(record.t),
+        x=x,
+        q=np.array(record.q),
+        K=np.array(record.K),
+        F=np.array(record.F),
+        meta={
+            **meta,
+            "x_is": "commanded pose (impedance equilibrium)",
+            "measured_deviation_max_m": float(np.linalg.norm(measured - x, axis=1).max()),
+            "modes": sorted(set(record.mode)),
+        },
     )
     path = save_demonstration(demo, folder / f"{name}.npz")
     save_inputs(folder / f"{name}.inputs.npz", record.inputs)

@@ -40,8 +40,10 @@ class ScriptedOperator:
         data = yaml.safe_load(path.read_text()) or {}
         segments = data.get("segments") if isinstance(data, dict) else None
         if not isinstance(segments, list) or not segments:
-            raise ValueError(f"{path}: an operator script needs `segments:`, a list of "
-                             "{duration_s, twist, buttons, commands}")
+            raise ValueError(
+                f"{path}: an operator script needs `segments:`, a list of "
+                "{duration_s, twist, buttons, commands}"
+            )
         inputs, t = [], 0.0
         for k, seg in enumerate(segments):
             where = f"{path}: segments[{k}]"
@@ -54,7 +56,9 @@ class ScriptedOperator:
             commands = tuple(seg.get("commands", ()))
             bad = [c for c in commands if c not in PANEL_COMMANDS]
             if bad:
-                raise ValueError(f"{where}: unknown panel command(s) {bad}; known: {', '.join(PANEL_COMMANDS)}")
+                raise ValueError(
+                    f"{where}: unknown panel command(s) {bad}; known: {', '.join(PANEL_COMMANDS)}"
+                )
             buttons = tuple(bool(b) for b in seg.get("buttons", (False, False)))
             inputs.append((t, DeviceInput(twist, (buttons[0], buttons[1]), commands)))
             t += float(seg.get("duration_s", 0.0))
@@ -97,5 +101,14 @@ def load_inputs(path: Path) -> list[tuple[float, DeviceInput]]:
     with np.load(path, allow_pickle=False) as d:
         t, twist, buttons = d["t"], d["twist"], d["buttons"]
         commands = json.loads(str(d["commands"]))
-    return [(float(t[k]), DeviceInput(tuple(float(v) for v in twist[k]), (bool(buttons[k][0]), bool(buttons[k][1])),
-                                      tuple(commands[k]))) for k in range(len(t))]
+    return [
+        (
+            float(t[k]),
+            DeviceInput(
+                tuple(float(v) for v in twist[k]),
+                (bool(buttons[k][0]), bool(buttons[k][1])),
+                tuple(commands[k]),
+            ),
+        )
+        for k in range(len(t))
+    ]

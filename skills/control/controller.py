@@ -30,7 +30,6 @@ from skills.control.registry import law_class, source_class
 from skills.control.rotations import rotation_from_wxyz
 from skills.control.safety import ReferenceSmoother, TorqueLimiter
 
-
 _LAST_DAMPING: list = [None, None]
 """The last explicit damping checked and its checked value (skills resend the same one every tick)."""
 
@@ -50,7 +49,8 @@ def _explicit_damping(D: np.ndarray | None) -> np.ndarray | None:
 
 def _check_damping(D: np.ndarray) -> np.ndarray:
     if D.shape != (3, 3) or not np.isfinite(D).all():
-        raise ValueError(f"reference damping_translational_N_s_m must be a finite 3x3 matrix, got shape {D.shape}")
+        raise ValueError("reference damping_translational_N_s_m must be a finite 3x3 matrix, "
+                         f"got shape {D.shape}")
     D = 0.5 * (D + D.T)
     if np.linalg.eigvalsh(D).min() < 0.0:
         raise ValueError("reference damping_translational_N_s_m must be positive semi-definite "

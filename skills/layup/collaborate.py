@@ -20,16 +20,38 @@ _AXES = {"x": 0, "y": 1, "z": 2}
 @register_skill
 class Collaborate(Skill):
     name = "collaborate"
-    doc = "Hold the pose with zero stiffness along free_axes (base frame) for an on-site person, for duration_s."
+    doc = ("Hold the pose with zero stiffness along free_axes (base frame) for an on-site person, "
+           "for duration_s.")
     params = (
         Param("free_axes", "strs", default=["x"], doc="base axes with zero stiffness: any of x, y, z"),
         Param("duration_s", "float", default=5.0, unit="s", min=0.0, doc="how long the mode lasts"),
-        Param("stiffness_N_m", "vec3", default=(3000.0, 3000.0, 6000.0), unit="N/m", min=0.0, max=10000.0,
-              doc="stiffness of the held axes (x, y, z; the free ones are set to 0)"),
-        Param("damping_N_s_m", "vec3", default=(100.0, 100.0, 150.0), unit="N s/m", min=0.0, max=1000.0,
-              doc="damping along x, y, z (paper 001 Table 1); free axes keep theirs"),
-        Param("stiffness_rot_Nm_rad", "float", default=150.0, unit="N m/rad", min=1.0, max=500.0,
-              doc="rotational stiffness (the orientation stays autonomous)"),
+        Param(
+            "stiffness_N_m",
+            "vec3",
+            default=(3000.0, 3000.0, 6000.0),
+            unit="N/m",
+            min=0.0,
+            max=10000.0,
+            doc="stiffness of the held axes (x, y, z; the free ones are set to 0)",
+        ),
+        Param(
+            "damping_N_s_m",
+            "vec3",
+            default=(100.0, 100.0, 150.0),
+            unit="N s/m",
+            min=0.0,
+            max=1000.0,
+            doc="damping along x, y, z (paper 001 Table 1); free axes keep theirs",
+        ),
+        Param(
+            "stiffness_rot_Nm_rad",
+            "float",
+            default=150.0,
+            unit="N m/rad",
+            min=1.0,
+            max=500.0,
+            doc="rotational stiffness (the orientation stays autonomous)",
+        ),
         Param("out", "key", default="collaboration", doc="blackboard key of the displacement record"),
     )
     writes = ("out",)
@@ -56,11 +78,15 @@ class Collaborate(Skill):
         self._send()
 
     def _send(self) -> None:
-        self.ctx.controller.set_reference(ImpedanceReference(
-            position_m=self.home, orientation_wxyz=self.q,
-            stiffness_translational_N_m=self.K,
-            stiffness_rotational_Nm_rad=np.eye(3) * self.p["stiffness_rot_Nm_rad"],
-            damping_translational_N_s_m=self.D))
+        self.ctx.controller.set_reference(
+            ImpedanceReference(
+                position_m=self.home,
+                orientation_wxyz=self.q,
+                stiffness_translational_N_m=self.K,
+                stiffness_rotational_Nm_rad=np.eye(3) * self.p["stiffness_rot_Nm_rad"],
+                damping_translational_N_s_m=self.D,
+            )
+        )
 
     def update(self) -> Status:
         x = np.asarray(self.ctx.robot.state().tool_position_m, dtype=float)
@@ -68,7 +94,9 @@ class Collaborate(Skill):
         held = [i for i in range(3) if i not in self.free]
         if held:
             self.held_max = max(self.held_max, float(np.abs(d[held]).max()))
-        self.ctx.blackboard.set(self.p["out"], {"displacement_m": d.tolist(), "held_deviation_max_m": self.held_max})
+        self.ctx.blackboard.set(
+            self.p["out"], {"displacement_m": d.tolist(), "held_deviation_max_m": self.held_max}
+        )
         if self.ctx.clock.now_s() - self.t0 >= self.p["duration_s"]:
             return Status.SUCCESS
         return Status.RUNNING

@@ -15,8 +15,10 @@ from skills.params import Param
 @register_condition
 class PlateReachable(Condition):
     kind = "plate_reachable"
-    doc = ("Every vertex of the plate and its centre, hover_m above the surface, has an inverse-kinematics "
-           "solution within the joint limits with the roller normal to the plate (blackboard record `plate`).")
+    doc = (
+        "Every vertex of the plate and its centre, hover_m above the surface, has an inverse-kinematics "
+        "solution within the joint limits with the roller normal to the plate (blackboard record `plate`)."
+    )
     syntax = "plate_reachable or {plate_reachable: {plate: plate, hover_m: 0.01}}"
     params = (
         Param("plate", "read", default="plate", doc="blackboard key of the plate record (vertices_m)"),
@@ -42,8 +44,9 @@ class PlateReachable(Condition):
         for name, point in zip(names, points, strict=True):
             result = controller.solve_ik(point + self.hover_m * plate.rotation[:, 2], q_wxyz)
             if not result.success:
-                self._unreachable.append(f"{name} {np.round(point, 3).tolist()} "
-                                         f"({result.position_error_m * 1e3:.1f} mm off)")
+                self._unreachable.append(
+                    f"{name} {np.round(point, 3).tolist()} ({result.position_error_m * 1e3:.1f} mm off)"
+                )
         return not self._unreachable
 
     def reason(self, ctx: Any) -> str:

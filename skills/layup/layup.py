@@ -30,15 +30,23 @@ from skills.layup.plate import Plate, TilingParams
 from skills.layup.stroke_model import StrokeModel
 from skills.layup.trajectory import TransitionParams, plan
 
-RECORD_FIELDS = ("strokes", "strokes_done", "coverage_estimate", "tracking_max_m", "orientation_max_rad",
-                 "force_mean_N")
+RECORD_FIELDS = (
+    "strokes",
+    "strokes_done",
+    "coverage_estimate",
+    "tracking_max_m",
+    "orientation_max_rad",
+    "force_mean_N",
+)
 
 
 def plate_from_record(record: Any, where: str) -> Plate:
     if not isinstance(record, dict) or "vertices_m" not in record:
-        raise ValueError(f"{where}: the plate record must be a mapping with vertices_m (four [x, y, z] in m), "
-                         f"got {type(record).__name__} (hint: --object big_plate, or an object file with "
-                         "blackboard: {plate: {vertices_m: [...]}})")
+        raise ValueError(
+            f"{where}: the plate record must be a mapping with vertices_m (four [x, y, z] in m), "
+            f"got {type(record).__name__} (hint: --object big_plate, or an object file with "
+            "blackboard: {plate: {vertices_m: [...]}})"
+        )
     return Plate.from_vertices(record["vertices_m"], where)
 
 
@@ -61,24 +69,75 @@ def _exp_rotation(r: np.ndarray) -> np.ndarray:
 @register_skill
 class Layup(Skill):
     name = "layup"
-    doc = ("Roll the ply onto the plate: strokes tiled from its four vertices, each a rollout of the "
-           "learned stroke DMP, under Cartesian impedance normal to the plate.")
+    doc = (
+        "Roll the ply onto the plate: strokes tiled from its four vertices, each a rollout of the "
+        "learned stroke DMP, under Cartesian impedance normal to the plate."
+    )
     params = (
         Param("plate", "mapping", ref=True, doc="the plate record with vertices_m (blackboard reference)"),
         Param("model", "model", default="layup/stroke", doc="the stroke DMP (TASK/NAME)"),
-        Param("roller_width_m", "float", default=0.04, unit="m", min=0.005, max=0.2,
-              doc="width of the roller's contact line (the tool's wheel)"),
+        Param(
+            "roller_width_m",
+            "float",
+            default=0.04,
+            unit="m",
+            min=0.005,
+            max=0.2,
+            doc="width of the roller's contact line (the tool's wheel)",
+        ),
         Param("overlap", "float", default=0.2, min=0.0, max=0.9, doc="least overlap of neighbouring strokes"),
-        Param("stiffness_N_m", "vec3", default=(3000.0, 3000.0, 6000.0), unit="N/m", min=0.0, max=10000.0,
-              doc="stiffness along the plate's u, v and normal (paper 001 Table 1)"),
-        Param("damping_N_s_m", "vec3", default=(100.0, 100.0, 150.0), unit="N s/m", min=0.0, max=1000.0,
-              doc="damping along u, v and the normal (paper 001 Table 1)"),
-        Param("stiffness_rot_Nm_rad", "float", default=150.0, unit="N m/rad", min=1.0, max=500.0,
-              doc="rotational stiffness holding the roller normal to the plate"),
-        Param("transition_speed_m_s", "float", default=0.1, unit="m/s", min=0.01, max=0.5,
-              doc="peak speed between strokes"),
-        Param("force_min_N", "float", default=4.0, unit="N", min=0.0, doc="coverage estimate: least normal force"),
-        Param("force_max_N", "float", default=45.0, unit="N", min=0.0, doc="coverage estimate: largest normal force"),
+        Param(
+            "stiffness_N_m",
+            "vec3",
+            default=(3000.0, 3000.0, 6000.0),
+            unit="N/m",
+            min=0.0,
+            max=10000.0,
+            doc="stiffness along the plate's u, v and normal (paper 001 Table 1)",
+        ),
+        Param(
+            "damping_N_s_m",
+            "vec3",
+            default=(100.0, 100.0, 150.0),
+            unit="N s/m",
+            min=0.0,
+            max=1000.0,
+            doc="damping along u, v and the normal (paper 001 Table 1)",
+        ),
+        Param(
+            "stiffness_rot_Nm_rad",
+            "float",
+            default=150.0,
+            unit="N m/rad",
+            min=1.0,
+            max=500.0,
+            doc="rotational stiffness holding the roller normal to the plate",
+        ),
+        Param(
+            "transition_speed_m_s",
+            "float",
+            default=0.1,
+            unit="m/s",
+            min=0.01,
+            max=0.5,
+            doc="peak speed between strokes",
+        ),
+        Param(
+            "force_min_N",
+            "float",
+            default=4.0,
+            unit="N",
+            min=0.0,
+            doc="coverage estimate: least normal force",
+        ),
+        Param(
+            "force_max_N",
+            "float",
+            default=45.0,
+            unit="N",
+            min=0.0,
+            doc="coverage estimate: largest normal force",
+        ),
         Param("out", "key", default="layup", doc="blackboard key of the layup record"),
     )
     writes = ("out",)
@@ -103,9 +162,15 @@ class Layup(Skill):
         self._turn = _log_rotation(self._R_goal @ R0.T)
         self._R0 = R0
         self.dt = 0.01
-        self.traj = plan(self.plate, self.strokes, self.model, np.asarray(state.tool_position_m, dtype=float),
-                         float(np.linalg.norm(self._turn)),
-                         TransitionParams(speed_m_s=self.p["transition_speed_m_s"]), self.dt)
+        self.traj = plan(
+            self.plate,
+            self.strokes,
+            self.model,
+            np.asarray(state.tool_position_m, dtype=float),
+            float(np.linalg.norm(self._turn)),
+            TransitionParams(speed_m_s=self.p["transition_speed_m_s"]),
+            self.dt,
+        )
         Rp = self.plate.rotation
         self._K = Rp @ np.diag(self.p["stiffness_N_m"]) @ Rp.T
         self._D = Rp @ np.diag(self.p["damping_N_s_m"]) @ Rp.T
@@ -132,12 +197,17 @@ class Layup(Skill):
 
     def _send(self, i: int) -> None:
         q, w = self._orientation(i * self.dt)
-        self.ctx.controller.set_reference(ImpedanceReference(
-            position_m=self.traj.position_m[i], orientation_wxyz=q,
-            linear_velocity_m_s=self.traj.velocity_m_s[i], angular_velocity_rad_s=w,
-            stiffness_translational_N_m=self._K, stiffness_rotational_Nm_rad=self._K_rot,
-            damping_translational_N_s_m=self._D,
-        ))
+        self.ctx.controller.set_reference(
+            ImpedanceReference(
+                position_m=self.traj.position_m[i],
+                orientation_wxyz=q,
+                linear_velocity_m_s=self.traj.velocity_m_s[i],
+                angular_velocity_rad_s=w,
+                stiffness_translational_N_m=self._K,
+                stiffness_rotational_Nm_rad=self._K_rot,
+                damping_translational_N_s_m=self._D,
+            )
+        )
 
     def update(self) -> Status:
         if self._failed:
@@ -176,14 +246,19 @@ class Layup(Skill):
 
     def _write(self) -> None:
         self._written = self._done
-        self.ctx.blackboard.set(self.p["out"], {
-            "strokes": len(self.strokes),
-            "strokes_done": self._done + 1,
-            "coverage_estimate": min(1.0, self._rolled_in_band_m / self._planned_m) if self._planned_m else 0.0,
-            "tracking_max_m": self._track_max,
-            "orientation_max_rad": self._orient_max,
-            "force_mean_N": self._force_sum / self._force_n if self._force_n else 0.0,
-        })
+        self.ctx.blackboard.set(
+            self.p["out"],
+            {
+                "strokes": len(self.strokes),
+                "strokes_done": self._done + 1,
+                "coverage_estimate": min(1.0, self._rolled_in_band_m / self._planned_m)
+                if self._planned_m
+                else 0.0,
+                "tracking_max_m": self._track_max,
+                "orientation_max_rad": self._orient_max,
+                "force_mean_N": self._force_sum / self._force_n if self._force_n else 0.0,
+            },
+        )
 
     def terminate(self, new_status: Status) -> None:
         if self.ctx.controller is not None and self.traj is not None:

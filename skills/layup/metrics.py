@@ -22,7 +22,9 @@ def contradiction(report: Mapping[str, Any]) -> str | None:
     if report.get("status") != "SUCCESS" or not isinstance(coverage, int | float):
         return None
     if coverage < COVERAGE_MIN:
-        return f"the tree reported SUCCESS, but the simulator's ply is only {100 * coverage:.1f} % consolidated"
+        return (
+            f"the tree reported SUCCESS, but the simulator's ply is only {100 * coverage:.1f} % consolidated"
+        )
     if task.get("damaged_fraction", 0.0) > 0.0:
         return f"the tree reported SUCCESS, but {100 * task['damaged_fraction']:.2f} % of the ply is damaged"
     return None

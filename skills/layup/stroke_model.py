@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from skills.learning.dmp import DMP
 from skills.layup.plate import Stroke
+from skills.learning.dmp import DMP
 
 
 @dataclass(frozen=True)

@@ -27,12 +27,16 @@ class StrokeCut:
 def plate_of(demo: Demonstration, where: str) -> Plate:
     record = ((demo.meta.get("object_values") or {}).get("plate")) or {}
     if "vertices_m" not in record:
-        raise ValueError(f"{where}: the demonstration does not record the plate's vertices "
-                         "(meta.object_values.plate.vertices_m); record it with hybridtree teleop --object PLATE")
+        raise ValueError(
+            f"{where}: the demonstration does not record the plate's vertices "
+            "(meta.object_values.plate.vertices_m); record it with hybridtree teleop --object PLATE"
+        )
     return Plate.from_vertices(record["vertices_m"], where)
 
 
-def stroke_samples(demo: Demonstration, where: str, cut: StrokeCut = StrokeCut()) -> tuple[np.ndarray, np.ndarray]:
+def stroke_samples(
+    demo: Demonstration, where: str, cut: StrokeCut = StrokeCut()
+) -> tuple[np.ndarray, np.ndarray]:
     """(t from 0, (u, v, w) of the commanded pose) over the demonstrated stroke."""
     plate = plate_of(demo, where)
     uvw = plate.to_plate(demo.x)
@@ -41,22 +45,26 @@ def stroke_samples(demo: Demonstration, where: str, cut: StrokeCut = StrokeCut()
     normal_force = demo.F @ plate.rotation[:, 2]
     touching = np.flatnonzero((normal_force > cut.contact_N) & (uvw[:, 2] < 0.0))  # pressing the plate
     if touching.size == 0:
-        raise ValueError(f"{where}: the roller never pressed the plate (normal force above {cut.contact_N} N)")
+        raise ValueError(
+            f"{where}: the roller never pressed the plate (normal force above {cut.contact_N} N)"
+        )
     speed = np.r_[0.0, np.linalg.norm(np.diff(uvw, axis=0), axis=1) / np.diff(demo.t)]
     rest = speed < cut.rest_speed_m_s
     before = np.flatnonzero(rest[: touching[0]])
-    after = np.flatnonzero(rest[touching[-1]:])
+    after = np.flatnonzero(rest[touching[-1] :])
     if before.size == 0 or after.size == 0:
         raise ValueError(f"{where}: the stroke must start and end at rest (hover before and after pressing)")
     # the rest just before the descent, and the first rest after the lift that is as high again
     i0 = int(before[-1])
     hover = uvw[i0, 2]
-    high = np.flatnonzero(rest[touching[-1]:] & (uvw[touching[-1]:, 2] >= hover - 1e-4))
+    high = np.flatnonzero(rest[touching[-1] :] & (uvw[touching[-1] :, 2] >= hover - 1e-4))
     i1 = int(touching[-1] + (high[0] if high.size else after[0]))
-    return demo.t[i0:i1 + 1] - demo.t[i0], uvw[i0:i1 + 1]
+    return demo.t[i0 : i1 + 1] - demo.t[i0], uvw[i0 : i1 + 1]
 
 
-def fit_stroke(demos: list[Demonstration], names: list[str], params: DMPParams | None = None) -> tuple[DMP, float]:
+def fit_stroke(
+    demos: list[Demonstration], names: list[str], params: DMPParams | None = None
+) -> tuple[DMP, float]:
     """The stroke DMP and the RMS distance (m) of its rollout to the first demonstration."""
     samples = [stroke_samples(d, n) for d, n in zip(demos, names, strict=True)]
     dmp = DMP.fit(samples if len(samples) > 1 else samples[0], params or DMPParams())

@@ -36,7 +36,9 @@ class Trajectory:
     """Duration of the first transition, over which the orientation turns to the plate's."""
 
 
-def minimum_jerk(p0: np.ndarray, p1: np.ndarray, duration_s: float, dt_s: float) -> tuple[np.ndarray, np.ndarray]:
+def minimum_jerk(
+    p0: np.ndarray, p1: np.ndarray, duration_s: float, dt_s: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Positions and velocities of the minimum-jerk path p0 -> p1 (rest to rest), end included."""
     n = max(1, int(np.ceil(duration_s / dt_s)))
     tau = np.linspace(0.0, 1.0, n + 1)[:, None]
@@ -45,8 +47,15 @@ def minimum_jerk(p0: np.ndarray, p1: np.ndarray, duration_s: float, dt_s: float)
     return p0 + s * (p1 - p0), ds * (p1 - p0)
 
 
-def plan(plate: Plate, strokes: list[Stroke], model: StrokeModel, start_m: np.ndarray, turn_rad: float,
-         params: TransitionParams, dt_s: float) -> Trajectory:
+def plan(
+    plate: Plate,
+    strokes: list[Stroke],
+    model: StrokeModel,
+    start_m: np.ndarray,
+    turn_rad: float,
+    params: TransitionParams,
+    dt_s: float,
+) -> Trajectory:
     """The whole layup (module doc) from the tool position `start_m`."""
     P, V, S = [], [], []
 

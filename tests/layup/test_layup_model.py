@@ -33,4 +33,6 @@ def test_a_stroke_rollout_reaches_its_goal_and_keeps_the_press(model, start, goa
     assert np.allclose(roll.uvw_m[-1, :2], goal, atol=1e-3)
     assert roll.uvw_m[:, 2].min() == pytest.approx(-model.press_depth_m, abs=2e-4)
     assert np.abs(roll.velocity_m_s[-1]).max() < 0.01  # ends at rest
-    assert model.duration_s(stroke) == pytest.approx(model.dmp.duration_s * 0.25 / model.demonstrated_length_m, rel=0.05)
+    assert model.duration_s(stroke) == pytest.approx(
+        model.dmp.duration_s * 0.25 / model.demonstrated_length_m, rel=0.05
+    )

@@ -30,7 +30,9 @@ def test_strokes_cover_the_plate_across_with_the_overlap(overlap):
     strokes = plate.strokes(TilingParams(roller_width_m=w, overlap=overlap))
     v = np.array([s.start_uv_m[1] for s in strokes])
     outline = plate.outline_uv_m
-    assert v[0] - w / 2 == pytest.approx(outline[:, 1].min()) and v[-1] + w / 2 == pytest.approx(outline[:, 1].max())
+    assert v[0] - w / 2 == pytest.approx(outline[:, 1].min()) and v[-1] + w / 2 == pytest.approx(
+        outline[:, 1].max()
+    )
     assert np.all(np.diff(v) <= w * (1 - overlap) + 1e-12)
     for k, s in enumerate(strokes):  # forward and back, each across the whole plate
         direction = np.sign(s.goal_uv_m[0] - s.start_uv_m[0])

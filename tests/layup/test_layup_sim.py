@@ -24,7 +24,20 @@ pytestmark = pytest.mark.slow
 
 def test_the_small_plate_is_covered_within_the_paper_figures(tmp_path):
     out = tmp_path / "run"
-    assert main(["run", str(ROOT / "trees" / "layup.yaml"), "--object", "small_plate", "--out", str(out), "--quiet"]) == 0
+    assert (
+        main(
+            [
+                "run",
+                str(ROOT / "trees" / "layup.yaml"),
+                "--object",
+                "small_plate",
+                "--out",
+                str(out),
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     task = json.loads((out / "report.json").read_text())["metrics"]["task"]
     assert task["coverage"] >= 0.98 and task["damaged_fraction"] == 0.0
     assert task["tracking_max_m"] < 0.005 and task["orientation_max_rad"] < 0.02
@@ -50,10 +63,34 @@ def _teleop(args: list[str]) -> None:
 
 
 def test_the_scripted_operator_reproduces_the_shipped_demonstration_bit_for_bit(tmp_path):
-    _teleop(["--device", "script", "--script", str(DEMOS / "stroke.yaml"), "--record", str(tmp_path / "a"),
-             "--name", "stroke_0", "--task", "layup"])
-    _teleop(["--device", "script", "--script", str(tmp_path / "a" / "stroke_0.inputs.npz"),
-             "--record", str(tmp_path / "b"), "--name", "stroke_0", "--task", "layup"])
+    _teleop(
+        [
+            "--device",
+            "script",
+            "--script",
+            str(DEMOS / "stroke.yaml"),
+            "--record",
+            str(tmp_path / "a"),
+            "--name",
+            "stroke_0",
+            "--task",
+            "layup",
+        ]
+    )
+    _teleop(
+        [
+            "--device",
+            "script",
+            "--script",
+            str(tmp_path / "a" / "stroke_0.inputs.npz"),
+            "--record",
+            str(tmp_path / "b"),
+            "--name",
+            "stroke_0",
+            "--task",
+            "layup",
+        ]
+    )
     shipped = load_demonstration(DEMOS / "stroke_0.npz")
     for folder in ("a", "b"):
         demo = load_demonstration(tmp_path / folder / "stroke_0.npz")
@@ -67,9 +104,29 @@ def test_the_keyboard_drives_the_robot_through_a_terminal(tmp_path):
     env = {**os.environ, "PYTHONPATH": str(ROOT), "MUJOCO_GL": "egl"}
     env.pop("DISPLAY", None)
     proc = subprocess.Popen(
-        [sys.executable, "-m", "executive.cli", "teleop", str(ROOT / "trees" / "layup.yaml"), "--object",
-         "small_plate", "--device", "keyboard", "--record", str(tmp_path), "--max-time", "30", "--viewer", "off"],
-        stdin=slave, stdout=slave, stderr=slave, cwd=ROOT, env=env)
+        [
+            sys.executable,
+            "-m",
+            "executive.cli",
+            "teleop",
+            str(ROOT / "trees" / "layup.yaml"),
+            "--object",
+            "small_plate",
+            "--device",
+            "keyboard",
+            "--record",
+            str(tmp_path),
+            "--max-time",
+            "30",
+            "--viewer",
+            "off",
+        ],
+        stdin=slave,
+        stdout=slave,
+        stderr=slave,
+        cwd=ROOT,
+        env=env,
+    )
     os.close(slave)
     screen = b""
 

@@ -29,14 +29,24 @@ def _run(tree: Path, obj: str, seed: int):
     from sim.session import open_session
 
     doc = load_tree(str(tree), obj)
-    session = open_session(doc.scene, seed=seed, controller=dict(doc.controller), object_name=doc.object_name,
-                           object_values=doc.blackboard)
+    session = open_session(
+        doc.scene,
+        seed=seed,
+        controller=dict(doc.controller),
+        object_name=doc.object_name,
+        object_values=doc.blackboard,
+    )
     hook = next(h for h in session.robot.step_hooks if type(h).__name__ == "PlyContact")
     hook.keep_log = True
     wall = time.perf_counter()
     try:
-        report = execute(doc, robot=session.robot, mode=doc.controller.get("mode"), seed=seed,
-                         ground_truth=session.ground_truth)
+        report = execute(
+            doc,
+            robot=session.robot,
+            mode=doc.controller.get("mode"),
+            seed=seed,
+            ground_truth=session.ground_truth,
+        )
         ts = session.robot.timeseries()
     finally:
         session.close()
@@ -57,8 +67,13 @@ def _plots(name: str, ts: dict, hook, out: Path) -> None:
     if len(log):
         pressing = np.isin(np.round(ts["t"], 6), np.round(log[:, 0], 6))
     ax[0].plot(uv[:, 0], uv[:, 1], color="0.7", lw=0.8, label="transitions")
-    ax[0].plot(np.where(pressing, uv[:, 0], np.nan), np.where(pressing, uv[:, 1], np.nan), color="C0", lw=1.2,
-               label="strokes (pressing)")
+    ax[0].plot(
+        np.where(pressing, uv[:, 0], np.nan),
+        np.where(pressing, uv[:, 1], np.nan),
+        color="C0",
+        lw=1.2,
+        label="strokes (pressing)",
+    )
     o = np.vstack([geo.outline_uv_m, geo.outline_uv_m[:1]])
     ax[0].plot(o[:, 0], o[:, 1], "k-", lw=1.5, label="plate")
     ax[0].set(xlabel="u (m, along the strokes)", ylabel="v (m)", title=f"{name}: roller path", aspect="equal")
@@ -66,11 +81,21 @@ def _plots(name: str, ts: dict, hook, out: Path) -> None:
     state = np.where(~grid.inside, np.nan, np.where(grid.damaged, 2.0, np.where(grid.consolidated, 1.0, 0.0)))
     c = grid.params.cell_m
     lo = grid.origin_uv
-    ax[1].imshow(state.T, origin="lower", cmap=matplotlib.colors.ListedColormap(["tab:red", "tab:green", "black"]),
-                 vmin=0, vmax=2, extent=(lo[0], lo[0] + c * grid.shape[0], lo[1], lo[1] + c * grid.shape[1]))
+    ax[1].imshow(
+        state.T,
+        origin="lower",
+        cmap=matplotlib.colors.ListedColormap(["tab:red", "tab:green", "black"]),
+        vmin=0,
+        vmax=2,
+        extent=(lo[0], lo[0] + c * grid.shape[0], lo[1], lo[1] + c * grid.shape[1]),
+    )
     ax[1].plot(o[:, 0], o[:, 1], "k-", lw=1.5)
-    ax[1].set(xlabel="u (m)", ylabel="v (m)", aspect="equal",
-              title=f"ply: {100 * grid.coverage:.1f} % consolidated, {100 * grid.damaged_fraction:.2f} % damaged")
+    ax[1].set(
+        xlabel="u (m)",
+        ylabel="v (m)",
+        aspect="equal",
+        title=f"ply: {100 * grid.coverage:.1f} % consolidated, {100 * grid.damaged_fraction:.2f} % damaged",
+    )
     fig.tight_layout()
     fig.savefig(out / f"{name}_strokes.png", dpi=110)
     plt.close(fig)
@@ -92,15 +117,23 @@ def _plots(name: str, ts: dict, hook, out: Path) -> None:
         t = log[:, 0]
         err = log[:, 4:7] - log[:, 1:4]
         for k, axis in enumerate("xyz"):
-            ax[0].plot(t, np.where(np.diff(t, prepend=t[0]) < 0.0015, err[:, k], np.nan) * 1e3, lw=0.8,
-                       label=f"{axis}")
+            ax[0].plot(
+                t,
+                np.where(np.diff(t, prepend=t[0]) < 0.0015, err[:, k], np.nan) * 1e3,
+                lw=0.8,
+                label=f"{axis}",
+            )
         for k, axis in enumerate(("roll (x)", "pitch (y)", "yaw (z)")):
-            ax[1].plot(t, np.where(np.diff(t, prepend=t[0]) < 0.0015, log[:, 7 + k], np.nan), lw=0.8, label=axis)
+            ax[1].plot(
+                t, np.where(np.diff(t, prepend=t[0]) < 0.0015, log[:, 7 + k], np.nan), lw=0.8, label=axis
+            )
     ax[0].axhline(5.0, color="k", ls="--", lw=0.8)
     ax[0].axhline(-5.0, color="k", ls="--", lw=0.8)
     ax[1].axhline(0.02, color="k", ls="--", lw=0.8)
     ax[1].axhline(-0.02, color="k", ls="--", lw=0.8)
-    ax[0].set(ylabel="command - tool (mm)", title=f"{name}: tracking error while pressing the ply (bounds dashed)")
+    ax[0].set(
+        ylabel="command - tool (mm)", title=f"{name}: tracking error while pressing the ply (bounds dashed)"
+    )
     ax[1].set(ylabel="orientation error (rad)", xlabel="t (s)")
     ax[0].legend(fontsize=8)
     ax[1].legend(fontsize=8)
@@ -110,17 +143,24 @@ def _plots(name: str, ts: dict, hook, out: Path) -> None:
 
 
 def main(argv: list[str]) -> int:
-    parser = argparse.ArgumentParser(prog="hybridtree bench layup-figures", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="hybridtree bench layup-figures", description=__doc__.splitlines()[0]
+    )
     parser.add_argument("--tree", default=str(REPO / "trees" / "layup.yaml"))
-    parser.add_argument("--objects", default="big_plate,small_plate,inclined_plate",
-                        help="comma-separated object names or object-file paths")
+    parser.add_argument(
+        "--objects",
+        default="big_plate,small_plate,inclined_plate",
+        help="comma-separated object names or object-file paths",
+    )
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", default="runs/layup-figures", help="folder for the PNG figures")
     args = parser.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    print(f"{'plate':16s} {'status':8s} {'strokes':>7s} {'coverage':>9s} {'damaged':>8s} {'track max':>10s} "
-          f"{'orient max':>11s} {'force mean':>11s} {'p max':>8s} {'sim s':>6s} {'wall s':>7s}")
+    print(
+        f"{'plate':16s} {'status':8s} {'strokes':>7s} {'coverage':>9s} {'damaged':>8s} {'track max':>10s} "
+        f"{'orient max':>11s} {'force mean':>11s} {'p max':>8s} {'sim s':>6s} {'wall s':>7s}"
+    )
     failed = 0
     for obj in [o.strip() for o in args.objects.split(",") if o.strip()]:
         doc, report, ts, hook, wall = _run(Path(args.tree), obj, args.seed)
@@ -129,13 +169,23 @@ def main(argv: list[str]) -> int:
         log = np.array(hook.log)
         strokes = int(1 + np.sum(np.diff(log[:, 0]) > 0.1)) if len(log) else 0  # pressing phases
         _plots(name, ts, hook, out)
-        ok = (task["coverage"] >= 0.98 and task["damaged_fraction"] == 0.0 and task["tracking_max_m"] < 0.005
-              and task["orientation_max_rad"] < 0.02 and report["status"] == "SUCCESS")
+        ok = (
+            task["coverage"] >= 0.98
+            and task["damaged_fraction"] == 0.0
+            and task["tracking_max_m"] < 0.005
+            and task["orientation_max_rad"] < 0.02
+            and report["status"] == "SUCCESS"
+        )
         failed += not ok
-        print(f"{name:16s} {report['status']:8s} {strokes:7d} {100 * task['coverage']:8.2f}% "
-              f"{100 * task['damaged_fraction']:7.2f}% {task['tracking_max_m'] * 1e3:8.2f}mm "
-              f"{task['orientation_max_rad']:10.4f}r {task['contact_force_mean_N']:9.1f} N "
-              f"{task['ply_pressure_max_Pa'] / 1e3:5.0f}kPa {report['sim_time_s']:6.1f} {wall:7.1f}", flush=True)
-    print(f"figures in {out}/; acceptance (coverage >= 98 %, no damage, < 5 mm, < 0.02 rad): "
-          f"{'met' if not failed else f'MISSED on {failed} plate(s)'}")
+        print(
+            f"{name:16s} {report['status']:8s} {strokes:7d} {100 * task['coverage']:8.2f}% "
+            f"{100 * task['damaged_fraction']:7.2f}% {task['tracking_max_m'] * 1e3:8.2f}mm "
+            f"{task['orientation_max_rad']:10.4f}r {task['contact_force_mean_N']:9.1f} N "
+            f"{task['ply_pressure_max_Pa'] / 1e3:5.0f}kPa {report['sim_time_s']:6.1f} {wall:7.1f}",
+            flush=True,
+        )
+    print(
+        f"figures in {out}/; acceptance (coverage >= 98 %, no damage, < 5 mm, < 0.02 rad): "
+        f"{'met' if not failed else f'MISSED on {failed} plate(s)'}"
+    )
     return 0 if not failed else 1

@@ -29,7 +29,9 @@ class PlateGeometry:
         n = np.linalg.svd(P - origin)[2][2]
         n = n if n[2] >= 0 else -n
         if n[2] < 0.2:
-            raise ValueError(f"{where}: the plate is tilted more than 78 deg from horizontal (normal {n.round(3)})")
+            raise ValueError(
+                f"{where}: the plate is tilted more than 78 deg from horizontal (normal {n.round(3)})"
+            )
         u = np.array([1.0, 0.0, 0.0]) - n[0] * n
         u /= np.linalg.norm(u)
         v = np.cross(n, u)

@@ -47,9 +47,11 @@ class PlateParams:
 def plate_vertices(ctx: BuildContext, p: PlateParams) -> np.ndarray:
     entry = (ctx.object_values or {}).get(p.key)
     if not isinstance(entry, dict) or "vertices_m" not in entry:
-        raise ValueError(f"object {p.name!r} needs the plate's four vertices: run with --object NAME whose "
-                         f"object file sets blackboard: {{{p.key}: {{vertices_m: [[x, y, z], ...]}}}} "
-                         f"(e.g. --object big_plate)")
+        raise ValueError(
+            f"object {p.name!r} needs the plate's four vertices: run with --object NAME whose "
+            f"object file sets blackboard: {{{p.key}: {{vertices_m: [[x, y, z], ...]}}}} "
+            f"(e.g. --object big_plate)"
+        )
     return np.asarray(entry["vertices_m"], dtype=float)
 
 
@@ -62,20 +64,42 @@ def build_plate(ctx: BuildContext, p: PlateParams) -> None:
     quat = np.zeros(4)
     mujoco.mju_mat2Quat(quat, geo.rotation.flatten())
     body = ctx.world.add_body(name=p.name, pos=centre.tolist(), quat=quat.tolist())
-    add_box(body, p.name, [0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1]), 0.5 * p.thickness_m], (0, 0, 0),
-            (0.75, 0.75, 0.78, 1.0), friction=(p.friction, 0.005, 0.0001))
+    add_box(
+        body,
+        p.name,
+        [0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1]), 0.5 * p.thickness_m],
+        (0, 0, 0),
+        (0.75, 0.75, 0.78, 1.0),
+        friction=(p.friction, 0.005, 0.0001),
+    )
     bottom = float(centre[2]) - 0.5 * p.thickness_m - 0.01
     if bottom > 0.0:
-        ctx.world.add_geom(name=f"{p.name}_pedestal", type=mujoco.mjtGeom.mjGEOM_BOX,
-                           pos=[float(centre[0]), float(centre[1]), 0.5 * bottom],
-                           size=[0.5 * p.pedestal_m, 0.5 * p.pedestal_m, 0.5 * bottom],
-                           rgba=[0.4, 0.4, 0.45, 1.0], contype=0, conaffinity=0)
-    ply = PlyParams(p.ply_thickness_m, p.compaction_modulus_Pa, p.pressure_min_Pa, p.pressure_max_Pa, p.cell_m)
+        ctx.world.add_geom(
+            name=f"{p.name}_pedestal",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            pos=[float(centre[0]), float(centre[1]), 0.5 * bottom],
+            size=[0.5 * p.pedestal_m, 0.5 * p.pedestal_m, 0.5 * bottom],
+            rgba=[0.4, 0.4, 0.45, 1.0],
+            contype=0,
+            conaffinity=0,
+        )
+    ply = PlyParams(
+        p.ply_thickness_m, p.compaction_modulus_Pa, p.pressure_min_Pa, p.pressure_max_Pa, p.cell_m
+    )
     # the ply itself, drawn on the mould (visual only)
-    body.add_geom(name=f"{p.name}_ply", type=mujoco.mjtGeom.mjGEOM_BOX, pos=[0, 0, 0.5 * p.thickness_m],
-                  size=[0.5 * (hi[0] - lo[0]) - p.margin_m + 1e-3, 0.5 * (hi[1] - lo[1]) - p.margin_m + 1e-3,
-                        0.5 * p.ply_thickness_m],
-                  rgba=[0.1, 0.1, 0.12, 1.0], contype=0, conaffinity=0)
+    body.add_geom(
+        name=f"{p.name}_ply",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        pos=[0, 0, 0.5 * p.thickness_m],
+        size=[
+            0.5 * (hi[0] - lo[0]) - p.margin_m + 1e-3,
+            0.5 * (hi[1] - lo[1]) - p.margin_m + 1e-3,
+            0.5 * p.ply_thickness_m,
+        ],
+        rgba=[0.1, 0.1, 0.12, 1.0],
+        contype=0,
+        conaffinity=0,
+    )
     ctx.info[f"{p.name}.geometry"] = geo
     state: dict[str, Any] = {}
 
@@ -90,14 +114,17 @@ def build_plate(ctx: BuildContext, p: PlateParams) -> None:
 class PlyContact:
     """Step hook: the ply's response to the roller, and the stroke tracking record (module doc)."""
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, plate: str, geo: PlateGeometry,
-                 grid: PlyGrid) -> None:
+    def __init__(
+        self, model: mujoco.MjModel, data: mujoco.MjData, plate: str, geo: PlateGeometry, grid: PlyGrid
+    ) -> None:
         wheel = get_tool("roller").wheel
         self.model, self.data, self.geo, self.grid = model, data, geo, grid
         self.plate_geom = model.geom(plate).id
         self.wheel_geom = model.geom(wheel.name).id if wheel.name in _geom_names(model) else -1
         self.wheel_body = model.body(wheel.name).id if self.wheel_geom >= 0 else -1
-        self.axle_dof = int(model.jnt_dofadr[model.joint(f"{wheel.name}_axle").id]) if self.wheel_geom >= 0 else -1
+        self.axle_dof = (
+            int(model.jnt_dofadr[model.joint(f"{wheel.name}_axle").id]) if self.wheel_geom >= 0 else -1
+        )
         self.radius_m, self.width_m = wheel.radius_m, wheel.width_m
         self.tool_body = model.body("tool").id
         self.tcp_site = model.site("tcp").id
@@ -157,8 +184,9 @@ class PlyContact:
             same = last is not None and band == last[1]
             mid = 0.5 * (centre + last[0]) if same else centre
             half = a + (0.5 * float(np.linalg.norm(centre - last[0])) if same else 0.0)
-            self.grid.press(mid, roll / np.linalg.norm(roll), axle / np.linalg.norm(axle), half,
-                            self.width_m, pressure)
+            self.grid.press(
+                mid, roll / np.linalg.norm(roll), axle / np.linalg.norm(axle), half, self.width_m, pressure
+            )
             self._last_press = (centre, band)
         self._rolling(data)
         if self.controller is not None:

@@ -33,8 +33,10 @@ class PlyParams:
 
     def __post_init__(self) -> None:
         if not 0.0 < self.pressure_min_Pa < self.pressure_max_Pa:
-            raise ValueError("ply: need 0 < pressure_min_Pa < pressure_max_Pa, got "
-                             f"{self.pressure_min_Pa} and {self.pressure_max_Pa}")
+            raise ValueError(
+                "ply: need 0 < pressure_min_Pa < pressure_max_Pa, got "
+                f"{self.pressure_min_Pa} and {self.pressure_max_Pa}"
+            )
         if self.thickness_m <= 0.0 or self.compaction_modulus_Pa <= 0.0 or self.cell_m <= 0.0:
             raise ValueError("ply: thickness_m, compaction_modulus_Pa and cell_m must be positive")
 
@@ -44,7 +46,9 @@ class PlyParams:
         return self.compaction_modulus_Pa / self.thickness_m
 
 
-def contact_patch(normal_force_N: float, radius_m: float, width_m: float, params: PlyParams) -> tuple[float, float]:
+def contact_patch(
+    normal_force_N: float, radius_m: float, width_m: float, params: PlyParams
+) -> tuple[float, float]:
     """(half length a in m, mean pressure p in Pa) of a cylinder on the Winkler layer (module doc)."""
     if normal_force_N <= 0.0:
         return 0.0, 0.0
@@ -69,8 +73,15 @@ class PlyGrid:
         self.damaged = np.zeros(self.shape, dtype=bool)
         self.passes = np.zeros(self.shape, dtype=np.int32)
 
-    def press(self, centre_uv: np.ndarray, roll_uv: np.ndarray, axle_uv: np.ndarray, half_length_m: float,
-              width_m: float, pressure_Pa: float) -> None:
+    def press(
+        self,
+        centre_uv: np.ndarray,
+        roll_uv: np.ndarray,
+        axle_uv: np.ndarray,
+        half_length_m: float,
+        width_m: float,
+        pressure_Pa: float,
+    ) -> None:
         """Apply a patch centred at `centre_uv`, 2 half_length_m along `roll_uv`, width_m along `axle_uv`."""
         c, p = self.params.cell_m, self.params
         reach = 0.5 * width_m + half_length_m + c
