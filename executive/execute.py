@@ -19,6 +19,10 @@ from executive.plots import write_plots
 from executive.runner import Progress, Runner
 from executive.trace import to_json
 
+TASK_ARRAYS_KEY = "arrays"
+"""A ground-truth entry holding arrays (e.g. a task model's cell grid or contact log): written to the run
+folder as task_arrays.npz instead of report.json."""
+
 
 def model_loader() -> Callable[[str], Any]:
     """Loads trained models by name ("cutting/slice") from the model store."""
@@ -56,7 +60,9 @@ def execute(
         ).run()
         timeseries = robot.timeseries() if robot is not None and hasattr(robot, "timeseries") else {}
         metrics = compute_metrics(timeseries)
-        metrics["task"] = to_json(ground_truth()) if ground_truth is not None else {}
+        truth = dict(ground_truth()) if ground_truth is not None else {}
+        arrays = truth.pop(TASK_ARRAYS_KEY, None)
+        metrics["task"] = to_json(truth)
         attempts = built.attempts()
         strategy = next((a["strategy"] for a in reversed(attempts) if a["status"] == "SUCCESS"), None)
         if strategy is None and attempts:
@@ -90,6 +96,8 @@ def execute(
             if timeseries:
                 folder.write_timeseries(timeseries)
                 report["plots"] = write_plots(timeseries, folder.tmp)
+            if arrays:
+                folder.write_arrays("task_arrays.npz", arrays)
             folder.write_json("report.json", report)
             folder.commit()
         return report

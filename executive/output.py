@@ -106,6 +106,9 @@ class RunFolder:
     def write_timeseries(self, ts: dict[str, np.ndarray]) -> None:
         np.savez_compressed(self.path("timeseries.npz"), **{k: np.asarray(v) for k, v in ts.items()})
 
+    def write_arrays(self, name: str, arrays: dict[str, np.ndarray]) -> None:
+        np.savez_compressed(self.path(name), **{k: np.asarray(v) for k, v in arrays.items()})
+
     def commit(self) -> None:
         if self._trace is not None:
             self._trace.close()

@@ -165,7 +165,8 @@ def measure_run(doc: Any, mode: str | None, seed: int, max_time_s: float | None)
 
 
 def default_objects(tree: Path) -> list[str]:
-    """Every objects/*.yaml next to the tree that validates with it (other tasks' objects do not)."""
+    """Every objects/*.yaml next to the tree that validates with it and gives the tree's `inputs` (other
+    tasks' objects do not)."""
     from executive.errors import ValidationError
     from executive.loader import load_tree
 
@@ -174,10 +175,11 @@ def default_objects(tree: Path) -> list[str]:
     valid = []
     for name in names:
         try:
-            load_tree(str(tree), name)
+            doc = load_tree(str(tree), name)
         except ValidationError:
             continue
-        valid.append(name)
+        if all(key in doc.blackboard for key in doc.inputs):
+            valid.append(name)
     return valid
 
 

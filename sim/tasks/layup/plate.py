@@ -2,13 +2,15 @@
 
 Scene entry: `{type: plate, name: plate, key: plate}`; the vertices come from the run's object file
 (`blackboard: {plate: {vertices_m: [[x, y, z] x 4]}}`), so any plate an object file describes is
-built. The mould is a box whose top face is the vertices' best-fit plane, covering their bounding
+built (a session opened without a run's blackboard gets `default_vertices_m`, the small plate).
+The mould is a box whose top face is the vertices' best-fit plane, covering their bounding
 rectangle plus `margin_m`, on a pedestal standing on the table. MuJoCo resolves the roller-mould
 contact (normal force, friction, the wheel spinning); a step hook turns the normal force into the
 ply's contact patch and pressure (`sim.tasks.layup.ply`) and consolidates or damages the cells under
-it. Ground truth (`metrics.task`): coverage, damaged_fraction, contact_force_mean_N, and while the
-roller touches the ply tracking_max_m / orientation_max_rad (tool pose against the controller's
-desired pose), rolling_fraction (share of the rolling without slip, sampled every 10th step).
+it. Ground truth (`metrics.task`; the cell grid and the contact log go to the run folder's
+task_arrays.npz): coverage, damaged_fraction, contact_force_mean_N, and while the roller touches
+the ply tracking_max_m / orientation_max_rad (tool pose against the controller's desired pose),
+rolling_fraction (share of the rolling without slip, sampled every 10th step).
 """
 
 from __future__ import annotations
@@ -42,10 +44,16 @@ class PlateParams:
     pressure_min_Pa: float = PlyParams.pressure_min_Pa
     pressure_max_Pa: float = PlyParams.pressure_max_Pa
     cell_m: float = PlyParams.cell_m
+    default_vertices_m: tuple[tuple[float, float, float], ...] = (
+        (0.38, -0.12, 0.30), (0.38, 0.06, 0.30), (0.54, 0.06, 0.30), (0.54, -0.12, 0.30))
+    """The plate of a session opened without a run (no blackboard: scene tests, a bare viewer)."""
 
 
 def plate_vertices(ctx: BuildContext, p: PlateParams) -> np.ndarray:
-    entry = (ctx.object_values or {}).get(p.key)
+    """The run's plate (object file), or `default_vertices_m` for a session opened without one."""
+    if ctx.object_values is None:
+        return np.asarray(p.default_vertices_m, dtype=float)
+    entry = ctx.object_values.get(p.key)
     if not isinstance(entry, dict) or "vertices_m" not in entry:
         raise ValueError(
             f"object {p.name!r} needs the plate's four vertices: run with --object NAME whose "
@@ -139,7 +147,6 @@ class PlyContact:
         self.pressure_max_Pa = 0.0
         self.log: list[tuple[float, ...]] = []
         """Per step in contact: t, tcp xyz, desired xyz, orientation error (3), normal force, pressure."""
-        self.keep_log = False
         self._last_press: tuple[np.ndarray, int] | None = None
         self._roll_phase = 0
         self._vel = np.zeros(6)
@@ -222,12 +229,22 @@ class PlyContact:
             self.tracking_max_m = e_p
         if e_o > self.orientation_max_rad:
             self.orientation_max_rad = e_o
-        if self.keep_log:
-            self.log.append((float(data.time), *x.tolist(), *x_d.tolist(), *err.tolist(), normal, pressure))
+        self.log.append((float(data.time), *x.tolist(), *x_d.tolist(), *err.tolist(), normal, pressure))
 
     def report(self) -> dict[str, Any]:
         g = self.grid
+        state = np.where(~g.inside, -1, np.where(g.damaged, 2, np.where(g.consolidated, 1, 0)))
+        arrays = {
+            "ply_state": state.astype(np.int8),  # -1 outside the outline, 0 missed, 1 consolidated, 2 damaged
+            "ply_origin_uv_m": g.origin_uv,
+            "ply_cell_m": np.array(g.params.cell_m),
+            "plate_outline_uv_m": self.geo.outline_uv_m,
+            "plate_rotation": self.geo.rotation,
+            "plate_origin_m": self.geo.origin_m,
+            "contact_log": np.array(self.log).reshape(-1, 12),
+        }
         return {
+            "arrays": arrays,
             "coverage": g.coverage,
             "damaged_fraction": g.damaged_fraction,
             "cells": int(g.inside.sum()),
