@@ -193,6 +193,11 @@ class ReferenceSmoother:
         """Smoothed desired orientation (rotation matrix)."""
         return quat_to_matrix(self._q)
 
+    @property
+    def pose_floats(self) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
+        """Smoothed desired position and orientation quaternion (w, x, y, z) as Python floats."""
+        return self._p, self._q
+
     def pose_error(self, position: list[float], R: list[list[float]]) -> tuple[float, ...]:
         """(p_d - p, log(R_d R^T)) of a measured pose given as Python lists (6 floats)."""
         sx, sy, sz = self._p

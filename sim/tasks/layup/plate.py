@@ -15,6 +15,7 @@ rolling_fraction (share of the rolling without slip, sampled every 10th step).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -150,6 +151,7 @@ class PlyContact:
         self._last_press: tuple[np.ndarray, int] | None = None
         self._roll_phase = 0
         self._vel = np.zeros(6)
+        self._quat = np.zeros(4)
 
     def bind_robot(self, robot: Any) -> None:
         """The backend hosting the controller (its desired pose is what tracking is measured against)."""
@@ -159,19 +161,16 @@ class PlyContact:
         if self.wheel_geom < 0 or data.ncon == 0:
             return
         con = data.contact
-        g1, g2 = con.geom1, con.geom2
         pg, wg = self.plate_geom, self.wheel_geom
-        hits = np.flatnonzero(((g1 == pg) & (g2 == wg)) | ((g1 == wg) & (g2 == pg)))
-        if hits.size == 0:
-            return
         normal, wx, wy, wz = 0.0, 0.0, 0.0, 0.0
-        f6, pos = self._f6, con.pos
-        for i in hits.tolist():
-            mujoco.mj_contactForce(model, data, i, f6)
-            f = float(f6[0])
-            px, py, pz = pos[i].tolist()
-            normal += f
-            wx, wy, wz = wx + f * px, wy + f * py, wz + f * pz
+        f6 = self._f6
+        for i, (a, b) in enumerate(zip(con.geom1.tolist(), con.geom2.tolist(), strict=True)):
+            if (a == pg and b == wg) or (a == wg and b == pg):
+                mujoco.mj_contactForce(model, data, i, f6)
+                f = float(f6[0])
+                px, py, pz = con.pos[i].tolist()
+                normal += f
+                wx, wy, wz = wx + f * px, wy + f * py, wz + f * pz
         if normal < CONTACT_MIN_N:
             return
         self.force_sum_N += normal
@@ -214,22 +213,29 @@ class PlyContact:
             self.rolling_steps += 1
 
     def _tracking(self, data: mujoco.MjData, normal: float, pressure: float) -> None:
-        c = self.controller
-        x = data.site_xpos[self.tcp_site]
-        x_d = c.desired_position_m
-        R = data.site_xmat[self.tcp_site].reshape(3, 3)
-        E = c.desired_rotation @ R.T
-        # rotation vector of E (the orientation error log(R_d R^T)), small-angle safe
-        angle = float(np.arccos(min(1.0, max(-1.0, 0.5 * (E[0, 0] + E[1, 1] + E[2, 2] - 1.0)))))
-        axis = np.array([E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]])
-        err = axis * (0.5 if angle < 1e-9 else angle / (2.0 * np.sin(angle)))
-        e_p = float(np.linalg.norm(x_d - x))
-        e_o = angle
+        """The tool's pose against the controller's desired pose (Python floats: a few us per step)."""
+        (dx, dy, dz), qd = self.controller.smoother.pose_floats
+        x, y, z = data.site_xpos[self.tcp_site].tolist()
+        q = self._quat
+        mujoco.mju_mat2Quat(q, data.site_xmat[self.tcp_site])
+        w1, x1, y1, z1 = qd
+        w2, x2, y2, z2 = q.tolist()
+        # E = q_d * conj(q): the error rotation log(R_d R^T), base frame
+        ew = w1 * w2 + x1 * x2 + y1 * y2 + z1 * z2
+        ex = -w1 * x2 + x1 * w2 - y1 * z2 + z1 * y2
+        ey = -w1 * y2 + x1 * z2 + y1 * w2 - z1 * x2
+        ez = -w1 * z2 - x1 * y2 + y1 * x2 + z1 * w2
+        if ew < 0.0:
+            ew, ex, ey, ez = -ew, -ex, -ey, -ez
+        s = math.sqrt(ex * ex + ey * ey + ez * ez)
+        angle = 2.0 * math.atan2(s, ew)
+        k = angle / s if s > 1e-12 else 2.0
+        e_p = math.sqrt((dx - x) ** 2 + (dy - y) ** 2 + (dz - z) ** 2)
         if e_p > self.tracking_max_m:
             self.tracking_max_m = e_p
-        if e_o > self.orientation_max_rad:
-            self.orientation_max_rad = e_o
-        self.log.append((float(data.time), *x.tolist(), *x_d.tolist(), *err.tolist(), normal, pressure))
+        if angle > self.orientation_max_rad:
+            self.orientation_max_rad = angle
+        self.log.append((float(data.time), x, y, z, dx, dy, dz, k * ex, k * ey, k * ez, normal, pressure))
 
     def report(self) -> dict[str, Any]:
         g = self.grid
