@@ -168,7 +168,8 @@ def simulate(doc: TreeDoc, mode: str, seed: int, out_dir: str, *, max_time_s: fl
 
     controller = dict(doc.controller)
     controller["mode"] = mode
-    session = open_session(doc.scene, seed=seed, controller=controller, object_name=doc.scene_object)
+    session = open_session(doc.scene, seed=seed, controller=controller, object_name=doc.scene_object,
+                           object_values=doc.blackboard)
     if video is not None:
         video = dataclasses.replace(video, path=os.path.join(out_dir, "video.mp4"))
     return execute_on_session(

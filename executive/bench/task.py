@@ -136,7 +136,8 @@ def measure_run(doc: Any, mode: str | None, seed: int, max_time_s: float | None)
     controller = dict(doc.controller)
     if mode:
         controller["mode"] = mode
-    session = open_session(doc.scene, seed=seed, controller=controller or None, object_name=doc.scene_object)
+    session = open_session(doc.scene, seed=seed, controller=controller or None, object_name=doc.scene_object,
+                           object_values=doc.blackboard)
     split = WallSplit()
     try:
         floor_us = bare_step_us(session, 2000)
@@ -164,8 +165,22 @@ def measure_run(doc: Any, mode: str | None, seed: int, max_time_s: float | None)
 
 
 def default_objects(tree: Path) -> list[str]:
+    """Every objects/*.yaml next to the tree that validates with it and gives the tree's `inputs` (other
+    tasks' objects do not)."""
+    from executive.errors import ValidationError
+    from executive.loader import load_tree
+
     folder = tree.parent / "objects"
-    return sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
+    names = sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
+    valid = []
+    for name in names:
+        try:
+            doc = load_tree(str(tree), name)
+        except ValidationError:
+            continue
+        if all(key in doc.blackboard for key in doc.inputs):
+            valid.append(name)
+    return valid
 
 
 def main(argv: list[str], task: str) -> int:

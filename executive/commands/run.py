@@ -112,6 +112,7 @@ def run(args: argparse.Namespace) -> int:
             seed=args.seed,
             controller=controller or None,
             object_name=doc.scene_object,
+            object_values=doc.blackboard,
             viewer=args.viewer,
         )
     except ValueError as exc:
