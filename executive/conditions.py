@@ -71,6 +71,7 @@ def parse_condition(
     condition.loc = loc
     condition.read_keys = collected.reads
     condition.number_keys = collected.number_reads
+    condition.checked_keys = collected.checked_reads
     return condition
 
 

@@ -74,8 +74,10 @@ class NodeSpec:
     writes: list[str] = field(default_factory=list)
     reads: list[tuple[str, Location]] = field(default_factory=list)
     explicit_name: bool = False
-    number_reads: list[tuple[str, Location]] = field(default_factory=list)
-    """Keys among `reads` that must hold numbers."""
+    number_reads: list[tuple[str, Location, Any]] = field(default_factory=list)
+    """Keys among `reads` that must hold numbers (with the parameter whose bounds they keep)."""
+    checked_reads: list[tuple[str, Location, Any]] = field(default_factory=list)
+    """Keys among `reads` whose value a parameter's `check` constrains."""
     record_fields: dict[str, tuple[str, ...]] = field(default_factory=dict)
     """The declared first-level fields of the mappings written to keys in `writes` (`Skill.record_fields`)."""
     param_locs: dict[str, Location] = field(default_factory=dict)
@@ -449,6 +451,7 @@ class TreeParser:
             if transition.condition is not None:
                 spec.reads.extend(transition.condition.reads())
                 spec.number_reads.extend(transition.condition.number_reads())
+                spec.checked_reads.extend(transition.condition.checked_reads())
         return state, ok
 
     def _transition(self, item: Any, loc: Location) -> tuple[Transition | None, bool]:

@@ -423,10 +423,25 @@ def _check_numbers(doc: TreeDoc, problems: Problems, sources: dict[str, Location
 
     known = Blackboard({**doc.blackboard, "params": doc.params})
     uses: dict[str, list[Location]] = {}
+    bounded: dict[tuple[str, Any], list[Location]] = {}
+    checked: dict[tuple[str, str], list[Location]] = {}
     for node in doc.root.walk():
-        for key, loc in node.number_reads:
-            if known.exists(key) and not _is_number(known.get(key)):
+        for key, loc, *declared in node.number_reads:
+            if not known.exists(key):
+                continue
+            if not _is_number(known.get(key)):
                 uses.setdefault(key, []).append(loc)
+            elif declared and declared[0] is not None:
+                bounded.setdefault((key, declared[0]), []).append(loc)
+        for key, loc, param in node.checked_reads:
+            wrong = param.check(known.get(key)) if known.exists(key) else None
+            if wrong:
+                checked.setdefault((key, wrong), []).append(loc)
+    for (key, param), locs in bounded.items():
+        _check_bounds(key, known.get(key), locs, param, problems, sources)
+    for (key, wrong), locs in checked.items():
+        problems.add(sources.get(key, locs[0]), f"'{key}': {wrong} (it is read at {_places(locs)})",
+                     f"fix the value of '{key}'")
     for key, locs in uses.items():
         value = known.get(key)
         if key in sources:
@@ -443,6 +458,27 @@ def _check_numbers(doc: TreeDoc, problems: Problems, sources: dict[str, Location
                 f"'{key}' must be a number here, but the {source} give {_show(value)}",
                 "set it to a number in the tree's params/blackboard or the object file",
             )
+
+
+def _check_bounds(
+    key: str, value: Any, locs: list[Location], param: Any, problems: Problems, sources: dict[str, Location]
+) -> None:
+    """A known value read for a bounded number parameter keeps the parameter's bounds; reported where
+    the value is set (tree or object file), naming where it is read."""
+    unit = f" {param.unit}" if param.unit else ""
+    if param.min is not None and value < param.min:
+        bound = f"below the minimum {param.min:g}{unit}"
+    elif param.max is not None and value > param.max:
+        bound = f"above the maximum {param.max:g}{unit}"
+    else:
+        return
+    problems.add(
+        sources.get(key, locs[0]),
+        f"'{key}' = {_show(value)}{unit} is {bound} of parameter '{param.name}' that reads it at "
+        f"{_places(locs)}",
+        f"set it within [{'-inf' if param.min is None else f'{param.min:g}'}, "
+        f"{'inf' if param.max is None else f'{param.max:g}'}]{unit}",
+    )
 
 
 def _places(locs: list[Location]) -> str:

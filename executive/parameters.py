@@ -12,7 +12,6 @@ The tree language's structures (child nodes, decision trees, strategies, FSM sta
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -23,6 +22,7 @@ from executive.blackboard import plain_copy
 from executive.errors import Location, Problems, did_you_mean
 from executive.source import SourceMap, report_unknown_keys
 from skills.params import PARAM_TYPES, Param, ParamProblem, Ref, is_key
+from skills.params import is_number as _is_number
 
 __all__ = ["INVALID", "Collected", "Owner", "ParamParser", "is_number", "show"]
 
@@ -37,8 +37,8 @@ def show(value: Any) -> str:
 
 
 def is_number(value: Any) -> bool:
-    """A finite int or float (not a bool)."""
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+    """A finite int or float (not a bool; not an integer beyond the float range)."""
+    return _is_number(value)
 
 
 class _Invalid:
@@ -55,8 +55,10 @@ class Collected:
     """What parsing one node or condition found besides its values: keys read and written, children."""
 
     reads: list[tuple[str, Location]] = field(default_factory=list)
-    number_reads: list[tuple[str, Location]] = field(default_factory=list)
-    """Keys among `reads` that must hold numbers."""
+    number_reads: list[tuple[str, Location, Param | None]] = field(default_factory=list)
+    """Keys among `reads` that must hold numbers, with the parameter whose bounds they keep."""
+    checked_reads: list[tuple[str, Location, Param]] = field(default_factory=list)
+    """Keys among `reads` whose value a parameter's `check` constrains."""
     writes: list[str] = field(default_factory=list)
     children: list[Any] = field(default_factory=list)
 
@@ -187,7 +189,7 @@ class ParamParser:
                     return INVALID
                 collected.reads.append((key, where))
                 if kind in ("float", "int"):
-                    collected.number_reads.append((key, where))
+                    collected.number_reads.append((key, where, param))
                 return Ref(key)
         if kind in ("key", "read"):
             if not is_key(value):
@@ -202,6 +204,8 @@ class ParamParser:
                     collected.writes.append(value)
             else:
                 collected.reads.append((value, where))
+                if param.check is not None:
+                    collected.checked_reads.append((value, where, param))
             return value
         choices = None if kind == "model" else param.choices  # a model's choices: extra words
         value = self._scalar(what, param, value, where, choices)
@@ -220,6 +224,7 @@ class ParamParser:
                 return INVALID
             collected.reads.extend(condition.reads())
             collected.number_reads.extend(condition.number_reads())
+            collected.checked_reads.extend(condition.checked_reads())
             return condition
         if owner.kind == "condition" and (not isinstance(value, list) or not value):
             self.problems.add(
@@ -238,6 +243,7 @@ class ParamParser:
         for condition in conditions:
             collected.reads.extend(condition.reads())
             collected.number_reads.extend(condition.number_reads())
+            collected.checked_reads.extend(condition.checked_reads())
         return conditions
 
     def _scalar(

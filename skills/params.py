@@ -11,8 +11,10 @@ A parameter declared with `ref=True` also accepts a blackboard key ("target.cut_
 
 from __future__ import annotations
 
+import math
 import re
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from typing import Any
 
 __all__ = [
@@ -23,6 +25,7 @@ __all__ = [
     "ParamProblem",
     "Ref",
     "is_key",
+    "is_number",
     "resolve",
 ]
 
@@ -42,6 +45,16 @@ KEY_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_]+)*$"
 def is_key(value: Any) -> bool:
     """True if `value` is a blackboard key name."""
     return isinstance(value, str) and re.match(KEY_PATTERN, value) is not None
+
+
+def is_number(value: Any) -> bool:
+    """A finite int or float (not a bool); an integer too large for a float (10**400) is not finite."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:
+        return False
 
 
 PARAM_TYPES: dict[str, str] = {
@@ -82,8 +95,11 @@ condition(s), node(s), decision, strategies, states: the tree language's structu
 class Param:
     """One declared field (name, type, default, unit, bounds, choices, doc).
 
-    min/max bound a number, or each number of a vec3 / floats. parts: for a model parameter, the
-    files a model name stands for (NAME_PART.npz each; empty: NAME.npz).
+    min/max bound a number, or each number of a vec3 / floats; every number is finite. parts: for a
+    model parameter, the files a model name stands for (NAME_PART.npz each; empty: NAME.npz).
+    check: for a `read` parameter, what the value read from the blackboard must be: a function that
+    returns None for a good value, else what is wrong with it; applied at validation to values known
+    then (initial blackboard, params) and by the node when it reads the key.
     """
 
     name: str
@@ -96,6 +112,7 @@ class Param:
     choices: tuple[Any, ...] | None = None
     ref: bool = False
     parts: tuple[str, ...] = ()
+    check: Callable[[Any], str | None] | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
         if self.type not in PARAM_TYPES:

@@ -12,11 +12,10 @@ when it holds (for the trace). `ctx` is the run's `skills.base.SkillContext`.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from typing import Any
 
-from skills.params import Param, ParamProblem, Ref, resolve
+from skills.params import Param, ParamProblem, Ref, is_number, resolve
 
 __all__ = [
     "Condition",
@@ -49,8 +48,10 @@ class Condition:
     """Where the condition is written (set by the parser)."""
     read_keys: list[tuple[str, Any]] = []
     """Blackboard keys it reads, with their locations (set by the parser)."""
-    number_keys: list[tuple[str, Any]] = []
-    """The subset of `read_keys` that must hold numbers."""
+    number_keys: list[tuple[str, Any, Any]] = []
+    """The subset of `read_keys` that must hold numbers, with the parameter whose bounds they keep."""
+    checked_keys: list[tuple[str, Any, Any]] = []
+    """The subset of `read_keys` whose value a parameter's `check` constrains."""
 
     @classmethod
     def check(cls, values: Mapping[str, Any]) -> list[ParamProblem]:
@@ -83,9 +84,14 @@ class Condition:
         """Blackboard keys read (for the writer check), with their locations."""
         return list(self.read_keys)
 
-    def number_reads(self) -> list[tuple[str, Any]]:
-        """The subset of `reads` that must hold numbers (checked against params and initial values)."""
+    def number_reads(self) -> list[tuple[str, Any, Any]]:
+        """The subset of `reads` that must hold numbers (checked against params and initial values):
+        (key, location, the Param whose bounds the value keeps, or None)."""
         return list(self.number_keys)
+
+    def checked_reads(self) -> list[tuple[str, Any, Any]]:
+        """The subset of `reads` whose value a parameter's `check` constrains: (key, location, Param)."""
+        return list(self.checked_keys)
 
     def number(self, name: str, value: float | Ref, ctx: Any) -> float:
         """A number parameter's value, read from the blackboard if it is a reference; a value read
@@ -108,7 +114,7 @@ class Condition:
 
 
 def _is_number(value: Any) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+    return is_number(value)
 
 
 def robot_state(ctx: Any, kind: str) -> Any:

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import math
 import operator
 from collections.abc import Callable
 from typing import Any
 
 from skills.conditions.base import Condition, register_condition
-from skills.params import Param, Ref, resolve
+from skills.params import Param, Ref, is_number, resolve
 
 OPERATORS: dict[str, Callable[[Any, Any], bool]] = {
     "<": operator.lt,
@@ -23,7 +22,7 @@ _KEY = Param("key", "read", doc="the blackboard key (or a dotted field of one)")
 
 
 def _is_number(value: Any) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+    return is_number(value)
 
 
 @register_condition
@@ -53,8 +52,8 @@ class Compare(Condition):
             f"{self.key} = {ctx.blackboard.get(self.key)!r} {self.op} {resolve(self.value, ctx.blackboard)!r}"
         )
 
-    def number_reads(self) -> list[tuple[str, Any]]:
-        return self.reads()  # the key holds a number too
+    def number_reads(self) -> list[tuple[str, Any, Any]]:
+        return [(key, loc, None) for key, loc in self.reads()]  # the key holds a number too
 
 
 @register_condition

@@ -13,16 +13,45 @@ from typing import Any
 import numpy as np
 
 from skills.conditions.base import Condition, ConditionError, register_condition, robot_state
-from skills.params import Param, ParamProblem, Ref
+from skills.control.limits import ROBOT_LIMITS
+from skills.params import Param, ParamProblem, Ref, is_number
 
 _AXES = {"x": 0, "y": 1, "z": 2}
+MIN_THRESHOLD_N = 0.1
+"""The smallest force_above threshold: a limit must be positive (0 would abort on sensor noise)."""
+MIN_THRESHOLD_NM = 0.01
+"""The smallest torque_above threshold."""
+
+
+def workspace_box_problem(box: Any) -> str | None:
+    """What is wrong with a workspace box {min: [x, y, z], max: [x, y, z]} (m), or None: both corners
+    finite 3-vectors and min < max on every axis."""
+    if not isinstance(box, Mapping) or "min" not in box or "max" not in box:
+        return f"a workspace box is a mapping {{min: [x, y, z], max: [x, y, z]}} in m, got {_short(box)}"
+    corners = []
+    for name in ("min", "max"):
+        corner = box[name]
+        if isinstance(corner, np.ndarray):
+            corner = corner.tolist()
+        if not isinstance(corner, list | tuple) or len(corner) != 3 or not all(is_number(v) for v in corner):
+            return f"workspace box {name} must be 3 finite numbers in m, got {_short(corner)}"
+        corners.append([float(v) for v in corner])
+    if any(lo >= hi for lo, hi in zip(*corners, strict=True)):
+        return f"workspace box min {corners[0]} must be below max {corners[1]} on every axis"
+    return None
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 class _ForceThreshold(Condition):
     """Base of force_above / force_below: the estimated external force at the tool vs a threshold."""
 
     params = (
-        Param("threshold_N", "float", unit="N", min=0.0, ref=True, doc="force threshold"),
+        Param("threshold_N", "float", unit="N", min=0.0, max=ROBOT_LIMITS.force_limit_max_N, ref=True,
+              doc="force threshold (at most the robot's force ceiling)"),
         Param(
             "axis",
             "str",
@@ -67,6 +96,11 @@ class ForceAbove(_ForceThreshold):
     syntax = "{force_above: 60} or {force_above: {threshold_N: 20, axis: z}}"
     compare = operator.gt
     symbol = ">"
+    params = (
+        Param("threshold_N", "float", unit="N", min=MIN_THRESHOLD_N, max=ROBOT_LIMITS.force_limit_max_N,
+              ref=True, doc="force limit (positive, at most the robot's force ceiling)"),
+        _ForceThreshold.params[1],
+    )
 
 
 @register_condition
@@ -86,7 +120,9 @@ class TorqueAbove(Condition):
         "threshold in N m (a number or a blackboard key)."
     )
     syntax = "{torque_above: 8} or {torque_above: params.torque_limit_Nm}"
-    params = (Param("threshold_Nm", "float", unit="N m", min=0.0, ref=True, doc="torque threshold"),)
+    params = (Param("threshold_Nm", "float", unit="N m", min=MIN_THRESHOLD_NM,
+                    max=ROBOT_LIMITS.torque_limit_max_Nm, ref=True,
+                    doc="torque threshold (positive, at most the robot's torque ceiling)"),)
     shorthand = "threshold_Nm"
 
     def __init__(self, threshold_Nm: float | Ref) -> None:
@@ -120,7 +156,8 @@ class LeftWorkspace(Condition):
     )
     syntax = "{left_workspace: {min: [0.3, -0.3, 0.0], max: [0.7, 0.3, 0.5]}} or {left_workspace: board}"
     params = (
-        Param("box", "read", default=None, doc="blackboard key holding {min, max}"),
+        Param("box", "read", default=None, doc="blackboard key holding {min, max}",
+              check=workspace_box_problem),
         Param("min", "vec3", default=None, unit="m", doc="lower corner of the box"),
         Param("max", "vec3", default=None, unit="m", doc="upper corner of the box"),
     )
@@ -161,11 +198,9 @@ class LeftWorkspace(Condition):
     def _bounds(self, ctx: Any) -> tuple[np.ndarray, np.ndarray]:
         if isinstance(self.box, Ref):
             box = self.box.resolve(ctx.blackboard)
-            if not isinstance(box, dict) or "min" not in box or "max" not in box:
-                raise ConditionError(
-                    f"left_workspace: blackboard key '{self.box.key}' holds {box!r}, "
-                    "expected a mapping with min and max"
-                )
+            wrong = workspace_box_problem(box)
+            if wrong:
+                raise ConditionError(f"left_workspace: blackboard key '{self.box.key}': {wrong}")
             return np.asarray(box["min"], dtype=float), np.asarray(box["max"], dtype=float)
         return self.box
 

@@ -27,6 +27,7 @@ from typing import Any
 import skills.control.laws  # noqa: F401 (registers the built-in laws)
 import skills.control.modes  # noqa: F401 (registers the built-in modes)
 import skills.control.stiffness_sources  # noqa: F401 (registers the built-in stiffness sources)
+from skills.control.limits import MAX_ACCELERATION_M_S2, MAX_FREQUENCY_RAD_S, ROBOT_LIMITS
 from skills.control.modes import DEFAULT_MODE
 from skills.control.registry import (
     controller_mode,
@@ -52,9 +53,11 @@ from skills.control.settings import (
 class SmoothingConfig(Settings):
     """`controller.smoothing`: the reference smoother (`skills.control.safety.ReferenceSmoother`)."""
 
-    bandwidth_rad_s: float = number(20.0, gt=0.0, doc="pose filter bandwidth")
-    acceleration_max_m_s2: float = number(5.0, gt=0.0, doc="linear acceleration bound (angular: 4x, rad/s^2)")
-    stiffness_time_s: float = number(0.05, gt=0.0, doc="time constant of stiffness and wrench changes")
+    bandwidth_rad_s: float = number(20.0, gt=0.0, le=MAX_FREQUENCY_RAD_S, doc="pose filter bandwidth")
+    acceleration_max_m_s2: float = number(5.0, gt=0.0, le=MAX_ACCELERATION_M_S2,
+                                          doc="linear acceleration bound (angular: 4x, rad/s^2)")
+    stiffness_time_s: float = number(0.05, ge=0.001, le=10.0,
+                                     doc="time constant of stiffness and wrench changes (>= 1 control step)")
 
 
 def section_class(key: str) -> type[Settings] | None:
@@ -81,12 +84,15 @@ class ControllerConfig(Settings):
 
     mode: str = name(DEFAULT_MODE, doc="a registered controller mode")
     law: str = name("cartesian", doc="the law of the modes that leave it open (aic, hic, lic, fixed)")
-    damping_ratio: float | None = number(None, gt=0.0, optional=True,
+    damping_ratio: float | None = number(None, ge=ROBOT_LIMITS.damping_ratio_min,
+                                         le=ROBOT_LIMITS.damping_ratio_max, optional=True,
                                          doc="None: the reference's damping_ratio; a number overrides it")
     acceleration_max_m_s2: float = number(
-        20.0, gt=0.0, doc="bound on the reference acceleration estimated from consecutive references")
-    torque_rate_limit_Nm_s: float | None = number(None, gt=0.0, optional=True,
-                                                  doc="None: the robot model's torque-rate limit")
+        20.0, gt=0.0, le=MAX_ACCELERATION_M_S2,
+        doc="bound on the reference acceleration estimated from consecutive references")
+    torque_rate_limit_Nm_s: float | None = number(
+        None, gt=0.0, le=ROBOT_LIMITS.torque_rate_limit_Nm_s, optional=True,
+        doc="None: the robot model's torque-rate limit; a tree may lower it, never raise it")
     smoothing: SmoothingConfig = field(default_factory=SmoothingConfig)
     sections: Mapping[str, Settings] = field(default_factory=dict)
     """Settings of laws and stiffness sources by name (their defaults for those not given)."""

@@ -25,10 +25,44 @@ from skills.control.config import ControllerConfig
 from skills.control.dynamics import ArmDynamics, ArmModel
 from skills.control.kinematics import IkResult, solve_ik
 from skills.control.laws import LawContext, ReferenceTargets
+from skills.control.limits import ROBOT_LIMITS as LIMITS
 from skills.control.reference import ImpedanceReference
 from skills.control.registry import law_class, source_class
 from skills.control.rotations import rotation_from_wxyz
 from skills.control.safety import ReferenceSmoother, TorqueLimiter
+
+
+def bounded_stiffness(K: np.ndarray) -> np.ndarray:
+    """The 6x6 stiffness `K` with each block's eigenvalues saturated at the robot's bounds
+    (`skills.control.limits`); `K` itself when it is within them. Non-finite, asymmetric or
+    negative-definite stiffness is refused with a ValueError."""
+    K = np.asarray(K, dtype=float)
+    if K.shape != (6, 6) or not np.isfinite(K).all():
+        raise ValueError(f"reference stiffness must be a finite 6x6 matrix, got shape {K.shape}")
+    out = K
+    bounds = ((slice(0, 3), LIMITS.stiffness_max_N_m), (slice(3, 6), LIMITS.stiffness_rot_max_Nm_rad))
+    for block, high in bounds:
+        part = K[block, block]
+        if not np.allclose(part, part.T, rtol=1e-9, atol=1e-9):
+            raise ValueError("reference stiffness must be symmetric")
+        values, vectors = np.linalg.eigh(0.5 * (part + part.T))
+        if values[0] < -1e-9 * max(1.0, abs(values[-1])):
+            raise ValueError(f"reference stiffness must be positive semi-definite, smallest eigenvalue "
+                             f"{values[0]:g}")
+        if values[-1] > high:
+            if out is K:
+                out = K.copy()
+            out[block, block] = (vectors * np.minimum(values, high)) @ vectors.T
+    return out
+
+
+def check_feedforward(F: np.ndarray) -> None:
+    """A ValueError when the feed-forward wrench exceeds the robot's force or torque bound."""
+    force, torque = float(np.linalg.norm(F[:3])), float(np.linalg.norm(F[3:]))
+    if force > LIMITS.feedforward_force_max_N or torque > LIMITS.feedforward_torque_max_Nm:
+        raise ValueError(
+            f"feed-forward wrench |F| = {force:.1f} N, |T| = {torque:.1f} N m exceeds the robot's bound "
+            f"({LIMITS.feedforward_force_max_N:g} N, {LIMITS.feedforward_torque_max_Nm:g} N m)")
 
 
 class ImpedanceController:
@@ -45,7 +79,7 @@ class ImpedanceController:
         self.smoother = ReferenceSmoother(dt_s, sm.bandwidth_rad_s, sm.stiffness_time_s,
                                           acceleration_max=sm.acceleration_max_m_s2)
         rate_limit = arm.torque_rate_limit_Nm_s if config.torque_rate_limit_Nm_s is None \
-            else config.torque_rate_limit_Nm_s
+            else min(config.torque_rate_limit_Nm_s, arm.torque_rate_limit_Nm_s)  # lowered, never raised
         self.limiter = TorqueLimiter(arm.torque_limits_Nm, rate_limit, dt_s)
         self._q_mid = 0.5 * (arm.q_min + arm.q_max)
         self.targets = ReferenceTargets(posture_q=self._q_mid.copy())
@@ -70,10 +104,11 @@ class ImpedanceController:
         R = rotation_from_wxyz(np.asarray(ref.orientation_wxyz, dtype=float).reshape(4))
         v = np.asarray(ref.linear_velocity_m_s, dtype=float).reshape(3).copy()
         w = np.asarray(ref.angular_velocity_rad_s, dtype=float).reshape(3).copy()
-        K = self.source.stiffness(ref)
+        K = bounded_stiffness(self.source.stiffness(ref))
         F = np.asarray(ref.feedforward_wrench, dtype=float).reshape(6).copy()
         if not (np.isfinite(v).all() and np.isfinite(w).all() and np.isfinite(F).all()):
             raise ValueError("reference velocity and feed-forward wrench must be finite")
+        check_feedforward(F)
         t = self.t_s + self.dt_s  # references are set between steps: they hold from the next step on
         vw = np.concatenate([v, w])
         dt_ref = t - self._last_ref_t
@@ -86,8 +121,9 @@ class ImpedanceController:
         self._last_ref_t = t
         self._last_ref_v = vw
         zeta = float(ref.damping_ratio) if self.config.damping_ratio is None else self.config.damping_ratio
-        if not zeta > 0:
-            raise ValueError(f"reference damping_ratio must be positive, got {ref.damping_ratio}")
+        if not LIMITS.damping_ratio_min <= zeta <= LIMITS.damping_ratio_max:
+            raise ValueError(f"reference damping_ratio must be in [{LIMITS.damping_ratio_min:g}, "
+                             f"{LIMITS.damping_ratio_max:g}], got {ref.damping_ratio}")
         targets = self.targets
         targets.damping_ratio = zeta
         if ref.nullspace_posture_q is not None:

@@ -45,6 +45,17 @@ class SettingsError(ValueError):
                                    for p in self.problems))
 
 
+def is_finite_number(value: Any) -> bool:
+    """An int or float (not a bool) that is finite as a float: NaN, +-inf and integers too large for
+    a float (10**400) are not."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:
+        return False
+
+
 @dataclass(frozen=True)
 class NumberRule:
     """A real number within bounds (None: unbounded); `optional` also accepts None."""
@@ -64,7 +75,7 @@ class NumberRule:
         """None if `value` is allowed, else what it must be."""
         if value is None and self.optional:
             return None
-        ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+        ok = is_finite_number(value)
         if ok:
             ok = ((self.gt is None or value > self.gt) and (self.ge is None or value >= self.ge)
                   and (self.lt is None or value < self.lt) and (self.le is None or value <= self.le))
@@ -111,6 +122,14 @@ def did_you_mean(word: str, options: Iterable[str]) -> str:
     options = sorted(options)
     close = difflib.get_close_matches(word, options, n=1, cutoff=0.6)
     return f"did you mean '{close[0]}'?" if close else "expected one of: " + ", ".join(options)
+
+
+def _short(value: Any) -> str:
+    """A value as a message quotes it, at most 60 characters."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
+        return f"an integer of {len(str(abs(value))) if value.bit_length() < 10000 else 'many'} digits"
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _dotted(prefix: str, path: tuple[str, ...]) -> str:
@@ -170,7 +189,7 @@ def check_values(cls: type[Settings], mapping: Mapping[str, Any], path: tuple[st
             continue
         wrong = f.metadata["rule"].check(mapping[key])
         if wrong:
-            message = f"{_dotted(prefix, (*path, key))} {wrong}, got {mapping[key]!r}"
+            message = f"{_dotted(prefix, (*path, key))} {wrong}, got {_short(mapping[key])}"
             problems.append(Problem((*path, key), message, default_hint(f)))
         else:
             good[key] = mapping[key]

@@ -23,6 +23,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from skills.control.limits import ROBOT_LIMITS as _LIMITS
 from skills.control.reference import ImpedanceReference
 from skills.control.registry import register_source
 from skills.control.settings import NoSettings, Settings, number
@@ -97,8 +98,10 @@ class ReferenceStiffness(StiffnessSource):
 class ConstantStiffnessConfig(Settings):
     """A constant isotropic stiffness (the defaults are the fixed baseline's)."""
 
-    stiffness_N_m: float = number(1000.0, gt=0.0, doc="translational stiffness (N/m)")
-    stiffness_rot_Nm_rad: float = number(50.0, gt=0.0, doc="rotational stiffness (N m/rad)")
+    stiffness_N_m: float = number(1000.0, gt=0.0, le=_LIMITS.stiffness_max_N_m,
+                                  doc="translational stiffness (N/m)")
+    stiffness_rot_Nm_rad: float = number(50.0, gt=0.0, le=_LIMITS.stiffness_rot_max_Nm_rad,
+                                         doc="rotational stiffness (N m/rad)")
 
 
 class ConstantStiffness(StiffnessSource):
@@ -122,8 +125,10 @@ class HighStiffness(ConstantStiffness):
 
     @dataclass(frozen=True)
     class Config(ConstantStiffnessConfig):
-        stiffness_N_m: float = number(3000.0, gt=0.0, doc="translational stiffness (N/m)")
-        stiffness_rot_Nm_rad: float = number(100.0, gt=0.0, doc="rotational stiffness (N m/rad)")
+        stiffness_N_m: float = number(3000.0, gt=0.0, le=_LIMITS.stiffness_max_N_m,
+                                      doc="translational stiffness (N/m)")
+        stiffness_rot_Nm_rad: float = number(100.0, gt=0.0, le=_LIMITS.stiffness_rot_max_Nm_rad,
+                                             doc="rotational stiffness (N m/rad)")
 
 
 class LowStiffness(ConstantStiffness):
@@ -133,8 +138,10 @@ class LowStiffness(ConstantStiffness):
 
     @dataclass(frozen=True)
     class Config(ConstantStiffnessConfig):
-        stiffness_N_m: float = number(300.0, gt=0.0, doc="translational stiffness (N/m)")
-        stiffness_rot_Nm_rad: float = number(10.0, gt=0.0, doc="rotational stiffness (N m/rad)")
+        stiffness_N_m: float = number(300.0, gt=0.0, le=_LIMITS.stiffness_max_N_m,
+                                      doc="translational stiffness (N/m)")
+        stiffness_rot_Nm_rad: float = number(10.0, gt=0.0, le=_LIMITS.stiffness_rot_max_Nm_rad,
+                                             doc="rotational stiffness (N m/rad)")
 
 
 register_source(ReferenceStiffness)

@@ -103,8 +103,9 @@ def test_limiter_replaces_non_finite_torques_and_respects_both_limits():
 @pytest.mark.slow
 def test_reference_step_produces_no_torque_step():
     """With the rate limiter opened wide, smoothing alone keeps torque steps small after a 10 cm step."""
-    session = open_session("table", controller={"mode": "cartesian", "torque_rate_limit_Nm_s": 1e9})
+    session = open_session("table", controller={"mode": "cartesian"})
     robot, ctrl = session.robot, session.robot.controller
+    ctrl.limiter.step_Nm = 1e6  # no setting can open it: the test reaches into the limiter
     st0 = robot.state()
     robot.advance(0.2)
     ctrl.set_reference(ImpedanceReference(position_m=st0.tool_position_m + np.array([0.1, 0.0, 0.0]),
@@ -146,15 +147,16 @@ def test_controller_config_errors_name_the_problem():
         ControllerConfig.from_mapping({"mode": "hic", "stifness_N_m": 3})
     with pytest.raises(ValueError, match=r"settings of hic go in its own mapping: hic: \{stiffness_N_m"):
         ControllerConfig.from_mapping({"hic_stiffness_N_m": -1.0})
-    with pytest.raises(ValueError, match="controller.hic.stiffness_N_m must be a number > 0, got -1.0"):
+    with pytest.raises(ValueError, match="controller.hic.stiffness_N_m must be a number > 0 and <= 10000, got -1.0"):
         ControllerConfig.from_mapping({"hic": {"stiffness_N_m": -1.0}})
     with pytest.raises(ValueError, match="controller.law must be one of cartesian, joint, got 'joints'"):
         ControllerConfig(mode="aic", law="joints")
     with pytest.raises(ValueError, match="controller.law must be one of cartesian, joint, got 'position'"):
         ControllerConfig(mode="aic", law="position")  # position control applies no stiffness
-    with pytest.raises(ValueError, match="controller.damping_ratio must be a number > 0 or null, got 'high'"):
+    with pytest.raises(ValueError, match="controller.damping_ratio must be a number >= 0.1 and <= 5 or null, "
+                                         "got 'high'"):
         ControllerConfig(damping_ratio="high")
-    with pytest.raises(ValueError, match="controller.damping_ratio must be a number > 0 or null, got 0"):
+    with pytest.raises(ValueError, match="controller.damping_ratio must be a number >= 0.1 and <= 5 or null, got 0"):
         ControllerConfig(damping_ratio=0)
     with pytest.raises(ValueError, match="controller.joint.stiffness_max_Nm_rad must exceed"):
         ControllerConfig.from_mapping({"joint": {"stiffness_min_Nm_rad": 10.0, "stiffness_max_Nm_rad": 10.0}})
@@ -174,14 +176,19 @@ def test_settings_are_nested_per_law_and_per_source():
     assert config.smoothing.bandwidth_rad_s == 15.0
 
 
-def test_the_robot_model_sets_the_torque_rate_limit_unless_the_settings_do():
+def test_settings_may_lower_the_robots_torque_rate_limit_never_raise_it():
     from skills.control.controller import ImpedanceController
     from skills.control.robot import build_pinocchio, get_tool
 
     arm = build_pinocchio(get_tool("knife"))
     assert ImpedanceController(arm).limiter.step_Nm == arm.torque_rate_limit_Nm_s * 0.001
-    wide = ImpedanceController(arm, ControllerConfig(torque_rate_limit_Nm_s=1e9))
-    assert wide.limiter.step_Nm == 1e9 * 0.001
+    low = ImpedanceController(arm, ControllerConfig(torque_rate_limit_Nm_s=500.0))
+    assert low.limiter.step_Nm == 500.0 * 0.001
+    with pytest.raises(ValueError, match="torque_rate_limit_Nm_s must be a number > 0 and <= 1000"):
+        ControllerConfig(torque_rate_limit_Nm_s=1e9)
+    unchecked = ControllerConfig()
+    object.__setattr__(unchecked, "torque_rate_limit_Nm_s", 1e9)  # a config that skipped its checks
+    assert ImpedanceController(arm, unchecked).limiter.step_Nm == arm.torque_rate_limit_Nm_s * 0.001
 
 
 @pytest.mark.slow

@@ -77,11 +77,18 @@ def test_conditions_needing_a_robot_say_so():
         (
             {"force_above": -1},
             "test.yaml:3:5: error: parameter 'threshold_N' of condition 'force_above' = -1 N is below the "
-            "minimum 0 N",
+            "minimum 0.1 N",
         ),
         (
+            {"force_above": 1.0e6},  # a limit contact can never reach switches the monitor off
+            "is above the maximum 150 N",
+        ),
+        ({"torque_above": 0}, "is below the minimum 0.01 N m"),
+        ({"left_workspace": {"min": [float("nan"), 0, 0], "max": [1, 1, 1]}}, "must be a list of 3 numbers"),
+        ({"force_above": 2**64 * 10}, "is above the maximum 150 N"),
+        (
             {"force_above": {"threshold_N": -1, "axis": "z"}},  # the mapping form is bounded alike
-            "is below the minimum 0 N",
+            "is below the minimum 0.1 N",
         ),
         (
             {"compare": {"key": "x", "op": "=>", "value": 1}},

@@ -18,7 +18,7 @@ root:
         name: cut
         decide: {on: target.width_m, threshold: 0.05, below: [slice, saw], above: [saw]}
         strategies:
-          slice: {monitor: {abort_if: [{force_above: 0}], child: {fake_cut: {ticks: 5}}}}
+          slice: {monitor: {abort_if: [{force_above: 0.1}], child: {fake_cut: {ticks: 5}}}}
           saw: {fake_cut: {ticks: 3}}
 """
 
@@ -28,7 +28,7 @@ def _run(tmp_path):
     tree.write_text(TREE)
     out = tmp_path / "run"
     robot = ScriptedRobot()
-    robot.set_force([0.0, 0.0, 1.0])  # above 0 N: the slice monitor aborts on its first tick
+    robot.set_force([0.0, 0.0, 1.0])  # above 0.1 N: the slice monitor aborts on its first tick
     report = execute(load_tree(tree), robot=robot, out_dir=str(out))
     return out, report
 
@@ -39,7 +39,7 @@ def test_replay_prints_the_timeline_and_final_statuses(tmp_path, capsys):
     assert main(["replay", str(out)]) == 0
     text = capsys.readouterr().out
     assert "sequence/cut: strategy_decision: ranked slice, saw (target.width_m = 0.02 < 0.05: below)" in text
-    assert "sequence/cut/slice: monitor: abort: force (norm) 1.0 N > 0 N" in text
+    assert "sequence/cut/slice: monitor: abort: force (norm) 1.0 N > 0.1 N" in text
     assert "sequence/cut: strategy_attempt: attempt 2: saw after slice failed" in text
     assert "node statuses at t = 0.020 s (tick 3, strategy saw):" in text
     assert "      saw: SUCCESS" in text

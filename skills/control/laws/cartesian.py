@@ -22,6 +22,7 @@ import numpy as np
 
 from skills.control.damping import CriticalDamping
 from skills.control.laws.base import ControlLaw, LawContext
+from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
 from skills.control.settings import Settings, number
 
 
@@ -32,7 +33,8 @@ class CartesianImpedance(ControlLaw):
 
     @dataclass(frozen=True)
     class Config(Settings):
-        nullspace_frequency_rad_s: float = number(5.0, gt=0.0, doc="natural frequency w_n of the posture")
+        nullspace_frequency_rad_s: float = number(5.0, gt=0.0, le=_MAX_FREQUENCY_RAD_S,
+                                                  doc="natural frequency w_n of the posture")
 
     def __init__(self, context: LawContext, config: Config) -> None:
         super().__init__(context, config)

@@ -21,6 +21,9 @@ import numpy as np
 from skills.control.damping import CriticalDamping
 from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.laws.joint_reference import JointReference
+from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
+from skills.control.limits import MAX_GAIN_1_S as _MAX_GAIN_1_S
+from skills.control.limits import ROBOT_LIMITS as _LIMITS
 from skills.control.settings import Settings, number
 from skills.control.stiffness_mapping import JointStiffnessMap
 
@@ -32,10 +35,13 @@ class JointVariableStiffness(ControlLaw):
 
     @dataclass(frozen=True)
     class Config(Settings):
-        stiffness_min_Nm_rad: float = number(5.0, gt=0.0, doc="K_min of Eq. 22")
-        stiffness_max_Nm_rad: float = number(1500.0, gt=0.0, doc="the robot's K_max of Eq. 22")
-        ik_gain_1_s: float = number(200.0, gt=0.0, doc="closed-loop IK gain of Eq. 24")
-        nullspace_frequency_rad_s: float = number(5.0, gt=0.0, doc="bandwidth of the posture pull")
+        stiffness_min_Nm_rad: float = number(5.0, gt=0.0, le=_LIMITS.joint_stiffness_max_Nm_rad,
+                                             doc="K_min of Eq. 22")
+        stiffness_max_Nm_rad: float = number(1500.0, gt=0.0, le=_LIMITS.joint_stiffness_max_Nm_rad,
+                                             doc="the robot's K_max of Eq. 22")
+        ik_gain_1_s: float = number(200.0, gt=0.0, le=_MAX_GAIN_1_S, doc="closed-loop IK gain of Eq. 24")
+        nullspace_frequency_rad_s: float = number(5.0, gt=0.0, le=_MAX_FREQUENCY_RAD_S,
+                                                  doc="bandwidth of the posture pull")
 
         def check(self) -> list[tuple[str, str, str]]:
             low, high = self.stiffness_min_Nm_rad, self.stiffness_max_Nm_rad

@@ -15,6 +15,8 @@ import numpy as np
 
 from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.laws.joint_reference import JointReference
+from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
+from skills.control.limits import MAX_GAIN_1_S as _MAX_GAIN_1_S
 from skills.control.settings import Settings, number
 
 
@@ -26,9 +28,11 @@ class JointPosition(ControlLaw):
 
     @dataclass(frozen=True)
     class Config(Settings):
-        frequency_rad_s: float = number(30.0, gt=0.0, doc="closed-loop natural frequency w")
-        ik_gain_1_s: float = number(200.0, gt=0.0, doc="closed-loop IK gain of Eq. 24")
-        nullspace_frequency_rad_s: float = number(5.0, gt=0.0, doc="bandwidth of the posture pull")
+        frequency_rad_s: float = number(30.0, gt=0.0, le=_MAX_FREQUENCY_RAD_S,
+                                        doc="closed-loop natural frequency w")
+        ik_gain_1_s: float = number(200.0, gt=0.0, le=_MAX_GAIN_1_S, doc="closed-loop IK gain of Eq. 24")
+        nullspace_frequency_rad_s: float = number(5.0, gt=0.0, le=_MAX_FREQUENCY_RAD_S,
+                                                  doc="bandwidth of the posture pull")
 
     def __init__(self, context: LawContext, config: Config) -> None:
         super().__init__(context, config)

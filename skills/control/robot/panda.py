@@ -18,14 +18,15 @@ import numpy as np
 import pinocchio as pin
 
 from skills.control.dynamics import ArmModel
+from skills.control.limits import PANDA_LIMITS
 from skills.control.robot.tools import Tool
 
 ARM_JOINTS: tuple[str, ...] = tuple(f"panda_joint{i}" for i in range(1, 8))
 FLANGE_LINK = "panda_link8"
 TCP_FRAME = "tcp"
-TORQUE_LIMITS_NM = np.array([87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0])
+TORQUE_LIMITS_NM = np.array(PANDA_LIMITS.torque_limits_Nm)
 """Panda joint torque limits (N m): the controller's saturation and the simulator's motor range."""
-TORQUE_RATE_LIMIT_NM_S = 1000.0
+TORQUE_RATE_LIMIT_NM_S = PANDA_LIMITS.torque_rate_limit_Nm_s
 """Panda joint torque-rate limit (N m/s): the controller never changes a torque faster."""
 
 _PACKAGE_PREFIX = "package://example-robot-data/robots/"
