@@ -8,6 +8,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+MAX_MESSAGE_CHARS = 400
+"""Longest message or hint printed; longer ones keep their start and end (`shorten`)."""
+
+
+def shorten(text: str, limit: int = 80) -> str:
+    """`text` itself, or its start and end around "..." with the number of characters left out, so a
+    1 MB key or value never floods a message."""
+    if len(text) <= limit:
+        return text
+    tail = max(10, limit // 5)
+    head = limit - tail - 20
+    return f"{text[:head]}...[{len(text) - head - tail} characters]...{text[-tail:]}"
+
 
 @dataclass(frozen=True)
 class Location:
@@ -49,7 +62,9 @@ class Problems:
         self.items: list[Problem] = []
 
     def add(self, loc: Location, message: str, hint: str = "") -> None:
-        problem = Problem(loc, message, hint)
+        if len(loc.file) > MAX_MESSAGE_CHARS:
+            loc = Location(shorten(loc.file, MAX_MESSAGE_CHARS), loc.line, loc.col)
+        problem = Problem(loc, shorten(message, MAX_MESSAGE_CHARS), shorten(hint, MAX_MESSAGE_CHARS))
         if problem not in self.items:
             self.items.append(problem)
 
@@ -67,7 +82,8 @@ def did_you_mean(word: str, options, listed_by: str = "") -> str:
     import difflib
 
     options = sorted(str(o) for o in options)
-    close = difflib.get_close_matches(str(word), options, n=1, cutoff=0.6)
+    word = str(word)
+    close = difflib.get_close_matches(word, options, n=1, cutoff=0.6) if len(word) <= 200 else []
     if close:
         return f"did you mean '{close[0]}'?"
     if len(options) <= 12 or not listed_by:

@@ -16,7 +16,7 @@ from typing import Any
 
 from executive.blackboard import Ref
 from executive.blackboard import plain_copy as _plain
-from executive.errors import Location, Problems, ValidationError, did_you_mean
+from executive.errors import Location, Problems, ValidationError, did_you_mean, shorten
 from executive.language import NodeSpec, TreeParser
 from executive.parameters import is_number as _is_number
 from executive.parameters import show as _show
@@ -124,8 +124,12 @@ class _Loader:
             chain = " -> ".join([*self.stack, path])
             self.problems.add(loc, f"include cycle: {chain}", "a file cannot include itself, directly or not")
             return None
+        before = len(self.problems.items)
         data = load_yaml_file(path, self.problems, loc)
         if data is None:
+            if len(self.problems.items) == before:
+                self.problems.add(loc, f"included file {shorten(path)} is empty",
+                                  "an included file holds a node, or a tree with `root:`")
             return None
         self.stack.append(path)
         try:
@@ -251,6 +255,8 @@ def load_tree(path: str | os.PathLike, object_name: str | None = None) -> TreeDo
     loader.stack.append(os.path.normpath(path))
     root = loader.parser().node(data["root"], data.where("root"))
     if root is None:
+        if not problems:
+            problems.add(data.where("root"), "the root node could not be read", "give `root:` a node")
         problems.raise_if_any()
     name = header.get("name") or Path(path).stem
     doc = TreeDoc(
@@ -295,7 +301,7 @@ def _merge_object(
     doc: TreeDoc, object_name: str, tree_data: SourceMap, problems: Problems, sources: dict[str, Location]
 ) -> None:
     file = object_file(doc.file, object_name)
-    if not os.path.isfile(file):
+    if "\0" not in file and not os.path.lexists(file):
         folder = os.path.dirname(file)
         known = (
             sorted(Path(f).stem for f in os.listdir(folder) if f.endswith(".yaml"))

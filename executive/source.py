@@ -1,19 +1,39 @@
-"""YAML loading that remembers where every value came from (file, line, column).
+"""YAML loading that remembers where every value came from (file, line, column), and that no file
+can crash or hang.
 
 Mappings load as `SourceMap` (a dict) and sequences as `SourceList` (a list); both carry the location
 of themselves, of each key and of each value, so validation can point at the exact token. Duplicate
 keys, which plain YAML silently overwrites, are reported as problems.
+
+Limits (each a located problem, never an exception): only regular files are read (no devices, FIFOs
+or folders), at most `MAX_FILE_BYTES`; a path with a NUL byte, a name longer than 255 bytes or a
+path longer than 4096 bytes is refused; aliases may be used, but the document may expand to at most
+`MAX_VALUES` values and `MAX_DEPTH` levels of nesting (a "billion laughs" file is refused where the
+budget runs out); tags are limited to the standard ones (`!!str !!int !!float !!bool !!null` on
+scalars, `!!seq` on sequences, `!!map` on mappings) and must fit the value they tag (`!!bool maybe`
+is an error); dates and `=` read as text; `1e6` reads as a number (YAML 1.2).
 """
 
 from __future__ import annotations
 
 import os
+import re
+import stat
 from collections.abc import Collection
 from typing import Any
 
 import yaml
 
-from executive.errors import Location, Problems, did_you_mean
+from executive.errors import Location, Problems, did_you_mean, shorten
+
+MAX_FILE_BYTES = 1 << 20
+"""Largest YAML file read (1 MiB; the shipped trees are a few KB)."""
+MAX_VALUES = 200_000
+"""Most values (mappings, sequences, scalars) a document may expand to, counting every alias use."""
+MAX_DEPTH = 200
+"""Deepest nesting of mappings and sequences."""
+MAX_PATH_BYTES = 4096
+MAX_NAME_BYTES = 255
 
 
 class SourceMap(dict):
@@ -58,91 +78,275 @@ def report_unknown_keys(
     unknown = [key for key in mapping if key not in allowed]
     for key in unknown:
         where = mapping.where_key(key) if isinstance(mapping, SourceMap) else default
-        problems.add(where, f"unknown {what} '{key}'{context}", did_you_mean(key, allowed))
+        problems.add(where, f"unknown {what} '{shorten(str(key))}'{context}", did_you_mean(key, allowed))
     return not unknown
+
+
+_STANDARD = "tag:yaml.org,2002:"
+_SCALAR_TAGS = {_STANDARD + name for name in ("str", "int", "float", "bool", "null")}
+_SEQ_TAG, _MAP_TAG = _STANDARD + "seq", _STANDARD + "map"
+
+
+class _Reader(yaml.SafeLoader):
+    """PyYAML's safe scanner, parser and composer with the resolvers of `load_yaml_text` (the
+    constructing is `_Builder`'s)."""
+
+
+_Reader.yaml_implicit_resolvers = {
+    first: [(tag, regexp) for tag, regexp in resolvers
+            if tag not in (_STANDARD + "timestamp", _STANDARD + "value")]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+_Reader.add_implicit_resolver(  # YAML 1.2 exponents: 1e6, 1.5E-3 (YAML 1.1 reads them as text)
+    _STANDARD + "float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
 
 
 def _mark(file: str, node: yaml.Node) -> Location:
     return Location(file, node.start_mark.line + 1, node.start_mark.column + 1)
 
 
-def _make_loader(file: str, problems: Problems) -> type[yaml.SafeLoader]:
-    class _Loader(yaml.SafeLoader):
-        pass
+def _tag_name(tag: str) -> str:
+    return "!!" + tag[len(_STANDARD):] if tag.startswith(_STANDARD) else tag
 
-    def construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode) -> SourceMap:
-        loader.flatten_mapping(node)
+
+class _Builder:
+    """Turns a composed YAML node graph into SourceMap / SourceList / scalars, within the budget."""
+
+    def __init__(self, reader: _Reader, file: str, problems: Problems) -> None:
+        self.reader, self.file, self.problems = reader, file, problems
+        self.values = 0
+        self.exhausted = False
+        """The budget ran out: nothing more is built or reported."""
+        self.failed = False
+        """A value could not be read (reported): the document is not used."""
+
+    def build(self, node: yaml.Node, depth: int = 0) -> Any:
+        if self.exhausted:
+            return None
+        self.values += 1
+        if self.values > MAX_VALUES:
+            self.exhausted = True
+            self.problems.add(
+                _mark(self.file, node),
+                f"the document expands to more than {MAX_VALUES} values here (aliases included)",
+                "use fewer or smaller aliases (*name); each use of an alias copies what it names",
+            )
+            return None
+        if depth > MAX_DEPTH:
+            self.exhausted = True
+            self.problems.add(_mark(self.file, node), f"YAML nested more than {MAX_DEPTH} levels deep",
+                              "flatten the structure or split the tree into included files")
+            return None
+        if isinstance(node, yaml.MappingNode):
+            return self._mapping(node, depth)
+        if isinstance(node, yaml.SequenceNode):
+            if node.tag != _SEQ_TAG:
+                return self._wrong_tag(node, "a sequence", "!!seq")
+            result = SourceList(self.build(child, depth + 1) for child in node.value)
+            result.loc = _mark(self.file, node)
+            result.item_loc = [_mark(self.file, child) for child in node.value]
+            return result
+        return self._scalar(node)
+
+    def _wrong_tag(self, node: yaml.Node, kind: str, allowed: str) -> None:
+        self.failed = True
+        self.problems.add(
+            _mark(self.file, node),
+            f"YAML tag {shorten(_tag_name(node.tag))} is not allowed on {kind}",
+            f"remove the tag; {kind} takes {allowed} at most" if allowed
+            else "remove the tag (only !!str, !!int, !!float, !!bool, !!null, !!seq and !!map are read)",
+        )
+
+    def _scalar(self, node: yaml.ScalarNode) -> Any:
+        if node.tag not in _SCALAR_TAGS:
+            allowed = "!!str, !!int, !!float, !!bool or !!null" if node.tag in (_SEQ_TAG, _MAP_TAG) else ""
+            return self._wrong_tag(node, "a scalar", allowed)
+        try:
+            return self.reader.yaml_constructors[node.tag](self.reader, node)
+        except (ValueError, KeyError, TypeError, OverflowError, yaml.YAMLError) as exc:
+            detail = "more than 4300 digits" if "digits" in str(exc) else "not of that type"
+            self.failed = True
+            self.problems.add(
+                _mark(self.file, node),
+                f"{shorten(repr(node.value))} cannot be read as {_tag_name(node.tag)} ({detail})",
+                "quote the value if it is meant as text, or write a valid value for the tag",
+            )
+            return None
+
+    def _mapping(self, node: yaml.MappingNode, depth: int) -> Any:
+        if node.tag != _MAP_TAG:
+            return self._wrong_tag(node, "a mapping", "!!map")
+        try:
+            self.reader.flatten_mapping(node)  # merge keys (<<: *base)
+        except yaml.MarkedYAMLError as exc:
+            mark = exc.problem_mark or exc.context_mark
+            self.failed = True
+            self.problems.add(Location(self.file, mark.line + 1, mark.column + 1),
+                              f"YAML merge: {exc.problem or exc.context}", "merge (<<) only mappings")
+            return None
         result = SourceMap()
-        result.loc = _mark(file, node)
+        result.loc = _mark(self.file, node)
         result.key_loc, result.value_loc = {}, {}
         for key_node, value_node in node.value:
-            key = loader.construct_object(key_node, deep=True)
-            if isinstance(key, bool) and isinstance(key_node, yaml.ScalarNode):
+            if self.exhausted:
+                return None
+            if not isinstance(key_node, yaml.ScalarNode):
+                self.problems.add(_mark(self.file, key_node), "a mapping key must be a plain name, not a "
+                                  f"{'mapping' if isinstance(key_node, yaml.MappingNode) else 'sequence'}",
+                                  "use a plain word as key")
+                continue
+            failed, self.failed = self.failed, False
+            key = self.build(key_node, depth + 1)
+            key_failed, self.failed = self.failed, self.failed or failed
+            if self.exhausted or key_failed:
+                continue
+            if isinstance(key, bool):
                 key = key_node.value  # YAML 1.1 reads `on:`/`yes:` keys as booleans; keys are names here
-            if not isinstance(key, str | int | float | bool) or key is None:
-                problems.add(
-                    _mark(file, key_node),
-                    f"mapping key {key!r} is not a plain name",
-                    "use a plain word as key",
-                )
+            if not isinstance(key, str | int | float) or key is None:
+                self.problems.add(_mark(self.file, key_node),
+                                  f"mapping key {shorten(repr(key))} is not a plain name",
+                                  "use a plain word as key")
                 continue
             if key in result:
-                problems.add(
-                    _mark(file, key_node),
-                    f"duplicate key '{key}' (first at line {result.key_loc[key].line})",
+                self.problems.add(
+                    _mark(self.file, key_node),
+                    f"duplicate key '{shorten(str(key))}' (first at line {result.key_loc[key].line})",
                     "each key may appear once in a mapping",
                 )
                 continue
-            result[key] = loader.construct_object(value_node, deep=True)
-            result.key_loc[key] = _mark(file, key_node)
-            result.value_loc[key] = _mark(file, value_node)
+            result[key] = self.build(value_node, depth + 1)
+            result.key_loc[key] = _mark(self.file, key_node)
+            result.value_loc[key] = _mark(self.file, value_node)
         return result
 
-    def construct_sequence(loader: yaml.SafeLoader, node: yaml.SequenceNode) -> SourceList:
-        result = SourceList(loader.construct_object(child, deep=True) for child in node.value)
-        result.loc = _mark(file, node)
-        result.item_loc = [_mark(file, child) for child in node.value]
-        return result
 
-    _Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, construct_mapping)
-    _Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, construct_sequence)
-    return _Loader
+def _position(text: str, index: int) -> tuple[int, int]:
+    """1-based line and column of character `index` of `text`."""
+    line = text.count("\n", 0, index) + 1
+    return line, index - (text.rfind("\n", 0, index) + 1) + 1
 
 
 def load_yaml_text(text: str, file: str, problems: Problems) -> Any:
-    """Parse YAML text; syntax errors become problems (result None) instead of exceptions."""
+    """Parse YAML text within the module's limits; every problem is reported with its location
+    (the result is None when the text could not be read)."""
+    reader = None
     try:
-        return yaml.load(text, Loader=_make_loader(file, problems))  # noqa: S506 (SafeLoader subclass)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        loc = Location(file, mark.line + 1, mark.column + 1) if mark else Location(file)
-        message = exc.problem or exc.context or "invalid YAML"
-        problems.add(loc, f"YAML syntax: {message}", "check indentation, colons and brackets near here")
-    except yaml.YAMLError as exc:
-        problems.add(Location(file), f"YAML syntax: {exc}", "check the file is valid YAML")
-    except RecursionError:
-        problems.add(Location(file), "YAML nested too deeply to read", "split the tree into included files")
-    except (ValueError, TypeError, OverflowError) as exc:  # e.g. an impossible timestamp literal
-        problems.add(Location(file), f"YAML value: {exc}", "quote the value if it is meant as text")
+        try:
+            reader = _Reader(text)
+            node = reader.get_single_node()
+        except yaml.MarkedYAMLError as exc:
+            mark = exc.problem_mark or exc.context_mark
+            loc = Location(file, mark.line + 1, mark.column + 1) if mark else Location(file)
+            message = shorten(exc.problem or exc.context or "invalid YAML")
+            problems.add(loc, f"YAML syntax: {message}", "check indentation, colons and brackets near here")
+            return None
+        except yaml.reader.ReaderError as exc:
+            line, col = _position(text, exc.position)
+            problems.add(Location(file, line, col),
+                         f"YAML text: character {exc.character!r} is not allowed in a YAML file",
+                         "remove control characters (NUL, ...) from the file")
+            return None
+        except yaml.YAMLError as exc:
+            problems.add(Location(file), f"YAML syntax: {shorten(str(exc))}", "check the file is valid YAML")
+            return None
+        except RecursionError:
+            mark = reader.get_mark()
+            problems.add(Location(file, mark.line + 1, mark.column + 1), "YAML nested too deeply to read",
+                         "flatten the structure or split the tree into included files")
+            return None
+        except (ValueError, TypeError, OverflowError) as exc:  # a value PyYAML itself cannot convert
+            problems.add(Location(file), f"YAML value: {shorten(str(exc))}", "quote the value if it is text")
+            return None
+        if node is None:
+            return None
+        builder = _Builder(reader, file, problems)
+        result = builder.build(node)
+        return None if builder.exhausted or builder.failed else result
+    finally:
+        if reader is not None:
+            reader.dispose()
+
+
+def _path_problem(path: str) -> str | None:
+    """Why `path` cannot name a file, or None."""
+    if "\0" in path:
+        return "the path contains a NUL byte"
+    try:
+        raw = os.fsencode(path)
+    except (UnicodeError, ValueError):
+        return "the path cannot be encoded for the file system"
+    if len(raw) > MAX_PATH_BYTES:
+        return f"the path is {len(raw)} bytes long, more than {MAX_PATH_BYTES}"
+    longest = max((len(part) for part in raw.split(b"/")), default=0)
+    if longest > MAX_NAME_BYTES:
+        return f"a name in the path is {longest} bytes long, more than {MAX_NAME_BYTES}"
     return None
 
 
-def load_yaml_file(path: str, problems: Problems, loc: Location | None = None) -> Any:
-    """Read and parse a YAML file; a missing/unreadable file is a problem at `loc` (the referrer)."""
+_KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
+          (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
+
+
+def read_text_file(path: str, max_bytes: int = MAX_FILE_BYTES) -> str:
+    """The UTF-8 text of the regular file `path` (at most `max_bytes`), without blocking on FIFOs or
+    devices; a ValueError (or OSError) says what is wrong with it."""
+    wrong = _path_problem(path)
+    if wrong:
+        raise ValueError(wrong)
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0)
+    flags |= getattr(os, "O_NOCTTY", 0)
+    fd = os.open(path, flags)
     try:
-        with open(path, encoding="utf-8") as handle:
-            text = handle.read()
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            kind = next((name for test, name in _KINDS if test(info.st_mode)), "not a regular file")
+            raise ValueError(f"it is {kind}, not a regular file")
+        if info.st_size > max_bytes:
+            raise ValueError(f"it is {info.st_size} bytes, more than the {max_bytes} bytes a file may have")
+        chunks, size = [], 0
+        while size <= max_bytes:
+            chunk = os.read(fd, max_bytes + 1 - size)
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+        if size > max_bytes:
+            raise ValueError(f"it grew beyond the {max_bytes} bytes a file may have while it was read")
+    finally:
+        os.close(fd)
+    data = b"".join(chunks)
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise UnicodeError(
+            f"line {line}, column {col}: byte 0x{data[exc.start]:02x} is not UTF-8 text") from None
+
+
+def load_yaml_file(path: str, problems: Problems, loc: Location | None = None) -> Any:
+    """Read and parse a YAML file; a missing, unreadable or impossible file is a problem at `loc` (the
+    referrer) or at the file itself."""
+    shown = shorten(path)
+    try:
+        text = read_text_file(path)
     except FileNotFoundError:
         problems.add(
-            loc or Location(path),
-            f"file not found: {path}",
+            loc or Location(shown),
+            f"file not found: {shown}",
             "check the path (relative paths are resolved from the referring file's folder)" if loc
             else f"check the path (relative to the current folder, {os.getcwd()})",
         )
         return None
-    except (OSError, UnicodeDecodeError) as exc:
-        problems.add(
-            loc or Location(path), f"cannot read {path}: {exc}", "check the file is readable UTF-8 text"
-        )
+    except UnicodeError as exc:
+        problems.add(loc or Location(shown), f"cannot read {shown}: {exc}", "save the file as UTF-8 text")
+        return None
+    except (OSError, ValueError) as exc:
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        problems.add(loc or Location(shown), f"cannot read {shown}: {reason}",
+                     "give the path of a regular, readable YAML file")
         return None
     return load_yaml_text(text, path, problems)

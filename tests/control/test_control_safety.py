@@ -147,7 +147,8 @@ def test_controller_config_errors_name_the_problem():
         ControllerConfig.from_mapping({"mode": "hic", "stifness_N_m": 3})
     with pytest.raises(ValueError, match=r"settings of hic go in its own mapping: hic: \{stiffness_N_m"):
         ControllerConfig.from_mapping({"hic_stiffness_N_m": -1.0})
-    with pytest.raises(ValueError, match="controller.hic.stiffness_N_m must be a number > 0 and <= 10000, got -1.0"):
+    with pytest.raises(ValueError, match="controller.hic.stiffness_N_m must be a number > 0 and <= 10000, "
+                                         "got -1.0"):
         ControllerConfig.from_mapping({"hic": {"stiffness_N_m": -1.0}})
     with pytest.raises(ValueError, match="controller.law must be one of cartesian, joint, got 'joints'"):
         ControllerConfig(mode="aic", law="joints")
@@ -156,7 +157,8 @@ def test_controller_config_errors_name_the_problem():
     with pytest.raises(ValueError, match="controller.damping_ratio must be a number >= 0.1 and <= 5 or null, "
                                          "got 'high'"):
         ControllerConfig(damping_ratio="high")
-    with pytest.raises(ValueError, match="controller.damping_ratio must be a number >= 0.1 and <= 5 or null, got 0"):
+    with pytest.raises(ValueError, match="controller.damping_ratio must be a number >= 0.1 and <= 5 or null, "
+                                         "got 0"):
         ControllerConfig(damping_ratio=0)
     with pytest.raises(ValueError, match="controller.joint.stiffness_max_Nm_rad must exceed"):
         ControllerConfig.from_mapping({"joint": {"stiffness_min_Nm_rad": 10.0, "stiffness_max_Nm_rad": 10.0}})

@@ -36,7 +36,8 @@ SECTIONS = ["smoothing", *law_names(), *source_names()]
 @st.composite
 def controller_mappings(draw) -> dict:
     mapping: dict = {"mode": draw(st.sampled_from(mode_names()))}
-    host = [f for f in ControllerConfig.settings_fields() if f not in ("mode", "law", "smoothing", "sections")]
+    host = [f for f in ControllerConfig.settings_fields()
+            if f not in ("mode", "law", "smoothing", "sections")]
     for key in draw(st.lists(st.sampled_from(host), unique=True)):
         mapping[key] = draw(NASTY_NUMBERS)
     for section in draw(st.lists(st.sampled_from(SECTIONS), unique=True, max_size=4)):

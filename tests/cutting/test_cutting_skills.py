@@ -147,4 +147,5 @@ def test_cut_through_and_torque_conditions_validate_their_bodies(tmp_path):
         load_tree(tree)
     text = str(err.value)
     assert "unknown parameter 'tolerance_mm' in condition 'cut_through'" in text
-    assert "parameter 'threshold_Nm' of condition 'torque_above' = -1 N m is below the minimum 0.01 N m" in text
+    assert ("parameter 'threshold_Nm' of condition 'torque_above' = -1 N m is below the minimum 0.01 N m"
+            in text)
