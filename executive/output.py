@@ -1,17 +1,27 @@
 """The run output folder, written atomically: everything goes into a temporary sibling folder, which
 is renamed into place only when complete.
 
-An existing folder is replaced in the same way, but only when it is an earlier output of ours (it
-holds the `MARKER` file, or, from before the marker, a report.json / comparison.json /
-detections.json) or is empty: anything else under that name is the user's and is never touched.
+Rules:
+- An existing folder is replaced only when it is an earlier output of ours (it holds the `MARKER`
+  file) or is empty: anything else under that name is the user's and is never touched.
+- `--out` may be a symbolic link to a folder: the link is kept and its target is replaced.
+- The output path must be writable, each name in it at most 255 bytes, and not under /proc or /sys.
+- The commit renames the previous output aside, the new one into place, then deletes the previous
+  one, with SIGINT and SIGTERM held off in between; a run killed even there (kill -9) leaves the
+  previous output aside, and the next run into the same place puts it back before it starts.
+- Hidden temporaries of an earlier run that was killed (`.NAME.tmp-PID-*`, `.NAME.old-PID-*`, and
+  the `.NAME.*` folders of older versions, each holding the marker) are removed by the next run into
+  the same place, unless the process that made them still runs.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
+import secrets
 import shutil
-import tempfile
+import signal
 from typing import Any, TextIO
 
 import numpy as np
@@ -19,19 +29,51 @@ import numpy as np
 from executive.trace import TraceRecorder, to_json
 
 MARKER = ".hybridtree-output"
-_EARLIER_OUTPUTS = ("report.json", "comparison.json", "detections.json")
+MAX_NAME_BYTES = 255
+_FORBIDDEN_ROOTS = ("/proc", "/sys")
 
 
 class OutputFolderError(ValueError):
     """The output folder cannot be written without losing something that is not ours."""
 
 
+def output_target(final: str) -> str:
+    """The absolute path an output to `final` is written at: `final`, or the target of the link
+    `final` (the link itself stays)."""
+    path = os.path.abspath(final)
+    if os.path.islink(path):
+        return os.path.realpath(path)
+    return path
+
+
 def check_output_folder(final: str) -> str:
-    """The absolute path of `final` if an output may be written there; else OutputFolderError saying why.
+    """The absolute path the output goes to if an output may be written at `final`; else
+    OutputFolderError saying why.
 
     Called before a run starts (nothing has moved yet) and again when the output is committed.
     """
-    path = os.path.abspath(final)
+    if not final:
+        raise OutputFolderError("output folder: the name is empty (hint: give a folder, e.g. "
+                                "--out runs/NAME)")
+    if "\0" in final:
+        raise OutputFolderError("output folder: the name contains a NUL byte (hint: choose another --out)")
+    path = output_target(final)
+    try:
+        names = os.fsencode(path).split(b"/")
+    except (UnicodeError, ValueError):
+        raise OutputFolderError(f"output folder {final!r}: the name cannot be encoded for the file system "
+                                "(hint: choose another --out)") from None
+    longest = max(names, key=len)
+    # the temporary sibling adds a prefix and suffix to the last name
+    if len(longest) > MAX_NAME_BYTES or len(names[-1]) + 40 > MAX_NAME_BYTES:
+        raise OutputFolderError(f"output folder {final[:60]}...: a name in it is too long (at most "
+                                f"{MAX_NAME_BYTES - 40} bytes for the folder's own name) "
+                                "(hint: choose a shorter --out)")
+    real = os.path.realpath(path)
+    for root in _FORBIDDEN_ROOTS:
+        if real == root or real.startswith(root + os.sep):
+            raise OutputFolderError(f"output folder {final}: {root} is a kernel file system, not a place "
+                                    "for files (hint: choose another --out)")
     if os.path.lexists(path) and not os.path.isdir(path):
         raise OutputFolderError(f"output folder {final}: a file of that name exists (hint: choose another "
                                 f"--out, or move the file away)")
@@ -43,8 +85,12 @@ def check_output_folder(final: str) -> str:
         raise OutputFolderError(f"output folder {final}: it is (or contains) the current folder, which an "
                                 f"output would replace (hint: choose a new folder, e.g. --out runs/NAME)")
     _check_creatable(final, os.path.dirname(path))
-    entries = set(os.listdir(path))
-    if entries and MARKER not in entries and not entries.intersection(_EARLIER_OUTPUTS):
+    try:
+        entries = set(os.listdir(path))
+    except OSError as exc:
+        raise OutputFolderError(f"output folder {final}: cannot be read ({exc.strerror}) "
+                                "(hint: choose another --out)") from None
+    if entries and MARKER not in entries:
         raise OutputFolderError(
             f"output folder {final} exists and is not an output of hybridtree (no {MARKER} in it); "
             f"writing there would replace the {len(entries)} entr{'y' if len(entries) == 1 else 'ies'} in it "
@@ -66,6 +112,55 @@ def _check_creatable(final: str, parent: str) -> None:
                                 f"(hint: choose another --out)")
 
 
+def _pid_alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError, ValueError):
+        return pid > 0
+    return True
+
+
+_TEMP_NAME = re.compile(r"^\.(?P<base>.+)\.(?P<kind>tmp|old)-(?P<pid>\d+)-[A-Za-z0-9_]+$")
+
+
+def recover(path: str) -> None:
+    """Before writing at `path`: put a previous output back that an interrupted commit left aside,
+    and remove hidden temporaries of earlier runs into `path` that were killed (see the module doc)."""
+    parent, base = os.path.split(path)
+    try:
+        names = os.listdir(parent)
+    except OSError:
+        return
+    aside: list[str] = []
+    for name in names:
+        full = os.path.join(parent, name)
+        match = _TEMP_NAME.match(name)
+        if match and match["base"] == base:
+            if _pid_alive(int(match["pid"])):
+                continue
+            if match["kind"] == "old":
+                aside.append(full)
+            else:
+                shutil.rmtree(full, ignore_errors=True)
+        elif (name.startswith(f".{base}.") and not match and os.path.isdir(full) and not os.path.islink(full)
+              and os.path.exists(os.path.join(full, MARKER))):
+            shutil.rmtree(full, ignore_errors=True)  # a temporary of an older version
+    for full in sorted(aside, key=os.path.getmtime):
+        if not os.path.lexists(path):
+            os.rename(full, path)  # the commit was killed between its renames: the previous output
+        else:
+            shutil.rmtree(full, ignore_errors=True)
+
+
+def _temp_name(path: str, kind: str) -> str:
+    parent, base = os.path.split(path)
+    return os.path.join(parent, f".{base}.{kind}-{os.getpid()}-{secrets.token_hex(4)}")
+
+
 def _readable_by_umask(path: str) -> None:
     """mkdtemp makes 0700 folders; give the output the permissions of any folder made here."""
     umask = os.umask(0)
@@ -77,10 +172,13 @@ class RunFolder:
     """Use as a context manager: write into `.tmp`, `commit()` to move it to `final`; on error it vanishes."""
 
     def __init__(self, final: str) -> None:
+        self.requested = final
         self.final = check_output_folder(final)
         parent = os.path.dirname(self.final)
         os.makedirs(parent, exist_ok=True)
-        self.tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(self.final)}.", dir=parent)
+        recover(self.final)
+        self.tmp = _temp_name(self.final, "tmp")
+        os.mkdir(self.tmp)
         _readable_by_umask(self.tmp)
         with open(self.path(MARKER), "w", encoding="utf-8") as handle:
             handle.write("written by hybridtree; a later output to this folder replaces it\n")
@@ -107,18 +205,24 @@ class RunFolder:
         np.savez_compressed(self.path("timeseries.npz"), **{k: np.asarray(v) for k, v in ts.items()})
 
     def commit(self) -> None:
+        """Put the complete output in place of the previous one (see the module doc)."""
         if self._trace is not None:
             self._trace.close()
-        check_output_folder(self.final)
+        check_output_folder(self.requested)
+        signals = {signal.SIGINT, signal.SIGTERM}
+        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, signals)
         old = None
-        if os.path.exists(self.final):
-            old = tempfile.mkdtemp(
-                prefix=f".{os.path.basename(self.final)}.old.", dir=os.path.dirname(self.final)
-            )
-            os.rmdir(old)
-            os.rename(self.final, old)
-        os.rename(self.tmp, self.final)
-        self.committed = True
+        try:
+            if os.path.exists(self.final):
+                old = _temp_name(self.final, "old")
+                os.rename(self.final, old)
+            os.rename(self.tmp, self.final)
+            self.committed = True
+        finally:
+            if not self.committed and old is not None and not os.path.lexists(self.final):
+                os.rename(old, self.final)
+                old = None
+            signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
         if old is not None:
             shutil.rmtree(old, ignore_errors=True)
 

@@ -32,14 +32,70 @@ def test_an_earlier_output_is_replaced_and_nothing_else_is_left(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no temporary or old folders left
 
 
-def test_a_folder_from_before_the_marker_is_recognised_by_its_report(tmp_path):
-    out = tmp_path / "old_run"
-    out.mkdir()
-    (out / "report.json").write_text("{}")
-    assert check_output_folder(str(out)) == str(out)
+def test_only_the_marker_makes_a_folder_ours(tmp_path):
+    user = tmp_path / "results"
+    user.mkdir()
+    (user / "report.json").write_text("{}")  # a user's folder that happens to hold a report.json
+    (user / "notes.txt").write_text("mine")
+    with pytest.raises(OutputFolderError, match="is not an output of hybridtree"):
+        _write(str(user), "never")
+    assert sorted(p.name for p in user.iterdir()) == ["notes.txt", "report.json"]
     empty = tmp_path / "empty"
     empty.mkdir()
     assert check_output_folder(str(empty)) == str(empty)
+
+
+def test_a_symlinked_output_keeps_the_link_and_replaces_its_target(tmp_path):
+    target = tmp_path / "run-2024"
+    _write(str(target), "first")
+    link = tmp_path / "latest"
+    link.symlink_to(target)
+    _write(str(link), "second")
+    assert link.is_symlink() and os.readlink(link) == str(target)
+    assert "second" in (target / "report.json").read_text()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["latest", "run-2024"]
+
+
+def test_stale_temporaries_of_a_killed_run_are_removed_by_the_next_run(tmp_path):
+    out = tmp_path / "out"
+    _write(str(out), "first")
+    dead = _dead_pid()
+    for name in (f".out.tmp-{dead}-ab12", f".out.old-{dead}-cd34", ".out.k3j2h1x9"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / MARKER).write_text("")
+    (tmp_path / ".out.notes").mkdir()  # hidden, but not ours (no marker): kept
+    _write(str(out), "second")
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".out.notes", "out"]
+    assert "second" in (out / "report.json").read_text()
+
+
+def test_a_commit_killed_between_its_renames_is_recovered_by_the_next_run(tmp_path):
+    out = tmp_path / "out"
+    _write(str(out), "first")
+    aside = tmp_path / f".out.old-{_dead_pid()}-ef56"
+    os.rename(out, aside)  # what kill -9 between the two renames of a commit leaves
+    folder = RunFolder(str(out))  # the next run starts: the previous output is back before anything
+    assert "first" in (out / "report.json").read_text()
+    folder.discard()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+@pytest.mark.parametrize(("out", "message"), [
+    ("/proc/x", "kernel file system"),
+    ("/sys/kernel/x", "kernel file system"),
+    ("", "the name is empty"),
+    ("a" * 300, "too long"),
+])
+def test_impossible_output_paths_are_refused(out, message):
+    with pytest.raises(OutputFolderError, match=message):
+        check_output_folder(out)
+
+
+def _dead_pid() -> int:
+    """A process id that no process has (the child has exited and been reaped)."""
+    child = subprocess.Popen(["true"])
+    child.wait()
+    return child.pid
 
 
 @pytest.mark.parametrize("case", ["user_folder", "file", "current_folder", "parent_of_current"])
