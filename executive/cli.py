@@ -1,13 +1,30 @@
-"""The `hybridtree` command line: one module per command in `executive.commands`."""
+"""The `hybridtree` command line: one module per command in `executive.commands`.
+
+Ctrl-C (SIGINT) and SIGTERM stop any command at any moment, also while it starts, with one line on
+stderr and exit status 130 / 143, leaving no output half-written.
+"""
 
 from __future__ import annotations
 
-import argparse
-import importlib
+import signal
 import sys
 
-from executive.commands import COMMAND_MODULES
-from executive.termination import Terminated, raise_if_requested, stop_on_signals
+
+def _early_stop(signum, frame) -> None:
+    """Until the command's own handlers are installed: a signal ends the program with one line."""
+    print("interrupted" if signum == signal.SIGINT else "terminated", file=sys.stderr)
+    raise SystemExit(130 if signum == signal.SIGINT else 143)
+
+
+if __name__ == "__main__":  # as early as possible: before the heavier imports below
+    signal.signal(signal.SIGINT, _early_stop)
+    signal.signal(signal.SIGTERM, _early_stop)
+
+import argparse  # noqa: E402
+import importlib  # noqa: E402
+
+from executive.commands import COMMAND_MODULES  # noqa: E402
+from executive.termination import Terminated, raise_if_requested, stop_on_signals  # noqa: E402
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -23,15 +40,33 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def empty_options(args: argparse.Namespace) -> list[str]:
+    """The options (and arguments) given an empty value (`--mode ""`), which are never meant."""
+    found = []
+    for key, value in vars(args).items():
+        if key in ("run", "command"):
+            continue
+        if value == "" or (isinstance(value, list) and any(v == "" for v in value)):
+            found.append(key)
+    return found
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if not getattr(args, "command", None):
-        parser.print_help()
-        return 2
     try:
         with stop_on_signals():
             try:
+                parser = build_parser()
+                args = parser.parse_args(argv)
+                if not getattr(args, "command", None):
+                    parser.print_help()
+                    return 2
+                empty = empty_options(args)
+                if empty:
+                    names = ", ".join(f"--{k.replace('_', '-')}" if k not in ("tree", "run_dir", "target")
+                                      else k.upper() for k in empty)
+                    print(f"error: {names}: empty value (hint: give a value, or leave the option out for "
+                          f"its default)", file=sys.stderr)
+                    return 2
                 return int(args.run(args) or 0)
             except Exception as exc:
                 raise_if_requested(exc)  # the signal, turned into an error by a library on the way

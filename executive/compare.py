@@ -110,6 +110,10 @@ def check_request(request: ComparisonRequest) -> str:
     for name, value in (("max_time_s", request.max_time_s), ("tick_hz", request.tick_hz)):
         if value is not None and not value > 0:
             raise ComparisonError(f"{name} must be positive, got {value}")
+    if request.tick_hz is not None and request.max_time_s is not None \
+            and request.tick_hz * request.max_time_s < 1.0:
+        raise ComparisonError(f"--tick-hz {request.tick_hz:g} does not tick even once in --max-time "
+                              f"{request.max_time_s:g} s (hint: at least {1.0 / request.max_time_s:g} Hz)")
     baseline = request.baseline
     if baseline is None:
         baseline = "hic" if "hic" in request.modes else request.modes[0]

@@ -176,6 +176,14 @@ class _Loader:
                     )
                 else:
                     out[key] = float(value)
+        tick_hz, max_time_s = out.get("tick_hz", 100.0), out.get("max_time_s", 60.0)
+        if ("tick_hz" in out or "max_time_s" in out) and tick_hz * max_time_s < 1.0:
+            key = "tick_hz" if "tick_hz" in out else "max_time_s"
+            self.problems.add(
+                data.where(key),
+                f"tick_hz = {tick_hz:g} Hz does not tick even once in max_time_s = {max_time_s:g} s",
+                f"tick_hz must be at least 1 / max_time_s = {1.0 / max_time_s:g} Hz",
+            )
         if "inputs" in data:
             inputs = data["inputs"]
             if not isinstance(inputs, list) or not all(
@@ -405,7 +413,14 @@ def _check_object_kind(doc: TreeDoc, object_name: str, problems: Problems) -> No
         problems.add(Location(doc.file), f"scene '{doc.scene}' cannot be read: {exc}",
                      "fix the scene preset, or choose another scene")
         return
-    if known is not None and doc.object_name not in known:
+    if known is None:
+        problems.add(
+            Location(doc.file),
+            f"--object {object_name}: scene '{doc.scene}' places no object",
+            "leave out --object for this tree, or use a tree whose scene places objects",
+        )
+        return
+    if doc.object_name not in known:
         problems.add(
             Location(object_file(doc.file, object_name)),
             f"scene '{doc.scene}' cannot place object '{doc.object_name}': "

@@ -99,6 +99,44 @@ def check_output_folder(final: str) -> str:
     return path
 
 
+def check_output_file(out: str, option: str = "--out") -> str:
+    """The absolute path of `out` if a file may be written there (an existing regular file is
+    replaced); else OutputFolderError saying why. Checked before a command does its work."""
+    if not out:
+        raise OutputFolderError(f"{option}: the name is empty (hint: give a file name)")
+    if "\0" in out:
+        raise OutputFolderError(f"{option}: the name contains a NUL byte (hint: choose another file name)")
+    path = os.path.abspath(out)
+    try:
+        names = os.fsencode(path).split(b"/")
+    except (UnicodeError, ValueError):
+        raise OutputFolderError(f"{option} {out!r}: the name cannot be encoded for the file system") from None
+    if max(len(n) for n in names) > MAX_NAME_BYTES:
+        raise OutputFolderError(f"{option} {out[:60]}...: a name in it is longer than {MAX_NAME_BYTES} bytes "
+                                "(hint: choose a shorter name)")
+    real = os.path.realpath(path)
+    for root in _FORBIDDEN_ROOTS:
+        if real == root or real.startswith(root + os.sep):
+            raise OutputFolderError(f"{option} {out}: {root} is a kernel file system, not a place for files "
+                                    "(hint: choose another path)")
+    if os.path.isdir(path):
+        raise OutputFolderError(f"{option} {out}: is a folder (hint: give a file name, e.g. {out}/out.txt)")
+    if os.path.lexists(path):
+        if not os.path.isfile(path):
+            raise OutputFolderError(f"{option} {out}: exists and is not a regular file "
+                                    "(hint: choose another path)")
+        if not os.access(path, os.W_OK):
+            raise OutputFolderError(f"{option} {out}: the file is read-only (hint: choose another path)")
+    parent = os.path.dirname(path)
+    if not os.path.isdir(parent):
+        raise OutputFolderError(f"{option} {out}: the folder {parent} does not exist (hint: create it first, "
+                                "or choose another path)")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise OutputFolderError(f"{option} {out}: no permission to write in {parent} "
+                                "(hint: choose another path)")
+    return path
+
+
 def _check_creatable(final: str, parent: str) -> None:
     """OutputFolderError unless `parent` is (or can be made) a folder we may write in."""
     existing = parent

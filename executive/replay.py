@@ -15,16 +15,45 @@ def read_trace(path: str) -> list[dict[str, Any]]:
     """Entries of a trace.jsonl (or of RUN_DIR/trace.jsonl); ValueError naming the bad line."""
     if os.path.isdir(path):
         path = os.path.join(path, "trace.jsonl")
+    if os.path.exists(path) and not os.path.isfile(path):
+        raise ValueError(f"{path}: not a regular file (hint: give a run folder or its trace.jsonl)")
     entries = []
-    with open(path, encoding="utf-8") as handle:
+    with open(path, encoding="utf-8", errors="replace") as handle:
         for number, line in enumerate(handle, start=1):
             if not line.strip():
                 continue
             try:
-                entries.append(json.loads(line))
-            except json.JSONDecodeError as exc:
-                raise ValueError(f"{path}:{number}: not a JSON trace entry ({exc.msg})") from None
+                entry = json.loads(line)
+            except (json.JSONDecodeError, RecursionError) as exc:
+                reason = exc.msg if isinstance(exc, json.JSONDecodeError) else "nested too deeply"
+                raise ValueError(f"{path}:{number}: not a JSON trace entry ({reason})") from None
+            wrong = _entry_problem(entry)
+            if wrong:
+                raise ValueError(f"{path}:{number}: not a trace entry: {wrong} "
+                                 "(hint: give a trace.jsonl written by `hybridtree run`)")
+            entries.append(entry)
     return entries
+
+
+def _entry_problem(entry: Any) -> str | None:
+    """What keeps `entry` from being a trace entry (a mapping with tick, t, status, events), or None."""
+    if not isinstance(entry, dict):
+        return f"a JSON {type(entry).__name__}, not an object"
+    if not isinstance(entry.get("tick"), int) or isinstance(entry.get("tick"), bool):
+        return "no integer 'tick'"
+    t = entry.get("t")
+    if isinstance(t, bool) or not isinstance(t, int | float) or t != t:
+        return "no number 't'"
+    if not isinstance(entry.get("status", {}), dict) or not all(
+            isinstance(v, str) for v in entry.get("status", {}).values()):
+        return "'status' is not a mapping of node paths to statuses"
+    events = entry.get("events", [])
+    if not isinstance(events, list) or not all(isinstance(e, dict) and isinstance(e.get("kind"), str)
+                                               for e in events):
+        return "'events' is not a list of events with a 'kind'"
+    if "strategy" in entry and entry["strategy"] is not None and not isinstance(entry["strategy"], str):
+        return "'strategy' is not a name"
+    return None
 
 
 def statuses_at(

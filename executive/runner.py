@@ -88,7 +88,9 @@ class Runner:
                 if root.status in (Status.SUCCESS, Status.FAILURE):
                     status = root.status.name
                     break
-                clock.advance(dt_s)
+                remaining = self.max_time_s - (clock.now_s() - start_s)
+                # the run limit holds in simulated time whatever the tick rate: never step past it
+                clock.advance(dt_s if remaining >= dt_s - 1e-9 else max(remaining, 0.0))
                 if self.progress is not None and time.perf_counter() >= next_progress:
                     next_progress = time.perf_counter() + self.progress_every_s
                     self.progress(

@@ -157,6 +157,16 @@ def run(args: argparse.Namespace) -> int:
         if not args.quiet:
             print(msg, file=sys.stderr, flush=True)
 
+    from executive.output import OutputFolderError, check_output_file
+
+    try:
+        check_output_file(str(args.out) if args.out else str(default_calibration_path(args.scene)))
+    except OutputFolderError as exc:
+        print(f"error: {exc}; nothing was run", file=sys.stderr)
+        return 2
+    except ValueError as exc:  # an unknown scene has no default file
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
     try:
         session = open_session(args.scene, seed=args.seed, controller={"mode": "cartesian"})
     except ValueError as exc:
@@ -175,7 +185,11 @@ def run(args: argparse.Namespace) -> int:
     if truth is not None:
         dp, dr = pose_error(cal.T_robot_camera, truth)
         cal.extra["check_against_simulator"] = {"position_error_mm": dp, "rotation_error_deg": dr}
-    cal.save(out)
+    try:
+        cal.save(out)
+    except OSError as exc:
+        print(f"error: cannot write {out}: {exc.strerror or exc}", file=sys.stderr)
+        return 1
     print(
         f"views {res.n_views}, residual rms {res.residual_rms_mm:.3f} mm (max {res.residual_max_mm:.3f} mm), "
         f"reprojection rms {res.reprojection_rms_px:.3f} px"

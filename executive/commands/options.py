@@ -34,6 +34,14 @@ def tick_rate_hz(text: str) -> float:
     return value
 
 
+def tick_rate_problem(tick_hz: float, max_time_s: float) -> str | None:
+    """Why a run at `tick_hz` with limit `max_time_s` could not tick even once, or None."""
+    if tick_hz * max_time_s < 1.0:
+        return (f"--tick-hz {tick_hz:g} does not tick even once in {max_time_s:g} s of run time "
+                f"(hint: at least 1 / max_time_s = {1.0 / max_time_s:g} Hz)")
+    return None
+
+
 def seed(text: str) -> int:
     try:
         value = int(text)

@@ -69,6 +69,10 @@ def run(args: argparse.Namespace) -> int:
         return 1
     if args.no_fallback:
         doc.max_strategy_attempts = 1
+    wrong = options.tick_rate_problem(args.tick_hz or doc.tick_hz, args.max_time or doc.max_time_s)
+    if wrong:
+        print(f"error: {wrong}; nothing was run", file=sys.stderr)
+        return 2
     controller = dict(doc.controller)
     if args.mode:
         from executive.loader import controller_modes

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import os
 import shutil
 import subprocess
 import sys
@@ -32,16 +31,29 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from executive.show import render_dot, render_text
-
     doc = load_or_report(args.tree, args.object)
     if doc is None:
         return 1
-    folder = os.path.dirname(os.path.abspath(args.out)) if args.out else None
-    if folder is not None and not os.path.isdir(folder):
-        print(f"error: --out {args.out}: the folder {folder} does not exist (hint: create it first, "
-              f"or choose another path)", file=sys.stderr)
-        return 2
+    if args.out is not None:
+        from executive.output import OutputFolderError, check_output_file
+
+        try:
+            check_output_file(args.out)
+            if args.format in ("svg", "png") and not shutil.which("dot"):
+                check_output_file(args.out.rsplit(".", 1)[0] + ".dot")
+        except OutputFolderError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+    try:
+        return _show(args, doc)
+    except OSError as exc:
+        print(f"error: --out {args.out}: cannot write ({exc.strerror or exc})", file=sys.stderr)
+        return 1
+
+
+def _show(args: argparse.Namespace, doc) -> int:
+    from executive.show import render_dot, render_text
+
     if args.format == "text":
         return _emit(render_text(doc), args.out)
     dot = render_dot(doc)

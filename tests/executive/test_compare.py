@@ -42,7 +42,7 @@ REPO = Path(__file__).resolve().parents[2]
 
 TREE = """
 name: wait_a_bit
-scene: table
+scene: cutting_vegetable      # places objects (the runs are faked: nothing simulates)
 controller: {mode: cartesian}
 root: {sequence: [{wait: 0.1}, {succeed: {name: done}}]}
 """

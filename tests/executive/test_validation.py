@@ -178,9 +178,10 @@ def test_an_object_the_scene_cannot_place_stops_validate_and_run(tmp_path, no_si
     assert main(["run", str(tree), "--object", "empty", "--out", str(out)]) == 1
     assert expected in capsys.readouterr().err.splitlines()
     assert not out.exists()
-    # a scene that places no run object takes any object file (it only overrides params)
+    # a scene that places no object refuses --object: the run would not have the object it names
     shutil.copy(ROOT / "trees" / "reach.yaml", tmp_path / "reach.yaml")
-    assert main(["validate", str(tmp_path / "reach.yaml"), "--object", "empty"]) == 0
+    assert main(["validate", str(tmp_path / "reach.yaml"), "--object", "empty"]) == 1
+    assert "--object empty: scene 'cutting_board' places no object" in capsys.readouterr().err
 
 
 def test_a_relative_calibration_path_is_read_from_the_working_folder(tmp_path, monkeypatch):
