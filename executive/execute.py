@@ -86,6 +86,9 @@ def execute(
         }
         if result.error:
             report["error"] = result.error
+        warnings = contradictions(report)
+        if warnings:
+            report["warnings"] = warnings
         if folder is not None:
             if timeseries:
                 folder.write_timeseries(timeseries)
@@ -96,6 +99,17 @@ def execute(
     finally:
         if folder is not None and not folder.committed:
             folder.discard()
+
+
+def contradictions(report: dict[str, Any]) -> list[str]:
+    """Sentences of the registered tasks whose simulator record contradicts a SUCCESS of the tree (the
+    object is not cut); empty when none does, the run did not succeed, or there is no record."""
+    if report.get("status") != "SUCCESS" or not report.get("metrics", {}).get("task"):
+        return []
+    from skills.tasks import registered_tasks
+
+    found = (task.contradiction(report) for task in registered_tasks().values() if task.contradiction)
+    return [text for text in found if text]
 
 
 def execute_on_session(doc: TreeDoc, session: Any, **options: Any) -> dict[str, Any]:

@@ -214,7 +214,18 @@ class _Loader:
                 self.problems.add(
                     data.where("scene"), f"unknown scene '{out['scene']}'", did_you_mean(out["scene"], known)
                 )
+            else:
+                self.check_scene(out["scene"], data.where("scene"))
         return out
+
+    def check_scene(self, scene: str, where: Location) -> None:
+        """The scene preset's file is plausible (`sim.scene.scene_problems`), each problem at its value."""
+        from sim.scene import scene_problems
+
+        path, found = scene_problems(scene)
+        for key_path, message in found:
+            self.problems.add(located_in_file(str(path), key_path), f"scene '{scene}': {message} "
+                              f"(the tree's scene at {where})", "fix the scene preset")
 
     def check_controller(self, controller: SourceMap) -> None:
         """Check the `controller:` mapping with skills.control's own settings classes; each problem is
@@ -544,11 +555,36 @@ def _check_skill_values(doc: TreeDoc, problems: Problems) -> None:
             continue
         known = {k: v for k, v in node.values.items() if not isinstance(v, Ref)}
         for problem in node.skill.check(known, doc.params, doc.scene):
+            where = node.param_locs.get(problem.param, node.loc)
+            if problem.file:
+                problems.add(
+                    located_in_file(problem.file, problem.key_path),
+                    f"{problem.message} (read by parameter '{problem.param}' of '{node.type}' at {where})",
+                    problem.hint,
+                )
+                continue
             problems.add(
-                node.param_locs.get(problem.param, node.loc),
+                where,
                 f"parameter '{problem.param}' of '{node.type}': {problem.message}",
                 problem.hint,
             )
+
+
+def located_in_file(file: str, key_path: tuple[Any, ...]) -> Location:
+    """Where the value at `key_path` is written in YAML file `file` (read with the located reader);
+    the deepest key found, or the file's start."""
+    data = load_yaml_file(file, Problems())
+    loc = getattr(data, "loc", Location(file))
+    for key in key_path:
+        if isinstance(data, SourceMap) and key in data:
+            loc = data.where(key)
+            data = data[key]
+        elif isinstance(data, list) and isinstance(key, int) and 0 <= key < len(data):
+            loc = data.where(key)
+            data = data[key]
+        else:
+            break
+    return loc
 
 
 def _check_keys(doc: TreeDoc, problems: Problems) -> None:

@@ -228,3 +228,107 @@ def build_scene(name: str, *, object_name: str | None = None, seed: int = 0) -> 
         _add_camera(spec, preset.camera)
     model = spec.compile()
     return Scene(preset=preset, model=model, build=ctx)
+
+
+# ------------------------------------------------------------------------- plausibility (validation)
+def _finite(value: Any) -> bool:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return False
+    try:
+        return bool(np.isfinite(float(value)))
+    except OverflowError:
+        return False
+
+
+def _range_problem(key: str, value: float) -> str | None:
+    """Ranges that follow from a field's name: noise >= 0; sizes, radii, pixels, focal lengths > 0."""
+    if "noise" in key and value < 0:
+        return f"{key} is a standard deviation and must be >= 0, got {value}"
+    positive = ("size", "radius", "width", "height", "length", "fx_px", "fy_px", "depth_near", "depth_far",
+                "mass")
+    if any(word in key for word in positive) and not value > 0:
+        return f"{key} must be positive, got {value}"
+    return None
+
+
+def _field_problems(annotation: str, key: str, value: Any) -> str | None:
+    """What is wrong with `value` for a dataclass field annotated `annotation` (as text), or None."""
+    text = annotation.replace(" ", "")
+    if value is None and ("None" in text or "Any" in text):
+        return None
+    if text.startswith(("tuple[", "list[")) and "float" in text:
+        if not isinstance(value, list | tuple) or not all(_finite(v) for v in value):
+            return f"{key} must be a list of finite numbers, got {value!r:.60}"
+        if "..." not in text and text.count("float") != len(value):
+            return f"{key} must have {text.count('float')} numbers, got {len(value)}"
+        return next((p for v in value if (p := _range_problem(key, float(v)))), None)
+    if text in ("float", "float|None"):
+        if not _finite(value):
+            return f"{key} must be a finite number, got {value!r:.60}"
+        return _range_problem(key, float(value))
+    if text in ("int", "int|None"):
+        if isinstance(value, bool) or not isinstance(value, int):
+            return f"{key} must be a whole number, got {value!r:.60}"
+        return _range_problem(key, float(value))
+    if text == "bool" and not isinstance(value, bool):
+        return f"{key} must be true or false, got {value!r:.60}"
+    if text in ("str", "str|None") and not isinstance(value, str):
+        return f"{key} must be text, got {value!r:.60}"
+    return None
+
+
+def _dataclass_problems(cls: type, values: Any, path: tuple[Any, ...]) -> list[tuple[tuple[Any, ...], str]]:
+    if values is None:
+        return []
+    if not isinstance(values, dict):
+        return [(path, f"{'.'.join(map(str, path))} must be a mapping")]
+    found = []
+    annotations = {f.name: str(f.type) for f in fields(cls)}
+    for key, value in values.items():
+        if key == "type":
+            continue
+        if key not in annotations:
+            allowed = ", ".join(sorted(annotations))
+            found.append(((*path, key), f"unknown key {key!r:.60}; allowed: {allowed}"))
+            continue
+        wrong = _field_problems(annotations[key], str(key), value)
+        if wrong:
+            found.append(((*path, key), wrong))
+    return found
+
+
+def scene_problems(name: str) -> tuple[Path, list[tuple[tuple[Any, ...], str]]]:
+    """The preset file of scene `name` and what makes it implausible, as (key path, message) pairs:
+    every field of the robot, wrench sensor, camera and objects typed, finite and in range (noise
+    >= 0; sizes, pixels and focal lengths > 0; camera depth near < far). Empty when plausible."""
+    from sim.objects import _BUILDERS, object_types
+
+    path = scene_files()[name]
+    try:
+        raw = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (yaml.YAMLError, OSError, UnicodeDecodeError) as exc:
+        return path, [((), f"cannot be read: {exc}")]
+    if not isinstance(raw, dict):
+        return path, [((), "a scene preset must be a mapping")]
+    found = _dataclass_problems(RobotPreset, raw.get("robot"), ("robot",))
+    q0 = (raw.get("robot") or {}).get("q0") if isinstance(raw.get("robot"), dict) else None
+    if q0 is not None and (not isinstance(q0, list) or len(q0) != 7):
+        found.append((("robot", "q0"), "robot.q0 must be 7 joint angles in rad"))
+    found += _dataclass_problems(WrenchSensorPreset, raw.get("wrench_sensor"), ("wrench_sensor",))
+    camera = raw.get("camera")
+    found += _dataclass_problems(CameraPreset, camera, ("camera",))
+    if isinstance(camera, dict) and _finite(camera.get("depth_near_m", 0.05)) \
+            and _finite(camera.get("depth_far_m", 5.0)) \
+            and not camera.get("depth_near_m", 0.05) < camera.get("depth_far_m", 5.0):
+        found.append((("camera", "depth_near_m"), "camera.depth_near_m must be below depth_far_m"))
+    objects = raw.get("objects") or []
+    if not isinstance(objects, list):
+        return path, [*found, (("objects",), "objects must be a list of mappings")]
+    object_types()
+    for i, entry in enumerate(objects):
+        kind = entry.get("type") if isinstance(entry, dict) else None
+        if kind not in _BUILDERS:
+            found.append((("objects", i), f"objects[{i}]: unknown object type {kind!r:.40}"))
+            continue
+        found += _dataclass_problems(_BUILDERS[kind].params_type, entry, ("objects", i))
+    return path, found

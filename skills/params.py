@@ -152,6 +152,10 @@ class ParamProblem:
     param: str
     message: str
     hint: str = ""
+    file: str = ""
+    """The problem is in this file the parameter names (e.g. a calibration file), at `key_path`; the
+    executive reports it at that key's line and column."""
+    key_path: tuple[str, ...] = ()
 
 
 class Ref:

@@ -144,4 +144,6 @@ def run(args: argparse.Namespace) -> int:
     )
     if report.get("error"):
         print(report["error"], file=sys.stderr)
+    for warning in report.get("warnings", ()):
+        print(f"warning: {warning}", file=sys.stderr)
     return 0 if report["status"] == "SUCCESS" else 1

@@ -6,8 +6,10 @@ they never use the simulator's ground-truth camera pose.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import yaml
@@ -15,7 +17,13 @@ import yaml
 from perception.camera import CameraIntrinsics
 from perception.transforms import make_T, matrix_from_quat_wxyz, quat_wxyz_from_matrix
 
-__all__ = ["CameraCalibration", "default_calibration_path", "load_calibration"]
+__all__ = [
+    "CameraCalibration",
+    "calibration_problems",
+    "default_calibration_path",
+    "load_calibration",
+    "read_calibration_file",
+]
 
 _HERE = Path(__file__).resolve().parent
 
@@ -91,15 +99,95 @@ def _transform(d: dict, where: str) -> np.ndarray:
     return make_T(matrix_from_quat_wxyz(q / np.linalg.norm(q)), t)
 
 
-def load_calibration(path: str | Path) -> CameraCalibration:
-    """Read a calibration file; a missing or malformed file raises ValueError saying what to fix."""
+def _finite(value: Any) -> bool:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:
+        return False
+
+
+def _transform_problems(d: Any, key: str) -> list[tuple[tuple[str, ...], str]]:
+    if not isinstance(d, dict):
+        return [((key,), f"{key} must be a mapping with translation_m and rotation_wxyz")]
+    found = []
+    t, q = d.get("translation_m"), d.get("rotation_wxyz")
+    if not isinstance(t, list) or len(t) != 3 or not all(_finite(v) for v in t):
+        found.append(((key, "translation_m"), f"{key}.translation_m must be 3 finite numbers in m"))
+    if not isinstance(q, list) or len(q) != 4 or not all(_finite(v) for v in q):
+        found.append(((key, "rotation_wxyz"), f"{key}.rotation_wxyz must be 4 finite numbers (w x y z)"))
+    elif abs(math.sqrt(sum(float(v) ** 2 for v in q)) - 1.0) > 1e-3:
+        norm = math.sqrt(sum(float(v) ** 2 for v in q))
+        found.append(((key, "rotation_wxyz"), f"{key}.rotation_wxyz is not a rotation: a unit quaternion "
+                      f"has norm 1, this one {norm:.4f}"))
+    return found
+
+
+def calibration_problems(d: Any) -> list[tuple[tuple[str, ...], str]]:
+    """What makes the parsed calibration file `d` implausible, as (key path, message) pairs: image size
+    positive integers, focal lengths positive, principal point inside the image, extrinsics a finite
+    translation and a rotation (unit quaternion). Empty for a plausible file."""
+    if not isinstance(d, dict):
+        return [((), "a calibration file is a mapping with T_robot_camera and intrinsics")]
+    found: list[tuple[tuple[str, ...], str]] = []
+    intr = d.get("intrinsics")
+    if not isinstance(intr, dict):
+        found.append((("intrinsics",), "intrinsics must be a mapping (width_px, height_px, fx_px, fy_px, "
+                      "cx_px, cy_px)"))
+    else:
+        for name in ("width_px", "height_px"):
+            v = intr.get(name)
+            if isinstance(v, bool) or not isinstance(v, int) or not 0 < v <= 100_000:
+                found.append((("intrinsics", name), f"intrinsics.{name} must be a positive whole number of "
+                              f"pixels, got {v!r:.40}"))
+        for name in ("fx_px", "fy_px"):
+            v = intr.get(name)
+            if not _finite(v) or not v > 0:
+                found.append((("intrinsics", name), f"intrinsics.{name} (focal length) must be a positive "
+                              f"number of pixels, got {v!r:.40}"))
+        for name, size in (("cx_px", "width_px"), ("cy_px", "height_px")):
+            v, limit = intr.get(name), intr.get(size)
+            if not _finite(v):
+                found.append((("intrinsics", name), f"intrinsics.{name} must be a number, got {v!r:.40}"))
+            elif _finite(limit) and not 0 <= v <= limit:
+                found.append((("intrinsics", name), f"intrinsics.{name} = {v} lies outside the image "
+                              f"[0, {limit}]"))
+    found += _transform_problems(d.get("T_robot_camera"), "T_robot_camera")
+    if "T_tool_marker" in d:
+        found += _transform_problems(d["T_tool_marker"], "T_tool_marker")
+    return found
+
+
+def read_calibration_file(path: str | Path) -> Any:
+    """The parsed YAML of a calibration file; ValueError when it is missing, not a regular file, too
+    big (1 MiB) or not YAML."""
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise ValueError(
             f"calibration file {path} not found; create it with `hybridtree calibrate --out {path}`"
         )
+    if not path.is_file():
+        raise ValueError(f"calibration file {path} is not a regular file (a folder or a device); give the "
+                         "path of a file written by `hybridtree calibrate`")
+    if path.stat().st_size > 1 << 20:
+        raise ValueError(f"calibration file {path} is larger than 1 MiB; it is not a calibration file")
     try:
-        d = yaml.safe_load(path.read_text())
+        return yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (yaml.YAMLError, UnicodeDecodeError, RecursionError) as e:
+        raise ValueError(f"{path}: not a calibration file ({e}); regenerate it with `hybridtree calibrate`") \
+            from None
+
+
+def load_calibration(path: str | Path) -> CameraCalibration:
+    """Read a calibration file; a missing, malformed or implausible file raises ValueError saying what
+    to fix."""
+    path = Path(path)
+    d = read_calibration_file(path)
+    wrong = calibration_problems(d)
+    if wrong:
+        raise ValueError(f"{path}: " + "; ".join(message for _, message in wrong))
+    try:
         intr = CameraIntrinsics(
             **{k: d["intrinsics"][k] for k in ("width_px", "height_px", "fx_px", "fy_px", "cx_px", "cy_px")}
         )

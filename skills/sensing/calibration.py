@@ -45,6 +45,14 @@ def check_calibration(values: Mapping[str, Any], params: Mapping[str, Any],
     value = values.get("calibration", "")
     source = " (from the tree's params.calibration)" if not value and params.get("calibration") else ""
     try:
+        from perception.calibration.file import calibration_problems, read_calibration_file
+
+        path = calibration_path(value, params, scene)
+        wrong = calibration_problems(read_calibration_file(path))
+        if wrong:
+            return [ParamProblem("calibration", f"implausible camera calibration: {message}{source}",
+                                 "regenerate it with `hybridtree calibrate`", file=str(path), key_path=keys)
+                    for keys, message in wrong]
         load(value, params, scene)
     except (TypeError, ValueError) as exc:  # TypeError: a YAML file whose values have the wrong types
         hint = ("a relative path is relative to the folder hybridtree runs in; without `calibration` "
