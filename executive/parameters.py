@@ -149,6 +149,9 @@ class ParamParser:
                     ok = False
                     continue
                 values[param.name] = param.default
+                if param.type == "model" and isinstance(param.default, str) and self.stored_models:
+                    if self._model(owner.what(param), param, param.default, type_loc) is INVALID:
+                        ok = False
                 if param.type == "read" and param.default is not None:
                     collected.reads.append((param.default, body_loc))
                 continue
@@ -340,10 +343,16 @@ class ParamParser:
         return value
 
     def _model(self, what: str, param: Param, value: str, where: Location) -> Any:
-        """A model name: one of the parameter's words (e.g. auto), or TASK/NAME whose files are stored."""
+        """A model name: one of the parameter's words (e.g. auto), or TASK/NAME whose files are stored
+        and load (type, version, dimensions)."""
         from skills.model_store import MODEL_NAME_PATTERN, model_store
 
         if param.choices and value in param.choices:
+            if self.stored_models is not None:  # a word the skill resolves: any stored model it may pick
+                stored = set(self.stored_models())
+                for name in _model_names(param, stored):
+                    if not self._model_files_load(what, param, name, where):
+                        return INVALID
             return value
         words = f" (or {', '.join(map(str, param.choices))})" if param.choices else ""
         if not MODEL_NAME_PATTERN.match(value):
@@ -358,7 +367,7 @@ class ParamParser:
         store = model_store()
         missing = [store.describe(f) for f in param.model_files(value) if f not in stored]
         if not missing:
-            return value
+            return value if self._model_files_load(what, param, value, where) else INVALID
         task = value.split("/")[0]
         available = _model_names(param, {f for f in stored if f.startswith(task + "/")})
         tasks = sorted({f.split("/")[0] for f in stored})
@@ -369,6 +378,20 @@ class ParamParser:
         )
         self.problems.add(where, f"{what}: unknown model '{value}' (no {', '.join(missing)})", hint)
         return INVALID
+
+
+    def _model_files_load(self, what: str, param: Param, name: str, where: Location) -> bool:
+        """Every file of model `name` opens as a model of its expected type; else reported."""
+        from skills.model_store import model_store
+
+        store, ok = model_store(), True
+        for file, expected in zip(param.model_files(name), param.model_types(), strict=True):
+            wrong = store.problem(file, expected)
+            if wrong:
+                self.problems.add(where, f"{what}: model '{name}': {store.describe(file)} {wrong}",
+                                  "retrain it (`hybridtree train TASK`) or restore the file")
+                ok = False
+        return ok
 
 
 def _example_model(param: Param) -> str:

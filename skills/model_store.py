@@ -55,11 +55,43 @@ class ModelStore:
         except ValueError:
             return str(path)
 
+    def problem(self, name: str, expected_type: str | None = None) -> str | None:
+        """What keeps the file of model `name` from loading (not a model file, truncated, another
+        format version or model type, inconsistent dimensions, non-finite numbers), or None. Each
+        file is opened once per change (cached by size and modification time)."""
+        path = self.path(name)
+        try:
+            info = path.stat()
+        except OSError as exc:
+            return f"cannot be read ({exc.strerror})"
+        return _file_problem(str(path), info.st_size, info.st_mtime_ns, expected_type)
+
     def load(self, name: str, expected_type: str | None = None) -> Any:
         """The model `name`, loaded from its file (`skills.learning.io.load_model`)."""
         from skills.learning.io import load_model
 
         return load_model(str(self.path(name)), expected_type=expected_type)
+
+
+@functools.lru_cache(maxsize=256)
+def _file_problem(path: str, size: int, mtime_ns: int, expected_type: str | None) -> str | None:
+    import numpy as np
+
+    from skills.learning.io import load_model
+
+    if not Path(path).is_file():
+        return "is not a regular file"
+    try:
+        load_model(path, expected_type=expected_type)
+        with np.load(path, allow_pickle=False) as f:
+            for key in f.files:
+                array = f[key]
+                if array.dtype.kind in "fc" and not np.isfinite(array).all():
+                    return f"array '{key}' holds NaN or infinite numbers"
+    except Exception as exc:  # noqa: BLE001 (any failure of a damaged file is reported, never raised)
+        text = str(exc).replace(path, "").strip(": ") or type(exc).__name__
+        return f"cannot be loaded ({type(exc).__name__}: {text[:200]})"
+    return None
 
 
 @functools.cache

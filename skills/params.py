@@ -112,6 +112,9 @@ class Param:
     choices: tuple[Any, ...] | None = None
     ref: bool = False
     parts: tuple[str, ...] = ()
+    part_types: tuple[str, ...] = ()
+    """For a model parameter: the model type (`skills.learning.io.MODEL_TYPES`) of each file, in the
+    order of `parts` (empty: any type)."""
     check: Callable[[Any], str | None] | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
@@ -121,6 +124,11 @@ class Param:
             )
         if self.parts and self.type != "model":
             raise ValueError(f"parameter {self.name!r}: only a model parameter has parts")
+
+    def model_types(self) -> tuple[str | None, ...]:
+        """The expected model type of each of `model_files` (None: any)."""
+        count = max(1, len(self.parts))
+        return tuple(self.part_types) if len(self.part_types) == count else (None,) * count
 
     def model_files(self, name: str) -> tuple[str, ...]:
         """The model-store names a model name stands for ("cutting/saw" -> "cutting/saw_position", ...)."""

@@ -20,5 +20,6 @@ class LearnedCut(CuttingSkill):
 
 
 MODEL_PARAM = Param("model", "model", default="auto", choices=("auto",), parts=MODEL_PARTS,
+                    part_types=("tpgmm", "tp_spd_gmm"),
                     doc="cutting model TASK/NAME (files NAME_position.npz, NAME_stiffness.npz); "
                         "auto: by the detected class and this style")

@@ -113,3 +113,26 @@ def test_a_success_the_simulator_contradicts_is_a_warning_in_the_report(tmp_path
 
 def test_a_success_the_simulator_confirms_has_no_warnings(tmp_path):
     assert "warnings" not in _report(tmp_path, {"cut_through": True, "cut_fraction": 1.0})
+
+
+@pytest.mark.parametrize("damage", ["truncated", "random_bytes", "other_type"])
+def test_validate_opens_the_model_files(tmp_path, monkeypatch, damage):
+    import numpy as np
+
+    import skills.model_store as store_module
+
+    models = tmp_path / "models"
+    shutil.copytree(ROOT / "skills" / "cutting" / "models", models)
+    target = models / "saw_position.npz"
+    if damage == "truncated":
+        target.write_bytes(target.read_bytes()[:200])
+    elif damage == "random_bytes":
+        target.write_bytes(np.random.default_rng(0).bytes(4000))
+    else:
+        shutil.copy(models / "saw_stiffness.npz", target)  # a stiffness model where a position one belongs
+    monkeypatch.setattr(store_module, "model_store", lambda: store_module.ModelStore({"cutting": models}))
+    with pytest.raises(ValidationError) as err:
+        load_tree(ROOT / "trees" / "cutting.yaml", "carrot")
+    text = str(err.value)
+    assert "saw_position.npz" in text, text
+    assert ("cannot be loaded" in text) and ("tpgmm" in text if damage == "other_type" else True), text
