@@ -6,12 +6,12 @@ of themselves, of each key and of each value, so validation can point at the exa
 keys, which plain YAML silently overwrites, are reported as problems.
 
 Limits (each a located problem, never an exception): only regular files are read (no devices, FIFOs
-or folders), at most `MAX_FILE_BYTES`; a path with a NUL byte, a name longer than 255 bytes or a
-path longer than 4096 bytes is refused; aliases may be used, but the document may expand to at most
-`MAX_VALUES` values and `MAX_DEPTH` levels of nesting (a "billion laughs" file is refused where the
-budget runs out); tags are limited to the standard ones (`!!str !!int !!float !!bool !!null` on
-scalars, `!!seq` on sequences, `!!map` on mappings) and must fit the value they tag (`!!bool maybe`
-is an error); dates and `=` read as text; `1e6` reads as a number (YAML 1.2).
+or folders), at most `MAX_FILE_BYTES` (1 MiB); a path with a NUL byte, a name longer than 255 bytes
+or a path longer than 4096 bytes is refused; aliases may be used, but a document expands to at most
+`MAX_VALUES` values (50 000) and `MAX_DEPTH` levels of nesting (200), so a "billion laughs" file is
+refused where the budget runs out; tags are limited to the standard ones (`!!str !!int !!float
+!!bool !!null` on scalars, `!!seq` on sequences, `!!map` on mappings) and must fit the value they
+tag (`!!bool maybe` is an error); dates and `=` read as text; `1e6` reads as a number (YAML 1.2).
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ from executive.errors import Location, Problems, did_you_mean, shorten
 
 MAX_FILE_BYTES = 1 << 20
 """Largest YAML file read (1 MiB; the shipped trees are a few KB)."""
-MAX_VALUES = 200_000
+MAX_VALUES = 50_000
 """Most values (mappings, sequences, scalars) a document may expand to, counting every alias use."""
 MAX_DEPTH = 200
 """Deepest nesting of mappings and sequences."""
@@ -87,9 +87,14 @@ _SCALAR_TAGS = {_STANDARD + name for name in ("str", "int", "float", "bool", "nu
 _SEQ_TAG, _MAP_TAG = _STANDARD + "seq", _STANDARD + "map"
 
 
-class _Reader(yaml.SafeLoader):
-    """PyYAML's safe scanner, parser and composer with the resolvers of `load_yaml_text` (the
-    constructing is `_Builder`'s)."""
+_BASE_LOADER = getattr(yaml, "CSafeLoader", None) or yaml.SafeLoader
+"""libyaml's parser when PyYAML has it (linear time; the pure-Python scanner is quadratic in the
+depth of flow nesting), else PyYAML's own."""
+
+
+class _Reader(_BASE_LOADER):
+    """PyYAML's safe parser and composer with the resolvers of `load_yaml_text` (the constructing is
+    `_Builder`'s)."""
 
 
 _Reader.yaml_implicit_resolvers = {
@@ -223,15 +228,51 @@ class _Builder:
         return result
 
 
+def _character_index(text: str, position: int) -> int:
+    """A reader error's position as a character index: libyaml counts UTF-8 bytes, PyYAML characters."""
+    if _BASE_LOADER is yaml.SafeLoader:
+        return position
+    return len(text.encode("utf-8")[:position].decode("utf-8", errors="ignore"))
+
+
 def _position(text: str, index: int) -> tuple[int, int]:
     """1-based line and column of character `index` of `text`."""
     line = text.count("\n", 0, index) + 1
     return line, index - (text.rfind("\n", 0, index) + 1) + 1
 
 
+def _too_deep(text: str) -> int | None:
+    """The index where flow brackets ([ {) nest deeper than MAX_DEPTH, outside quotes and comments,
+    or None; checked before parsing, which would recurse that deep."""
+    depth, quote, comment = 0, "", False
+    for index, char in enumerate(text):
+        if comment:
+            comment = char != "\n"
+        elif quote:
+            if char == quote or char == "\n" and quote == "'":
+                quote = ""
+        elif char in "[{":
+            depth += 1
+            if depth > MAX_DEPTH:
+                return index
+        elif char in "]}":
+            depth = max(0, depth - 1)
+        elif char in "'\"" and (index == 0 or text[index - 1] in " \t\n[{,:-"):
+            quote = char
+        elif char == "#" and (index == 0 or text[index - 1] in " \t\n"):
+            comment = True
+    return None
+
+
 def load_yaml_text(text: str, file: str, problems: Problems) -> Any:
     """Parse YAML text within the module's limits; every problem is reported with its location
     (the result is None when the text could not be read)."""
+    deep = _too_deep(text)
+    if deep is not None:
+        line, col = _position(text, deep)
+        problems.add(Location(file, line, col), f"YAML nested more than {MAX_DEPTH} levels deep",
+                     "flatten the structure or split the tree into included files")
+        return None
     reader = None
     try:
         try:
@@ -244,7 +285,7 @@ def load_yaml_text(text: str, file: str, problems: Problems) -> Any:
             problems.add(loc, f"YAML syntax: {message}", "check indentation, colons and brackets near here")
             return None
         except yaml.reader.ReaderError as exc:
-            line, col = _position(text, exc.position)
+            line, col = _position(text, _character_index(text, exc.position))
             problems.add(Location(file, line, col),
                          f"YAML text: character {exc.character!r} is not allowed in a YAML file",
                          "remove control characters (NUL, ...) from the file")
@@ -253,8 +294,9 @@ def load_yaml_text(text: str, file: str, problems: Problems) -> Any:
             problems.add(Location(file), f"YAML syntax: {shorten(str(exc))}", "check the file is valid YAML")
             return None
         except RecursionError:
-            mark = reader.get_mark()
-            problems.add(Location(file, mark.line + 1, mark.column + 1), "YAML nested too deeply to read",
+            mark = reader.get_mark() if reader is not None and hasattr(reader, "get_mark") else None
+            loc = Location(file, mark.line + 1, mark.column + 1) if mark else Location(file)
+            problems.add(loc, "YAML nested too deeply to read",
                          "flatten the structure or split the tree into included files")
             return None
         except (ValueError, TypeError, OverflowError) as exc:  # a value PyYAML itself cannot convert
@@ -266,7 +308,7 @@ def load_yaml_text(text: str, file: str, problems: Problems) -> Any:
         result = builder.build(node)
         return None if builder.exhausted or builder.failed else result
     finally:
-        if reader is not None:
+        if reader is not None and hasattr(reader, "dispose"):
             reader.dispose()
 
 
