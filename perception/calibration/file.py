@@ -186,7 +186,9 @@ def load_calibration(path: str | Path) -> CameraCalibration:
     d = read_calibration_file(path)
     wrong = calibration_problems(d)
     if wrong:
-        raise ValueError(f"{path}: " + "; ".join(message for _, message in wrong))
+        raise ValueError(f"{path}: not a calibration file a run can use: "
+                         + "; ".join(message for _, message in wrong)
+                         + "; regenerate it with `hybridtree calibrate`")
     try:
         intr = CameraIntrinsics(
             **{k: d["intrinsics"][k] for k in ("width_px", "height_px", "fx_px", "fy_px", "cx_px", "cy_px")}

@@ -112,10 +112,14 @@ def test_validate_of_a_device_ends_at_once(capsys):
 
 
 def test_a_fast_seeded_fuzz_run_has_no_traceback_and_no_hang():
-    summary = run(300, seed=0, time_limit_s=10.0)
+    import resource
+
+    before_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    summary = run(300, seed=0, time_limit_s=30.0)  # generous on a loaded machine; the long run uses 10 s
     assert summary.failed == 0, [(i, o.kind, o.detail, t[:300]) for i, o, t in summary.failures[:3]]
     assert summary.counts.get("located", 0) > 250  # the mutations do reach validation
-    assert summary.peak_memory_mb < 500
+    # the peak of this process includes earlier tests: no case may raise it by more than 250 MB
+    assert summary.peak_memory_mb - before_mb < 250
 
 
 def test_the_fuzzer_detects_a_traceback(monkeypatch, folder):
