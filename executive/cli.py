@@ -22,6 +22,7 @@ if __name__ == "__main__":  # as early as possible: before the heavier imports b
 
 import argparse  # noqa: E402
 import importlib  # noqa: E402
+import os  # noqa: E402
 
 from executive.commands import COMMAND_MODULES  # noqa: E402
 from executive.termination import Terminated, raise_if_requested, stop_on_signals  # noqa: E402
@@ -79,5 +80,17 @@ def main(argv: list[str] | None = None) -> int:
         return 143
 
 
+def entry() -> None:
+    """The `hybridtree` program: `main` with its exit status. After Ctrl-C it ends with os._exit:
+    the interpreter would otherwise re-raise SIGINT at exit when the interrupt first surfaced inside
+    code an extension evaluates (exit status -2 instead of 130)."""
+    status = main()
+    if status in (130, 143):
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(status)
+    sys.exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

@@ -56,13 +56,18 @@ def bounded_stiffness(K: np.ndarray) -> np.ndarray:
     return out
 
 
-def check_feedforward(F: np.ndarray) -> None:
-    """A ValueError when the feed-forward wrench exceeds the robot's force or torque bound."""
+def bounded_feedforward(F: np.ndarray) -> np.ndarray:
+    """The feed-forward wrench with its force and its torque each saturated at the robot's bound
+    (|F| <= 150 N, |T| <= 20 N m for the Panda; direction kept); `F` itself when within them."""
     force, torque = float(np.linalg.norm(F[:3])), float(np.linalg.norm(F[3:]))
-    if force > LIMITS.feedforward_force_max_N or torque > LIMITS.feedforward_torque_max_Nm:
-        raise ValueError(
-            f"feed-forward wrench |F| = {force:.1f} N, |T| = {torque:.1f} N m exceeds the robot's bound "
-            f"({LIMITS.feedforward_force_max_N:g} N, {LIMITS.feedforward_torque_max_Nm:g} N m)")
+    if force <= LIMITS.feedforward_force_max_N and torque <= LIMITS.feedforward_torque_max_Nm:
+        return F
+    out = F.copy()
+    if force > LIMITS.feedforward_force_max_N:
+        out[:3] *= LIMITS.feedforward_force_max_N / force
+    if torque > LIMITS.feedforward_torque_max_Nm:
+        out[3:] *= LIMITS.feedforward_torque_max_Nm / torque
+    return out
 
 
 class ImpedanceController:
@@ -108,7 +113,7 @@ class ImpedanceController:
         F = np.asarray(ref.feedforward_wrench, dtype=float).reshape(6).copy()
         if not (np.isfinite(v).all() and np.isfinite(w).all() and np.isfinite(F).all()):
             raise ValueError("reference velocity and feed-forward wrench must be finite")
-        check_feedforward(F)
+        F = bounded_feedforward(F)
         t = self.t_s + self.dt_s  # references are set between steps: they hold from the next step on
         vw = np.concatenate([v, w])
         dt_ref = t - self._last_ref_t

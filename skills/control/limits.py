@@ -9,7 +9,7 @@ within what the robot and its tool are built for:
   where the discrete-time impedance loop stays stable;
 - damping ratio in [0.1, 5]: below 0.1 the arm rings against contact, above 5 the damping gain
   2 zeta w_n dt approaches the explicit-integration limit of 2;
-- feed-forward wrench: |force| <= 150 N and |torque| <= 20 N m;
+- feed-forward wrench: |force| <= 150 N and |torque| <= 20 N m (saturated, direction kept);
 - monitor thresholds (`force_above`, `torque_above`): positive and at most the same 150 N / 20 N m,
   so a monitor can never be switched off by a threshold that contact cannot reach.
 

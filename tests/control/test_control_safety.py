@@ -208,8 +208,9 @@ def test_the_law_follows_controller_law_only_for_the_stiffness_modes(mode, law, 
 def test_the_joint_law_starts_without_a_jump():
     """Starting at a posture far from mid-range, the null-space pull starts from zero velocity (with a
     velocity step it reached 124 rad/s^2 and 2.5 N m per step; now about 5 rad/s^2 and 0.1 N m)."""
-    session = open_session("table", controller={"mode": "joint_vs", "torque_rate_limit_Nm_s": 1e9})
+    session = open_session("table", controller={"mode": "joint_vs"})
     robot = session.robot
+    robot.controller.limiter.step_Nm = 1e6  # the law alone: no setting can open the rate limit
     robot.advance(0.3)
     ts = robot.timeseries()
     acc = np.abs(np.diff(ts["dq"], axis=0)).max() / DT_S

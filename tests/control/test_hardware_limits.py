@@ -12,7 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from skills.control.config import ControllerConfig, check_controller_mapping, section_class
-from skills.control.controller import ImpedanceController, bounded_stiffness, check_feedforward
+from skills.control.controller import ImpedanceController, bounded_feedforward, bounded_stiffness
 from skills.control.limits import ROBOT_LIMITS
 from skills.control.registry import law_names, mode_names, source_names
 
@@ -122,9 +122,8 @@ def test_a_reference_stiffness_is_saturated_at_the_robots_bound():
             bounded_stiffness(bad)
 
 
-def test_a_feedforward_wrench_beyond_the_robots_bound_is_refused():
-    check_feedforward(np.array([0.0, 0.0, 100.0, 0.0, 0.0, 5.0]))
-    with pytest.raises(ValueError, match="exceeds the robot's bound"):
-        check_feedforward(np.array([0.0, 0.0, 151.0, 0.0, 0.0, 0.0]))
-    with pytest.raises(ValueError, match="exceeds the robot's bound"):
-        check_feedforward(np.array([0.0, 0.0, 0.0, 0.0, 0.0, 21.0]))
+def test_a_feedforward_wrench_beyond_the_robots_bound_is_saturated():
+    within = np.array([0.0, 0.0, 100.0, 0.0, 0.0, 5.0])
+    assert bounded_feedforward(within) is within
+    np.testing.assert_allclose(bounded_feedforward(np.array([0.0, 300.0, 400.0, 0.0, 0.0, 40.0])),
+                               [0.0, 90.0, 120.0, 0.0, 0.0, 20.0])
