@@ -81,15 +81,18 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def entry() -> None:
-    """The `hybridtree` program: `main` with its exit status. After Ctrl-C it ends with os._exit:
-    the interpreter would otherwise re-raise SIGINT at exit when the interrupt first surfaced inside
-    code an extension evaluates (exit status -2 instead of 130)."""
+    """The `hybridtree` program: `main` with its exit status, ended with os._exit once the command is
+    done and SIGINT/SIGTERM are held off: a signal that comes after the command finished (its output
+    written) cannot kill the interpreter while it shuts down (exit -2 / -15), and the interpreter
+    cannot re-raise an interrupt that first surfaced inside code an extension evaluated."""
     status = main()
-    if status in (130, 143):
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    try:
         sys.stdout.flush()
         sys.stderr.flush()
-        os._exit(status)
-    sys.exit(status)
+    except (OSError, ValueError):
+        pass
+    os._exit(status)
 
 
 if __name__ == "__main__":

@@ -137,6 +137,15 @@ def check_output_file(out: str, option: str = "--out") -> str:
     return path
 
 
+def prepare_output_folder(final: str) -> str:
+    """`check_output_folder`, then the recovery of an earlier killed run into the same place (see the
+    module doc), before a command opens the simulation."""
+    path = check_output_folder(final)
+    if os.path.isdir(os.path.dirname(path)):
+        recover(path)
+    return path
+
+
 def _check_creatable(final: str, parent: str) -> None:
     """OutputFolderError unless `parent` is (or can be made) a folder we may write in."""
     existing = parent

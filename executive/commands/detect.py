@@ -54,7 +54,7 @@ def _detector_config(path: str | None) -> dict | None:
 def run(args: argparse.Namespace) -> int:
     import cv2
 
-    from executive.output import RunFolder, check_output_folder
+    from executive.output import RunFolder, prepare_output_folder
     from perception.calibration.file import default_calibration_path, load_calibration
     from perception.detection import make_detector
     from perception.detection.draw import annotate
@@ -62,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
     from sim.session import open_session
 
     try:
-        check_output_folder(args.out)
+        prepare_output_folder(args.out)
         load_preset(args.scene)  # an unknown scene is named as such, before its calibration is looked for
         cal = load_calibration(args.calibration or default_calibration_path(args.scene))
         detector = make_detector(_detector_config(args.detector), cal)

@@ -100,11 +100,11 @@ def run(args: argparse.Namespace) -> int:
         )
         return 3
     from executive.execute import execute_on_session
-    from executive.output import OutputFolderError, check_output_folder
+    from executive.output import OutputFolderError, prepare_output_folder
 
     out = args.out or os.path.join("runs", doc.name + (f"-{doc.object_name}" if doc.object_name else ""))
     try:
-        check_output_folder(out)
+        prepare_output_folder(out)
     except OutputFolderError as exc:
         print(f"error: {exc}; nothing was run", file=sys.stderr)
         return 1
