@@ -1,8 +1,10 @@
 """Signal trials: runs into one output folder stopped by SIGTERM, SIGINT or kill -9 at random times.
 
 After every trial the output folder holds either the previous output or a complete new one (marker,
-report.json, trace.jsonl, timeseries.npz; never a half-written folder, never none), and after the next
-run into the same place no hidden temporary is left.
+report.json, trace.jsonl, timeseries.npz; never a half-written folder, never none); a run stopped by
+SIGTERM or SIGINT leaves no hidden temporary of its own, one killed by kill -9 leaves its temporary
+until the next run into the same place that gets as far as its output folder, and after the final
+run none is left.
 
     python -m tests.fuzz.signals [--term 20] [--int 20] [--kill 5] [--seed 13]
 """
@@ -73,20 +75,23 @@ def trials(term: int, interrupt: int, kill: int, seed: int, log=print) -> Trials
         tree = parent / "trial.yaml"
         tree.write_text(TREE)
         out = parent / "out"
-        start = time.monotonic()
-        first = _run(tree, out, 0)
-        first.communicate(timeout=300)
-        duration = time.monotonic() - start
+        durations = []
+        for _ in range(2):  # the faster of two clean runs: signals should land while a run runs
+            start = time.monotonic()
+            _run(tree, out, 0).communicate(timeout=300)
+            durations.append(time.monotonic() - start)
+        duration = min(durations)
         if _state(out) != ("complete", "0"):
             found.problems.append(f"the first run did not write a complete output: {_state(out)}")
             return found
         log(f"a clean run takes {duration:.1f} s")
         plan = ["SIGTERM"] * term + ["SIGINT"] * interrupt + ["SIGKILL"] * kill
+        leftovers: list[str] = []
         rng.shuffle(plan)
         for number, kind in enumerate(plan, start=1):
             previous = _state(out)
             proc = _run(tree, out, number)
-            delay = rng.uniform(0.0, duration * 1.1)
+            delay = rng.uniform(0.0, duration)
             time.sleep(delay)
             proc.send_signal(getattr(signal, kind))
             _, err = proc.communicate(timeout=300)
@@ -105,8 +110,16 @@ def trials(term: int, interrupt: int, kill: int, seed: int, log=print) -> Trials
                                       f"{err.strip()[-300:]}")
             if kind != "SIGKILL" and proc.returncode != 0 and len(err.strip().splitlines()) != 1:
                 found.problems.append(f"trial {number} ({kind}): not one line on stderr: {err[-300:]}")
-            if kind != "SIGKILL" and _hidden(parent):
-                found.problems.append(f"trial {number} ({kind}): hidden temporaries left: {_hidden(parent)}")
+            own = [name for name in _hidden(parent) if f"-{proc.pid}-" in name]
+            if kind != "SIGKILL" and own:
+                found.problems.append(f"trial {number} ({kind}): left its hidden temporaries: {own}")
+            if kind == "SIGKILL":
+                leftovers.extend(own)
+            elif proc.returncode == 0:  # a run that wrote its output must have removed them
+                survivors = [name for name in leftovers if (parent / name).exists()]
+                if survivors:
+                    found.problems.append(f"trial {number}: temporaries of killed runs survive: {survivors}")
+                leftovers.clear()
             log(f"trial {number:2d}: {kind} at {delay:.2f} s -> exit {proc.returncode}, output {state}, "
                 f"hidden {_hidden(parent)}")
         last = _run(tree, out, 999)
