@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from executive.errors import Location, Problem, ValidationError
+from executive.execute import task_contradictions
 from executive.loader import TreeDoc, controller_modes, load_tree
 from executive.metrics import JOINT_POWER_WEIGHTS, overall_rms
 from executive.output import RunFolder
@@ -44,16 +45,12 @@ COMPARED_METRICS: tuple[tuple[str, str], ...] = (
 """Metrics in the table and in the relative changes: (key in a cell's metrics, column title).
 torque_rms_Nm is the RMS over all joints of the report's per-joint values."""
 
+
 def task_columns() -> tuple[str, ...]:
     """Task metrics (report metrics.task) shown in the table when any run reports them: every
     registered task's comparison columns."""
     return tuple(c for task in registered_tasks().values() for c in task.comparison_columns)
 
-
-def contradictions(run: dict[str, Any]) -> list[str]:
-    """What the simulator's task records say against the run's status (one sentence per task)."""
-    found = (task.contradiction(run) for task in registered_tasks().values() if task.contradiction)
-    return [text for text in found if text]
 
 NO_OBJECT = "-"
 """Object name of the runs of a tree compared without objects."""
@@ -112,6 +109,10 @@ def check_request(request: ComparisonRequest) -> str:
     for name, value in (("max_time_s", request.max_time_s), ("tick_hz", request.tick_hz)):
         if value is not None and not value > 0:
             raise ComparisonError(f"{name} must be positive, got {value}")
+    if request.tick_hz is not None and request.max_time_s is not None \
+            and request.tick_hz * request.max_time_s < 1.0:
+        raise ComparisonError(f"--tick-hz {request.tick_hz:g} does not tick even once in --max-time "
+                              f"{request.max_time_s:g} s (hint: at least {1.0 / request.max_time_s:g} Hz)")
     baseline = request.baseline
     if baseline is None:
         baseline = "hic" if "hic" in request.modes else request.modes[0]
@@ -480,7 +481,7 @@ def comparison_markdown(comparison: dict[str, Any]) -> str:
             for attempt in c.get("attempts", []):
                 why = f": {attempt['reason']}" if attempt["reason"] else ""
                 lines.append(f"  - {attempt['strategy']} {attempt['status']}{why}")
-    disagree = [(r, text) for r in comparison["runs"] for text in contradictions(r)]
+    disagree = [(r, text) for r in comparison["runs"] for text in task_contradictions(r)]
     if disagree:
         lines += ["", "## Status and the simulator's task record disagree", ""]
         for r, text in disagree:

@@ -116,6 +116,9 @@ def execute(
         }
         if result.error:
             report["error"] = result.error
+        warnings = contradictions(report)
+        if warnings:
+            report["warnings"] = warnings
         if folder is not None:
             if timeseries:
                 folder.write_timeseries(timeseries)
@@ -130,6 +133,23 @@ def execute(
     finally:
         if folder is not None and not folder.committed:
             folder.discard()
+
+
+def task_contradictions(report: dict[str, Any]) -> list[str]:
+    """What the registered tasks' simulator records say against the run's status (one sentence per
+    task whose record contradicts it; `Task.contradiction`)."""
+    from skills.tasks import registered_tasks
+
+    found = (task.contradiction(report) for task in registered_tasks().values() if task.contradiction)
+    return [text for text in found if text]
+
+
+def contradictions(report: dict[str, Any]) -> list[str]:
+    """The contradictions of a SUCCESS (the tree says done, the simulator's record says otherwise), for
+    the report's `warnings`; empty when the run did not succeed or there is no record."""
+    if report.get("status") != "SUCCESS" or not report.get("metrics", {}).get("task"):
+        return []
+    return task_contradictions(report)
 
 
 def execute_on_session(doc: TreeDoc, session: Any, video: Any = None, rerun: str | None = None,

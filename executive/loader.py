@@ -16,7 +16,7 @@ from typing import Any
 
 from executive.blackboard import Ref
 from executive.blackboard import plain_copy as _plain
-from executive.errors import Location, Problems, ValidationError, did_you_mean
+from executive.errors import Location, Problems, ValidationError, did_you_mean, shorten
 from executive.language import NodeSpec, TreeParser
 from executive.parameters import is_number as _is_number
 from executive.parameters import show as _show
@@ -63,6 +63,8 @@ class TreeDoc:
     blackboard: dict[str, Any] = field(default_factory=dict)
     params: dict[str, Any] = field(default_factory=dict)
     object_name: str | None = None
+    object_overrides: bool = False
+    """The object file sets params, blackboard values or a strategy order (it changes the run)."""
     """The run's object: the object file's name (a variant, e.g. carrot_long)."""
     object_kind: str | None = None
     """What the scene places for it (the object file's `kind:`, default its name, e.g. carrot)."""
@@ -176,8 +178,12 @@ class _Loader:
             chain = " -> ".join([*self.stack, path])
             self.problems.add(loc, f"include cycle: {chain}", "a file cannot include itself, directly or not")
             return None
+        before = len(self.problems.items)
         data = load_yaml_file(path, self.problems, loc)
         if data is None:
+            if len(self.problems.items) == before:
+                self.problems.add(loc, f"included file {shorten(path)} is empty",
+                                  "an included file holds a node, or a tree with `root:`")
             return None
         self.stack.append(path)
         try:
@@ -225,6 +231,14 @@ class _Loader:
                     )
                 else:
                     out[key] = float(value)
+        tick_hz, max_time_s = out.get("tick_hz", 100.0), out.get("max_time_s", 60.0)
+        if ("tick_hz" in out or "max_time_s" in out) and tick_hz * max_time_s < 1.0:
+            key = "tick_hz" if "tick_hz" in out else "max_time_s"
+            self.problems.add(
+                data.where(key),
+                f"tick_hz = {tick_hz:g} Hz does not tick even once in max_time_s = {max_time_s:g} s",
+                f"tick_hz must be at least 1 / max_time_s = {1.0 / max_time_s:g} Hz",
+            )
         if "inputs" in data:
             inputs = data["inputs"]
             if not isinstance(inputs, list) or not all(
@@ -255,7 +269,18 @@ class _Loader:
                 self.problems.add(
                     data.where("scene"), f"unknown scene '{out['scene']}'", did_you_mean(out["scene"], known)
                 )
+            else:
+                self.check_scene(out["scene"], data.where("scene"))
         return out
+
+    def check_scene(self, scene: str, where: Location) -> None:
+        """The scene preset's file is plausible (`sim.scene.scene_problems`), each problem at its value."""
+        from sim.scene import scene_problems
+
+        path, found = scene_problems(scene)
+        for key_path, message in found:
+            self.problems.add(located_in_file(str(path), key_path), f"scene '{scene}': {message} "
+                              f"(the tree's scene at {where})", "fix the scene preset")
 
     def check_controller(self, controller: SourceMap) -> None:
         """Check the `controller:` mapping with skills.control's own settings classes; each problem is
@@ -348,7 +373,7 @@ def _merge_object(
     doc: TreeDoc, object_name: str, tree_data: SourceMap, problems: Problems, sources: dict[str, Location]
 ) -> None:
     file = object_file(doc.file, object_name)
-    if not os.path.isfile(file):
+    if "\0" not in file and not os.path.lexists(file):
         folder = os.path.dirname(file)
         known = (
             sorted(Path(f).stem for f in os.listdir(folder) if f.endswith(".yaml"))
@@ -375,6 +400,7 @@ def _merge_object(
         )
         return
     report_unknown_keys(data, OBJECT_FIELDS, data.loc, problems, what="object-file field")
+    doc.object_overrides = any(key in data for key in ("params", "blackboard", "strategy_order"))
     if "kind" in data:
         kind = data["kind"]
         if isinstance(kind, str) and re.match(r"^[\w\-]+$", kind):
@@ -465,7 +491,16 @@ def _check_object_kind(doc: TreeDoc, object_name: str, problems: Problems) -> No
         problems.add(Location(doc.file), f"scene '{doc.scene}' cannot be read: {exc}",
                      "fix the scene preset, or choose another scene")
         return
-    if known is not None and doc.scene_object not in known:
+    if known is None:
+        if not doc.object_overrides:  # the object would change nothing: the run could not be about it
+            problems.add(
+                Location(doc.file),
+                f"--object {object_name}: scene '{doc.scene}' places no object and the object file sets "
+                "no params, blackboard values or strategy order",
+                "leave out --object for this tree, or use a tree whose scene places objects",
+            )
+        return
+    if doc.scene_object not in known:
         if doc.object_kind is not None:
             problems.add(doc.object_kind_loc or Location(object_file(doc.file, object_name)),
                          f"scene '{doc.scene}' cannot place objects of kind '{doc.object_kind}'",
@@ -500,10 +535,25 @@ def _check_numbers(doc: TreeDoc, problems: Problems, sources: dict[str, Location
 
     known = Blackboard({**doc.blackboard, "params": doc.params})
     uses: dict[str, list[Location]] = {}
+    bounded: dict[tuple[str, Any], list[Location]] = {}
+    checked: dict[tuple[str, str], list[Location]] = {}
     for node in doc.root.walk():
-        for key, loc in node.number_reads:
-            if known.exists(key) and not _is_number(known.get(key)):
+        for key, loc, *declared in node.number_reads:
+            if not known.exists(key):
+                continue
+            if not _is_number(known.get(key)):
                 uses.setdefault(key, []).append(loc)
+            elif declared and declared[0] is not None:
+                bounded.setdefault((key, declared[0]), []).append(loc)
+        for key, loc, param in node.checked_reads:
+            wrong = param.check(known.get(key)) if known.exists(key) else None
+            if wrong:
+                checked.setdefault((key, wrong), []).append(loc)
+    for (key, param), locs in bounded.items():
+        _check_bounds(key, known.get(key), locs, param, problems, sources)
+    for (key, wrong), locs in checked.items():
+        problems.add(sources.get(key, locs[0]), f"'{key}': {wrong} (it is read at {_places(locs)})",
+                     f"fix the value of '{key}'")
     for key, locs in uses.items():
         value = known.get(key)
         if key in sources:
@@ -520,6 +570,27 @@ def _check_numbers(doc: TreeDoc, problems: Problems, sources: dict[str, Location
                 f"'{key}' must be a number here, but the {source} give {_show(value)}",
                 "set it to a number in the tree's params/blackboard or the object file",
             )
+
+
+def _check_bounds(
+    key: str, value: Any, locs: list[Location], param: Any, problems: Problems, sources: dict[str, Location]
+) -> None:
+    """A known value read for a bounded number parameter keeps the parameter's bounds; reported where
+    the value is set (tree or object file), naming where it is read."""
+    unit = f" {param.unit}" if param.unit else ""
+    if param.min is not None and value < param.min:
+        bound = f"below the minimum {param.min:g}{unit}"
+    elif param.max is not None and value > param.max:
+        bound = f"above the maximum {param.max:g}{unit}"
+    else:
+        return
+    problems.add(
+        sources.get(key, locs[0]),
+        f"'{key}' = {_show(value)}{unit} is {bound} of parameter '{param.name}' that reads it at "
+        f"{_places(locs)}",
+        f"set it within [{'-inf' if param.min is None else f'{param.min:g}'}, "
+        f"{'inf' if param.max is None else f'{param.max:g}'}]{unit}",
+    )
 
 
 def _places(locs: list[Location]) -> str:
@@ -564,11 +635,36 @@ def _check_skill_values(doc: TreeDoc, problems: Problems) -> None:
             continue
         known = {k: v for k, v in node.values.items() if not isinstance(v, Ref)}
         for problem in node.skill.check(known, doc.params, doc.scene):
+            where = node.param_locs.get(problem.param, node.loc)
+            if problem.file:
+                problems.add(
+                    located_in_file(problem.file, problem.key_path),
+                    f"{problem.message} (read by parameter '{problem.param}' of '{node.type}' at {where})",
+                    problem.hint,
+                )
+                continue
             problems.add(
-                node.param_locs.get(problem.param, node.loc),
+                where,
                 f"parameter '{problem.param}' of '{node.type}': {problem.message}",
                 problem.hint,
             )
+
+
+def located_in_file(file: str, key_path: tuple[Any, ...]) -> Location:
+    """Where the value at `key_path` is written in YAML file `file` (read with the located reader);
+    the deepest key found, or the file's start."""
+    data = load_yaml_file(file, Problems())
+    loc = getattr(data, "loc", Location(file))
+    for key in key_path:
+        if isinstance(data, SourceMap) and key in data:
+            loc = data.where(key)
+            data = data[key]
+        elif isinstance(data, list) and isinstance(key, int) and 0 <= key < len(data):
+            loc = data.where(key)
+            data = data[key]
+        else:
+            break
+    return loc
 
 
 def _check_keys(doc: TreeDoc, problems: Problems) -> None:

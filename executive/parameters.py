@@ -12,7 +12,6 @@ The tree language's structures (child nodes, decision trees, strategies, FSM sta
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -24,6 +23,7 @@ from executive.blackboard import plain_copy
 from executive.errors import Location, Problems, did_you_mean
 from executive.source import SourceMap, report_unknown_keys
 from skills.params import PARAM_TYPES, Param, ParamProblem, Ref, is_key
+from skills.params import is_number as _is_number
 
 __all__ = ["INVALID", "Collected", "Owner", "ParamParser", "is_number", "show"]
 
@@ -38,8 +38,8 @@ def show(value: Any) -> str:
 
 
 def is_number(value: Any) -> bool:
-    """A finite int or float (not a bool)."""
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+    """A finite int or float (not a bool; not an integer beyond the float range)."""
+    return _is_number(value)
 
 
 class _Invalid:
@@ -56,8 +56,10 @@ class Collected:
     """What parsing one node or condition found besides its values: keys read and written, children."""
 
     reads: list[tuple[str, Location]] = field(default_factory=list)
-    number_reads: list[tuple[str, Location]] = field(default_factory=list)
-    """Keys among `reads` that must hold numbers."""
+    number_reads: list[tuple[str, Location, Param | None]] = field(default_factory=list)
+    """Keys among `reads` that must hold numbers, with the parameter whose bounds they keep."""
+    checked_reads: list[tuple[str, Location, Param]] = field(default_factory=list)
+    """Keys among `reads` whose value a parameter's `check` constrains."""
     writes: list[str] = field(default_factory=list)
     children: list[Any] = field(default_factory=list)
 
@@ -148,6 +150,9 @@ class ParamParser:
                     ok = False
                     continue
                 values[param.name] = param.default
+                if param.type == "model" and isinstance(param.default, str) and self.stored_models:
+                    if self._model(owner.what(param), param, param.default, type_loc) is INVALID:
+                        ok = False
                 if param.type == "read" and param.default is not None:
                     collected.reads.append((param.default, body_loc))
                 continue
@@ -188,7 +193,7 @@ class ParamParser:
                     return INVALID
                 collected.reads.append((key, where))
                 if kind in ("float", "int"):
-                    collected.number_reads.append((key, where))
+                    collected.number_reads.append((key, where, param))
                 return Ref(key)
         if kind in ("key", "read"):
             if not is_key(value):
@@ -203,6 +208,8 @@ class ParamParser:
                     collected.writes.append(value)
             else:
                 collected.reads.append((value, where))
+                if param.check is not None:
+                    collected.checked_reads.append((value, where, param))
             return value
         choices = None if kind == "model" else param.choices  # a model's choices: extra words
         value = self._scalar(what, param, value, where, choices)
@@ -221,6 +228,7 @@ class ParamParser:
                 return INVALID
             collected.reads.extend(condition.reads())
             collected.number_reads.extend(condition.number_reads())
+            collected.checked_reads.extend(condition.checked_reads())
             return condition
         if owner.kind == "condition" and (not isinstance(value, list) or not value):
             self.problems.add(
@@ -239,6 +247,7 @@ class ParamParser:
         for condition in conditions:
             collected.reads.extend(condition.reads())
             collected.number_reads.extend(condition.number_reads())
+            collected.checked_reads.extend(condition.checked_reads())
         return conditions
 
     def _scalar(
@@ -335,11 +344,16 @@ class ParamParser:
         return value
 
     def _model(self, what: str, param: Param, value: str, where: Location) -> Any:
-        """A model name: one of the parameter's words (e.g. auto), TASK/NAME whose files are stored, or
-        the path of a model file (see `skills.model_store.is_model_path`)."""
+        """A model name: one of the parameter's words (e.g. auto), TASK/NAME whose files are stored and
+        load (type, version, dimensions), or the path of a model file (`skills.model_store.is_model_path`)."""
         from skills.model_store import MODEL_NAME_PATTERN, is_model_path, model_path_base, model_store
 
         if param.choices and value in param.choices:
+            if self.stored_models is not None:  # a word the skill resolves: any stored model it may pick
+                stored = set(self.stored_models())
+                for name in _model_names(param, stored):
+                    if not self._model_files_load(what, param, name, where):
+                        return INVALID
             return value
         if is_model_path(value):
             base = model_path_base(value, param.model_files(""))
@@ -366,7 +380,7 @@ class ParamParser:
         store = model_store()
         missing = [store.describe(f) for f in param.model_files(value) if f not in stored]
         if not missing:
-            return value
+            return value if self._model_files_load(what, param, value, where) else INVALID
         task = value.split("/")[0]
         available = _model_names(param, {f for f in stored if f.startswith(task + "/")})
         tasks = sorted({f.split("/")[0] for f in stored})
@@ -377,6 +391,20 @@ class ParamParser:
         )
         self.problems.add(where, f"{what}: unknown model '{value}' (no {', '.join(missing)})", hint)
         return INVALID
+
+
+    def _model_files_load(self, what: str, param: Param, name: str, where: Location) -> bool:
+        """Every file of model `name` opens as a model of its expected type; else reported."""
+        from skills.model_store import model_store
+
+        store, ok = model_store(), True
+        for file, expected in zip(param.model_files(name), param.model_types(), strict=True):
+            wrong = store.problem(file, expected)
+            if wrong:
+                self.problems.add(where, f"{what}: model '{name}': {store.describe(file)} {wrong}",
+                                  "retrain it (`hybridtree train TASK`) or restore the file")
+                ok = False
+        return ok
 
 
 def _example_model(param: Param) -> str:

@@ -69,6 +69,10 @@ def run(args: argparse.Namespace) -> int:
         return 1
     if args.no_fallback:
         doc.max_strategy_attempts = 1
+    wrong = options.tick_rate_problem(args.tick_hz or doc.tick_hz, args.max_time or doc.max_time_s)
+    if wrong:
+        print(f"error: {wrong}; nothing was run", file=sys.stderr)
+        return 2
     controller = dict(doc.controller)
     if args.mode:
         from executive.loader import controller_modes
@@ -96,11 +100,11 @@ def run(args: argparse.Namespace) -> int:
         )
         return 3
     from executive.execute import execute_on_session
-    from executive.output import OutputFolderError, check_output_folder
+    from executive.output import OutputFolderError, prepare_output_folder
 
     out = args.out or os.path.join("runs", doc.name + (f"-{doc.object_name}" if doc.object_name else ""))
     try:
-        check_output_folder(out)
+        prepare_output_folder(out)
         video = options.video_options(args)
         rerun = options.rerun_path(args)
     except (OutputFolderError, ValueError) as exc:
@@ -155,4 +159,6 @@ def run(args: argparse.Namespace) -> int:
             print(f"wrote {written}")
     if report.get("error"):
         print(report["error"], file=sys.stderr)
+    for warning in report.get("warnings", ()):
+        print(f"warning: {warning}", file=sys.stderr)
     return 0 if report["status"] == "SUCCESS" else 1

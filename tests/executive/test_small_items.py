@@ -43,8 +43,29 @@ def test_a_closed_pipe_ends_quietly():
     proc.stdout.readline()
     proc.stdout.close()  # as `| head -1` does
     err = proc.stderr.read().decode()
-    assert proc.wait(timeout=60) == 141
+    # 0 when the whole output fitted into the pipe before the reader left (as for any program), 141
+    # when a write met the closed pipe; never a traceback
+    assert proc.wait(timeout=60) in (0, 141)
     assert err == ""
+
+
+class _ClosedPipe:
+    """Test double of a stdout whose reader has gone away."""
+
+    def write(self, text):
+        raise BrokenPipeError(32, "Broken pipe")
+
+    def flush(self):
+        pass
+
+    def fileno(self):
+        raise OSError("no file")
+
+
+def test_a_write_into_a_closed_pipe_exits_141_without_a_traceback(monkeypatch, capsys):
+    monkeypatch.setattr("sys.stdout", _ClosedPipe())
+    assert main(["nodes", "--markdown"]) == 141
+    assert capsys.readouterr().err == ""
 
 
 def test_nodes_markdown_lists_every_skill_with_its_parameters(capsys):
