@@ -85,8 +85,12 @@ class MujocoRobotBackend(RobotBackend):
         self._contact_force = np.zeros(6)
         self._tool_weight_N = tool.mass_kg * np.array(model.opt.gravity)
         self.record_enabled = record
+        self._law = controller.law
+        self._law_channels = dict(type(controller.law).channels)
         self._rec = _Recorder({"t": (), "q": (7,), "dq": (7,), "tau": (7,), "x": (3,), "x_d": (3,),
-                               "K": (3, 3), "F_contact": (3,)})
+                               "K": (3, 3), "F_contact": (3,), "F_d": (3,), **self._law_channels})
+        self._F_d_recorded = False
+        """Whether some reference gave a desired force (only then is `F_d` in the timeseries)."""
         self.steps = 0
         mujoco.mj_forward(model, data)
         controller.reset(self.now_s(), self._read_q(), self._read_dq())
@@ -150,7 +154,12 @@ class MujocoRobotBackend(RobotBackend):
         )
 
     def timeseries(self) -> dict[str, np.ndarray]:
-        return self._rec.arrays()
+        """t, q, dq, tau, x, x_d, K (applied translational stiffness), F_contact; F_d (NaN where the
+        reference gave no desired force) when some reference gave one; the law's own channels."""
+        arrays = self._rec.arrays()
+        if not self._F_d_recorded:
+            del arrays["F_d"]
+        return arrays
 
     # ------------------------------------------------------------------ sensing
     @property
@@ -233,7 +242,16 @@ class MujocoRobotBackend(RobotBackend):
         b["tau"][i] = tau
         b["x"][i] = c.dyn.position
         b["x_d"][i] = c.smoother.p
-        b["K"][i] = c.smoother.K[:3, :3]
+        K = self._law.applied_stiffness_N_m()
+        b["K"][i] = c.smoother.K[:3, :3] if K is None else K
+        F_d = c.targets.desired_force_N
+        if F_d is None:
+            b["F_d"][i] = np.nan
+        else:
+            b["F_d"][i] = F_d
+            self._F_d_recorded = True
+        if self._law_channels:
+            self._law.record(b, i)
         if self.data.ncon:
             b["F_contact"][i] = self.contact_force_on_tool()
         for source in self._force_sources:

@@ -52,7 +52,10 @@ class SimSession:
             "tool_position_m": self.data.site_xpos[self.model.site("tcp").id].tolist(),
         }
         for source in self.ground_truth_sources:
-            truth.update(source(self.model, self.data))
+            if getattr(source, "needs_timeseries", False):  # e.g. a metric against the desired force
+                truth.update(source(self.model, self.data, ts))
+            else:
+                truth.update(source(self.model, self.data))
         return truth
 
     def close(self) -> None:

@@ -98,6 +98,9 @@ class ImpedanceController:
         else:
             targets.set_posture(self._q_mid.copy())
         targets.stiffness_peak_ratio = self.source.peak_ratio(ref, K)
+        targets.desired_force_N = _optional_vector(ref.desired_force_N, "desired_force_N")
+        targets.force_min_N = _optional_vector(ref.force_min_N, "force_min_N")
+        targets.force_max_N = _optional_vector(ref.force_max_N, "force_max_N")
         self.smoother.set_target(t, p, v, acc[:3], R, w, acc[3:], K, F)
         self._reference = ref
 
@@ -161,4 +164,16 @@ class ImpedanceController:
 
     @property
     def stiffness_translational_N_m(self) -> np.ndarray:
-        return self.smoother.K[:3, :3]
+        """The translational stiffness applied in the last step (the law's own, or the smoothed one)."""
+        K = self.law.applied_stiffness_N_m()
+        return self.smoother.K[:3, :3] if K is None else K
+
+
+def _optional_vector(value, name: str) -> np.ndarray | None:
+    """A finite 3-vector, or None."""
+    if value is None:
+        return None
+    v = np.asarray(value, dtype=float).reshape(3).copy()
+    if not np.isfinite(v).all():
+        raise ValueError(f"reference {name} must be finite, got {v}")
+    return v

@@ -10,6 +10,10 @@ hic        constant high impedance baseline (the reference stiffness replaced by
 lic        constant low impedance baseline (the reference stiffness replaced by a low constant).
 fixed      fixed impedance baseline: one constant stiffness chosen in the controller settings.
 position   stiff joint-space position control tracking the inverse-kinematics joints of the reference.
+qp         paper 002: per control step a QP chooses the diagonal stiffness and damping that produce the
+           reference's desired force, inside an energy tank (law `qp`).
+constant   paper 002's baseline: constant translational stiffness 500 N/m, applied by `law`.
+kmax       paper 002's baseline: the QP's k_max (5000 N/m) all the time, applied by `law`.
 
 aic, hic, lic and fixed choose the stiffness; the controller's `law` setting chooses how it is applied
 (`cartesian`, as mode cartesian, or `joint`, as mode joint_vs), so a comparison of the three runs one
@@ -30,6 +34,9 @@ for _mode in (
     ControllerMode("lic", "lic", None, "constant low stiffness, applied by `law`"),
     ControllerMode("fixed", "fixed", None, "configured constant stiffness, applied by `law`"),
     ControllerMode("position", "reference", "position", "joint position control (baseline)"),
+    ControllerMode("qp", "reference", "qp", "QP stiffness/damping for the desired force, energy tank"),
+    ControllerMode("constant", "constant", None, "constant stiffness 500 N/m, applied by `law`"),
+    ControllerMode("kmax", "kmax", None, "stiffness k_max 5000 N/m, applied by `law`"),
 ):
     register_mode(_mode)
 

@@ -29,6 +29,9 @@ class ImpedanceReference:
     nullspace_posture_q: optional 7 joint angles the null space is pulled towards.
     stiffness_peak_N_m: optional largest translational stiffness (N/m) the skill's profile reaches;
         joint_vs normalises Eq. 22 to it (see `skills.control.stiffness_mapping`).
+    desired_force_N: optional 3 (base frame): the external force the environment should exert on
+        the tool (as the wrist sensor reports it); the `qp` law chooses its stiffness to produce it
+        (paper 002). force_min_N / force_max_N: optional per-axis bounds on that force.
     """
 
     position_m: np.ndarray
@@ -41,3 +44,6 @@ class ImpedanceReference:
     feedforward_wrench: np.ndarray = field(default_factory=lambda: _zeros(6))
     nullspace_posture_q: np.ndarray | None = None
     stiffness_peak_N_m: float | None = None
+    desired_force_N: np.ndarray | None = None
+    force_min_N: np.ndarray | None = None
+    force_max_N: np.ndarray | None = None

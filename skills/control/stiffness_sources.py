@@ -10,6 +10,10 @@ reference  the reference's own (learned, varying) stiffness, checked symmetric p
 hic        constant high stiffness: `hic: {stiffness_N_m: 3000.0, stiffness_rot_Nm_rad: 100.0}`.
 lic        constant low stiffness: `lic: {stiffness_N_m: 300.0, stiffness_rot_Nm_rad: 10.0}`.
 fixed      a configured constant: `fixed: {stiffness_N_m: 1000.0, stiffness_rot_Nm_rad: 50.0}`.
+constant   paper 002's constant baseline: `constant: {stiffness_N_m: 500.0}` translational, the
+           reference's rotational stiffness.
+kmax       paper 002's k_max baseline: `kmax: {stiffness_N_m: 5000.0}` (the `qp` law's default
+           k_max), the reference's rotational stiffness.
 
 A constant stiffness is its own peak. A new source is a `StiffnessSource` subclass and one
 `register_source` line.
@@ -137,7 +141,41 @@ class LowStiffness(ConstantStiffness):
         stiffness_rot_Nm_rad: float = number(10.0, gt=0.0, doc="rotational stiffness (N m/rad)")
 
 
+@dataclass(frozen=True)
+class TranslationalConstantConfig(Settings):
+    """A constant isotropic translational stiffness (paper 002's constant k = 500 N/m)."""
+
+    stiffness_N_m: float = number(500.0, gt=0.0, doc="translational stiffness (N/m)")
+
+
+class TranslationalConstant(ReferenceStiffness):
+    """A constant translational stiffness; the rotational stiffness stays the reference's."""
+
+    name = "constant"
+    Config = TranslationalConstantConfig
+
+    def stiffness(self, ref: ImpedanceReference) -> np.ndarray:
+        K = super().stiffness(ref).copy()
+        K[:3, :3] = np.eye(3) * self.config.stiffness_N_m
+        return K
+
+    def peak_ratio(self, ref: ImpedanceReference, K: np.ndarray) -> float | None:
+        return 1.0
+
+
+class MaximumStiffness(TranslationalConstant):
+    """Paper 002's k_max baseline: the largest stiffness the QP may choose, all the time."""
+
+    name = "kmax"
+
+    @dataclass(frozen=True)
+    class Config(TranslationalConstantConfig):
+        stiffness_N_m: float = number(5000.0, gt=0.0, doc="translational stiffness (N/m)")
+
+
 register_source(ReferenceStiffness)
 register_source(HighStiffness)
 register_source(LowStiffness)
 register_source(ConstantStiffness)
+register_source(TranslationalConstant)
+register_source(MaximumStiffness)

@@ -46,6 +46,11 @@ class ReferenceTargets:
     damping_ratio: float = 1.0
     stiffness_peak_ratio: float | None = None
     """Current / peak translational stiffness level of the skill's profile (None: unknown)."""
+    desired_force_N: np.ndarray | None = None
+    """External force the reference asks for (3, base frame; None: the reference gives none)."""
+    force_min_N: np.ndarray | None = None
+    force_max_N: np.ndarray | None = None
+    """Per-axis bounds on that force (None: unbounded)."""
 
     def __post_init__(self) -> None:
         self.set_posture(self.posture_q)
@@ -73,6 +78,11 @@ class ControlLaw(ABC):
     Config: ClassVar[type[Settings]] = NoSettings
     applies_stiffness: ClassVar[bool] = True
     """Whether the law applies the mode's stiffness (only such laws may be `controller.law`)."""
+    requires: ClassVar[tuple[str, ...]] = ()
+    """`ImpedanceReference` fields some skill of a tree must fill for the law to do its job (tree
+    validation refuses the mode otherwise; skills declare what they fill in `Skill.reference_fields`)."""
+    channels: ClassVar[dict[str, tuple[int, ...]]] = {}
+    """Extra timeseries channels the law records (name -> shape of one row), filled by `record`."""
 
     def __init__(self, context: LawContext, config: Settings) -> None:
         self.context = context
@@ -85,3 +95,11 @@ class ControlLaw(ABC):
     @abstractmethod
     def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         """Joint torques (N m) for this control period, before saturation and rate limiting."""
+
+    def record(self, rows: dict[str, np.ndarray], i: int) -> None:
+        """Write row `i` of each of `channels` (called after `compute` when the backend records)."""
+        return None
+
+    def applied_stiffness_N_m(self) -> np.ndarray | None:
+        """The translational stiffness the law applied in the last step, if not the smoothed reference's."""
+        return None

@@ -1,0 +1,73 @@
+"""Energy tank (Ferraguti et al. 2013 style) paying for stiffness variations (paper 002: T >= epsilon).
+
+The storage of a variable spring is V = 1/2 e^T K e with e = x - x_d. Changing K from K_prev to K at
+the error e adds 1/2 e^T (K - K_prev) e to V without any power entering through the ports: that
+energy is drawn from the tank. The tank is filled by the power the damping dissipates,
+sigma e_dot^T D e_dot (sigma = 1 while T < T_max), and by the spring energy released when the
+stiffness decreases; energy above T_max is not stored (it stays dissipated). With the tank state
+x_t, T(x_t) = 1/2 x_t^2, one control period of length dt gives
+
+    T_next = min(T_max, T + dt sigma sum_i d_i v_i^2 - 1/2 sum_i (k_i - k_prev,i) e_i^2)
+
+which is linear in the next step's stiffness k and damping d, so `T_next >= epsilon` is a linear
+constraint of the stiffness QP (`skills.control.qp_stiffness`). With the tank disabled (ablation)
+the same bookkeeping runs without the constraint and without the floor: the tank then shows the
+energy that would have been injected (T below epsilon, or negative).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class TankParams:
+    """Tank energies in J: the floor epsilon, the start value and the cap."""
+
+    epsilon_J: float = 0.05
+    initial_J: float = 0.5
+    max_J: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.epsilon_J < self.initial_J <= self.max_J:
+            raise ValueError(f"tank energies need 0 < epsilon_J < initial_J <= max_J, got "
+                             f"{self.epsilon_J}, {self.initial_J}, {self.max_J}")
+
+
+class EnergyTank:
+    """Tank energy T (J) and state x_t = sqrt(2 T); `budget` and `update` per control period."""
+
+    def __init__(self, params: TankParams, dt_s: float) -> None:
+        self.params = params
+        self.dt_s = dt_s
+        self.energy_J = params.initial_J
+
+    def reset(self) -> None:
+        self.energy_J = self.params.initial_J
+
+    @property
+    def state(self) -> float:
+        """x_t with T = 1/2 x_t^2 (negative energy, possible only with the tank disabled: -sqrt(2|T|))."""
+        T = self.energy_J
+        return math.copysign(math.sqrt(2.0 * abs(T)), T)
+
+    @property
+    def sigma(self) -> float:
+        """1 while the tank may store the dissipated energy, 0 when full."""
+        return 1.0 if self.energy_J < self.params.max_J else 0.0
+
+    def next_energy(self, k: np.ndarray, k_prev: np.ndarray, d: np.ndarray, e: np.ndarray,
+                    v: np.ndarray) -> float:
+        """T after one period with stiffness k (was k_prev) and damping d at error e, error rate v."""
+        ee = e * e
+        dissipated = self.dt_s * self.sigma * float(np.dot(d, v * v))
+        drawn = 0.5 * float(np.dot(k - k_prev, ee))
+        return min(self.params.max_J, self.energy_J + dissipated - drawn)
+
+    def update(self, k: np.ndarray, k_prev: np.ndarray, d: np.ndarray, e: np.ndarray, v: np.ndarray) -> float:
+        """Book one period (see `next_energy`); returns the new energy."""
+        self.energy_J = self.next_energy(k, k_prev, d, e, v)
+        return self.energy_J

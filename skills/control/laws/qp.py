@@ -1,0 +1,197 @@
+"""QP-tuned variable impedance with an energy tank (paper 002), law `qp` (mode `qp`).
+
+Every control step the stiffness QP (`skills.control.qp_stiffness`) chooses the diagonal
+translational stiffness k and damping d = 2 xi sqrt(k m) (m: apparent mass per axis) so that the
+impedance force F_ext = K x_err + D x_err_dot (x_err = x - x_d, in the base axes) matches the
+reference's desired force F_d within k, xi and force bounds, and the energy tank
+(`skills.control.energy_tank`) can pay for the stiffness change (T >= epsilon, a linear constraint
+on the next step's k). The tool is then driven with the Cartesian impedance of
+`skills.control.laws.cartesian`: translational wrench -(K x_err + D x_err_dot), rotational
+stiffness from the reference with damping critical for the rotational task inertia, feed-forward
+Lambda (a_d - J_dot dq) and the reference's feed-forward wrench, null-space posture, gravity and
+Coriolis compensation.
+
+Apparent mass: by default the diagonal of the translational block of the actual task-space inertia
+Lambda (so xi is the damping ratio of each axis taken alone); `unit_mass: true` uses 1 kg, as the
+paper writes D = 2 xi sqrt(K).
+
+Without a desired force (an approach, a hold) the law applies the reference's stiffness (its
+diagonal in base axes, within [k_min, k_max]) with the damping at xi_max, still paying stiffness
+increases from the tank. Settings: `controller: {qp: {k_min_N_m: 10, k_max_N_m: 5000, xi_max_z: 0.1,
+tank_enabled: true, tank_epsilon_J: 0.05, ...}}`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from skills.control.damping import CriticalDamping
+from skills.control.energy_tank import EnergyTank, TankParams
+from skills.control.laws.base import ControlLaw, LawContext
+from skills.control.qp_stiffness import QpParams, QpProblem, StiffnessQp
+from skills.control.settings import Settings, flag, number
+
+
+class QpImpedance(ControlLaw):
+    """Paper 002's QP stiffness and damping inside an energy tank (see module doc)."""
+
+    name = "qp"
+    applies_stiffness = False
+    requires = ("desired_force_N",)
+    channels = {"k_qp_N_m": (3,), "xi_qp": (3,), "F_model_N": (3,), "tank_energy_J": (),
+                "tank_state": (), "qp_solves": (), "qp_force_bounds_dropped": ()}
+
+    @dataclass(frozen=True)
+    class Config(Settings):
+        k_min_N_m: float = number(10.0, gt=0.0, doc="lower stiffness bound k_min")
+        k_max_N_m: float = number(5000.0, gt=0.0, doc="upper stiffness bound k_max")
+        xi_max_x: float = number(1.0, ge=0.0, doc="damping ratio bound, base x")
+        xi_max_y: float = number(1.0, ge=0.0, doc="damping ratio bound, base y")
+        xi_max_z: float = number(0.1, ge=0.0, doc="damping ratio bound, base z")
+        weight_force: float = number(1.0, gt=0.0, doc="Q = weight_force I")
+        weight_stiffness: float = number(1e-9, ge=0.0, doc="R = weight_stiffness I")
+        unit_mass: bool = flag(False, doc="damping for 1 kg (paper notation) instead of the task inertia")
+        tank_enabled: bool = flag(True, doc="T >= epsilon as a QP constraint (false: ablation)")
+        tank_epsilon_J: float = number(0.05, gt=0.0, doc="tank floor epsilon")
+        tank_initial_J: float = number(0.5, gt=0.0, doc="tank energy at the start")
+        tank_max_J: float = number(1.0, gt=0.0, doc="tank cap (energy above it is not stored)")
+        nullspace_frequency_rad_s: float = number(5.0, gt=0.0, doc="natural frequency of the posture")
+
+        def check(self) -> list[tuple[str, str, str]]:
+            problems = []
+            if self.k_min_N_m >= self.k_max_N_m:
+                problems.append(("k_min_N_m", f"{{name}} = {self.k_min_N_m} must be below k_max_N_m = "
+                                 f"{self.k_max_N_m}", "e.g. k_min_N_m: 10, k_max_N_m: 5000"))
+            if not self.tank_epsilon_J < self.tank_initial_J <= self.tank_max_J:
+                problems.append(("tank_initial_J", "{name} must lie in (tank_epsilon_J, tank_max_J]",
+                                 "e.g. tank_epsilon_J: 0.05, tank_initial_J: 0.5, tank_max_J: 1.0"))
+            return problems
+
+    def __init__(self, context: LawContext, config: Config) -> None:
+        super().__init__(context, config)
+        arm = context.arm
+        self.qp_params = QpParams(k_min_N_m=config.k_min_N_m, k_max_N_m=config.k_max_N_m,
+                                  xi_max=(config.xi_max_x, config.xi_max_y, config.xi_max_z),
+                                  weight_force=config.weight_force, weight_stiffness=config.weight_stiffness)
+        self.qp = StiffnessQp(self.qp_params)
+        self.tank = EnergyTank(TankParams(config.tank_epsilon_J, config.tank_initial_J, config.tank_max_J),
+                               context.dt_s)
+        self.xi_max = np.array(self.qp_params.xi_max)
+        w_n = config.nullspace_frequency_rad_s
+        self._posture_gain_list = ((w_n * w_n) * np.ones(arm.model.nv)).tolist()
+        self._null_damping = 2.0 * w_n
+        self._damping3 = CriticalDamping(3, floor_rad_s=1.0)
+        self._D_rot: np.ndarray | None = None
+        self._phase = 0
+        self.k = np.full(3, config.k_min_N_m)
+        self.d = np.zeros(3)
+        self.xi = np.zeros(3)
+        self.F_model = np.zeros(3)
+        self.solves = 0
+        self.dropped = 0
+        self._started = False
+        self._F6 = np.zeros(6)
+
+    def reset(self, q: np.ndarray) -> None:
+        self._D_rot = None
+        self._phase = 0
+        self.qp.reset()
+        self.tank.reset()
+        self._started = False
+
+    def applied_stiffness_N_m(self) -> np.ndarray | None:
+        return np.diag(self.k)
+
+    def record(self, rows: dict[str, np.ndarray], i: int) -> None:
+        rows["k_qp_N_m"][i] = self.k
+        rows["xi_qp"][i] = self.xi
+        rows["F_model_N"][i] = self.F_model
+        rows["tank_energy_J"][i] = self.tank.energy_J
+        rows["tank_state"][i] = self.tank.state
+        rows["qp_solves"][i] = self.solves
+        rows["qp_force_bounds_dropped"][i] = self.dropped
+
+    def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        ctx = self.context
+        dyn, sm, targets = ctx.dynamics, ctx.reference, ctx.targets
+        self._phase ^= 1
+        first = self._D_rot is None
+        dyn.update(q, dq, task_inertia=first or self._phase == 1)
+        Lam = dyn.Lambda
+        K_rot = sm.K[3:, 3:]
+        if first or self._phase == 0:
+            self._D_rot = self._damping3(K_rot, Lam[3:, 3:], targets.damping_ratio)
+        H = dyn.homogeneous_rows
+        err = sm.pose_error([H[0][3], H[1][3], H[2][3]], [H[0][:3], H[1][:3], H[2][:3]])
+        twist = dyn.twist
+        v_d = sm.twist
+        x_err = -np.array(err[:3])
+        x_err_dot = twist[:3] - np.array(v_d[:3])
+        mass = np.ones(3) if self.config.unit_mass else np.diag(Lam)[:3].copy()
+        if not self._started:
+            self.k = np.clip(np.diag(sm.K[:3, :3]), self.qp_params.k_min_N_m, self.qp_params.k_max_N_m)
+            self._started = True
+        k_prev = self.k
+        self._choose_impedance(x_err, x_err_dot, mass, k_prev, targets)
+        # the translational wrench -(K x_err + D x_err_dot), the rotational impedance, feed-forward
+        F = self._F6
+        F[:3] = -self.F_model
+        w_err = np.array(v_d[3:]) - twist[3:]
+        F[3:] = K_rot.dot(err[3:]) + self._D_rot.dot(w_err)
+        g, dn, posture = self._posture_gain_list, self._null_damping, targets.posture_list
+        inner = [gi * (pi - qi) - dn * vi for gi, pi, qi, vi in zip(g, posture, q.tolist(), dq.tolist(),
+                                                                       strict=True)]
+        tau_n = dyn.M.dot(inner)
+        acc = sm.a_ff - dyn.drift
+        acc -= dyn.MinvJt.T.dot(tau_n)
+        wrench = F.copy()
+        if sm.F_active:
+            wrench += sm.F
+        wrench += Lam.dot(acc)
+        tau = dyn.J.T.dot(wrench)
+        tau += tau_n
+        tau += dyn.nle
+        return tau
+
+    def _choose_impedance(self, e: np.ndarray, v: np.ndarray, mass: np.ndarray, k_prev: np.ndarray,
+                          targets) -> None:
+        """k, d for this step (QP with a desired force, the reference's stiffness without), tank booked."""
+        p, tank = self.qp_params, self.tank
+        enabled = self.config.tank_enabled
+        root_m = np.sqrt(mass)
+        if targets.desired_force_N is not None:
+            headroom = tank.energy_J - tank.params.epsilon_J if enabled else None
+            sol = self.qp.solve(QpProblem(e=e, v=v, F_d=targets.desired_force_N, F_min=targets.force_min_N,
+                                          F_max=targets.force_max_N, mass_kg=mass, k_prev=k_prev,
+                                          tank_headroom_J=None if headroom is None else max(headroom, 0.0),
+                                          dt_s=tank.dt_s, sigma=tank.sigma))
+            k, d = sol.k, sol.d
+            self.solves, self.dropped = sol.solves, sol.force_bounds_dropped
+        else:
+            k = np.clip(np.diag(self.context.reference.K[:3, :3]), p.k_min_N_m, p.k_max_N_m)
+            d = 2.0 * self.xi_max * np.sqrt(k) * root_m
+            self.solves, self.dropped = 0, 0
+        if enabled and tank.next_energy(k, k_prev, d, e, v) < tank.params.epsilon_J:
+            k, d = self._within_tank(k, k_prev, d, e, v, root_m)
+        tank.update(k, k_prev, d, e, v)
+        self.k, self.d = k, d
+        self.xi = d / (2.0 * np.sqrt(k) * root_m)
+        self.F_model = e * k + v * d
+
+    def _within_tank(self, k, k_prev, d, e, v, root_m):
+        """Scale the stiffness change back until the tank pays for it (k_prev at worst)."""
+        tank = self.tank
+        eps = tank.params.epsilon_J
+        for alpha in (None, 0.0):
+            if alpha is None:
+                drawn = 0.5 * float(np.dot(k - k_prev, e * e))
+                spare = tank.next_energy(k_prev, k_prev, d, e, v) - eps
+                alpha = spare / drawn if drawn > 0.0 else 0.0
+                alpha = min(max(alpha * (1.0 - 1e-9), 0.0), 1.0)
+            k_try = k_prev + alpha * (k - k_prev)
+            d_try = np.minimum(d, 2.0 * self.xi_max * np.sqrt(k_try) * root_m)
+            if tank.next_energy(k_try, k_prev, d_try, e, v) >= eps:
+                return k_try, d_try
+        return k_prev, np.minimum(d, 2.0 * self.xi_max * np.sqrt(k_prev) * root_m)

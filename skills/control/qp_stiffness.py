@@ -1,0 +1,227 @@
+"""The per-step stiffness QP of paper 002: diagonal stiffness k and damping that make the impedance
+force match the desired force, within bounds, inside an energy tank.
+
+Paper 002 (instantaneous form), per control step, for the 3 translational axes i:
+
+    min_{k, xi}  1/2 (||F_ext - F_d||_Q^2 + ||k - k_min||_R^2)
+    s.t.  k_min <= k <= k_max,  xi_min <= xi <= xi_max,  F_min <= F_ext <= F_max,  T(x_t) >= epsilon
+    F_ext = K x_err + D x_err_dot,  D = 2 xi sqrt(K),  x_err = x - x_d
+
+With the damping written as d_i = 2 xi_i sqrt(k_i m_i) (m_i: the apparent mass of axis i; 1 kg in
+the paper's notation), F_ext,i = e_i k_i + v_i d_i is linear in (k, d), the objective is a convex
+quadratic in (k, d), the force bounds and the tank (`skills.control.energy_tank`) are linear, and the
+damping-ratio bound becomes 0 <= d_i <= c_i sqrt(k_i), c_i = 2 xi_max,i sqrt(m_i): the hypograph of a
+concave function, a convex set. The problem in (k, d) is therefore convex with a unique solution
+(it is not convex in the paper's (k, xi)). The square-root bound is imposed by tangent cuts
+
+    d_i <= c_i (sqrt(k_j) + (k_i - k_j) / (2 sqrt(k_j)))        (outer approximation at k_j)
+
+starting from a cut at the previous step's k_i; after each QP solve a cut is added at the new k_i
+wherever the solution violates d_i <= c_i sqrt(k_i), until no axis violates it by more than
+`cut_tolerance` (Kelley's cutting planes on a 1-D concave function: in practice one or two solves,
+because k changes little between steps). The result is the exact optimum up to that tolerance; the
+final d is clipped to the exact bound. xi_min > 0 is not convex; it is applied by clipping xi after
+the solve (an approximation, exact for the paper's xi_min = 0).
+
+Where the force bounds cannot be met at all (e.g. an axis whose error has the wrong sign for any
+positive stiffness to give a force in [F_min, F_max]) that axis's force bound is dropped for the step
+(`force_bounds_dropped`); the objective still brings F_ext as close to F_d as it can.
+
+Where the velocity error is zero the paper's objective does not determine d; a tie-break term
+R_d (d - d_ref)^2 with a tiny weight (1e-9, like R) prefers the damping at xi_max of the previous k.
+
+Solved with DAQP (dual active-set), warm-started from the previous step's solution; the variables
+are scaled (k / k_max, d / d_max) so that the problem is well conditioned.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import daqp
+import numpy as np
+
+_INF = 1e30
+_MAX_CUTS = 1
+_MAX_ITERATIONS = 12
+
+
+@dataclass(frozen=True)
+class QpParams:
+    """Bounds and weights of the stiffness QP (paper 002 values by default)."""
+
+    k_min_N_m: float = 10.0
+    k_max_N_m: float = 5000.0
+    xi_min: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    xi_max: tuple[float, float, float] = (1.0, 1.0, 0.1)
+    weight_force: float = 1.0
+    """Q = weight_force I (1/N^2 relative to the other terms; the paper's Q = I)."""
+    weight_stiffness: float = 1e-9
+    """R = weight_stiffness I (the paper's 1e-9)."""
+    weight_damping: float = 1e-9
+    """Tie-break weight on d - d_ref (not in the paper; fixes d where the velocity error is zero)."""
+    cut_tolerance: float = 1e-9
+    """Largest accepted violation of d <= c sqrt(k), relative to c sqrt(k_max)."""
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.k_min_N_m < self.k_max_N_m:
+            raise ValueError(f"need 0 < k_min_N_m < k_max_N_m, got {self.k_min_N_m}, {self.k_max_N_m}")
+        for lo, hi in zip(self.xi_min, self.xi_max, strict=True):
+            if not 0.0 <= lo <= hi:
+                raise ValueError(f"need 0 <= xi_min <= xi_max per axis, got {self.xi_min}, {self.xi_max}")
+
+
+@dataclass
+class QpProblem:
+    """One step's data: error e = x - x_d (m), error rate v (m/s), desired force F_d (N), force
+    bounds (N, None: unbounded), apparent masses m (kg), previous stiffness k_prev (N/m), and the
+    tank: the energy available above epsilon (J, None: no tank constraint), the period dt (s) and
+    sigma (1 while the tank stores dissipated energy)."""
+
+    e: np.ndarray
+    v: np.ndarray
+    F_d: np.ndarray
+    F_min: np.ndarray | None
+    F_max: np.ndarray | None
+    mass_kg: np.ndarray
+    k_prev: np.ndarray
+    tank_headroom_J: float | None = None
+    dt_s: float = 0.001
+    sigma: float = 1.0
+
+
+@dataclass
+class QpSolution:
+    k: np.ndarray
+    d: np.ndarray
+    xi: np.ndarray
+    F_ext: np.ndarray
+    solves: int
+    force_bounds_dropped: int
+    status: int
+    """DAQP exit flag of the last solve (1: optimal); 0 if no solve was needed."""
+
+
+def reachable_forces(e: np.ndarray, v: np.ndarray, c: np.ndarray, k_lo: float,
+                     k_hi: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per axis, the range of e k + v d over k in [k_lo, k_hi], 0 <= d <= c sqrt(k)."""
+    out = []
+    for a in (np.maximum(v, 0.0) * c, np.minimum(v, 0.0) * c):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = np.where(e != 0.0, -a / (2.0 * e), -1.0)
+        k_star = np.clip(np.where(s > 0.0, s * s, k_lo), k_lo, k_hi)
+        values = np.stack([e * k + a * np.sqrt(k) for k in (np.full(3, k_lo), np.full(3, k_hi), k_star)])
+        out.append(values)
+    return out[1].min(axis=0), out[0].max(axis=0)
+
+
+class StiffnessQp:
+    """Solves `QpProblem`s step after step, warm-started from the previous solution."""
+
+    def __init__(self, params: QpParams) -> None:
+        self.params = p = params
+        self.xi_max = np.asarray(p.xi_max, dtype=float)
+        self.xi_min = np.asarray(p.xi_min, dtype=float)
+        self._z_prev: np.ndarray | None = None
+        self._diag = np.arange(3)
+        self._H = np.zeros((6, 6))
+        self._A = np.zeros((4 + 3 * _MAX_CUTS, 6))
+        self._lo = np.zeros(6 + 4 + 3 * _MAX_CUTS)
+        self._hi = np.zeros(6 + 4 + 3 * _MAX_CUTS)
+
+    def reset(self) -> None:
+        self._z_prev = None
+
+    def solve(self, prob: QpProblem) -> QpSolution:
+        p = self.params
+        e, v, F_d = prob.e, prob.v, prob.F_d
+        m = prob.mass_kg
+        k_min, k_max = p.k_min_N_m, p.k_max_N_m
+        c = 2.0 * self.xi_max * np.sqrt(m)  # d <= c sqrt(k)
+        S_k = k_max
+        S_d = float(c.max()) * math.sqrt(k_max) or 1.0
+        k_prev = np.clip(prob.k_prev, k_min, k_max)
+        a = e * S_k
+        b = v * S_d
+        Q, R, Rd = p.weight_force, p.weight_stiffness * S_k * S_k, p.weight_damping * S_d * S_d
+        u0 = k_min / S_k
+        w_ref = c * np.sqrt(k_prev) / S_d
+        H = self._H
+        idx = self._diag
+        H[idx, idx] = 2.0 * (Q * a * a + R)
+        H[idx + 3, idx + 3] = 2.0 * (Q * b * b + Rd)
+        H[idx, idx + 3] = H[idx + 3, idx] = 2.0 * Q * a * b
+        g = np.concatenate([-2.0 * (Q * a * F_d + R * u0), -2.0 * (Q * b * F_d + Rd * w_ref)])
+        # rows: force (3), tank (1), cuts (3 per round); simple bounds on (u, w) first
+        A = self._A
+        A[:] = 0.0
+        lo, hi = self._lo, self._hi
+        lo[:] = -_INF
+        hi[:] = _INF
+        lo[:3], hi[:3] = u0, 1.0
+        lo[3:6], hi[3:6] = 0.0, c * math.sqrt(k_max) / S_d
+        A[idx, idx], A[idx, idx + 3] = a, b
+        dropped = 0
+        if prob.F_min is not None or prob.F_max is not None:
+            f_lo, f_hi = reachable_forces(e, v, c, k_min, k_max)
+            want_lo = np.full(3, -_INF) if prob.F_min is None else np.asarray(prob.F_min, dtype=float)
+            want_hi = np.full(3, _INF) if prob.F_max is None else np.asarray(prob.F_max, dtype=float)
+            ok = np.maximum(want_lo, f_lo) <= np.minimum(want_hi, f_hi)
+            lo[6:9] = np.where(ok, want_lo, -_INF)
+            hi[6:9] = np.where(ok, want_hi, _INF)
+            dropped = int(3 - ok.sum())
+        if prob.tank_headroom_J is not None:
+            A[3, :3] = 0.5 * e * e * S_k
+            A[3, 3:] = -prob.dt_s * prob.sigma * v * v * S_d
+            hi[9] = prob.tank_headroom_J + 0.5 * float(np.dot(e * e, k_prev))
+        # sequential QP on the damping bound: its tangent at the current k, with the bound's curvature
+        # times its multiplier added to the Hessian (Newton on the optimality conditions); the first
+        # tangent at the stiffness the force alone asks for (where it has the right sign) or k_prev
+        with np.errstate(divide="ignore", invalid="ignore"):
+            k_j = np.where(e * F_d > 0.0, np.clip(F_d / e, k_min, k_max), k_prev)
+        H_base = H.copy()
+        tol = p.cut_tolerance * float(c.max()) * math.sqrt(k_max)
+        z = self._z_prev
+        status, solves = 0, 0
+        curvature = np.zeros(3)
+        n = 6 + 4 + 3
+        for _ in range(_MAX_ITERATIONS):
+            self._set_cuts(0, k_j, c, S_k, S_d)
+            H[idx, idx] = H_base[idx, idx] + curvature
+            z_new, _, status, info = daqp.solve(H, g, A[: n - 6], hi[:n], lo[:n], primal_start=z,
+                                                primal_tol=1e-12)
+            solves += 1
+            if status < 0 and (hi[6:9] < _INF).any():
+                lo[6:9], hi[6:9] = -_INF, _INF  # the force bounds conflict with the tank: drop them
+                dropped = 3
+                continue
+            if status < 0:
+                break
+            z = np.asarray(z_new, dtype=float)
+            k = np.clip(z[:3] * S_k, k_min, k_max)
+            excess = z[3:] * S_d - c * np.sqrt(k)
+            step = float((np.abs(k - k_j) / k).max())
+            if excess.max() <= tol and step <= 1e-8:
+                break
+            lam = np.abs(np.asarray(info["lam"], dtype=float)[6 + 4 + idx])
+            u = k / S_k
+            curvature = lam * (c / S_d) * math.sqrt(S_k) / (4.0 * u * np.sqrt(u))
+            k_j = k
+        if z is None or status < 0:
+            z = np.concatenate([k_prev / S_k, w_ref])  # cannot happen with consistent data: keep k_prev
+        self._z_prev = z
+        k = np.clip(z[:3] * S_k, k_min, k_max)
+        root = np.sqrt(k * m)
+        d = np.clip(z[3:] * S_d, 2.0 * self.xi_min * root, 2.0 * self.xi_max * root)
+        xi = d / (2.0 * root)
+        return QpSolution(k=k, d=d, xi=xi, F_ext=e * k + v * d, solves=solves,
+                          force_bounds_dropped=dropped, status=int(status))
+
+    def _set_cuts(self, round_: int, k_j: np.ndarray, c: np.ndarray, S_k: float, S_d: float) -> None:
+        """Tangent cuts of d <= c sqrt(k) at k_j (one per axis), as rows of round `round_`."""
+        s = np.sqrt(k_j)
+        rows = 4 + 3 * round_ + self._diag
+        self._A[rows, self._diag] = -c / (2.0 * s) * S_k / S_d
+        self._A[rows, self._diag + 3] = 1.0
+        self._hi[6 + rows] = c * s / (2.0 * S_d)
