@@ -189,7 +189,9 @@ class StiffnessQp:
         for _ in range(_MAX_ITERATIONS):
             self._set_cuts(0, k_j, c, S_k, S_d)
             H[idx, idx] = H_base[idx, idx] + curvature
-            z_new, _, status, info = daqp.solve(H, g, A[: n - 6], hi[:n], lo[:n], primal_start=z,
+            g_j = g.copy()
+            g_j[:3] -= curvature * (k_j / S_k)  # the curvature term 1/2 C (u - u_j)^2, centred at u_j
+            z_new, _, status, info = daqp.solve(H, g_j, A[: n - 6], hi[:n], lo[:n], primal_start=z,
                                                 primal_tol=1e-12)
             solves += 1
             if status < 0 and (hi[6:9] < _INF).any():

@@ -74,6 +74,9 @@ def test_torque_and_rate_limits_hold_under_random_references_and_wrenches(toy_la
             feedforward_wrench=rng.uniform(-100.0, 100.0, 6),
             nullspace_posture_q=rng.uniform(-2.0, 2.0, 7) if rng.random() < 0.5 else None,
             stiffness_peak_N_m=rng.uniform(10.0, 8000.0) if rng.random() < 0.5 else None,
+            desired_force_N=rng.uniform(-40.0, 40.0, 3) if rng.random() < 0.7 else None,
+            force_min_N=-rng.uniform(0.0, 50.0, 3) if rng.random() < 0.5 else None,
+            force_max_N=rng.uniform(0.0, 50.0, 3) if rng.random() < 0.5 else None,
         ))
         wrench[:] = np.r_[rng.uniform(-80, 80, 3), rng.uniform(-8, 8, 3)]
         robot.advance(0.025)
@@ -82,6 +85,8 @@ def test_torque_and_rate_limits_hold_under_random_references_and_wrenches(toy_la
     assert np.all(np.abs(tau) <= TORQUE_LIMITS_NM + 1e-9)
     rate = np.abs(np.diff(tau, axis=0)) / DT_S
     assert rate.max() <= RATE_LIMIT_NM_S * (1 + 1e-9)
+    if "tank_energy_J" in robot.timeseries():  # the qp law: its energy tank never falls below epsilon
+        assert robot.timeseries()["tank_energy_J"].min() >= ctrl.law.tank.params.epsilon_J - 1e-12
     session.close()
 
 
