@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from executive.errors import Location, Problem, ValidationError
-from executive.loader import TreeDoc, controller_modes, load_tree
+from executive.loader import TreeDoc, controller_modes, load_tree, mode_problems
 from executive.metrics import JOINT_POWER_WEIGHTS, overall_rms
 from executive.output import RunFolder
 from skills.tasks import registered_tasks
@@ -135,6 +135,9 @@ def load_documents(request: ComparisonRequest) -> dict[str, TreeDoc]:
             problems.extend(p for p in exc.problems if p not in problems)
             continue
         docs[doc.object_name or NO_OBJECT] = doc
+    for doc in docs.values():
+        for mode in request.modes:
+            problems.extend(p for p in mode_problems(doc, mode, option="--modes") if p not in problems)
     if problems:
         raise ValidationError(problems)
     for doc in docs.values():

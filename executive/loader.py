@@ -16,7 +16,7 @@ from typing import Any
 
 from executive.blackboard import Ref
 from executive.blackboard import plain_copy as _plain
-from executive.errors import Location, Problems, ValidationError, did_you_mean
+from executive.errors import Location, Problem, Problems, ValidationError, did_you_mean
 from executive.language import NodeSpec, TreeParser
 from executive.parameters import is_number as _is_number
 from executive.parameters import show as _show
@@ -61,6 +61,8 @@ class TreeDoc:
     params: dict[str, Any] = field(default_factory=dict)
     object_name: str | None = None
     strategy_order: dict[str, list[str]] = field(default_factory=dict)
+    mode_location: Location | None = None
+    """Where the tree's `controller.mode` is written (None: no mode given)."""
     max_strategy_attempts: int | None = None
     """Run option: every strategy_selector tries at most this many ranked strategies (None: all);
     1 turns the fallback off (a controller comparison compares one strategy across modes)."""
@@ -106,6 +108,8 @@ def object_file(tree_file: str, object_name: str) -> str:
 
 
 class _Loader:
+    mode_location: Location | None = None
+
     def __init__(self, problems: Problems) -> None:
         self.problems = problems
         self.stack: list[str] = []
@@ -196,6 +200,8 @@ class _Loader:
                             _note_source(self.sources, prefix + str(name), data[key], name)
         if "controller" in out:
             self.check_controller(data["controller"])
+            if isinstance(data["controller"], SourceMap) and "mode" in data["controller"]:
+                self.mode_location = data["controller"].where("mode")
         if "scene" in out:
             known = scene_names()
             if out["scene"] not in known:
@@ -272,8 +278,35 @@ def load_tree(path: str | os.PathLike, object_name: str | None = None) -> TreeDo
     _check_keys(doc, problems)
     _check_numbers(doc, problems, loader.sources)
     _check_skill_values(doc, problems)
+    doc.mode_location = loader.mode_location
+    if "mode" in doc.controller and not problems:
+        for problem in mode_problems(doc):
+            problems.add(problem.loc, problem.message, problem.hint)
     problems.raise_if_any()
     return doc
+
+
+def mode_problems(doc: TreeDoc, mode: str | None = None, option: str = "") -> list[Problem]:
+    """What the law of controller mode `mode` (default: the tree's) needs from the tree's skills and
+    does not get (`ControlLaw.requires` against `Skill.reference_fields`), located at the tree's
+    `controller.mode`; `option` names where an overriding mode came from (e.g. "--mode")."""
+    from skills.control.config import ControllerConfig
+    from skills.control.registry import law_class, mode_names
+
+    mode = mode or doc.controller.get("mode")
+    if mode not in mode_names():
+        return []
+    try:
+        law = ControllerConfig.from_mapping({**doc.controller, "mode": mode}).mode_law
+    except ValueError:
+        return []
+    provided = {f for node in doc.root.walk() if node.skill is not None for f in node.skill.reference_fields}
+    loc = doc.mode_location or Location(doc.file)
+    where = f" (from {option})" if option else ""
+    return [Problem(loc, f"controller mode '{mode}'{where} runs law '{law}', which needs skills that give "
+                    f"{field} in their references, and no skill of this tree does",
+                    f"use a skill that gives {field} (e.g. scalpel_cut) or choose another mode")
+            for field in law_class(law).requires if field not in provided]
 
 
 def _note_source(

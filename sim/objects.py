@@ -44,7 +44,9 @@ class BuildContext:
     step_hook_factories: called with (model, data) after compiling; each returns a hook called
         before every physics step (e.g. a cutting-force model writing `xfrc_applied`).
     ground_truth_factories: called with (model, data) after compiling; each returns a function
-        giving a dict of ground-truth values for reports.
+        giving a dict of ground-truth values for reports, called with (model, data), or with
+        (model, data, timeseries) if it has `needs_timeseries = True` (e.g. an error against the
+        desired force the controller recorded).
     info: free-form facts builders publish for others (e.g. board top height).
     """
 

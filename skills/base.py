@@ -84,6 +84,9 @@ class Skill:
     params: tuple[Param, ...] = ()
     writes: tuple[str, ...] = ()
     """Names of `key`-typed parameters whose value is a blackboard key this skill writes."""
+    reference_fields: tuple[str, ...] = ()
+    """Optional `ImpedanceReference` fields this skill fills (e.g. "desired_force_N"); a controller
+    law that requires a field (`ControlLaw.requires`) refuses a tree in which no skill fills it."""
     record_fields: Mapping[str, tuple[str, ...]] = {}
     """Per name in `writes` whose key receives a mapping, the mapping's first-level fields; validation
     then checks reads such as `target.cut_point` against them. Keys not listed are not checked."""

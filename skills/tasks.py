@@ -44,6 +44,7 @@ class TaskEntry:
 
 TASKS: list[TaskEntry] = [
     TaskEntry("cutting", "skills.cutting", "sim.tasks.cutting"),
+    TaskEntry("scalpel", "skills.scalpel", "sim.tasks.scalpel"),
 ]
 """The registered tasks (add a line here when you add a task)."""
 

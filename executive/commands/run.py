@@ -80,6 +80,13 @@ def run(args: argparse.Namespace) -> int:
             )
             return 2
         controller["mode"] = args.mode
+        from executive.loader import mode_problems
+
+        problems = mode_problems(doc, args.mode, option="--mode")
+        for problem in problems:
+            print(problem, file=sys.stderr)
+        if problems:
+            return 1
     if not doc.scene:
         print(
             f"{doc.file}:1:1: error: the tree names no scene (hint: add `scene: NAME` at the top level)",

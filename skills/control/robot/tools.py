@@ -1,4 +1,4 @@
-"""Tools mounted at the Panda flange (knife now; roller and gripper later).
+"""Tools mounted at the Panda flange (knife, scalpel; roller and gripper later).
 
 A tool is rigid and welded to the flange: its mass and inertia enter the controller's dynamics model
 (`build_pinocchio`) and the simulator's physics model, its geoms (simple primitives, plain data
@@ -96,7 +96,39 @@ def _knife() -> Tool:
     )
 
 
-_TOOL_BUILDERS: dict[str, Callable[[], Tool]] = {"knife": _knife}
+def _scalpel() -> Tool:
+    """A scalpel in a holder: holder along flange z, a No. 10-style blade whose edge (TCP at its
+    lowest, rearmost point) rises forward along tool x at 45 deg (the sheet model's edge angle).
+
+    The blade geom is a thin box above and in front of the TCP (the simulator's sheet model supplies
+    the cutting forces; the geom only shows the blade and keeps it out of the table)."""
+    holder_half = (0.012, 0.012, 0.05)  # 10 cm handle in a holder
+    blade_half = (0.01, 0.0003, 0.006)
+    holder_pos = (0.0, 0.0, 0.05)
+    tcp_z = 0.125
+    blade_pos = (0.008, 0.0, tcp_z - 0.006)
+    m_holder, m_blade = 0.12, 0.01
+    mass = m_holder + m_blade
+    com = (m_holder * np.array(holder_pos) + m_blade * np.array(blade_pos)) / mass
+    inertia = np.zeros(3)
+    for m, half, pos in ((m_holder, holder_half, holder_pos), (m_blade, blade_half, blade_pos)):
+        d = np.array(pos) - com
+        inertia += _box_inertia(m, half) + m * (d @ d - d * d)
+    return Tool(
+        name="scalpel",
+        mass_kg=mass,
+        com_m=tuple(float(c) for c in com),
+        inertia_diag_kg_m2=tuple(float(i) for i in inertia),
+        tcp_pos_m=(0.0, 0.0, tcp_z),
+        geoms=(
+            ToolGeom("scalpel_holder", "box", holder_half, holder_pos, (0.2, 0.2, 0.25, 1.0)),
+            ToolGeom("scalpel_blade", "box", blade_half, blade_pos, (0.85, 0.85, 0.9, 1.0)),
+        ),
+        doc="scalpel, edge rising forward along tool x at 45 deg, TCP at the edge's lowest point",
+    )
+
+
+_TOOL_BUILDERS: dict[str, Callable[[], Tool]] = {"knife": _knife, "scalpel": _scalpel}
 
 
 def register_tool(name: str, builder: Callable[[], Tool]) -> None:
