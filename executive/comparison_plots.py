@@ -1,6 +1,9 @@
 """Figures of a controller comparison, in the style of paper 000 Figs. 6-10.
 
 Each figure overlays the compared modes (one colour per mode, the same in every figure):
+  fig4   force tracking, for runs whose references gave a desired force (paper 002 Fig. 4): per
+         axis the position error x - x_d, the contact force F against the desired F_d, the applied
+         stiffness k, and the energy tank of the modes that have one; over the samples with F_d
   fig6   interaction force |F| over time, one panel per object
   fig7   joint torques tau_1..tau_7 over time, one figure per object
   fig8   reproduced position (reference dashed, tool solid) and stiffness K_xx, K_yy, K_zz, per object
@@ -214,6 +217,50 @@ def smoothness_figure(plt, series: Series, modes: list[str]):
     return fig
 
 
+def force_tracking_figure(plt, series: Series, obj: str, modes: list[str]):
+    """Fig. 4 of paper 002: position error, F_contact vs F_d and stiffness per axis, tank energy."""
+    runs = [(m, ts) for m, ts in _runs(series, obj, modes, "F_d", "F_contact", "x", "x_d")
+            if np.isfinite(np.asarray(ts["F_d"])).all(axis=1).any()]
+    if not runs:
+        return None
+    tank = any(_has(ts, "tank_energy_J") for _, ts in runs)
+    fig, axes = _grid(plt, 4 if tank else 3, 3, 4.5, 2.5)
+    for mode, ts in runs:
+        colour = mode_colour(mode, modes)
+        given = np.isfinite(np.asarray(ts["F_d"])).all(axis=1)
+        t = np.asarray(ts["t"])[given]
+        t = t - t[0]
+        err = (np.asarray(ts["x"]) - np.asarray(ts["x_d"]))[given]
+        F = np.asarray(ts["F_contact"])[given]
+        k = stiffness_diagonal(ts["K"])[given] if _has(ts, "K") else None
+        for i in range(3):
+            axes[0, i].plot(t, 1e3 * err[:, i], color=colour, lw=0.8, label=mode.upper())
+            axes[1, i].plot(t, F[:, i], color=colour, lw=0.8, label=f"{mode.upper()} F")
+            if k is not None:
+                axes[2, i].plot(t, k[:, i], color=colour, lw=0.8, label=mode.upper())
+        if tank and _has(ts, "tank_energy_J"):
+            axes[3, 0].plot(t, np.asarray(ts["tank_energy_J"])[given], color=colour, lw=0.8,
+                            label=mode.upper())
+    F_d_first = np.asarray(runs[0][1]["F_d"])
+    given = np.isfinite(F_d_first).all(axis=1)
+    t0 = np.asarray(runs[0][1]["t"])[given]
+    for i, axis in enumerate("xyz"):
+        axes[1, i].plot(t0 - t0[0], F_d_first[given][:, i], "k--", lw=1.0, label="F_d (prior)")
+        axes[0, i].set_ylabel(f"{axis} - {axis}_d [mm]")
+        axes[1, i].set_ylabel(f"F_{axis} [N]")
+        axes[2, i].set_ylabel(f"k_{axis} [N/m]")
+        axes[-1, i].set_xlabel("time since the desired force began [s]")
+    if tank:
+        axes[3, 0].set_ylabel("tank energy T [J]")
+        axes[3, 0].legend(loc="best", fontsize="x-small")
+        axes[3, 1].axis("off")
+        axes[3, 2].axis("off")
+    for row in range(3):
+        axes[row, 0].legend(loc="best", fontsize="x-small")
+    fig.suptitle(f"Force tracking {_title(obj)} (cf. paper 002 Fig. 4)")
+    return fig
+
+
 def write_comparison_plots(series: Series, folder: str, *, modes: list[str]) -> list[str]:
     """Write the figures the timeseries allow into `folder`; returns their file names."""
     import matplotlib
@@ -232,6 +279,8 @@ def write_comparison_plots(series: Series, folder: str, *, modes: list[str]) -> 
         plt.close(fig)
         written.append(name)
 
+    for obj in _objects(series):
+        save(force_tracking_figure(plt, series, obj, modes), f"fig4_force_tracking{_suffix(obj)}.png")
     save(interaction_force_figure(plt, series, modes), "fig6_interaction_force.png")
     for obj in _objects(series):
         save(joint_torques_figure(plt, series, obj, modes), f"fig7_joint_torques{_suffix(obj)}.png")

@@ -55,8 +55,8 @@ class ScalpelCut(Skill):
         if t >= self.duration_s:
             depth = float(np.median(self.depths_m)) if self.depths_m else 0.0
             if depth < needed:
-                self.reason = (f"depth not reached: the blade held {1e3 * depth:.2f} mm below the entry point "
-                               f"(median while the prior cut), {1e3 * needed:.2f} mm needed")
+                self.reason = (f"depth not reached: the blade held {1e3 * depth:.2f} mm below the entry "
+                               f"point (median while the prior cut), {1e3 * needed:.2f} mm needed")
                 return Status.FAILURE
             return Status.SUCCESS
         sample = self.prior.at(t)

@@ -48,7 +48,8 @@ def load_demonstrations(data_dir: Path, material: str) -> list[Demonstration]:
     demos = []
     for path in paths:
         with np.load(path, allow_pickle=False) as f:
-            demos.append(Demonstration(material, f["t"], f["x_d"], f["v_d"], f["F"], json.loads(str(f["meta"]))))
+            meta = json.loads(str(f["meta"]))
+            demos.append(Demonstration(material, f["t"], f["x_d"], f["v_d"], f["F"], meta))
     return demos
 
 

@@ -104,8 +104,8 @@ def test_the_tank_never_falls_below_epsilon(seed, enabled):
     """Random references (error, error rate, desired force, bounds) and random external-force-like
     jumps of the error, 300 steps: with the tank on, T >= epsilon at every step; with it off, the
     same bookkeeping runs without the floor."""
-    from skills.control.laws.qp import QpImpedance
     from skills.control.laws.base import ReferenceTargets
+    from skills.control.laws.qp import QpImpedance
 
     rng = np.random.default_rng(seed)
     law = _bare_law(QpImpedance, tank_enabled=enabled)

@@ -89,7 +89,8 @@ class SheetTruth:
         self.hook = hook
         self.x0, self.length = cut_start_x_m, cut_length_m
 
-    def __call__(self, model: mujoco.MjModel, data: mujoco.MjData, ts: dict[str, np.ndarray]) -> dict[str, Any]:
+    def __call__(self, model: mujoco.MjModel, data: mujoco.MjData,
+                 ts: dict[str, np.ndarray]) -> dict[str, Any]:
         cut = self.hook.cut
         x, g = cut.cut_profile()
         inner = (x >= self.x0 + 0.005) & (x <= self.x0 + self.length - 0.005)

@@ -11,10 +11,10 @@ fracture load the material is elastic (a penalty line stiffness, numerical, with
 q = G_c(v) the crack grows (the groove deepens) so that q stays at G_c(v). The toughness rises
 with the edge's speed, G_c(v) = G_c,0 (1 + |v| / v_ref) (rate-dependent fracture of polymers and
 foams; v_ref = `toughness_speed_m_s`, a stated assumption), which also makes the feed speed under a
-given force determinate (a rate-independent drag would balance one force at any speed). Energy balance of a steady cut
-at depth d: F_x = -G_c d (the new surface d per unit advance), F_z = G_c d cot(theta) (the same
-normal force's vertical part): the material acts like a "cutting spring" of G_c cot(theta) N/m in
-depth while the blade advances. Coulomb friction on the edge (friction x normal force, along the
+given force determinate (a rate-independent drag would balance one force at any speed).
+Energy balance of a steady cut at depth d: F_x = -G_c d (the new surface d per unit advance),
+F_z = G_c d cot(theta) (the same normal force's vertical part): the material acts like a "cutting
+spring" of G_c cot(theta) N/m in depth while the blade advances. Coulomb friction on the edge (friction x normal force, along the
 edge's sliding direction) and on the flanks (friction x flank pressure x wetted area, against the
 motion) oppose the motion, regularised below 1 mm/s. No lateral forces (the blade plane is the
 cut plane). Pure numpy: the demonstrator and the MuJoCo hook step the same model.
