@@ -14,9 +14,9 @@ foams; v_ref = `toughness_speed_m_s`, a stated assumption), which also makes the
 given force determinate (a rate-independent drag would balance one force at any speed).
 Energy balance of a steady cut at depth d: F_x = -G_c d (the new surface d per unit advance),
 F_z = G_c d cot(theta) (the same normal force's vertical part): the material acts like a "cutting
-spring" of G_c cot(theta) N/m in depth while the blade advances. Coulomb friction on the edge (friction x normal force, along the
-edge's sliding direction) and on the flanks (friction x flank pressure x wetted area, against the
-motion) oppose the motion, regularised below 1 mm/s. No lateral forces (the blade plane is the
+spring" of G_c cot(theta) N/m in depth while the blade advances. Coulomb friction on the edge
+(friction x normal force) and on the flanks (friction x flank pressure x wetted area) opposes the
+motion, regularised below 1 mm/s. No lateral forces (the blade plane is the
 cut plane). Pure numpy: the demonstrator and the MuJoCo hook step the same model.
 """
 
