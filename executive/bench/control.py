@@ -10,6 +10,9 @@ In one process, on the simulated Panda (scene `table`, no rendering):
     without rendering or output files.
 Reported as median and p99 in microseconds, with the ratio to the bare physics step.
 Targets on a 2-core machine: controller p99 <= 150 us, control step p99 <= 500 us, reach >= 5x.
+A mode whose law needs a desired force (qp) gets one in every reference (5 N along z, with a 5 N
+external push on the tool so that the force is reachable), and the law's own optimisation (the
+stiffness QP) is timed on its own too: target p99 <= 100 us.
 
 Like a robot's 1 kHz control loop, the bench runs under the real-time scheduler (SCHED_FIFO,
 priority 10) when the process may use it, so the numbers measure the loop and not the time other
@@ -26,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 CONTROLLER_P99_TARGET_US = 150.0
+QP_P99_TARGET_US = 100.0
 STEP_P99_TARGET_US = 500.0
 REACH_RTF_TARGET = 5.0
 REACH_TREE = Path(__file__).resolve().parents[2] / "trees" / "reach.yaml"
@@ -69,6 +73,26 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
     session = open_session("table", controller={"mode": mode})
     robot, ctrl = session.robot, session.robot.controller
     state = robot.state()
+    wants_force = "desired_force_N" in type(ctrl.law).requires
+    qp_times: list[float] = []
+    if wants_force:
+        body = session.model.body("tool").id
+
+        def push(m, d) -> None:
+            d.xfrc_applied[body][2] = 5.0
+
+        robot.step_hooks.append(push)
+    solver = getattr(ctrl.law, "qp", None)
+    if solver is not None:
+        solve = solver.solve
+
+        def timed_solve(problem):
+            t0 = time.perf_counter()
+            solution = solve(problem)
+            qp_times.append(time.perf_counter() - t0)
+            return solution
+
+        solver.solve = timed_solve
     centre, quat = state.tool_position_m + np.array([0.1, 0.0, -0.05]), state.tool_orientation_wxyz
     wall, cpu, step_times = [], [], []
     compute, step = ctrl.compute, robot.step
@@ -96,11 +120,15 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
         ctrl.set_reference(ImpedanceReference(
             position_m=centre + 0.05 * np.array([c, s, 0.0]), orientation_wxyz=quat,
             linear_velocity_m_s=0.05 * omega * np.array([-s, c, 0.0]),
-            stiffness_translational_N_m=np.eye(3) * 2000.0))
+            stiffness_translational_N_m=np.eye(3) * 2000.0,
+            desired_force_N=np.array([0.0, 0.0, 5.0]) if wants_force else None))
         robot.advance(0.01)
     session.close()
-    return {"controller": _stats_us(wall[warmup:]), "controller_cpu": _stats_us(cpu[warmup:]),
-            "step": _stats_us(step_times[warmup:])}
+    out = {"controller": _stats_us(wall[warmup:]), "controller_cpu": _stats_us(cpu[warmup:]),
+           "step": _stats_us(step_times[warmup:])}
+    if qp_times:
+        out["qp_solve"] = _stats_us(qp_times[warmup:])
+    return out
 
 
 def reach_real_time_factor(mode: str) -> tuple[float, float, float, str]:
@@ -160,13 +188,17 @@ def main(argv: list[str]) -> int:
     print(f"{'mode':10s} {'controller (wall) us':>22s} {'controller (CPU) us':>22s} {'control step us':>22s} "
           f"{'step / mj_step':>15s}")
     print(f"{'':10s}" + f"{'median':>11s}{'p99':>11s}" * 3)
-    p99_ctrl, p99_step = {}, {}
+    p99_ctrl, p99_step, p99_qp = {}, {}, {}
     for mode in args.modes:
         r = measure_mode(mode, args.steps)
+        if "qp_solve" in r:
+            p99_qp[mode] = r["qp_solve"]
         (cm, cp), (um, up), (sm, sp) = r["controller"], r["controller_cpu"], r["step"]
         p99_ctrl[mode], p99_step[mode] = cp, sp
         row = "".join(f"{v:11.1f}" for v in (cm, cp, um, up, sm, sp))
         print(f"{mode:10s}{row}{sm / physics_median:14.1f}x")
+    for mode, (median, p99) in p99_qp.items():
+        print(f"{mode:10s} stiffness QP solve alone: median {median:7.1f} us   p99 {p99:7.1f} us")
     sim, wall, rtf, status = reach_real_time_factor(args.reach_mode)
     print()
     print(f"reach run ({REACH_TREE.name}, mode {args.reach_mode}, no rendering): {sim:.2f} s simulated in "
@@ -179,6 +211,10 @@ def main(argv: list[str]) -> int:
                                     STEP_P99_TARGET_US)):
             verdict = "met" if value <= limit else "MISSED"
             print(f"target {what:30s} {mode:10s} measured {value:8.1f} us  {verdict}")
+    for mode, (_, p99) in p99_qp.items():
+        verdict = "met" if p99 <= QP_P99_TARGET_US else "MISSED"
+        print(f"target {f'QP solve p99 <= {QP_P99_TARGET_US:.0f} us':30s} {mode:10s} measured {p99:8.1f} us  "
+              f"{verdict}")
     ok = rtf >= REACH_RTF_TARGET
     print(f"target reach real-time factor >= {REACH_RTF_TARGET:.0f}x       measured {rtf:8.1f}x  "
           f"{'met' if ok else 'MISSED'}")

@@ -44,9 +44,12 @@ class EnergyTank:
         self.params = params
         self.dt_s = dt_s
         self.energy_J = params.initial_J
+        self.drawn_J = 0.0
+        """Energy the stiffness increases drew so far (what a variable stiffness without a tank injects)."""
 
     def reset(self) -> None:
         self.energy_J = self.params.initial_J
+        self.drawn_J = 0.0
 
     @property
     def state(self) -> float:
@@ -69,5 +72,6 @@ class EnergyTank:
 
     def update(self, k: np.ndarray, k_prev: np.ndarray, d: np.ndarray, e: np.ndarray, v: np.ndarray) -> float:
         """Book one period (see `next_energy`); returns the new energy."""
+        self.drawn_J += max(0.0, 0.5 * float(np.dot(k - k_prev, e * e)))
         self.energy_J = self.next_energy(k, k_prev, d, e, v)
         return self.energy_J

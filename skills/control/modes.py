@@ -12,6 +12,7 @@ fixed      fixed impedance baseline: one constant stiffness chosen in the contro
 position   stiff joint-space position control tracking the inverse-kinematics joints of the reference.
 qp         paper 002: per control step a QP chooses the diagonal stiffness and damping that produce the
            reference's desired force, inside an energy tank (law `qp`).
+qp_notank  the qp law without the tank constraint (ablation; the tank is still booked).
 constant   paper 002's baseline: constant translational stiffness 500 N/m, applied by `law`.
 kmax       paper 002's baseline: the QP's k_max (5000 N/m) all the time, applied by `law`.
 
@@ -35,6 +36,7 @@ for _mode in (
     ControllerMode("fixed", "fixed", None, "configured constant stiffness, applied by `law`"),
     ControllerMode("position", "reference", "position", "joint position control (baseline)"),
     ControllerMode("qp", "reference", "qp", "QP stiffness/damping for the desired force, energy tank"),
+    ControllerMode("qp_notank", "reference", "qp_notank", "qp without the tank constraint (ablation)"),
     ControllerMode("constant", "constant", None, "constant stiffness 500 N/m, applied by `law`"),
     ControllerMode("kmax", "kmax", None, "stiffness k_max 5000 N/m, applied by `law`"),
 ):

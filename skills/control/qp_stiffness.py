@@ -16,11 +16,14 @@ concave function, a convex set. The problem in (k, d) is therefore convex with a
 
     d_i <= c_i (sqrt(k_j) + (k_i - k_j) / (2 sqrt(k_j)))        (outer approximation at k_j)
 
-starting from a cut at the previous step's k_i; after each QP solve a cut is added at the new k_i
-wherever the solution violates d_i <= c_i sqrt(k_i), until no axis violates it by more than
-`cut_tolerance` (Kelley's cutting planes on a 1-D concave function: in practice one or two solves,
-because k changes little between steps). The result is the exact optimum up to that tolerance; the
-final d is clipped to the exact bound. xi_min > 0 is not convex; it is applied by clipping xi after
+at a tangent point k_j, starting from the previous step's k. Each iteration solves the QP with that
+tangent and, on the axes where the bound is active, its curvature times its multiplier added to
+the Hessian (sequential QP, i.e. Newton's method on the optimality conditions, which converges
+quadratically), then moves k_j to the new k. It stops when no axis violates the exact bound by more
+than `cut_tolerance` and the active axes' k moved by less than 1e-7 relative (then the tangent is
+the bound to second order and the curvature term no longer shifts the optimum). The result is the
+exact optimum to that tolerance (checked against L-BFGS-B in the tests); the final d is clipped to
+the exact bound. xi_min > 0 is not convex; it is applied by clipping xi after
 the solve (an approximation, exact for the paper's xi_min = 0).
 
 Where the force bounds cannot be met at all (e.g. an axis whose error has the wrong sign for any
@@ -45,6 +48,7 @@ import numpy as np
 _INF = 1e30
 _MAX_CUTS = 1
 _MAX_ITERATIONS = 12
+_STEP_TOLERANCE = 1e-7
 
 
 @dataclass(frozen=True)
@@ -106,14 +110,20 @@ class QpSolution:
 def reachable_forces(e: np.ndarray, v: np.ndarray, c: np.ndarray, k_lo: float,
                      k_hi: float) -> tuple[np.ndarray, np.ndarray]:
     """Per axis, the range of e k + v d over k in [k_lo, k_hi], 0 <= d <= c sqrt(k)."""
-    out = []
-    for a in (np.maximum(v, 0.0) * c, np.minimum(v, 0.0) * c):
-        with np.errstate(divide="ignore", invalid="ignore"):
-            s = np.where(e != 0.0, -a / (2.0 * e), -1.0)
-        k_star = np.clip(np.where(s > 0.0, s * s, k_lo), k_lo, k_hi)
-        values = np.stack([e * k + a * np.sqrt(k) for k in (np.full(3, k_lo), np.full(3, k_hi), k_star)])
-        out.append(values)
-    return out[1].min(axis=0), out[0].max(axis=0)
+    lows, highs = [], []
+    r_lo, r_hi = math.sqrt(k_lo), math.sqrt(k_hi)
+    for ei, vi, ci in zip(e.tolist(), v.tolist(), c.tolist(), strict=True):
+        ends = []
+        for a in (max(vi, 0.0) * ci, min(vi, 0.0) * ci):  # d at its upper bound helps, or d = 0
+            values = [ei * k_lo + a * r_lo, ei * k_hi + a * r_hi]
+            if ei != 0.0:
+                s = -a / (2.0 * ei)  # stationary sqrt(k) of e k + a sqrt(k)
+                if r_lo < s < r_hi:
+                    values.append(ei * s * s + a * s)
+            ends.append(values)
+        highs.append(max(ends[0]))
+        lows.append(min(ends[1]))
+    return np.array(lows), np.array(highs)
 
 
 class StiffnessQp:
@@ -124,6 +134,7 @@ class StiffnessQp:
         self.xi_max = np.asarray(p.xi_max, dtype=float)
         self.xi_min = np.asarray(p.xi_min, dtype=float)
         self._z_prev: np.ndarray | None = None
+        self._curvature = np.zeros(3)
         self._diag = np.arange(3)
         self._H = np.zeros((6, 6))
         self._A = np.zeros((4 + 3 * _MAX_CUTS, 6))
@@ -132,6 +143,7 @@ class StiffnessQp:
 
     def reset(self) -> None:
         self._z_prev = None
+        self._curvature = np.zeros(3)
 
     def solve(self, prob: QpProblem) -> QpSolution:
         p = self.params
@@ -175,16 +187,16 @@ class StiffnessQp:
             A[3, :3] = 0.5 * e * e * S_k
             A[3, 3:] = -prob.dt_s * prob.sigma * v * v * S_d
             hi[9] = prob.tank_headroom_J + 0.5 * float(np.dot(e * e, k_prev))
-        # sequential QP on the damping bound: its tangent at the current k, with the bound's curvature
-        # times its multiplier added to the Hessian (Newton on the optimality conditions); the first
-        # tangent at the stiffness the force alone asks for (where it has the right sign) or k_prev
-        with np.errstate(divide="ignore", invalid="ignore"):
-            k_j = np.where(e * F_d > 0.0, np.clip(F_d / e, k_min, k_max), k_prev)
+        # sequential QP on the damping bound: its tangent at k_j, with the bound's curvature times its
+        # multiplier added to the Hessian (Newton on the optimality conditions), started from the
+        # previous step's k and curvature (warm start); an axis whose bound is inactive needs no
+        # tangent update unless its solution violates the bound
         H_base = H.copy()
         tol = p.cut_tolerance * float(c.max()) * math.sqrt(k_max)
         z = self._z_prev
         status, solves = 0, 0
-        curvature = np.zeros(3)
+        k_j = k_prev.copy()
+        curvature = self._curvature
         n = 6 + 4 + 3
         for _ in range(_MAX_ITERATIONS):
             self._set_cuts(0, k_j, c, S_k, S_d)
@@ -203,13 +215,17 @@ class StiffnessQp:
             z = np.asarray(z_new, dtype=float)
             k = np.clip(z[:3] * S_k, k_min, k_max)
             excess = z[3:] * S_d - c * np.sqrt(k)
-            step = float((np.abs(k - k_j) / k).max())
-            if excess.max() <= tol and step <= 1e-8:
-                break
             lam = np.abs(np.asarray(info["lam"], dtype=float)[6 + 4 + idx])
+            active = lam > 0.0
+            move = active | (excess > tol)
+            biased = move | (curvature > 0.0)  # where the curvature term shifted this solve's optimum
+            step = float((np.abs(k - k_j) / k)[biased].max()) if biased.any() else 0.0
             u = k / S_k
-            curvature = lam * (c / S_d) * math.sqrt(S_k) / (4.0 * u * np.sqrt(u))
-            k_j = k
+            curvature = np.where(active, lam * (c / S_d) * math.sqrt(S_k) / (4.0 * u * np.sqrt(u)), 0.0)
+            if excess.max() <= tol and step <= _STEP_TOLERANCE:
+                break
+            k_j = np.where(move, k, k_j)
+        self._curvature = curvature
         if z is None or status < 0:
             z = np.concatenate([k_prev / S_k, w_ref])  # cannot happen with consistent data: keep k_prev
         self._z_prev = z

@@ -12,6 +12,7 @@ COMPARISON_COLUMNS: tuple[str, ...] = (
     "cut_length_m",
     "force_rmse_N",
     "tank_energy_min_J",
+    "tank_drawn_J",
 )
 
 

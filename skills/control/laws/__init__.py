@@ -3,7 +3,8 @@
 cartesian  Cartesian impedance with null-space posture (paper 001), `laws/cartesian.py`.
 joint      joint variable stiffness (paper 000 Eq. 22-24), `laws/joint_vs.py`.
 position   joint position control (baseline), `laws/position.py`.
-qp         QP-tuned stiffness and damping for a desired force, with an energy tank (paper 002), `laws/qp.py`.
+qp         QP-tuned stiffness and damping for a desired force, with an energy tank (paper 002), `laws/qp.py`;
+qp_notank  the same without the tank constraint (ablation).
 
 A new law is a module with a `ControlLaw` subclass (see `laws/base.py`) and one line below.
 """
@@ -12,13 +13,14 @@ from skills.control.laws.base import ControlLaw, LawContext, ReferenceTargets
 from skills.control.laws.cartesian import CartesianImpedance
 from skills.control.laws.joint_vs import JointVariableStiffness
 from skills.control.laws.position import JointPosition
-from skills.control.laws.qp import QpImpedance
+from skills.control.laws.qp import QpImpedance, QpImpedanceWithoutTank
 from skills.control.registry import law_class, law_names, register_law, unregister_law
 
 register_law(CartesianImpedance)
 register_law(JointVariableStiffness)
 register_law(JointPosition)
 register_law(QpImpedance)
+register_law(QpImpedanceWithoutTank)
 
 __all__ = ["ControlLaw", "LawContext", "ReferenceTargets", "law_class", "law_names", "register_law",
            "unregister_law"]

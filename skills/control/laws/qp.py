@@ -41,7 +41,7 @@ class QpImpedance(ControlLaw):
     applies_stiffness = False
     requires = ("desired_force_N",)
     channels = {"k_qp_N_m": (3,), "xi_qp": (3,), "F_model_N": (3,), "tank_energy_J": (),
-                "tank_state": (), "qp_solves": (), "qp_force_bounds_dropped": ()}
+                "tank_state": (), "tank_drawn_J": (), "qp_solves": (), "qp_force_bounds_dropped": ()}
 
     @dataclass(frozen=True)
     class Config(Settings):
@@ -110,6 +110,7 @@ class QpImpedance(ControlLaw):
         rows["F_model_N"][i] = self.F_model
         rows["tank_energy_J"][i] = self.tank.energy_J
         rows["tank_state"][i] = self.tank.state
+        rows["tank_drawn_J"][i] = self.tank.drawn_J
         rows["qp_solves"][i] = self.solves
         rows["qp_force_bounds_dropped"][i] = self.dropped
 
@@ -195,3 +196,15 @@ class QpImpedance(ControlLaw):
             if tank.next_energy(k_try, k_prev, d_try, e, v) >= eps:
                 return k_try, d_try
         return k_prev, np.minimum(d, 2.0 * self.xi_max * np.sqrt(k_prev) * root_m)
+
+
+class QpImpedanceWithoutTank(QpImpedance):
+    """Ablation of `QpImpedance`: the same QP without the tank constraint (`tank_enabled` defaults to
+    false); the tank's bookkeeping still runs, without its floor, and shows the energy the stiffness
+    variations inject (mode `qp_notank`)."""
+
+    name = "qp_notank"
+
+    @dataclass(frozen=True)
+    class Config(QpImpedance.Config):
+        tank_enabled: bool = flag(False, doc="T >= epsilon as a QP constraint (the ablation: off)")
