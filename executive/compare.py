@@ -46,8 +46,8 @@ torque_rms_Nm is the RMS over all joints of the report's per-joint values."""
 
 def task_columns() -> tuple[str, ...]:
     """Task metrics (report metrics.task) shown in the table when any run reports them: every
-    registered task's comparison columns."""
-    return tuple(c for task in registered_tasks().values() for c in task.comparison_columns)
+    registered task's comparison columns, each once (two tasks may report the same metric)."""
+    return tuple(dict.fromkeys(c for task in registered_tasks().values() for c in task.comparison_columns))
 
 
 def contradictions(run: dict[str, Any]) -> list[str]:

@@ -3,7 +3,8 @@
 Geometry (world frame, the cut along +x): the edge is a straight segment of length `edge_length_m`
 from the tool-centre point (its lowest, rearmost point) forward and up at `edge_angle_rad` to the
 sheet surface, in the tool's x-z plane (the belly of a No. 10 blade). The groove already cut is a
-depth profile g(x) on cells of `cell_m` along the cut line.
+depth profile g(x) on cells of `cell_m` along the cut line; the edge acts on the cells whose centres
+lie under it, each with the edge length over it (cell / cos(theta)).
 
 Contact: wherever the edge lies deeper than the groove, the material pushes on it along the edge
 normal n = (-sin theta, 0, cos theta) (back and up) with a line load q (N per m of edge). Below the
@@ -34,7 +35,6 @@ from sim.tasks.scalpel.materials import SheetMaterial
 class EdgeGeometry:
     edge_length_m: float = 0.02
     edge_angle_rad: float = math.radians(45.0)
-    samples: int = 41
 
 
 @dataclass(frozen=True)
@@ -43,7 +43,7 @@ class SheetNumerics:
     """Penalty stiffness of the elastic load per m of edge (numerical; elastic deflection G_c / it)."""
     line_damping_N_s_m2: float = 5e4
     slip_speed_m_s: float = 1e-3
-    cell_m: float = 2.5e-4
+    cell_m: float = 1e-4
     toughness_speed_m_s: float = 0.02
     """v_ref of the rate-dependent toughness G_c (1 + |v| / v_ref) (an assumption, see module doc)."""
 
@@ -62,8 +62,6 @@ class SheetCut:
     def __post_init__(self) -> None:
         n = int(math.ceil((self.x_max_m - self.x_min_m) / self.numerics.cell_m))
         self.groove_m = np.zeros(n)
-        self._s = np.linspace(0.0, self.edge.edge_length_m, self.edge.samples)
-        self._ds = self.edge.edge_length_m / (self.edge.samples - 1)
         self.engaged = False
         self.depth_m = 0.0
 
@@ -82,13 +80,23 @@ class SheetCut:
         if norm < 1e-9 or self.depth_m <= 0.0:
             return force
         ux, uz = ux / norm, uz / norm
-        xs = tip_m[0] + self._s * ux
-        depth = self.surface_z_m - (tip_m[2] + self._s * uz)
-        inside = (depth > 0.0) & (xs >= self.x_min_m) & (xs < self.x_max_m)
+        if ux <= 1e-6:
+            return force  # an edge without a forward run: not a cutting pose this model covers
+        # the cells under the edge (centres from the tip forward to the edge's end), edge depth there
+        reach = self.edge.edge_length_m * ux
+        i0 = max(0, int(math.ceil((tip_m[0] - self.x_min_m) / num.cell_m - 0.5)))
+        last = int(math.floor((tip_m[0] + reach - self.x_min_m) / num.cell_m - 0.5))
+        i1 = min(len(self.groove_m), last + 1)
+        if i1 <= i0:
+            return force
+        cells = np.arange(i0, i1)
+        xs = self.x_min_m + (cells + 0.5) * num.cell_m
+        depth = self.surface_z_m - (tip_m[2] + (xs - tip_m[0]) * (uz / ux))
+        inside = depth > 0.0
         if not inside.any():
             return force
-        cells = ((xs[inside] - self.x_min_m) / num.cell_m).astype(int)
-        depth = np.minimum(depth[inside], mat.thickness_m)
+        cells, depth = cells[inside], np.minimum(depth[inside], mat.thickness_m)
+        w = np.full(len(cells), num.cell_m / ux)  # edge length per cell
         nx, nz = -uz, ux  # normal of the edge, back and up for an edge rising forward
         if nz < 0.0:
             nx, nz = -nx, -nz
@@ -105,7 +113,7 @@ class SheetCut:
             q = np.where(yielding, G_c, np.minimum(q, G_c))
             new_depth = depth - G_c / (num.line_stiffness_N_m2 * cos_n)
             np.maximum.at(self.groove_m, cells[yielding], new_depth[yielding])
-        F_n = float(q.sum()) * self._ds
+        F_n = float(np.dot(q, w))
         self.engaged = True
         force[0] += F_n * nx
         force[2] += F_n * nz
@@ -113,7 +121,7 @@ class SheetCut:
         v = np.array([velocity_m_s[0], 0.0, velocity_m_s[2]])
         if speed > 0.0:
             scale = math.tanh(speed / num.slip_speed_m_s) / speed
-            flank_area = 2.0 * float(depth.sum()) * self._ds * abs(ux)
+            flank_area = 2.0 * float(np.dot(depth, w)) * abs(ux)
             drag = mat.friction * (F_n + mat.flank_pressure_Pa * flank_area)
             force -= drag * scale * v
         return force
