@@ -20,11 +20,10 @@ at a tangent point k_j, starting from the previous step's k. Each iteration solv
 tangent and, on the axes where the bound is active, its curvature times its multiplier added to
 the Hessian (sequential QP, i.e. Newton's method on the optimality conditions, which converges
 quadratically), then moves k_j to the new k. It stops when no axis violates the exact bound by more
-than `cut_tolerance` and the active axes' k moved by less than 1e-7 relative (then the tangent is
-the bound to second order and the curvature term no longer shifts the optimum). The result is the
-exact optimum to that tolerance (checked against L-BFGS-B in the tests); the final d is clipped to
-the exact bound. xi_min > 0 is not convex; it is applied by clipping xi after
-the solve (an approximation, exact for the paper's xi_min = 0).
+than `cut_tolerance` and the Newton step on the active axes is below 1e-4 relative (the next step
+would be ~1e-8). The result is the exact optimum to that tolerance (checked against L-BFGS-B to
+1e-6 in the tests); the final d is clipped to the exact bound. xi_min > 0 is not convex; it is
+applied by clipping xi after the solve (an approximation, exact for the paper's xi_min = 0).
 
 Where the force bounds cannot be met at all (e.g. an axis whose error has the wrong sign for any
 positive stiffness to give a force in [F_min, F_max]) that axis's force bound is dropped for the step
@@ -46,9 +45,9 @@ import daqp
 import numpy as np
 
 _INF = 1e30
-_MAX_CUTS = 1
 _MAX_ITERATIONS = 12
-_STEP_TOLERANCE = 1e-7
+_STEP_TOLERANCE = 1e-4
+"""Newton step (relative) below which the iteration stops: the next one would be ~1e-8."""
 
 
 @dataclass(frozen=True)
@@ -135,111 +134,106 @@ class StiffnessQp:
         self.xi_min = np.asarray(p.xi_min, dtype=float)
         self._z_prev: np.ndarray | None = None
         self._curvature = np.zeros(3)
-        self._diag = np.arange(3)
-        self._H = np.zeros((6, 6))
-        self._A = np.zeros((4 + 3 * _MAX_CUTS, 6))
-        self._lo = np.zeros(6 + 4 + 3 * _MAX_CUTS)
-        self._hi = np.zeros(6 + 4 + 3 * _MAX_CUTS)
 
     def reset(self) -> None:
         self._z_prev = None
         self._curvature = np.zeros(3)
 
     def solve(self, prob: QpProblem) -> QpSolution:
+        # per-axis arithmetic on Python floats: the problem is 6 x 6, numpy's per-call cost dominates
         p = self.params
-        e, v, F_d = prob.e, prob.v, prob.F_d
-        m = prob.mass_kg
         k_min, k_max = p.k_min_N_m, p.k_max_N_m
-        c = 2.0 * self.xi_max * np.sqrt(m)  # d <= c sqrt(k)
-        S_k = k_max
-        S_d = float(c.max()) * math.sqrt(k_max) or 1.0
-        k_prev = np.clip(prob.k_prev, k_min, k_max)
-        a = e * S_k
-        b = v * S_d
+        e, v, F_d = prob.e.tolist(), prob.v.tolist(), [float(f) for f in prob.F_d]
+        c = [2.0 * x * math.sqrt(m) for x, m in zip(self.xi_max.tolist(), prob.mass_kg.tolist(), strict=True)]
+        root_max = math.sqrt(k_max)
+        S_k, S_d = k_max, (max(c) * root_max) or 1.0
+        k_prev = [min(max(k, k_min), k_max) for k in prob.k_prev.tolist()]
+        a = [x * S_k for x in e]
+        b = [x * S_d for x in v]
         Q, R, Rd = p.weight_force, p.weight_stiffness * S_k * S_k, p.weight_damping * S_d * S_d
         u0 = k_min / S_k
-        w_ref = c * np.sqrt(k_prev) / S_d
-        H = self._H
-        idx = self._diag
-        H[idx, idx] = 2.0 * (Q * a * a + R)
-        H[idx + 3, idx + 3] = 2.0 * (Q * b * b + Rd)
-        H[idx, idx + 3] = H[idx + 3, idx] = 2.0 * Q * a * b
-        g = np.concatenate([-2.0 * (Q * a * F_d + R * u0), -2.0 * (Q * b * F_d + Rd * w_ref)])
-        # rows: force (3), tank (1), cuts (3 per round); simple bounds on (u, w) first
-        A = self._A
-        A[:] = 0.0
-        lo, hi = self._lo, self._hi
-        lo[:] = -_INF
-        hi[:] = _INF
-        lo[:3], hi[:3] = u0, 1.0
-        lo[3:6], hi[3:6] = 0.0, c * math.sqrt(k_max) / S_d
-        A[idx, idx], A[idx, idx + 3] = a, b
+        w_ref = [ci * math.sqrt(k) / S_d for ci, k in zip(c, k_prev, strict=True)]
+        H_diag = [2.0 * (Q * ai * ai + R) for ai in a] + [2.0 * (Q * bi * bi + Rd) for bi in b]
+        H_off = [2.0 * Q * ai * bi for ai, bi in zip(a, b, strict=True)]
+        g = [-2.0 * (Q * a[i] * F_d[i] + R * u0) for i in range(3)] + \
+            [-2.0 * (Q * b[i] * F_d[i] + Rd * w_ref[i]) for i in range(3)]
+        # rows: force (3), tank (1), damping-bound tangents (3); simple bounds on (u, w) first
+        rows = [[0.0] * 6 for _ in range(7)]
+        lo = [u0] * 3 + [0.0] * 3 + [-_INF] * 7
+        hi = [1.0] * 3 + [ci * root_max / S_d for ci in c] + [_INF] * 7
+        for i in range(3):
+            rows[i][i], rows[i][3 + i] = a[i], b[i]
         dropped = 0
         if prob.F_min is not None or prob.F_max is not None:
-            f_lo, f_hi = reachable_forces(e, v, c, k_min, k_max)
-            want_lo = np.full(3, -_INF) if prob.F_min is None else np.asarray(prob.F_min, dtype=float)
-            want_hi = np.full(3, _INF) if prob.F_max is None else np.asarray(prob.F_max, dtype=float)
-            ok = np.maximum(want_lo, f_lo) <= np.minimum(want_hi, f_hi)
-            lo[6:9] = np.where(ok, want_lo, -_INF)
-            hi[6:9] = np.where(ok, want_hi, _INF)
-            dropped = int(3 - ok.sum())
+            f_lo, f_hi = reachable_forces(prob.e, prob.v, np.array(c), k_min, k_max)
+            for i in range(3):
+                want_lo = -_INF if prob.F_min is None else float(prob.F_min[i])
+                want_hi = _INF if prob.F_max is None else float(prob.F_max[i])
+                if max(want_lo, float(f_lo[i])) <= min(want_hi, float(f_hi[i])):
+                    lo[6 + i], hi[6 + i] = want_lo, want_hi
+                else:
+                    dropped += 1
         if prob.tank_headroom_J is not None:
-            A[3, :3] = 0.5 * e * e * S_k
-            A[3, 3:] = -prob.dt_s * prob.sigma * v * v * S_d
-            hi[9] = prob.tank_headroom_J + 0.5 * float(np.dot(e * e, k_prev))
+            credit = prob.dt_s * prob.sigma
+            rows[3] = [0.5 * x * x * S_k for x in e] + [-credit * x * x * S_d for x in v]
+            hi[9] = prob.tank_headroom_J + 0.5 * sum(x * x * k for x, k in zip(e, k_prev, strict=True))
         # sequential QP on the damping bound: its tangent at k_j, with the bound's curvature times its
         # multiplier added to the Hessian (Newton on the optimality conditions), started from the
         # previous step's k and curvature (warm start); an axis whose bound is inactive needs no
         # tangent update unless its solution violates the bound
-        H_base = H.copy()
-        tol = p.cut_tolerance * float(c.max()) * math.sqrt(k_max)
+        tol = p.cut_tolerance * max(c) * root_max
         z = self._z_prev
         status, solves = 0, 0
-        k_j = k_prev.copy()
-        curvature = self._curvature
-        n = 6 + 4 + 3
+        k_j = list(k_prev)
+        curvature = list(self._curvature)
+        z_list: list[float] | None = None
         for _ in range(_MAX_ITERATIONS):
-            self._set_cuts(0, k_j, c, S_k, S_d)
-            H[idx, idx] = H_base[idx, idx] + curvature
-            g_j = g.copy()
-            g_j[:3] -= curvature * (k_j / S_k)  # the curvature term 1/2 C (u - u_j)^2, centred at u_j
-            z_new, _, status, info = daqp.solve(H, g_j, A[: n - 6], hi[:n], lo[:n], primal_start=z,
-                                                primal_tol=1e-12)
+            for i in range(3):
+                r = math.sqrt(k_j[i])
+                row = rows[4 + i]
+                row[i], row[3 + i] = -c[i] / (2.0 * r) * S_k / S_d, 1.0
+                hi[10 + i] = c[i] * r / (2.0 * S_d)
+            H = np.diag([H_diag[i] + (curvature[i] if i < 3 else 0.0) for i in range(6)])
+            for i in range(3):
+                H[i, 3 + i] = H[3 + i, i] = H_off[i]
+            g_j = [g[i] - curvature[i] * k_j[i] / S_k for i in range(3)] + g[3:]
+            z_new, _, status, info = daqp.solve(H, np.array(g_j), np.array(rows), np.array(hi), np.array(lo),
+                                                primal_start=z, primal_tol=1e-12)
             solves += 1
-            if status < 0 and (hi[6:9] < _INF).any():
-                lo[6:9], hi[6:9] = -_INF, _INF  # the force bounds conflict with the tank: drop them
+            if status < 0 and any(h < _INF for h in hi[6:9]):
+                lo[6:9], hi[6:9] = [-_INF] * 3, [_INF] * 3  # the force bounds conflict with the tank
                 dropped = 3
                 continue
             if status < 0:
                 break
             z = np.asarray(z_new, dtype=float)
-            k = np.clip(z[:3] * S_k, k_min, k_max)
-            excess = z[3:] * S_d - c * np.sqrt(k)
-            lam = np.abs(np.asarray(info["lam"], dtype=float)[6 + 4 + idx])
-            active = lam > 0.0
-            move = active | (excess > tol)
-            biased = move | (curvature > 0.0)  # where the curvature term shifted this solve's optimum
-            step = float((np.abs(k - k_j) / k)[biased].max()) if biased.any() else 0.0
-            u = k / S_k
-            curvature = np.where(active, lam * (c / S_d) * math.sqrt(S_k) / (4.0 * u * np.sqrt(u)), 0.0)
-            if excess.max() <= tol and step <= _STEP_TOLERANCE:
+            z_list = z.tolist()
+            lam = info["lam"]
+            step, worst, new_curvature = 0.0, -_INF, [0.0, 0.0, 0.0]
+            for i in range(3):
+                k = min(max(z_list[i] * S_k, k_min), k_max)
+                excess = z_list[3 + i] * S_d - c[i] * math.sqrt(k)
+                worst = max(worst, excess)
+                l_i = abs(float(lam[10 + i]))
+                moved = l_i > 0.0 or excess > tol
+                if moved or curvature[i] > 0.0:  # where the curvature term shifted this optimum
+                    step = max(step, abs(k - k_j[i]) / k)
+                if l_i > 0.0:
+                    u = k / S_k
+                    new_curvature[i] = l_i * (c[i] / S_d) * math.sqrt(S_k) / (4.0 * u * math.sqrt(u))
+                if moved:
+                    k_j[i] = k
+            curvature = new_curvature
+            if worst <= tol and step <= _STEP_TOLERANCE:
                 break
-            k_j = np.where(move, k, k_j)
-        self._curvature = curvature
+        self._curvature = np.array(curvature)
         if z is None or status < 0:
-            z = np.concatenate([k_prev / S_k, w_ref])  # cannot happen with consistent data: keep k_prev
+            z = np.array([k / S_k for k in k_prev] + w_ref)  # cannot happen with consistent data
         self._z_prev = z
-        k = np.clip(z[:3] * S_k, k_min, k_max)
+        m = prob.mass_kg
+        k = np.minimum(np.maximum(z[:3] * S_k, k_min), k_max)
         root = np.sqrt(k * m)
-        d = np.clip(z[3:] * S_d, 2.0 * self.xi_min * root, 2.0 * self.xi_max * root)
+        d = np.minimum(np.maximum(z[3:] * S_d, 2.0 * self.xi_min * root), 2.0 * self.xi_max * root)
         xi = d / (2.0 * root)
-        return QpSolution(k=k, d=d, xi=xi, F_ext=e * k + v * d, solves=solves,
+        return QpSolution(k=k, d=d, xi=xi, F_ext=prob.e * k + prob.v * d, solves=solves,
                           force_bounds_dropped=dropped, status=int(status))
-
-    def _set_cuts(self, round_: int, k_j: np.ndarray, c: np.ndarray, S_k: float, S_d: float) -> None:
-        """Tangent cuts of d <= c sqrt(k) at k_j (one per axis), as rows of round `round_`."""
-        s = np.sqrt(k_j)
-        rows = 4 + 3 * round_ + self._diag
-        self._A[rows, self._diag] = -c / (2.0 * s) * S_k / S_d
-        self._A[rows, self._diag + 3] = 1.0
-        self._hi[6 + rows] = c * s / (2.0 * S_d)

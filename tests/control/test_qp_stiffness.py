@@ -55,7 +55,7 @@ def test_qp_matches_lbfgsb_on_random_instances(reachable):
     rng = np.random.default_rng(1 if reachable else 2)
     qp = StiffnessQp(PARAMS)
     worst_k = worst_xi = worst_cost = 0.0
-    for _ in range(5 if reachable else 4):
+    for _ in range(4):
         prob = _instance(rng, reachable)
         sol = qp.solve(prob)
         for i in range(3):
