@@ -32,8 +32,9 @@ positive stiffness to give a force in [F_min, F_max]) that axis's force bound is
 Where the velocity error is zero the paper's objective does not determine d; a tie-break term
 R_d (d - d_ref)^2 with a tiny weight (1e-9, like R) prefers the damping at xi_max of the previous k.
 
-Solved with DAQP (dual active-set), warm-started from the previous step's solution; the variables
-are scaled (k / k_max, d / d_max) so that the problem is well conditioned.
+Solved with DAQP (dual active-set), warm-started from the previous step's solution and curvature;
+the variables are scaled (k / k_max, d / d_max) so that the problem is well conditioned. The
+per-step arithmetic is in `skills.control.qp_kernels` (compiled by numba).
 """
 
 from __future__ import annotations
@@ -43,6 +44,8 @@ from dataclasses import dataclass
 
 import daqp
 import numpy as np
+
+from skills.control import qp_kernels as kernels
 
 _INF = 1e30
 _MAX_ITERATIONS = 12
@@ -134,106 +137,63 @@ class StiffnessQp:
         self.xi_min = np.asarray(p.xi_min, dtype=float)
         self._z_prev: np.ndarray | None = None
         self._curvature = np.zeros(3)
+        self._no_min = np.full(3, -_INF)
+        self._no_max = np.full(3, _INF)
+        self._work = {"H_diag": np.zeros(6), "H_off": np.zeros(3), "g": np.zeros(6), "g_j": np.zeros(6),
+                      "H": np.zeros((6, 6)), "rows": np.zeros((7, 6)), "lo": np.zeros(13),
+                      "hi": np.zeros(13), "c": np.zeros(3), "w_ref": np.zeros(3)}
 
     def reset(self) -> None:
         self._z_prev = None
         self._curvature = np.zeros(3)
 
     def solve(self, prob: QpProblem) -> QpSolution:
-        # per-axis arithmetic on Python floats: the problem is 6 x 6, numpy's per-call cost dominates
         p = self.params
         k_min, k_max = p.k_min_N_m, p.k_max_N_m
-        e, v, F_d = prob.e.tolist(), prob.v.tolist(), [float(f) for f in prob.F_d]
-        c = [2.0 * x * math.sqrt(m) for x, m in zip(self.xi_max.tolist(), prob.mass_kg.tolist(), strict=True)]
-        root_max = math.sqrt(k_max)
-        S_k, S_d = k_max, (max(c) * root_max) or 1.0
-        k_prev = [min(max(k, k_min), k_max) for k in prob.k_prev.tolist()]
-        a = [x * S_k for x in e]
-        b = [x * S_d for x in v]
-        Q, R, Rd = p.weight_force, p.weight_stiffness * S_k * S_k, p.weight_damping * S_d * S_d
-        u0 = k_min / S_k
-        w_ref = [ci * math.sqrt(k) / S_d for ci, k in zip(c, k_prev, strict=True)]
-        H_diag = [2.0 * (Q * ai * ai + R) for ai in a] + [2.0 * (Q * bi * bi + Rd) for bi in b]
-        H_off = [2.0 * Q * ai * bi for ai, bi in zip(a, b, strict=True)]
-        g = [-2.0 * (Q * a[i] * F_d[i] + R * u0) for i in range(3)] + \
-            [-2.0 * (Q * b[i] * F_d[i] + Rd * w_ref[i]) for i in range(3)]
-        # rows: force (3), tank (1), damping-bound tangents (3); simple bounds on (u, w) first
-        rows = [[0.0] * 6 for _ in range(7)]
-        lo = [u0] * 3 + [0.0] * 3 + [-_INF] * 7
-        hi = [1.0] * 3 + [ci * root_max / S_d for ci in c] + [_INF] * 7
-        for i in range(3):
-            rows[i][i], rows[i][3 + i] = a[i], b[i]
-        dropped = 0
-        if prob.F_min is not None or prob.F_max is not None:
-            f_lo, f_hi = reachable_forces(prob.e, prob.v, np.array(c), k_min, k_max)
-            for i in range(3):
-                want_lo = -_INF if prob.F_min is None else float(prob.F_min[i])
-                want_hi = _INF if prob.F_max is None else float(prob.F_max[i])
-                if max(want_lo, float(f_lo[i])) <= min(want_hi, float(f_hi[i])):
-                    lo[6 + i], hi[6 + i] = want_lo, want_hi
-                else:
-                    dropped += 1
-        if prob.tank_headroom_J is not None:
-            credit = prob.dt_s * prob.sigma
-            rows[3] = [0.5 * x * x * S_k for x in e] + [-credit * x * x * S_d for x in v]
-            hi[9] = prob.tank_headroom_J + 0.5 * sum(x * x * k for x, k in zip(e, k_prev, strict=True))
-        # sequential QP on the damping bound: its tangent at k_j, with the bound's curvature times its
-        # multiplier added to the Hessian (Newton on the optimality conditions), started from the
-        # previous step's k and curvature (warm start); an axis whose bound is inactive needs no
-        # tangent update unless its solution violates the bound
-        tol = p.cut_tolerance * max(c) * root_max
+        w = self._work
+        e = np.ascontiguousarray(prob.e, dtype=float)
+        v = np.ascontiguousarray(prob.v, dtype=float)
+        F_d = np.ascontiguousarray(prob.F_d, dtype=float)
+        m = np.ascontiguousarray(prob.mass_kg, dtype=float)
+        k_prev = np.minimum(np.maximum(np.asarray(prob.k_prev, dtype=float), k_min), k_max)
+        use_force = prob.F_min is not None or prob.F_max is not None
+        F_min = self._no_min if prob.F_min is None else np.ascontiguousarray(prob.F_min, dtype=float)
+        F_max = self._no_max if prob.F_max is None else np.ascontiguousarray(prob.F_max, dtype=float)
+        use_tank = prob.tank_headroom_J is not None
+        S_k = k_max
+        S_d, dropped = kernels.setup(
+            e, v, F_d, m, k_prev, self.xi_max, k_min, k_max, p.weight_force, p.weight_stiffness,
+            p.weight_damping, F_min, F_max, use_force, prob.tank_headroom_J if use_tank else 0.0, use_tank,
+            prob.dt_s * prob.sigma, w["H_diag"], w["H_off"], w["g"], w["rows"], w["lo"], w["hi"], w["c"],
+            w["w_ref"])
+        c = w["c"]
+        tol = p.cut_tolerance * float(c.max()) * math.sqrt(k_max)
         z = self._z_prev
         status, solves = 0, 0
-        k_j = list(k_prev)
-        curvature = list(self._curvature)
-        z_list: list[float] | None = None
+        k_j = k_prev.copy()
+        curvature = self._curvature.copy()
+        H, g_j, rows, lo, hi = w["H"], w["g_j"], w["rows"], w["lo"], w["hi"]
         for _ in range(_MAX_ITERATIONS):
-            for i in range(3):
-                r = math.sqrt(k_j[i])
-                row = rows[4 + i]
-                row[i], row[3 + i] = -c[i] / (2.0 * r) * S_k / S_d, 1.0
-                hi[10 + i] = c[i] * r / (2.0 * S_d)
-            H = np.diag([H_diag[i] + (curvature[i] if i < 3 else 0.0) for i in range(6)])
-            for i in range(3):
-                H[i, 3 + i] = H[3 + i, i] = H_off[i]
-            g_j = [g[i] - curvature[i] * k_j[i] / S_k for i in range(3)] + g[3:]
-            z_new, _, status, info = daqp.solve(H, np.array(g_j), np.array(rows), np.array(hi), np.array(lo),
+            kernels.iteration(w["H_diag"], w["H_off"], w["g"], rows, hi, k_j, curvature, c, S_k, S_d, H, g_j)
+            # DAQP may rescale its inputs in place: it gets copies
+            z_new, _, status, info = daqp.solve(H.copy(), g_j.copy(), rows.copy(), hi.copy(), lo.copy(),
                                                 primal_start=z, primal_tol=1e-12)
             solves += 1
-            if status < 0 and any(h < _INF for h in hi[6:9]):
-                lo[6:9], hi[6:9] = [-_INF] * 3, [_INF] * 3  # the force bounds conflict with the tank
+            if status < 0 and (hi[6:9] < _INF).any():
+                lo[6:9], hi[6:9] = -_INF, _INF  # the force bounds conflict with the tank: drop them
                 dropped = 3
                 continue
             if status < 0:
                 break
             z = np.asarray(z_new, dtype=float)
-            z_list = z.tolist()
-            lam = info["lam"]
-            step, worst, new_curvature = 0.0, -_INF, [0.0, 0.0, 0.0]
-            for i in range(3):
-                k = min(max(z_list[i] * S_k, k_min), k_max)
-                excess = z_list[3 + i] * S_d - c[i] * math.sqrt(k)
-                worst = max(worst, excess)
-                l_i = abs(float(lam[10 + i]))
-                moved = l_i > 0.0 or excess > tol
-                if moved or curvature[i] > 0.0:  # where the curvature term shifted this optimum
-                    step = max(step, abs(k - k_j[i]) / k)
-                if l_i > 0.0:
-                    u = k / S_k
-                    new_curvature[i] = l_i * (c[i] / S_d) * math.sqrt(S_k) / (4.0 * u * math.sqrt(u))
-                if moved:
-                    k_j[i] = k
-            curvature = new_curvature
-            if worst <= tol and step <= _STEP_TOLERANCE:
+            if kernels.assess(z, np.asarray(info["lam"], dtype=float), k_j, curvature, c, S_k, S_d, k_min,
+                              k_max, tol, _STEP_TOLERANCE):
                 break
-        self._curvature = np.array(curvature)
+        self._curvature = curvature
         if z is None or status < 0:
-            z = np.array([k / S_k for k in k_prev] + w_ref)  # cannot happen with consistent data
+            z = np.concatenate([k_prev / S_k, w["w_ref"]])  # cannot happen with consistent data
         self._z_prev = z
-        m = prob.mass_kg
-        k = np.minimum(np.maximum(z[:3] * S_k, k_min), k_max)
-        root = np.sqrt(k * m)
-        d = np.minimum(np.maximum(z[3:] * S_d, 2.0 * self.xi_min * root), 2.0 * self.xi_max * root)
-        xi = d / (2.0 * root)
-        return QpSolution(k=k, d=d, xi=xi, F_ext=prob.e * k + prob.v * d, solves=solves,
-                          force_bounds_dropped=dropped, status=int(status))
+        k, d, xi, F = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+        kernels.finish(z, m, self.xi_min, self.xi_max, S_k, S_d, k_min, k_max, e, v, k, d, xi, F)
+        return QpSolution(k=k, d=d, xi=xi, F_ext=F, solves=solves, force_bounds_dropped=dropped,
+                          status=int(status))
