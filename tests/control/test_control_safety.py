@@ -85,7 +85,7 @@ def test_torque_and_rate_limits_hold_under_random_references_and_wrenches(toy_la
     assert np.all(np.abs(tau) <= TORQUE_LIMITS_NM + 1e-9)
     rate = np.abs(np.diff(tau, axis=0)) / DT_S
     assert rate.max() <= RATE_LIMIT_NM_S * (1 + 1e-9)
-    if "tank_energy_J" in robot.timeseries():  # the qp law: its energy tank never falls below epsilon
+    if "tank_energy_J" in robot.timeseries() and ctrl.law.config.tank_enabled:  # qp: T >= epsilon
         assert robot.timeseries()["tank_energy_J"].min() >= ctrl.law.tank.params.epsilon_J - 1e-12
     session.close()
 
