@@ -18,12 +18,14 @@ except ImportError:  # pragma: no cover - only where numba has no wheel
 INF = 1e30
 
 
-def _setup(e, v, F_d, m, k_prev, xi_max, k_min, k_max, Q, R_w, Rd_w, F_min, F_max, use_force,
-           headroom, use_tank, credit, H_diag, H_off, g, rows, lo, hi, c, w_ref):
-    """Fill the problem arrays; returns (S_d, dropped force bounds)."""
+def _setup(e, v, F_d, m, k_prev_raw, xi_max, k_min, k_max, Q, R_w, Rd_w, F_min, F_max, use_force,
+           headroom, use_tank, credit, H_diag, H_off, g, rows, lo, hi, c, w_ref, k_prev):
+    """Fill the problem arrays (and k_prev, the previous stiffness within its bounds); returns
+    (S_d, dropped force bounds, c_max)."""
     root_max = math.sqrt(k_max)
     c_max = 0.0
     for i in range(3):
+        k_prev[i] = min(max(k_prev_raw[i], k_min), k_max)
         c[i] = 2.0 * xi_max[i] * math.sqrt(m[i])
         c_max = max(c_max, c[i])
     S_k = k_max
@@ -77,7 +79,7 @@ def _setup(e, v, F_d, m, k_prev, xi_max, k_min, k_max, Q, R_w, Rd_w, F_min, F_ma
     lo[9], hi[9] = -INF, tank_rhs if use_tank else INF
     for i in range(10, 13):  # the tangents are upper bounds only
         lo[i] = -INF
-    return S_d, dropped
+    return S_d, dropped, c_max
 
 
 def _iteration(H_diag, H_off, g, rows, hi, k_j, curvature, c, S_k, S_d, H, g_j):

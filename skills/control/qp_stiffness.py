@@ -141,7 +141,7 @@ class StiffnessQp:
         self._no_max = np.full(3, _INF)
         self._work = {"H_diag": np.zeros(6), "H_off": np.zeros(3), "g": np.zeros(6), "g_j": np.zeros(6),
                       "H": np.zeros((6, 6)), "rows": np.zeros((7, 6)), "lo": np.zeros(13),
-                      "hi": np.zeros(13), "c": np.zeros(3), "w_ref": np.zeros(3)}
+                      "hi": np.zeros(13), "c": np.zeros(3), "w_ref": np.zeros(3), "k_prev": np.zeros(3)}
 
     def reset(self) -> None:
         self._z_prev = None
@@ -151,23 +151,20 @@ class StiffnessQp:
         p = self.params
         k_min, k_max = p.k_min_N_m, p.k_max_N_m
         w = self._work
-        e = np.ascontiguousarray(prob.e, dtype=float)
-        v = np.ascontiguousarray(prob.v, dtype=float)
-        F_d = np.ascontiguousarray(prob.F_d, dtype=float)
-        m = np.ascontiguousarray(prob.mass_kg, dtype=float)
-        k_prev = np.minimum(np.maximum(np.asarray(prob.k_prev, dtype=float), k_min), k_max)
+        e, v, m = prob.e, prob.v, prob.mass_kg
+        k_prev = w["k_prev"]
         use_force = prob.F_min is not None or prob.F_max is not None
-        F_min = self._no_min if prob.F_min is None else np.ascontiguousarray(prob.F_min, dtype=float)
-        F_max = self._no_max if prob.F_max is None else np.ascontiguousarray(prob.F_max, dtype=float)
+        F_min = self._no_min if prob.F_min is None else prob.F_min
+        F_max = self._no_max if prob.F_max is None else prob.F_max
         use_tank = prob.tank_headroom_J is not None
         S_k = k_max
-        S_d, dropped = kernels.setup(
-            e, v, F_d, m, k_prev, self.xi_max, k_min, k_max, p.weight_force, p.weight_stiffness,
+        S_d, dropped, c_max = kernels.setup(
+            e, v, prob.F_d, m, prob.k_prev, self.xi_max, k_min, k_max, p.weight_force, p.weight_stiffness,
             p.weight_damping, F_min, F_max, use_force, prob.tank_headroom_J if use_tank else 0.0, use_tank,
             prob.dt_s * prob.sigma, w["H_diag"], w["H_off"], w["g"], w["rows"], w["lo"], w["hi"], w["c"],
-            w["w_ref"])
+            w["w_ref"], k_prev)
         c = w["c"]
-        tol = p.cut_tolerance * float(c.max()) * math.sqrt(k_max)
+        tol = p.cut_tolerance * c_max * math.sqrt(k_max)
         z = self._z_prev
         status, solves = 0, 0
         k_j = k_prev.copy()
