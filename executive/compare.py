@@ -29,7 +29,7 @@ import numpy as np
 
 from executive.errors import Location, Problem, ValidationError
 from executive.execute import task_contradictions
-from executive.loader import TreeDoc, controller_modes, load_tree
+from executive.loader import TreeDoc, controller_modes, load_tree, mode_problems
 from executive.metrics import JOINT_POWER_WEIGHTS, overall_rms
 from executive.output import RunFolder
 from skills.tasks import registered_tasks
@@ -48,8 +48,8 @@ torque_rms_Nm is the RMS over all joints of the report's per-joint values."""
 
 def task_columns() -> tuple[str, ...]:
     """Task metrics (report metrics.task) shown in the table when any run reports them: every
-    registered task's comparison columns."""
-    return tuple(c for task in registered_tasks().values() for c in task.comparison_columns)
+    registered task's comparison columns, each once (two tasks may report the same metric)."""
+    return tuple(dict.fromkeys(c for task in registered_tasks().values() for c in task.comparison_columns))
 
 
 NO_OBJECT = "-"
@@ -138,6 +138,9 @@ def load_documents(request: ComparisonRequest) -> dict[str, TreeDoc]:
             problems.extend(p for p in exc.problems if p not in problems)
             continue
         docs[doc.object_name or NO_OBJECT] = doc
+    for doc in docs.values():
+        for mode in request.modes:
+            problems.extend(p for p in mode_problems(doc, mode, option="--modes") if p not in problems)
     if problems:
         raise ValidationError(problems)
     for doc in docs.values():

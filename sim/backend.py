@@ -93,8 +93,13 @@ class MujocoRobotBackend(RobotBackend):
         self._contact_force = np.zeros(6)
         self._tool_weight_N = tool.mass_kg * np.array(model.opt.gravity)
         self.record_enabled = record
+        self._law = controller.law
+        self._law_channels = dict(type(controller.law).channels)
         self._rec = _Recorder({"t": (), "q": (7,), "dq": (7,), "tau": (7,), "x": (3,), "x_d": (3,),
-                               "K": (3, 3), "K_applied": (3, 3), "F_contact": (3,)})
+                               "K": (3, 3), "K_applied": (3, 3), "F_contact": (3,), "F_d": (3,),
+                               **self._law_channels})
+        self._F_d_recorded = False
+        """Whether some reference gave a desired force (only then is `F_d` in the timeseries)."""
         self.steps = 0
         self._state: RobotState | None = None
         self._state_step = -1
@@ -169,7 +174,12 @@ class MujocoRobotBackend(RobotBackend):
         return state
 
     def timeseries(self) -> dict[str, np.ndarray]:
-        return self._rec.arrays()
+        """t, q, dq, tau, x, x_d, K (applied translational stiffness), F_contact; F_d (NaN where the
+        reference gave no desired force) when some reference gave one; the law's own channels."""
+        arrays = self._rec.arrays()
+        if not self._F_d_recorded:
+            del arrays["F_d"]
+        return arrays
 
     # ------------------------------------------------------------------ sensing
     @property
@@ -267,4 +277,12 @@ class MujocoRobotBackend(RobotBackend):
         b["x_d"][i] = c.smoother.p
         b["K"][i] = c.smoother.K[:3, :3]
         b["K_applied"][i] = c.applied_stiffness_N_m
+        F_d = c.targets.desired_force_N
+        if F_d is None:
+            b["F_d"][i] = np.nan
+        else:
+            b["F_d"][i] = F_d
+            self._F_d_recorded = True
+        if self._law_channels:
+            self._law.record(b, i)
         b["F_contact"][i] = self.force_on_tool_truth()

@@ -45,6 +45,7 @@ class TaskEntry:
 TASKS: list[TaskEntry] = [
     TaskEntry("cutting", "skills.cutting", "sim.tasks.cutting"),
     TaskEntry("layup", "skills.layup", "sim.tasks.layup"),
+    TaskEntry("scalpel", "skills.scalpel", "sim.tasks.scalpel"),
 ]
 """The registered tasks (add a line here when you add a task)."""
 

@@ -33,6 +33,9 @@ class ImpedanceReference:
         translational damping (N s/m, base frame), e.g. paper 001's D = diag(100, 100, 150); it
         replaces the translational block of the damping the `cartesian` law designs from
         `damping_ratio` (the rotational block keeps the design). None (default): designed damping.
+    desired_force_N: optional 3 (base frame): the external force the environment should exert on
+        the tool (as the wrist sensor reports it); the `qp` law chooses its stiffness to produce it
+        (paper 002). force_min_N / force_max_N: optional per-axis bounds on that force.
     """
 
     position_m: np.ndarray
@@ -46,3 +49,6 @@ class ImpedanceReference:
     nullspace_posture_q: np.ndarray | None = None
     stiffness_peak_N_m: float | None = None
     damping_translational_N_s_m: np.ndarray | None = None
+    desired_force_N: np.ndarray | None = None
+    force_min_N: np.ndarray | None = None
+    force_max_N: np.ndarray | None = None

@@ -1,0 +1,196 @@
+"""The per-step stiffness QP of paper 002: diagonal stiffness k and damping that make the impedance
+force match the desired force, within bounds, inside an energy tank.
+
+Paper 002 (instantaneous form), per control step, for the 3 translational axes i:
+
+    min_{k, xi}  1/2 (||F_ext - F_d||_Q^2 + ||k - k_min||_R^2)
+    s.t.  k_min <= k <= k_max,  xi_min <= xi <= xi_max,  F_min <= F_ext <= F_max,  T(x_t) >= epsilon
+    F_ext = K x_err + D x_err_dot,  D = 2 xi sqrt(K),  x_err = x - x_d
+
+With the damping written as d_i = 2 xi_i sqrt(k_i m_i) (m_i: the apparent mass of axis i; 1 kg in
+the paper's notation), F_ext,i = e_i k_i + v_i d_i is linear in (k, d), the objective is a convex
+quadratic in (k, d), the force bounds and the tank (`skills.control.energy_tank`) are linear, and the
+damping-ratio bound becomes 0 <= d_i <= c_i sqrt(k_i), c_i = 2 xi_max,i sqrt(m_i): the hypograph of a
+concave function, a convex set. The problem in (k, d) is therefore convex with a unique solution
+(it is not convex in the paper's (k, xi)). The square-root bound is imposed by tangent cuts
+
+    d_i <= c_i (sqrt(k_j) + (k_i - k_j) / (2 sqrt(k_j)))        (outer approximation at k_j)
+
+at a tangent point k_j, starting from the previous step's k. Each iteration solves the QP with that
+tangent and, on the axes where the bound is active, its curvature times its multiplier added to
+the Hessian (sequential QP, i.e. Newton's method on the optimality conditions, which converges
+quadratically), then moves k_j to the new k. It stops when no axis violates the exact bound by more
+than `cut_tolerance` and the Newton step on the active axes is below 1e-4 relative (the next step
+would be ~1e-8). The result is the exact optimum to that tolerance (checked against L-BFGS-B to
+1e-6 in the tests); the final d is clipped to the exact bound. xi_min > 0 is not convex; it is
+applied by clipping xi after the solve (an approximation, exact for the paper's xi_min = 0).
+
+Where the force bounds cannot be met at all (e.g. an axis whose error has the wrong sign for any
+positive stiffness to give a force in [F_min, F_max]) that axis's force bound is dropped for the step
+(`force_bounds_dropped`); the objective still brings F_ext as close to F_d as it can.
+
+Where the velocity error is zero the paper's objective does not determine d; a tie-break term
+R_d (d - d_ref)^2 with a tiny weight (1e-9, like R) prefers the damping at xi_max of the previous k.
+
+Solved with DAQP (dual active-set), warm-started from the previous step's solution and curvature;
+the variables are scaled (k / k_max, d / d_max) so that the problem is well conditioned. The
+per-step arithmetic is in `skills.control.qp_kernels` (compiled by numba).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import daqp
+import numpy as np
+
+from skills.control import qp_kernels as kernels
+
+_INF = 1e30
+_MAX_ITERATIONS = 12
+_STEP_TOLERANCE = 1e-4
+"""Newton step (relative) below which the iteration stops: the next one would be ~1e-8."""
+
+
+@dataclass(frozen=True)
+class QpParams:
+    """Bounds and weights of the stiffness QP (paper 002 values by default)."""
+
+    k_min_N_m: float = 10.0
+    k_max_N_m: float = 5000.0
+    xi_min: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    xi_max: tuple[float, float, float] = (1.0, 1.0, 0.1)
+    weight_force: float = 1.0
+    """Q = weight_force I (1/N^2 relative to the other terms; the paper's Q = I)."""
+    weight_stiffness: float = 1e-9
+    """R = weight_stiffness I (the paper's 1e-9)."""
+    weight_damping: float = 1e-9
+    """Tie-break weight on d - d_ref (not in the paper; fixes d where the velocity error is zero)."""
+    cut_tolerance: float = 1e-9
+    """Largest accepted violation of d <= c sqrt(k), relative to c sqrt(k_max)."""
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.k_min_N_m < self.k_max_N_m:
+            raise ValueError(f"need 0 < k_min_N_m < k_max_N_m, got {self.k_min_N_m}, {self.k_max_N_m}")
+        for lo, hi in zip(self.xi_min, self.xi_max, strict=True):
+            if not 0.0 <= lo <= hi:
+                raise ValueError(f"need 0 <= xi_min <= xi_max per axis, got {self.xi_min}, {self.xi_max}")
+
+
+@dataclass
+class QpProblem:
+    """One step's data: error e = x - x_d (m), error rate v (m/s), desired force F_d (N), force
+    bounds (N, None: unbounded), apparent masses m (kg), previous stiffness k_prev (N/m), and the
+    tank: the energy available above epsilon (J, None: no tank constraint), the period dt (s) and
+    sigma (1 while the tank stores dissipated energy)."""
+
+    e: np.ndarray
+    v: np.ndarray
+    F_d: np.ndarray
+    F_min: np.ndarray | None
+    F_max: np.ndarray | None
+    mass_kg: np.ndarray
+    k_prev: np.ndarray
+    tank_headroom_J: float | None = None
+    dt_s: float = 0.001
+    sigma: float = 1.0
+
+
+@dataclass
+class QpSolution:
+    k: np.ndarray
+    d: np.ndarray
+    xi: np.ndarray
+    F_ext: np.ndarray
+    solves: int
+    force_bounds_dropped: int
+    status: int
+    """DAQP exit flag of the last solve (1: optimal); 0 if no solve was needed."""
+
+
+def reachable_forces(e: np.ndarray, v: np.ndarray, c: np.ndarray, k_lo: float,
+                     k_hi: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per axis, the range of e k + v d over k in [k_lo, k_hi], 0 <= d <= c sqrt(k)."""
+    lows, highs = [], []
+    r_lo, r_hi = math.sqrt(k_lo), math.sqrt(k_hi)
+    for ei, vi, ci in zip(e.tolist(), v.tolist(), c.tolist(), strict=True):
+        ends = []
+        for a in (max(vi, 0.0) * ci, min(vi, 0.0) * ci):  # d at its upper bound helps, or d = 0
+            values = [ei * k_lo + a * r_lo, ei * k_hi + a * r_hi]
+            if ei != 0.0:
+                s = -a / (2.0 * ei)  # stationary sqrt(k) of e k + a sqrt(k)
+                if r_lo < s < r_hi:
+                    values.append(ei * s * s + a * s)
+            ends.append(values)
+        highs.append(max(ends[0]))
+        lows.append(min(ends[1]))
+    return np.array(lows), np.array(highs)
+
+
+class StiffnessQp:
+    """Solves `QpProblem`s step after step, warm-started from the previous solution."""
+
+    def __init__(self, params: QpParams) -> None:
+        self.params = p = params
+        self.xi_max = np.asarray(p.xi_max, dtype=float)
+        self.xi_min = np.asarray(p.xi_min, dtype=float)
+        self._z_prev: np.ndarray | None = None
+        self._curvature = np.zeros(3)
+        self._no_min = np.full(3, -_INF)
+        self._no_max = np.full(3, _INF)
+        self._work = {"H_diag": np.zeros(6), "H_off": np.zeros(3), "g": np.zeros(6), "g_j": np.zeros(6),
+                      "H": np.zeros((6, 6)), "rows": np.zeros((7, 6)), "lo": np.zeros(13),
+                      "hi": np.zeros(13), "c": np.zeros(3), "w_ref": np.zeros(3), "k_prev": np.zeros(3)}
+
+    def reset(self) -> None:
+        self._z_prev = None
+        self._curvature = np.zeros(3)
+
+    def solve(self, prob: QpProblem) -> QpSolution:
+        p = self.params
+        k_min, k_max = p.k_min_N_m, p.k_max_N_m
+        w = self._work
+        e, v, m = prob.e, prob.v, prob.mass_kg
+        k_prev = w["k_prev"]
+        use_force = prob.F_min is not None or prob.F_max is not None
+        F_min = self._no_min if prob.F_min is None else prob.F_min
+        F_max = self._no_max if prob.F_max is None else prob.F_max
+        use_tank = prob.tank_headroom_J is not None
+        S_k = k_max
+        S_d, dropped, c_max = kernels.setup(
+            e, v, prob.F_d, m, prob.k_prev, self.xi_max, k_min, k_max, p.weight_force, p.weight_stiffness,
+            p.weight_damping, F_min, F_max, use_force, prob.tank_headroom_J if use_tank else 0.0, use_tank,
+            prob.dt_s * prob.sigma, w["H_diag"], w["H_off"], w["g"], w["rows"], w["lo"], w["hi"], w["c"],
+            w["w_ref"], k_prev)
+        c = w["c"]
+        tol = p.cut_tolerance * c_max * math.sqrt(k_max)
+        z = self._z_prev
+        status, solves = 0, 0
+        k_j = k_prev.copy()
+        curvature = self._curvature.copy()
+        H, g_j, rows, lo, hi = w["H"], w["g_j"], w["rows"], w["lo"], w["hi"]
+        for _ in range(_MAX_ITERATIONS):
+            kernels.iteration(w["H_diag"], w["H_off"], w["g"], rows, hi, k_j, curvature, c, S_k, S_d, H, g_j)
+            # DAQP may rescale its inputs in place: it gets copies
+            z_new, _, status, info = daqp.solve(H.copy(), g_j.copy(), rows.copy(), hi.copy(), lo.copy(),
+                                                primal_start=z, primal_tol=1e-12)
+            solves += 1
+            if status < 0 and (hi[6:9] < _INF).any():
+                lo[6:9], hi[6:9] = -_INF, _INF  # the force bounds conflict with the tank: drop them
+                dropped = 3
+                continue
+            if status < 0:
+                break
+            z = np.asarray(z_new, dtype=float)
+            if kernels.assess(z, np.asarray(info["lam"], dtype=float), k_j, curvature, c, S_k, S_d, k_min,
+                              k_max, tol, _STEP_TOLERANCE):
+                break
+        self._curvature = curvature
+        if z is None or status < 0:
+            z = np.concatenate([k_prev / S_k, w["w_ref"]])  # cannot happen with consistent data
+        self._z_prev = z
+        k, d, xi, F = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+        kernels.finish(z, m, self.xi_min, self.xi_max, S_k, S_d, k_min, k_max, e, v, k, d, xi, F)
+        return QpSolution(k=k, d=d, xi=xi, F_ext=F, solves=solves, force_bounds_dropped=dropped,
+                          status=int(status))
