@@ -12,6 +12,7 @@ Importing this module imports no skill: the registry holds module names, importe
 from __future__ import annotations
 
 import functools
+import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from importlib import import_module
@@ -96,8 +97,19 @@ def register_task(entry: TaskEntry) -> None:
 
 
 def unregister_task(name: str) -> None:
-    """Remove a task added with `register_task` (its skills and conditions stay registered)."""
+    """Remove a task added with `register_task`, with the skills and conditions its modules registered
+    (a tree that uses them no longer validates, as before the task was registered)."""
+    task = registered_tasks().get(name)
     TASKS[:] = [e for e in TASKS if e.name != name]
+    if task is not None:
+        from skills.base import _REGISTRY as skills
+        from skills.conditions.base import _CONDITIONS as conditions
+
+        for registry, modules in ((skills, task.skill_modules), (conditions, task.condition_modules)):
+            for key in [k for k, cls in registry.items() if cls.__module__ in modules]:
+                del registry[key]
+            for module in modules:  # a later register_task imports them afresh, registering them again
+                sys.modules.pop(module, None)
     _clear_caches()
 
 

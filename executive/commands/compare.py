@@ -66,9 +66,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--workers", type=_workers, default=None, metavar="N",
                    help="worker processes running the runs (default: one per core; 1: in this process); "
                    "the results do not depend on it")
-    p.add_argument("--ray", nargs="?", const="", default=None, metavar="ADDRESS",
-                   help="run on a Ray cluster at ADDRESS (e.g. auto, ray://host:10001; no address: a local "
-                   "Ray instance); needs pip install -e '.[ray]'")
+    p.add_argument("--ray", nargs="?", const="local", default=None, metavar="ADDRESS",
+                   help="run on a Ray cluster at ADDRESS (e.g. auto, ray://host:10001; no address or "
+                   "local: a local Ray instance); needs pip install -e '.[ray]'")
     options.add_video_arguments(p, per_run=True)
     p.add_argument("--quiet", action="store_true", help="no progress line per run on stderr")
     p.set_defaults(run=run)
@@ -107,7 +107,8 @@ def run(args: argparse.Namespace) -> int:
     from executive.sweep import make_executor
 
     try:
-        executor = make_executor(args.workers, args.ray or None, use_ray=args.ray is not None)
+        address = None if args.ray in (None, "local") else args.ray
+        executor = make_executor(args.workers, address, use_ray=args.ray is not None)
     except RuntimeError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 3
