@@ -13,6 +13,7 @@ import numpy as np
 
 from skills.base import Param, Skill, Status, register_skill
 from skills.control.reference import ImpedanceReference
+from skills.layup.impedance_params import impedance_params
 
 _AXES = {"x": 0, "y": 1, "z": 2}
 
@@ -25,32 +26,10 @@ class Collaborate(Skill):
     params = (
         Param("free_axes", "strs", default=["x"], doc="base axes with zero stiffness: any of x, y, z"),
         Param("duration_s", "float", default=5.0, unit="s", min=0.0, doc="how long the mode lasts"),
-        Param(
-            "stiffness_N_m",
-            "vec3",
-            default=(3000.0, 3000.0, 6000.0),
-            unit="N/m",
-            min=0.0,
-            max=10000.0,
-            doc="stiffness of the held axes (x, y, z; the free ones are set to 0)",
-        ),
-        Param(
-            "damping_N_s_m",
-            "vec3",
-            default=(100.0, 100.0, 150.0),
-            unit="N s/m",
-            min=0.0,
-            max=1000.0,
-            doc="damping along x, y, z (paper 001 Table 1); free axes keep theirs",
-        ),
-        Param(
-            "stiffness_rot_Nm_rad",
-            "float",
-            default=150.0,
-            unit="N m/rad",
-            min=1.0,
-            max=500.0,
-            doc="rotational stiffness (the orientation stays autonomous)",
+        *impedance_params(
+            "stiffness of the held axes (x, y, z; the free ones are set to 0)",
+            "damping along x, y, z (paper 001 Table 1); free axes keep theirs",
+            "rotational stiffness (the orientation stays autonomous)",
         ),
         Param("out", "key", default="collaboration", doc="blackboard key of the displacement record"),
     )

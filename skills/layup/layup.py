@@ -26,6 +26,7 @@ import numpy as np
 from skills.base import Param, Skill, Status, register_skill
 from skills.control.reference import ImpedanceReference
 from skills.control.rotations import rotation_from_wxyz, wxyz_from_rotation
+from skills.layup.impedance_params import impedance_params
 from skills.layup.plate import Plate, TilingParams
 from skills.layup.stroke_model import StrokeModel
 from skills.layup.trajectory import TransitionParams, plan
@@ -86,32 +87,10 @@ class Layup(Skill):
             doc="width of the roller's contact line (the tool's wheel)",
         ),
         Param("overlap", "float", default=0.2, min=0.0, max=0.9, doc="least overlap of neighbouring strokes"),
-        Param(
-            "stiffness_N_m",
-            "vec3",
-            default=(3000.0, 3000.0, 6000.0),
-            unit="N/m",
-            min=0.0,
-            max=10000.0,
-            doc="stiffness along the plate's u, v and normal (paper 001 Table 1)",
-        ),
-        Param(
-            "damping_N_s_m",
-            "vec3",
-            default=(100.0, 100.0, 150.0),
-            unit="N s/m",
-            min=0.0,
-            max=1000.0,
-            doc="damping along u, v and the normal (paper 001 Table 1)",
-        ),
-        Param(
-            "stiffness_rot_Nm_rad",
-            "float",
-            default=150.0,
-            unit="N m/rad",
-            min=1.0,
-            max=500.0,
-            doc="rotational stiffness holding the roller normal to the plate",
+        *impedance_params(
+            "stiffness along the plate's u, v and normal (paper 001 Table 1)",
+            "damping along u, v and the normal (paper 001 Table 1)",
+            "rotational stiffness holding the roller normal to the plate",
         ),
         Param(
             "transition_speed_m_s",
