@@ -82,6 +82,19 @@ def _setup(e, v, F_d, m, k_prev_raw, xi_max, k_min, k_max, Q, R_w, Rd_w, F_min, 
     return S_d, dropped, c_max
 
 
+def _prepare(e, v, F_d, m, k_prev_raw, xi_max, k_min, k_max, Q, R_w, Rd_w, F_min, F_max, use_force,
+             headroom, use_tank, credit, H_diag, H_off, g, rows, lo, hi, c, w_ref, k_prev, k_j, curvature, H,
+             g_j):
+    """`_setup`, then the first iteration's QP (`_iteration`) at the tangent point k_j = k_prev."""
+    S_d, dropped, c_max = setup(e, v, F_d, m, k_prev_raw, xi_max, k_min, k_max, Q, R_w, Rd_w, F_min,
+                                F_max, use_force, headroom, use_tank, credit, H_diag, H_off, g, rows, lo, hi,
+                                c, w_ref, k_prev)
+    for i in range(3):
+        k_j[i] = k_prev[i]
+    iteration(H_diag, H_off, g, rows, hi, k_j, curvature, c, k_max, S_d, H, g_j)
+    return S_d, dropped, c_max
+
+
 def _iteration(H_diag, H_off, g, rows, hi, k_j, curvature, c, S_k, S_d, H, g_j):
     """The QP of one Newton iteration: tangents of the damping bound at k_j, curvature terms."""
     H[:, :] = 0.0
@@ -131,6 +144,113 @@ def _finish(z, m, xi_min, xi_max, S_k, S_d, k_min, k_max, e, v, k, d, xi, F):
         F[i] = e[i] * k[i] + v[i] * d[i]
 
 
+def _kkt_step(H, g, rows, lo, hi, lam_prev, z, lam, K, r, tol_primal, tol_dual):
+    """The QP's optimum on the active set of `lam_prev` (DAQP's multipliers of the previous
+    iteration: > 0 upper bound active, < 0 lower), from its KKT system, into z and lam. Returns True
+    only when that point satisfies every KKT condition of this QP (stationarity by construction;
+    primal feasibility of every constraint within `tol_primal`, multiplier signs within `tol_dual`):
+    the QP is strictly convex, so it is then the unique optimum, the one DAQP would return. False
+    (singular system, a violated constraint or a multiplier of the wrong sign): solve it with DAQP."""
+    n = 6
+    m = lo.shape[0]
+    active = 0
+    for j in range(m):
+        if lam_prev[j] != 0.0:
+            active += 1
+    size = n + active
+    for a in range(size):
+        r[a] = 0.0
+        for b in range(size):
+            K[a, b] = 0.0
+    for a in range(n):
+        r[a] = -g[a]
+        for b in range(n):
+            K[a, b] = H[a, b]
+    row = n
+    for j in range(m):
+        if lam_prev[j] == 0.0:
+            continue
+        bound = hi[j] if lam_prev[j] > 0.0 else lo[j]
+        if j < n:
+            K[row, j] = 1.0
+            K[j, row] = 1.0
+        else:
+            for b in range(n):
+                K[row, b] = rows[j - n, b]
+                K[b, row] = rows[j - n, b]
+        r[row] = bound
+        row += 1
+    # Gaussian elimination with partial pivoting
+    for c in range(size):
+        p = c
+        big = abs(K[c, c])
+        for a in range(c + 1, size):
+            if abs(K[a, c]) > big:
+                big, p = abs(K[a, c]), a
+        if big < 1e-12:
+            return False
+        if p != c:
+            for b in range(size):
+                K[c, b], K[p, b] = K[p, b], K[c, b]
+            r[c], r[p] = r[p], r[c]
+        for a in range(c + 1, size):
+            f = K[a, c] / K[c, c]
+            if f != 0.0:
+                for b in range(c, size):
+                    K[a, b] -= f * K[c, b]
+                r[a] -= f * r[c]
+    for c in range(size - 1, -1, -1):
+        acc = r[c]
+        for b in range(c + 1, size):
+            acc -= K[c, b] * r[b]
+        r[c] = acc / K[c, c]
+    for a in range(n):
+        z[a] = r[a]
+    row = n
+    for j in range(m):
+        lam[j] = 0.0
+        if lam_prev[j] != 0.0:
+            lam[j] = r[row]
+            row += 1
+            if (lam_prev[j] > 0.0 and lam[j] < -tol_dual) or (lam_prev[j] < 0.0 and lam[j] > tol_dual):
+                return False
+    for j in range(m):
+        if j < n:
+            value = z[j]
+        else:
+            value = 0.0
+            for b in range(n):
+                value += rows[j - n, b] * z[b]
+        if lam[j] == 0.0 and (value > hi[j] + tol_primal or value < lo[j] - tol_primal):
+            return False
+    return True
+
+
+def _newton(z, lam, H_diag, H_off, g, rows, lo, hi, k_j, curvature, c, S_k, S_d, k_min, k_max, tol, step_tol,
+            tol_primal, tol_dual, H, g_j, z_kkt, lam_kkt, K, r, iterations_left, m, xi_min, xi_max, e, v,
+            k, d, xi, F):
+    """After a DAQP solve (z, lam): assess, and while not converged take the next Newton iteration on
+    the same active set (`_kkt_step`). Returns (state, iterations): state 1 converged, -1 iterations
+    used up (both: k, d, xi, F from z as `_finish`), 0 the next iteration's QP (in H, g_j, rows, hi)
+    needs DAQP. Calls the module-level (compiled) kernels."""
+    done = 0
+    while True:
+        if assess(z, lam, k_j, curvature, c, S_k, S_d, k_min, k_max, tol, step_tol):
+            finish(z, m, xi_min, xi_max, S_k, S_d, k_min, k_max, e, v, k, d, xi, F)
+            return 1, done
+        if done >= iterations_left:
+            finish(z, m, xi_min, xi_max, S_k, S_d, k_min, k_max, e, v, k, d, xi, F)
+            return -1, done
+        iteration(H_diag, H_off, g, rows, hi, k_j, curvature, c, S_k, S_d, H, g_j)
+        if not kkt_step(H, g_j, rows, lo, hi, lam, z_kkt, lam_kkt, K, r, tol_primal, tol_dual):
+            return 0, done
+        for a in range(z.shape[0]):
+            z[a] = z_kkt[a]
+        for a in range(lam.shape[0]):
+            lam[a] = lam_kkt[a]
+        done += 1
+
+
 COMPILED = njit is not None
 """True when the kernels run compiled (numba)."""
 if COMPILED:
@@ -138,5 +258,9 @@ if COMPILED:
     iteration = njit(cache=True)(_iteration)
     assess = njit(cache=True)(_assess)
     finish = njit(cache=True)(_finish)
+    kkt_step = njit(cache=True)(_kkt_step)
+    newton = njit(cache=True)(_newton)
+    prepare = njit(cache=True)(_prepare)
 else:  # pragma: no cover
-    setup, iteration, assess, finish = _setup, _iteration, _assess, _finish
+    setup, iteration, assess, finish, kkt_step = _setup, _iteration, _assess, _finish, _kkt_step
+    newton, prepare = _newton, _prepare

@@ -32,8 +32,14 @@ positive stiffness to give a force in [F_min, F_max]) that axis's force bound is
 Where the velocity error is zero the paper's objective does not determine d; a tie-break term
 R_d (d - d_ref)^2 with a tiny weight (1e-9, like R) prefers the damping at xi_max of the previous k.
 
-Solved with DAQP (dual active-set), warm-started from the previous step's solution and curvature;
-the variables are scaled (k / k_max, d / d_max) so that the problem is well conditioned. The
+Solved with DAQP (dual active-set) through its reusable workspace (`daqp.Model`: set up once, no
+allocations per solve), warm-started from the previous solve's working set and the previous step's
+curvature; the variables are scaled (k / k_max, d / d_max) so that the problem is well conditioned.
+Every step's first iteration is a DAQP solve. A further Newton iteration only moves the tangent
+point, which seldom changes the active set: it is solved first on DAQP's active set from its KKT
+system (`qp_kernels.kkt_step`), and that point is accepted only if it satisfies every KKT condition
+of the iteration's QP (primal feasibility within 1e-12, multiplier signs); the QP is strictly
+convex, so it is then its unique optimum, the one DAQP would return. Otherwise DAQP solves it. The
 per-step arithmetic is in `skills.control.qp_kernels` (compiled by numba).
 """
 
@@ -49,6 +55,8 @@ from skills.control import qp_kernels as kernels
 
 _INF = 1e30
 _MAX_ITERATIONS = 12
+_PRIMAL_TOLERANCE = 1e-12
+_DUAL_TOLERANCE = 1e-12
 _STEP_TOLERANCE = 1e-4
 """Newton step (relative) below which the iteration stops: the next one would be ~1e-8."""
 
@@ -106,7 +114,9 @@ class QpSolution:
     solves: int
     force_bounds_dropped: int
     status: int
-    """DAQP exit flag of the last solve (1: optimal); 0 if no solve was needed."""
+    """DAQP exit flag of the last DAQP solve (1: optimal); 0 if no solve was needed."""
+    kkt_steps: int = 0
+    """Newton iterations whose QP was solved on the previous iteration's active set (KKT-checked)."""
 
 
 def reachable_forces(e: np.ndarray, v: np.ndarray, c: np.ndarray, k_lo: float,
@@ -135,62 +145,76 @@ class StiffnessQp:
         self.params = p = params
         self.xi_max = np.asarray(p.xi_max, dtype=float)
         self.xi_min = np.asarray(p.xi_min, dtype=float)
-        self._z_prev: np.ndarray | None = None
+        self._model: daqp.Model | None = None
+        self._cold = False
+        self._no_sense = np.zeros(13, dtype=np.int32)
         self._curvature = np.zeros(3)
         self._no_min = np.full(3, -_INF)
         self._no_max = np.full(3, _INF)
         self._work = {"H_diag": np.zeros(6), "H_off": np.zeros(3), "g": np.zeros(6), "g_j": np.zeros(6),
                       "H": np.zeros((6, 6)), "rows": np.zeros((7, 6)), "lo": np.zeros(13),
-                      "hi": np.zeros(13), "c": np.zeros(3), "w_ref": np.zeros(3), "k_prev": np.zeros(3)}
+                      "hi": np.zeros(13), "c": np.zeros(3), "w_ref": np.zeros(3), "k_prev": np.zeros(3),
+                      "k_j": np.zeros(3),
+                      "z_kkt": np.zeros(6), "lam_kkt": np.zeros(13), "K_kkt": np.zeros((19, 19)),
+                      "r_kkt": np.zeros(19)}
 
     def reset(self) -> None:
-        self._z_prev = None
-        self._curvature = np.zeros(3)
+        self._model = None
+        self._curvature[:] = 0.0
 
     def solve(self, prob: QpProblem) -> QpSolution:
         p = self.params
         k_min, k_max = p.k_min_N_m, p.k_max_N_m
         w = self._work
         e, v, m = prob.e, prob.v, prob.mass_kg
-        k_prev = w["k_prev"]
-        use_force = prob.F_min is not None or prob.F_max is not None
+        k_prev, k_j, curvature = w["k_prev"], w["k_j"], self._curvature
         F_min = self._no_min if prob.F_min is None else prob.F_min
         F_max = self._no_max if prob.F_max is None else prob.F_max
         use_tank = prob.tank_headroom_J is not None
-        S_k = k_max
-        S_d, dropped, c_max = kernels.setup(
-            e, v, prob.F_d, m, prob.k_prev, self.xi_max, k_min, k_max, p.weight_force, p.weight_stiffness,
-            p.weight_damping, F_min, F_max, use_force, prob.tank_headroom_J if use_tank else 0.0, use_tank,
-            prob.dt_s * prob.sigma, w["H_diag"], w["H_off"], w["g"], w["rows"], w["lo"], w["hi"], w["c"],
-            w["w_ref"], k_prev)
-        c = w["c"]
-        tol = p.cut_tolerance * c_max * math.sqrt(k_max)
-        z = self._z_prev
-        status, solves = 0, 0
-        k_j = k_prev.copy()
-        curvature = self._curvature.copy()
         H, g_j, rows, lo, hi = w["H"], w["g_j"], w["rows"], w["lo"], w["hi"]
-        for _ in range(_MAX_ITERATIONS):
-            kernels.iteration(w["H_diag"], w["H_off"], w["g"], rows, hi, k_j, curvature, c, S_k, S_d, H, g_j)
-            # DAQP may rescale its inputs in place: it gets copies
-            z_new, _, status, info = daqp.solve(H.copy(), g_j.copy(), rows.copy(), hi.copy(), lo.copy(),
-                                                primal_start=z, primal_tol=1e-12)
+        S_k = k_max
+        S_d, dropped, c_max = kernels.prepare(
+            e, v, prob.F_d, m, prob.k_prev, self.xi_max, k_min, k_max, p.weight_force, p.weight_stiffness,
+            p.weight_damping, F_min, F_max, prob.F_min is not None or prob.F_max is not None,
+            prob.tank_headroom_J if use_tank else 0.0, use_tank, prob.dt_s * prob.sigma, w["H_diag"],
+            w["H_off"], w["g"], rows, lo, hi, w["c"], w["w_ref"], k_prev, k_j, curvature, H, g_j)
+        tol = p.cut_tolerance * c_max * math.sqrt(k_max)
+        status, solves, kkt_steps, state = 0, 0, 0, 0
+        k, d, xi, F = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+        left = _MAX_ITERATIONS
+        model = self._model
+        while left > 0:
+            if model is None:  # the workspace, once (its memory is reused by every later solve)
+                model = self._model = daqp.Model()
+                model.setup(H, g_j, rows, hi, lo)
+                model.settings = {"primal_tol": _PRIMAL_TOLERANCE}
+            elif self._cold:  # after a failure, do not start from its working set
+                model.update(H=H, f=g_j, A=rows, bupper=hi, blower=lo, sense=self._no_sense)
+            else:  # warm start: the previous solve's working set
+                model.update(H=H, f=g_j, A=rows, bupper=hi, blower=lo)
+            z, _, status, info = model.solve()
             solves += 1
+            left -= 1
+            self._cold = status < 0
             if status < 0 and (hi[6:9] < _INF).any():
                 lo[6:9], hi[6:9] = -_INF, _INF  # the force bounds conflict with the tank: drop them
                 dropped = 3
                 continue
             if status < 0:
                 break
-            z = np.asarray(z_new, dtype=float)
-            if kernels.assess(z, np.asarray(info["lam"], dtype=float), k_j, curvature, c, S_k, S_d, k_min,
-                              k_max, tol, _STEP_TOLERANCE):
+            # further Newton iterations on this active set while it stays optimal (KKT-checked)
+            state, steps = kernels.newton(
+                z, info["lam"], w["H_diag"], w["H_off"], w["g"], rows, lo, hi, k_j, curvature, w["c"], S_k,
+                S_d, k_min, k_max, tol, _STEP_TOLERANCE, _PRIMAL_TOLERANCE, _DUAL_TOLERANCE, H, g_j,
+                w["z_kkt"], w["lam_kkt"], w["K_kkt"], w["r_kkt"], left, m, self.xi_min, self.xi_max, e, v,
+                k, d, xi, F)
+            kkt_steps += steps
+            left -= steps
+            if state != 0:
                 break
-        self._curvature = curvature
-        if z is None or status < 0:
-            z = np.concatenate([k_prev / S_k, w["w_ref"]])  # cannot happen with consistent data
-        self._z_prev = z
-        k, d, xi, F = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
-        kernels.finish(z, m, self.xi_min, self.xi_max, S_k, S_d, k_min, k_max, e, v, k, d, xi, F)
+        if state == 0:  # no solution (cannot happen with consistent data): keep the previous stiffness
+            z = np.concatenate([k_prev / S_k, w["w_ref"]])
+            curvature[:] = 0.0
+            kernels.finish(z, m, self.xi_min, self.xi_max, S_k, S_d, k_min, k_max, e, v, k, d, xi, F)
         return QpSolution(k=k, d=d, xi=xi, F_ext=F, solves=solves, force_bounds_dropped=dropped,
-                          status=int(status))
+                          status=int(status), kkt_steps=kkt_steps)
