@@ -5,7 +5,7 @@
 name: scalpel
 scene: scalpel_sheet
 tick_hz: 100
-max_time_s: 40
+max_time_s: 60
 controller: {mode: qp}
 params: {material: cork, depth_m: 0.003, force_limit_N: 60}
 blackboard:

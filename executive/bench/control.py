@@ -12,7 +12,11 @@ Reported as median and p99 in microseconds, with the ratio to the bare physics s
 Targets on a 2-core machine: controller p99 <= 150 us, control step p99 <= 500 us, reach >= 5x.
 A mode whose law needs a desired force (qp) gets one in every reference (5 N along z, with a 5 N
 external push on the tool so that the force is reachable), and the law's own optimisation (the
-stiffness QP) is timed on its own too: target p99 <= 100 us.
+stiffness QP) is timed on its own too: target p99 <= 100 us. The QP is timed three ways: on the
+bench's own circle, on independent random step data (`--qp-random`, no warm start to speak of), and,
+with `--qp-tree TREE [--qp-object NAME]`, over every control step of a real run of that tree under
+its law (the instances a task actually produces); `--repeat N` repeats the QP measurements and
+reports each repetition, so the spread on a shared machine shows.
 
 Like a robot's 1 kHz control loop, the bench runs under the real-time scheduler (SCHED_FIFO,
 priority 10) when the process may use it, so the numbers measure the loop and not the time other
@@ -131,6 +135,64 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
     return out
 
 
+def qp_random_instances(count: int, seed: int = 0) -> tuple[float, float]:
+    """(median, p99) us of the stiffness QP on independent random step data with every constraint in
+    play (force bounds, a tank with little headroom, desired forces for stiffnesses beyond the bounds)."""
+    from skills.control.qp_stiffness import QpParams, QpProblem, StiffnessQp
+
+    rng = np.random.default_rng(seed)
+    qp = StiffnessQp(QpParams())
+    times = []
+    for i in range(count + 100):
+        e = rng.uniform(0.0005, 0.015, 3) * rng.choice([-1.0, 1.0], 3)
+        F_d = np.exp(rng.uniform(np.log(3.0), np.log(12000.0), 3)) * e + rng.normal(0.0, 2.0, 3)
+        bounded = rng.random() < 0.6
+        problem = QpProblem(e=e, v=rng.uniform(-0.05, 0.05, 3), F_d=F_d,
+                            F_min=np.minimum(F_d, 0.0) * 0.7 - 0.5 if bounded else None,
+                            F_max=np.maximum(F_d, 0.0) * 0.7 + 0.5 if bounded else None,
+                            mass_kg=rng.uniform(1.0, 5.0, 3),
+                            k_prev=np.exp(rng.uniform(np.log(10.0), np.log(5000.0), 3)),
+                            tank_headroom_J=float(rng.uniform(0.0, 0.01)) if rng.random() < 0.6 else None)
+        t0 = time.perf_counter()
+        qp.solve(problem)
+        if i >= 100:
+            times.append(time.perf_counter() - t0)
+    return _stats_us(times)
+
+
+def qp_tree_run(tree: str, object_name: str | None, mode: str | None) -> tuple[float, float, int, str]:
+    """(median, p99 us, solves, status) of the law's stiffness QP over every control step of a run of
+    `tree` (no output files)."""
+    from executive.execute import execute
+    from executive.loader import load_tree
+    from sim.session import open_session
+
+    doc = load_tree(tree, object_name)
+    controller = dict(doc.controller or {})
+    if mode:
+        controller["mode"] = mode
+    session = open_session(doc.scene, controller=controller, object_name=doc.scene_object,
+                           object_values=doc.blackboard, record=False)
+    solver = getattr(session.robot.controller.law, "qp", None)
+    if solver is None:
+        session.close()
+        raise SystemExit(f"error: mode {controller.get('mode')} of {tree} has no stiffness QP to time")
+    times: list[float] = []
+    solve = solver.solve
+
+    def timed_solve(problem):
+        t0 = time.perf_counter()
+        solution = solve(problem)
+        times.append(time.perf_counter() - t0)
+        return solution
+
+    solver.solve = timed_solve
+    report = execute(doc, robot=session.robot, mode=controller.get("mode"))
+    session.close()
+    median, p99 = _stats_us(times[100:])
+    return median, p99, len(times), str(report["status"])
+
+
 def reach_real_time_factor(mode: str) -> tuple[float, float, float, str]:
     """(sim time, wall time, factor, status) of trees/reach.yaml without rendering or files."""
     from executive.execute import execute
@@ -172,6 +234,12 @@ def main(argv: list[str]) -> int:
                         help="controller mode of the reach run")
     parser.add_argument("--normal-scheduling", action="store_true",
                         help="measure under the normal time-sharing scheduler instead of SCHED_FIFO")
+    parser.add_argument("--qp-random", type=int, default=5000,
+                        help="random stiffness-QP instances timed on their own (0: none)")
+    parser.add_argument("--qp-tree", help="also time the stiffness QP over a run of this tree")
+    parser.add_argument("--qp-object", help="the object of the --qp-tree run")
+    parser.add_argument("--qp-mode", help="controller mode of the --qp-tree run (default: the tree's)")
+    parser.add_argument("--repeat", type=int, default=1, help="repetitions of the QP measurements")
     args = parser.parse_args(argv)
     if args.steps < 100:
         parser.error("--steps must be at least 100")
@@ -199,6 +267,32 @@ def main(argv: list[str]) -> int:
         print(f"{mode:10s}{row}{sm / physics_median:14.1f}x")
     for mode, (median, p99) in p99_qp.items():
         print(f"{mode:10s} stiffness QP solve alone: median {median:7.1f} us   p99 {p99:7.1f} us")
+    qp_rows: dict[str, list[float]] = {}
+    for rep in range(max(args.repeat, 1)):
+        if rep:
+            for mode in p99_qp:
+                median, p99 = measure_mode(mode, args.steps)["qp_solve"]
+                print(f"{mode:10s} stiffness QP solve alone: median {median:7.1f} us   p99 {p99:7.1f} us"
+                      f"   (repeat {rep + 1})")
+                qp_rows.setdefault(mode, []).append(p99)
+        else:
+            for mode, (_, p99) in p99_qp.items():
+                qp_rows.setdefault(mode, []).append(p99)
+        if args.qp_random:
+            median, p99 = qp_random_instances(args.qp_random, seed=rep)
+            print(f"{'random':10s} stiffness QP, {args.qp_random} random instances: "
+                  f"median {median:7.1f} us   p99 {p99:7.1f} us")
+            qp_rows.setdefault("random", []).append(p99)
+        if args.qp_tree:
+            median, p99, n, status = qp_tree_run(args.qp_tree, args.qp_object, args.qp_mode)
+            what = f"{Path(args.qp_tree).name}" + (f" --object {args.qp_object}" if args.qp_object else "")
+            print(f"{'tree':10s} stiffness QP over a run of {what} ({n} solves, {status}): "
+                  f"median {median:7.1f} us   p99 {p99:7.1f} us")
+            qp_rows.setdefault("tree", []).append(p99)
+    if max(args.repeat, 1) > 1:
+        for name, values in qp_rows.items():
+            print(f"{name:10s} QP solve p99 over {len(values)} repetitions: min {min(values):7.1f}  "
+                  f"median {float(np.median(values)):7.1f}  max {max(values):7.1f} us")
     sim, wall, rtf, status = reach_real_time_factor(args.reach_mode)
     print()
     print(f"reach run ({REACH_TREE.name}, mode {args.reach_mode}, no rendering): {sim:.2f} s simulated in "
@@ -211,7 +305,8 @@ def main(argv: list[str]) -> int:
                                     STEP_P99_TARGET_US)):
             verdict = "met" if value <= limit else "MISSED"
             print(f"target {what:30s} {mode:10s} measured {value:8.1f} us  {verdict}")
-    for mode, (_, p99) in p99_qp.items():
+    for mode, values in qp_rows.items():
+        p99 = float(np.median(values))
         verdict = "met" if p99 <= QP_P99_TARGET_US else "MISSED"
         print(f"target {f'QP solve p99 <= {QP_P99_TARGET_US:.0f} us':30s} {mode:10s} measured {p99:8.1f} us  "
               f"{verdict}")

@@ -15,30 +15,171 @@ from skills.control.qp_stiffness import QpParams, QpProblem, StiffnessQp
 PARAMS = QpParams()
 
 
-def _lbfgsb_axis(e, v, f, m, k_prev, p=PARAMS, axis=0):
-    """One axis of the paper's problem in its own variables (k, xi), box bounds only, by L-BFGS-B
-    from a grid of starts (the problem is not convex in (k, xi)); the same tie-break term as the QP."""
-    xi_max = p.xi_max[axis]
-    c = 2.0 * xi_max * math.sqrt(m)
-    d_ref = c * math.sqrt(k_prev)
+def lbfgsb_reference(prob: QpProblem, p: QpParams = PARAMS) -> tuple[np.ndarray, np.ndarray, float]:
+    """(k, xi, cost) of paper 002's problem in its own variables (k, xi), the three axes at once, by
+    scipy's L-BFGS-B (the paper's optimiser): the k and xi bounds are its native box bounds; the force
+    bounds and the tank row enter through an augmented-Lagrangian (PHR) outer loop, run until they are
+    met to 1e-11. The same objective as the QP, tie-break included; from several starts, as the problem
+    is not convex in (k, xi)."""
+    e, v, F_d, m = (np.asarray(a, dtype=float) for a in (prob.e, prob.v, prob.F_d, prob.mass_kg))
     S_k = p.k_max_N_m
+    xi_max = np.asarray(p.xi_max)
+    k_prev = np.clip(prob.k_prev, p.k_min_N_m, p.k_max_N_m)
+    d_ref = 2.0 * xi_max * np.sqrt(m * k_prev)
+    root_m = np.sqrt(m)
+    scale = 1.0 + float(np.dot(F_d, F_d))
+    credit = prob.dt_s * prob.sigma
+    tank = prob.tank_headroom_J is not None
+    tank_scale = 1.0 / max(prob.tank_headroom_J, 1e-3) if tank else 1.0
 
-    def cost(z):
-        k, xi = z[0] * S_k, z[1]
-        d = 2.0 * xi * math.sqrt(k * m)
-        F = e * k + v * d
-        return (p.weight_force * (F - f) ** 2 + p.weight_stiffness * (k - p.k_min_N_m) ** 2
-                + p.weight_damping * (d - d_ref) ** 2)
+    def parts(z):
+        k = z[:3] * S_k
+        root_k = np.sqrt(k)
+        d = 2.0 * z[3:] * root_k * root_m
+        return k, d, e * k + v * d, z[3:] * root_m * S_k / root_k, 2.0 * root_k * root_m
 
+    def constraints(z):
+        """g(z) <= 0 and its Jacobian."""
+        k, d, F, dd_du, dd_dxi = parts(z)
+        g, J = [], []
+        for i in range(3):
+            row = np.zeros(6)
+            row[i], row[3 + i] = e[i] * S_k + v[i] * dd_du[i], v[i] * dd_dxi[i]
+            if prob.F_max is not None:
+                g.append(F[i] - prob.F_max[i])
+                J.append(row)
+            if prob.F_min is not None:
+                g.append(prob.F_min[i] - F[i])
+                J.append(-row)
+        if tank:
+            row = np.concatenate([0.5 * e * e * S_k - credit * v * v * dd_du, -credit * v * v * dd_dxi])
+            g.append(tank_scale * (0.5 * float(np.dot(e * e, k - k_prev)) - credit * float(np.dot(v * v, d))
+                                   - prob.tank_headroom_J))
+            J.append(tank_scale * row)
+        return np.array(g), np.array(J).reshape(len(g), 6)
+
+    def objective(z):
+        k, d, F, dd_du, dd_dxi = parts(z)
+        r, rk, rd = F - F_d, k - p.k_min_N_m, d - d_ref
+        f = (p.weight_force * float(r @ r) + p.weight_stiffness * float(rk @ rk)
+             + p.weight_damping * float(rd @ rd))
+        g_u = (2 * p.weight_force * r * (e * S_k + v * dd_du) + 2 * p.weight_stiffness * rk * S_k
+               + 2 * p.weight_damping * rd * dd_du)
+        g_xi = (2 * p.weight_force * r * v + 2 * p.weight_damping * rd) * dd_dxi
+        return f / scale, np.concatenate([g_u, g_xi]) / scale
+
+    bounds = [(p.k_min_N_m / S_k, 1.0)] * 3 + list(zip(p.xi_min, p.xi_max, strict=True))
+    options = {"ftol": 1e-17, "gtol": 1e-14, "maxiter": 50000, "maxfun": 100000, "maxls": 50}
     best = None
-    bounds = [(p.k_min_N_m / S_k, 1.0), (p.xi_min[axis], xi_max)]
     for u0 in (0.005, 0.1, 0.7):
-        for x0 in (0.0, xi_max):
-            r = minimize(cost, [u0, x0], method="L-BFGS-B", bounds=bounds,
-                         options={"ftol": 1e-16, "gtol": 1e-13, "maxiter": 20000, "maxfun": 50000})
-            if best is None or r.fun < best.fun:
-                best = r
-    return best.x[0] * S_k, best.x[1], best.fun
+        for x0 in (0.0, 1.0):
+            z = np.concatenate([np.full(3, u0), x0 * xi_max])
+            n_g = len(constraints(z)[0])
+            lam, rho, violation_before = np.zeros(n_g), 10.0, math.inf
+            for _ in range(60):
+                def augmented(zz, lam=lam, rho=rho, n_g=n_g):
+                    f, grad = objective(zz)
+                    if n_g == 0:
+                        return f, grad
+                    g, J = constraints(zz)
+                    s = np.maximum(0.0, lam + rho * g)
+                    return f + (float(s @ s) - float(lam @ lam)) / (2.0 * rho), grad + J.T @ s
+
+                z = minimize(augmented, z, jac=True, method="L-BFGS-B", bounds=bounds, options=options).x
+                if n_g == 0:
+                    break
+                g, _ = constraints(z)
+                violation = float(np.max(np.abs(np.maximum(g, -lam / rho))))
+                lam = np.maximum(0.0, lam + rho * g)
+                if violation < 1e-11:
+                    break
+                if violation > 0.25 * violation_before:
+                    rho = min(10.0 * rho, 1e12)
+                violation_before = violation
+            g, _ = constraints(z)
+            f = objective(z)[0] * scale
+            if (n_g == 0 or g.max() <= 1e-9) and (best is None or f < best[1]):
+                best = (z, f)
+    z, f = best
+    return z[:3] * S_k, z[3:], f
+
+
+def _cost(prob: QpProblem, k: np.ndarray, d: np.ndarray, p: QpParams = PARAMS) -> float:
+    k_prev = np.clip(prob.k_prev, p.k_min_N_m, p.k_max_N_m)
+    d_ref = 2.0 * np.asarray(p.xi_max) * np.sqrt(prob.mass_kg * k_prev)
+    r = prob.e * k + prob.v * d - prob.F_d
+    return float(p.weight_force * r @ r + p.weight_stiffness * ((k - p.k_min_N_m) ** 2).sum()
+                 + p.weight_damping * ((d - d_ref) ** 2).sum())
+
+
+def _constrained_instance(rng: np.random.Generator) -> QpProblem:
+    """Random step data where the constraints bind: desired forces for stiffnesses from below k_min
+    to above k_max, force bounds often tighter than F_d, a tank with little headroom."""
+    e = rng.uniform(0.002, 0.015, 3) * rng.choice([-1.0, 1.0], 3)
+    v = rng.uniform(-0.05, 0.05, 3)
+    k_wanted = np.exp(rng.uniform(math.log(3.0), math.log(12000.0), 3))
+    F_d = k_wanted * e + rng.normal(0.0, 2.0, 3)
+    F_min = F_max = None
+    if rng.random() < 0.6:
+        F_max = np.maximum(F_d, 0.0) * rng.uniform(0.3, 1.2, 3) + rng.uniform(0.0, 1.0, 3)
+        F_min = np.minimum(F_d, 0.0) * rng.uniform(0.3, 1.2, 3) - rng.uniform(0.0, 1.0, 3)
+    headroom = float(rng.uniform(0.0, 0.01)) if rng.random() < 0.6 else None
+    return QpProblem(e=e, v=v, F_d=F_d, F_min=F_min, F_max=F_max, mass_kg=rng.uniform(1.0, 5.0, 3),
+                     k_prev=np.exp(rng.uniform(math.log(10.0), math.log(5000.0), 3)),
+                     tank_headroom_J=headroom)
+
+
+def _active_kinds(prob: QpProblem, sol, p: QpParams = PARAMS) -> set[str]:
+    """Which kinds of constraint bind at the QP's solution."""
+    def near(a, b):
+        return np.abs(a - b) <= 1e-7 * (1.0 + np.abs(b))
+
+    kinds = set()
+    if (prob.F_max is not None and near(sol.F_ext, prob.F_max).any()) or \
+            (prob.F_min is not None and near(sol.F_ext, prob.F_min).any()):
+        kinds.add("force bound")
+    if (sol.xi <= 1e-9).any() or near(sol.xi, np.asarray(p.xi_max)).any():
+        kinds.add("xi bound")
+    if near(sol.k, p.k_min_N_m).any() or near(sol.k, p.k_max_N_m).any():
+        kinds.add("k bound")
+    if prob.tank_headroom_J is not None:
+        k_prev = np.clip(prob.k_prev, p.k_min_N_m, p.k_max_N_m)
+        credit = prob.dt_s * prob.sigma
+        drawn = 0.5 * np.dot(prob.e ** 2, sol.k - k_prev) - credit * np.dot(prob.v ** 2, sol.d)
+        if abs(drawn - prob.tank_headroom_J) <= 1e-9:
+            kinds.add("tank row")
+    return kinds
+
+
+def _compare_with_lbfgsb(seed: int, instances: int) -> None:
+    rng = np.random.default_rng(seed)
+    counts = dict.fromkeys(("force bound", "xi bound", "k bound", "tank row"), 0)
+    worst_k = worst_xi = 0.0
+    used = 0
+    while used < instances:
+        prob = _constrained_instance(rng)
+        sol = StiffnessQp(PARAMS).solve(prob)
+        if sol.force_bounds_dropped:  # infeasible force bounds: not the problem L-BFGS-B solves
+            continue
+        used += 1
+        for kind in _active_kinds(prob, sol):
+            counts[kind] += 1
+        k_ref, xi_ref, cost_ref = lbfgsb_reference(prob)
+        assert _cost(prob, sol.k, sol.d) <= cost_ref * (1 + 1e-6) + 1e-12  # never worse than the reference
+        worst_k = max(worst_k, float(np.max(np.abs(sol.k - k_ref) / k_ref)))
+        worst_xi = max(worst_xi, float(np.max(np.abs(sol.xi - xi_ref) / np.asarray(PARAMS.xi_max))))
+    assert worst_k <= 1e-6 and worst_xi <= 1e-6, (worst_k, worst_xi)
+    for kind, n in counts.items():  # every kind of constraint binds in a good share of the instances
+        assert n >= 0.2 * instances, (kind, counts)
+
+
+def test_qp_matches_lbfgsb_with_every_constraint():
+    _compare_with_lbfgsb(seed=11, instances=10)
+
+
+@pytest.mark.slow
+def test_qp_matches_lbfgsb_with_every_constraint_many():
+    _compare_with_lbfgsb(seed=12, instances=40)
 
 
 def _instance(rng, reachable=True):
@@ -48,29 +189,6 @@ def _instance(rng, reachable=True):
     F_d = rng.uniform(0.5, 25.0, 3) * (np.sign(e) if reachable else rng.choice([-1.0, 1.0], 3))
     return QpProblem(e=e, v=v, F_d=F_d, F_min=None, F_max=None, mass_kg=rng.uniform(1.0, 5.0, 3),
                      k_prev=rng.uniform(10.0, 5000.0, 3), tank_headroom_J=None)
-
-
-@pytest.mark.parametrize("reachable", [True, False])
-def test_qp_matches_lbfgsb_on_random_instances(reachable):
-    rng = np.random.default_rng(1 if reachable else 2)
-    qp = StiffnessQp(PARAMS)
-    worst_k = worst_xi = worst_cost = 0.0
-    for _ in range(4):
-        prob = _instance(rng, reachable)
-        sol = qp.solve(prob)
-        for i in range(3):
-            k_ref, xi_ref, cost_ref = _lbfgsb_axis(prob.e[i], prob.v[i], prob.F_d[i], prob.mass_kg[i],
-                                                   prob.k_prev[i], axis=i)
-            d = sol.d[i]
-            d_ref = 2.0 * PARAMS.xi_max[i] * math.sqrt(prob.mass_kg[i] * np.clip(prob.k_prev[i], 10, 5000))
-            cost = ((prob.e[i] * sol.k[i] + prob.v[i] * d - prob.F_d[i]) ** 2
-                    + PARAMS.weight_stiffness * (sol.k[i] - PARAMS.k_min_N_m) ** 2
-                    + PARAMS.weight_damping * (d - d_ref) ** 2)
-            assert cost <= cost_ref * (1 + 1e-6) + 1e-12  # never worse than the reference
-            worst_cost = max(worst_cost, abs(cost - cost_ref) / max(cost_ref, 1e-12))
-            worst_k = max(worst_k, abs(sol.k[i] - k_ref) / k_ref)
-            worst_xi = max(worst_xi, abs(sol.xi[i] - xi_ref) / PARAMS.xi_max[i])
-    assert worst_k <= 1e-6 and worst_xi <= 1e-6, (worst_k, worst_xi, worst_cost)
 
 
 def test_the_solution_respects_every_bound_and_the_force_bounds():

@@ -15,9 +15,10 @@ Apparent mass: by default the diagonal of the translational block of the actual 
 Lambda (so xi is the damping ratio of each axis taken alone); `unit_mass: true` uses 1 kg, as the
 paper writes D = 2 xi sqrt(K).
 
-Without a desired force (an approach, a hold) the law applies the reference's stiffness (its
-diagonal in base axes, within [k_min, k_max]) with the damping at xi_max, still paying stiffness
-increases from the tank. Settings: `controller: {qp: {k_min_N_m: 10, k_max_N_m: 5000, xi_max_z: 0.1,
+Without a desired force (an approach, a hold, a lift) the law holds position: the reference's
+stiffness (its diagonal in base axes, within [k_min, k_max]) with the reference's damping ratio
+(critical by default; the QP's xi bounds are for force tracking), still paying stiffness increases
+from the tank. Settings: `controller: {qp: {k_min_N_m: 10, k_max_N_m: 5000, xi_max_z: 0.1,
 tank_enabled: true, tank_epsilon_J: 0.05, ...}}`.
 """
 
@@ -162,6 +163,7 @@ class QpImpedance(ControlLaw):
         p, tank = self.qp_params, self.tank
         enabled = self.config.tank_enabled
         root_m = np.sqrt(mass)
+        xi_cap = self.xi_max
         if targets.desired_force_N is not None:
             headroom = tank.energy_J - tank.params.epsilon_J if enabled else None
             sol = self.qp.solve(QpProblem(e=e, v=v, F_d=targets.desired_force_N, F_min=targets.force_min_N,
@@ -171,17 +173,20 @@ class QpImpedance(ControlLaw):
             k, d = sol.k, sol.d
             self.solves, self.dropped = sol.solves, sol.force_bounds_dropped
         else:
+            # position holding: the reference's stiffness and damping ratio (critical by default), never
+            # the QP's low-damping bound xi_max,z = 0.1 with nothing to track
             k = np.clip(np.diag(self.context.reference.K[:3, :3]), p.k_min_N_m, p.k_max_N_m)
-            d = 2.0 * self.xi_max * np.sqrt(k) * root_m
+            xi_cap = np.full(3, targets.damping_ratio)
+            d = 2.0 * xi_cap * np.sqrt(k) * root_m
             self.solves, self.dropped = 0, 0
         if enabled and tank.next_energy(k, k_prev, d, e, v) < tank.params.epsilon_J:
-            k, d = self._within_tank(k, k_prev, d, e, v, root_m)
+            k, d = self._within_tank(k, k_prev, d, e, v, root_m, xi_cap)
         tank.update(k, k_prev, d, e, v)
         self.k, self.d = k, d
         self.xi = d / (2.0 * np.sqrt(k) * root_m)
         self.F_model = e * k + v * d
 
-    def _within_tank(self, k, k_prev, d, e, v, root_m):
+    def _within_tank(self, k, k_prev, d, e, v, root_m, xi_cap):
         """Scale the stiffness change back until the tank pays for it (k_prev at worst)."""
         tank = self.tank
         eps = tank.params.epsilon_J
@@ -192,10 +197,10 @@ class QpImpedance(ControlLaw):
                 alpha = spare / drawn if drawn > 0.0 else 0.0
                 alpha = min(max(alpha * (1.0 - 1e-9), 0.0), 1.0)
             k_try = k_prev + alpha * (k - k_prev)
-            d_try = np.minimum(d, 2.0 * self.xi_max * np.sqrt(k_try) * root_m)
+            d_try = np.minimum(d, 2.0 * xi_cap * np.sqrt(k_try) * root_m)
             if tank.next_energy(k_try, k_prev, d_try, e, v) >= eps:
                 return k_try, d_try
-        return k_prev, np.minimum(d, 2.0 * self.xi_max * np.sqrt(k_prev) * root_m)
+        return k_prev, np.minimum(d, 2.0 * xi_cap * np.sqrt(k_prev) * root_m)
 
 
 class QpImpedanceWithoutTank(QpImpedance):
