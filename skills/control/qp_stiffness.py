@@ -147,6 +147,7 @@ class StiffnessQp:
         self.xi_min = np.asarray(p.xi_min, dtype=float)
         self._model: daqp.Model | None = None
         self._cold = False
+        self._lo_set = np.zeros(13)
         self._no_sense = np.zeros(13, dtype=np.int32)
         self._curvature = np.zeros(3)
         self._no_min = np.full(3, -_INF)
@@ -188,10 +189,15 @@ class StiffnessQp:
                 model = self._model = daqp.Model()
                 model.setup(H, g_j, rows, hi, lo)
                 model.settings = {"primal_tol": _PRIMAL_TOLERANCE}
+                self._lo_set = lo.copy()
             elif self._cold:  # after a failure, do not start from its working set
                 model.update(H=H, f=g_j, A=rows, bupper=hi, blower=lo, sense=self._no_sense)
-            else:  # warm start: the previous solve's working set
+                self._lo_set[:] = lo
+            elif np.array_equal(lo, self._lo_set):  # warm start: the previous solve's working set
+                model.update(H=H, f=g_j, A=rows, bupper=hi)  # (the lower bounds seldom change)
+            else:
                 model.update(H=H, f=g_j, A=rows, bupper=hi, blower=lo)
+                self._lo_set[:] = lo
             z, _, status, info = model.solve()
             solves += 1
             left -= 1

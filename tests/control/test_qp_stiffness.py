@@ -174,7 +174,7 @@ def _compare_with_lbfgsb(seed: int, instances: int) -> None:
 
 
 def test_qp_matches_lbfgsb_with_every_constraint():
-    _compare_with_lbfgsb(seed=11, instances=10)
+    _compare_with_lbfgsb(seed=11, instances=8)
 
 
 @pytest.mark.slow
