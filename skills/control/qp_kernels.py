@@ -251,6 +251,67 @@ def _newton(z, lam, H_diag, H_off, g, rows, lo, hi, k_j, curvature, c, S_k, S_d,
         done += 1
 
 
+# One workspace buffer for a solver (numba's call overhead grows with the number of array
+# arguments, and at this size it would dominate): named slices at fixed offsets.
+_LAYOUT = (("H_diag", 6), ("H_off", 3), ("g", 6), ("g_j", 6), ("H", 36), ("rows", 42), ("lo", 13),
+           ("hi", 13), ("c", 3), ("w_ref", 3), ("k_prev", 3), ("k_j", 3), ("curvature", 3), ("z", 6),
+           ("lam", 13), ("z_kkt", 6), ("lam_kkt", 13), ("K", 361), ("r", 19), ("xi_min", 3),
+           ("xi_max", 3), ("k", 3), ("d", 3), ("xi", 3), ("F", 3), ("scalars", 8))
+OFFSET = {}
+_at = 0
+for _name, _size in _LAYOUT:
+    OFFSET[_name] = _at
+    _at += _size
+WORKSPACE_SIZE = _at
+(_H_DIAG, _H_OFF, _G, _G_J, _H, _ROWS, _LO, _HI, _C, _W_REF, _K_PREV, _K_J, _CURV, _Z, _LAM, _Z_KKT, _LAM_KKT,
+ _KM, _R, _XI_MIN, _XI_MAX, _KO, _DO, _XIO, _FO, _SC) = (OFFSET[n] for n, _ in _LAYOUT)
+SCALARS = ("k_min", "k_max", "Q", "R", "Rd", "step_tol", "tol_primal", "tol_dual")
+"""Solver constants in the workspace's `scalars` slice, in this order."""
+
+
+def views(W):
+    """Named numpy views of a workspace buffer (2-D ones shaped)."""
+    out = {}
+    for name, size in _LAYOUT:
+        v = W[OFFSET[name]:OFFSET[name] + size]
+        if name == "H":
+            v = v.reshape(6, 6)
+        elif name == "rows":
+            v = v.reshape(7, 6)
+        elif name == "K":
+            v = v.reshape(19, 19)
+        out[name] = v
+    return out
+
+
+def _prepare_w(W, e, v, F_d, m, k_prev_raw, F_min, F_max, use_force, headroom, use_tank, credit):
+    """`_prepare` on a workspace buffer; returns (S_d, dropped, c_max)."""
+    S = W[_SC:_SC + 8]
+    return prepare(e, v, F_d, m, k_prev_raw, W[_XI_MAX:_XI_MAX + 3], S[0], S[1], S[2], S[3], S[4], F_min,
+                   F_max, use_force, headroom, use_tank, credit, W[_H_DIAG:_H_DIAG + 6], W[_H_OFF:_H_OFF + 3],
+                   W[_G:_G + 6], W[_ROWS:_ROWS + 42].reshape(7, 6), W[_LO:_LO + 13], W[_HI:_HI + 13],
+                   W[_C:_C + 3], W[_W_REF:_W_REF + 3], W[_K_PREV:_K_PREV + 3], W[_K_J:_K_J + 3],
+                   W[_CURV:_CURV + 3], W[_H:_H + 36].reshape(6, 6), W[_G_J:_G_J + 6])
+
+
+def _newton_w(W, z, lam, m, e, v, S_d, tol, iterations_left):
+    """`_newton` on a workspace buffer (z, lam: DAQP's solution, copied in); the result k, d, xi, F
+    is in the workspace."""
+    S = W[_SC:_SC + 8]
+    Z, L = W[_Z:_Z + 6], W[_LAM:_LAM + 13]
+    for a in range(6):
+        Z[a] = z[a]
+    for a in range(13):
+        L[a] = lam[a]
+    return newton(Z, L, W[_H_DIAG:_H_DIAG + 6], W[_H_OFF:_H_OFF + 3], W[_G:_G + 6],
+                  W[_ROWS:_ROWS + 42].reshape(7, 6), W[_LO:_LO + 13], W[_HI:_HI + 13], W[_K_J:_K_J + 3],
+                  W[_CURV:_CURV + 3], W[_C:_C + 3], S[1], S_d, S[0], S[1], tol, S[5], S[6], S[7],
+                  W[_H:_H + 36].reshape(6, 6), W[_G_J:_G_J + 6], W[_Z_KKT:_Z_KKT + 6],
+                  W[_LAM_KKT:_LAM_KKT + 13], W[_KM:_KM + 361].reshape(19, 19), W[_R:_R + 19],
+                  iterations_left, m, W[_XI_MIN:_XI_MIN + 3], W[_XI_MAX:_XI_MAX + 3], e, v, W[_KO:_KO + 3],
+                  W[_DO:_DO + 3], W[_XIO:_XIO + 3], W[_FO:_FO + 3])
+
+
 COMPILED = njit is not None
 """True when the kernels run compiled (numba)."""
 if COMPILED:
@@ -261,6 +322,8 @@ if COMPILED:
     kkt_step = njit(cache=True)(_kkt_step)
     newton = njit(cache=True)(_newton)
     prepare = njit(cache=True)(_prepare)
+    prepare_w = njit(cache=True)(_prepare_w)
+    newton_w = njit(cache=True)(_newton_w)
 else:  # pragma: no cover
     setup, iteration, assess, finish, kkt_step = _setup, _iteration, _assess, _finish, _kkt_step
-    newton, prepare = _newton, _prepare
+    newton, prepare, prepare_w, newton_w = _newton, _prepare, _prepare_w, _newton_w

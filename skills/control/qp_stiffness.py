@@ -149,39 +149,32 @@ class StiffnessQp:
         self._cold = False
         self._lo_set = np.zeros(13)
         self._no_sense = np.zeros(13, dtype=np.int32)
-        self._curvature = np.zeros(3)
         self._no_min = np.full(3, -_INF)
         self._no_max = np.full(3, _INF)
-        self._work = {"H_diag": np.zeros(6), "H_off": np.zeros(3), "g": np.zeros(6), "g_j": np.zeros(6),
-                      "H": np.zeros((6, 6)), "rows": np.zeros((7, 6)), "lo": np.zeros(13),
-                      "hi": np.zeros(13), "c": np.zeros(3), "w_ref": np.zeros(3), "k_prev": np.zeros(3),
-                      "k_j": np.zeros(3),
-                      "z_kkt": np.zeros(6), "lam_kkt": np.zeros(13), "K_kkt": np.zeros((19, 19)),
-                      "r_kkt": np.zeros(19)}
+        self._W = np.zeros(kernels.WORKSPACE_SIZE)
+        self._w = w = kernels.views(self._W)
+        w["xi_min"][:], w["xi_max"][:] = self.xi_min, self.xi_max
+        w["scalars"][:] = (p.k_min_N_m, p.k_max_N_m, p.weight_force, p.weight_stiffness, p.weight_damping,
+                           _STEP_TOLERANCE, _PRIMAL_TOLERANCE, _DUAL_TOLERANCE)
 
     def reset(self) -> None:
         self._model = None
-        self._curvature[:] = 0.0
+        self._w["curvature"][:] = 0.0
 
     def solve(self, prob: QpProblem) -> QpSolution:
         p = self.params
-        k_min, k_max = p.k_min_N_m, p.k_max_N_m
-        w = self._work
+        k_max = p.k_max_N_m
+        W, w = self._W, self._w
         e, v, m = prob.e, prob.v, prob.mass_kg
-        k_prev, k_j, curvature = w["k_prev"], w["k_j"], self._curvature
         F_min = self._no_min if prob.F_min is None else prob.F_min
         F_max = self._no_max if prob.F_max is None else prob.F_max
         use_tank = prob.tank_headroom_J is not None
         H, g_j, rows, lo, hi = w["H"], w["g_j"], w["rows"], w["lo"], w["hi"]
-        S_k = k_max
-        S_d, dropped, c_max = kernels.prepare(
-            e, v, prob.F_d, m, prob.k_prev, self.xi_max, k_min, k_max, p.weight_force, p.weight_stiffness,
-            p.weight_damping, F_min, F_max, prob.F_min is not None or prob.F_max is not None,
-            prob.tank_headroom_J if use_tank else 0.0, use_tank, prob.dt_s * prob.sigma, w["H_diag"],
-            w["H_off"], w["g"], rows, lo, hi, w["c"], w["w_ref"], k_prev, k_j, curvature, H, g_j)
+        S_d, dropped, c_max = kernels.prepare_w(
+            W, e, v, prob.F_d, m, prob.k_prev, F_min, F_max, prob.F_min is not None or prob.F_max is not None,
+            prob.tank_headroom_J if use_tank else 0.0, use_tank, prob.dt_s * prob.sigma)
         tol = p.cut_tolerance * c_max * math.sqrt(k_max)
         status, solves, kkt_steps, state = 0, 0, 0, 0
-        k, d, xi, F = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
         left = _MAX_ITERATIONS
         model = self._model
         while left > 0:
@@ -209,18 +202,15 @@ class StiffnessQp:
             if status < 0:
                 break
             # further Newton iterations on this active set while it stays optimal (KKT-checked)
-            state, steps = kernels.newton(
-                z, info["lam"], w["H_diag"], w["H_off"], w["g"], rows, lo, hi, k_j, curvature, w["c"], S_k,
-                S_d, k_min, k_max, tol, _STEP_TOLERANCE, _PRIMAL_TOLERANCE, _DUAL_TOLERANCE, H, g_j,
-                w["z_kkt"], w["lam_kkt"], w["K_kkt"], w["r_kkt"], left, m, self.xi_min, self.xi_max, e, v,
-                k, d, xi, F)
+            state, steps = kernels.newton_w(W, z, info["lam"], m, e, v, S_d, tol, left)
             kkt_steps += steps
             left -= steps
             if state != 0:
                 break
         if state == 0:  # no solution (cannot happen with consistent data): keep the previous stiffness
-            z = np.concatenate([k_prev / S_k, w["w_ref"]])
-            curvature[:] = 0.0
-            kernels.finish(z, m, self.xi_min, self.xi_max, S_k, S_d, k_min, k_max, e, v, k, d, xi, F)
+            w["curvature"][:] = 0.0
+            kernels.finish(np.concatenate([w["k_prev"] / k_max, w["w_ref"]]), m, self.xi_min, self.xi_max,
+                           k_max, S_d, p.k_min_N_m, k_max, e, v, w["k"], w["d"], w["xi"], w["F"])
+        k, d, xi, F = w["k"].copy(), w["d"].copy(), w["xi"].copy(), w["F"].copy()
         return QpSolution(k=k, d=d, xi=xi, F_ext=F, solves=solves, force_bounds_dropped=dropped,
                           status=int(status), kkt_steps=kkt_steps)
