@@ -54,7 +54,8 @@ import numpy as np
 from skills.control import qp_kernels as kernels
 
 _INF = 1e30
-_MAX_ITERATIONS = 12
+_MAX_ITERATIONS = 30
+"""Newton iterations at most (DAQP solves and checked KKT steps); some cold starts need 14."""
 _PRIMAL_TOLERANCE = 1e-12
 _DUAL_TOLERANCE = 1e-12
 _STEP_TOLERANCE = 1e-4
