@@ -16,6 +16,31 @@ PARAMS = QpParams()
 
 
 def lbfgsb_reference(prob: QpProblem, p: QpParams = PARAMS) -> tuple[np.ndarray, np.ndarray, float]:
+    """(k, xi, cost) of paper 002's problem by L-BFGS-B (`_lbfgsb`). Without the tank row the problem
+    separates by axis, and each axis is solved on its own (so that the tiny R terms that decide
+    among equally good forces are resolved to the precision of that axis's cost, not of the sum); if
+    those solutions together meet the tank row they are the optimum with it too; otherwise the
+    three axes are solved at once."""
+    k, xi = np.zeros(3), np.zeros(3)
+    for i in range(3):
+        keep = np.arange(3) == i
+        big = np.full(3, 1e9)
+        k_i, xi_i, _ = _lbfgsb(QpProblem(
+            e=np.where(keep, prob.e, 0.0), v=np.where(keep, prob.v, 0.0), F_d=np.where(keep, prob.F_d, 0.0),
+            F_min=None if prob.F_min is None else np.where(keep, prob.F_min, -big),
+            F_max=None if prob.F_max is None else np.where(keep, prob.F_max, big), mass_kg=prob.mass_kg,
+            k_prev=prob.k_prev, tank_headroom_J=None), p)
+        k[i], xi[i] = k_i[i], xi_i[i]
+    d = 2.0 * xi * np.sqrt(k * prob.mass_kg)
+    if prob.tank_headroom_J is not None:
+        k_prev = np.clip(prob.k_prev, p.k_min_N_m, p.k_max_N_m)
+        drawn = 0.5 * np.dot(prob.e ** 2, k - k_prev) - prob.dt_s * prob.sigma * np.dot(prob.v ** 2, d)
+        if drawn > prob.tank_headroom_J + 1e-12:
+            return _lbfgsb(prob, p)
+    return k, xi, _cost(prob, k, d, p)
+
+
+def _lbfgsb(prob: QpProblem, p: QpParams = PARAMS) -> tuple[np.ndarray, np.ndarray, float]:
     """(k, xi, cost) of paper 002's problem in its own variables (k, xi), the three axes at once, by
     scipy's L-BFGS-B (the paper's optimiser): the k and xi bounds are its native box bounds; the force
     bounds and the tank row enter through an augmented-Lagrangian (PHR) outer loop, run until they are
