@@ -82,6 +82,19 @@ def _setup(e, v, F_d, m, k_prev_raw, xi_max, k_min, k_max, Q, R_w, Rd_w, F_min, 
     return S_d, dropped, c_max
 
 
+def _prepare(e, v, F_d, m, k_prev_raw, xi_max, k_min, k_max, Q, R_w, Rd_w, F_min, F_max, use_force,
+             headroom, use_tank, credit, H_diag, H_off, g, rows, lo, hi, c, w_ref, k_prev, k_j, curvature, H,
+             g_j):
+    """`_setup`, then the first iteration's QP (`_iteration`) at the tangent point k_j = k_prev."""
+    S_d, dropped, c_max = setup(e, v, F_d, m, k_prev_raw, xi_max, k_min, k_max, Q, R_w, Rd_w, F_min,
+                                F_max, use_force, headroom, use_tank, credit, H_diag, H_off, g, rows, lo, hi,
+                                c, w_ref, k_prev)
+    for i in range(3):
+        k_j[i] = k_prev[i]
+    iteration(H_diag, H_off, g, rows, hi, k_j, curvature, c, k_max, S_d, H, g_j)
+    return S_d, dropped, c_max
+
+
 def _iteration(H_diag, H_off, g, rows, hi, k_j, curvature, c, S_k, S_d, H, g_j):
     """The QP of one Newton iteration: tangents of the damping bound at k_j, curvature terms."""
     H[:, :] = 0.0
@@ -131,6 +144,174 @@ def _finish(z, m, xi_min, xi_max, S_k, S_d, k_min, k_max, e, v, k, d, xi, F):
         F[i] = e[i] * k[i] + v[i] * d[i]
 
 
+def _kkt_step(H, g, rows, lo, hi, lam_prev, z, lam, K, r, tol_primal, tol_dual):
+    """The QP's optimum on the active set of `lam_prev` (DAQP's multipliers of the previous
+    iteration: > 0 upper bound active, < 0 lower), from its KKT system, into z and lam. Returns True
+    only when that point satisfies every KKT condition of this QP (stationarity by construction;
+    primal feasibility of every constraint within `tol_primal`, multiplier signs within `tol_dual`):
+    the QP is strictly convex, so it is then the unique optimum, the one DAQP would return. False
+    (singular system, a violated constraint or a multiplier of the wrong sign): solve it with DAQP."""
+    n = 6
+    m = lo.shape[0]
+    active = 0
+    for j in range(m):
+        if lam_prev[j] != 0.0:
+            active += 1
+    size = n + active
+    for a in range(size):
+        r[a] = 0.0
+        for b in range(size):
+            K[a, b] = 0.0
+    for a in range(n):
+        r[a] = -g[a]
+        for b in range(n):
+            K[a, b] = H[a, b]
+    row = n
+    for j in range(m):
+        if lam_prev[j] == 0.0:
+            continue
+        bound = hi[j] if lam_prev[j] > 0.0 else lo[j]
+        if j < n:
+            K[row, j] = 1.0
+            K[j, row] = 1.0
+        else:
+            for b in range(n):
+                K[row, b] = rows[j - n, b]
+                K[b, row] = rows[j - n, b]
+        r[row] = bound
+        row += 1
+    # Gaussian elimination with partial pivoting
+    for c in range(size):
+        p = c
+        big = abs(K[c, c])
+        for a in range(c + 1, size):
+            if abs(K[a, c]) > big:
+                big, p = abs(K[a, c]), a
+        if big < 1e-12:
+            return False
+        if p != c:
+            for b in range(size):
+                K[c, b], K[p, b] = K[p, b], K[c, b]
+            r[c], r[p] = r[p], r[c]
+        for a in range(c + 1, size):
+            f = K[a, c] / K[c, c]
+            if f != 0.0:
+                for b in range(c, size):
+                    K[a, b] -= f * K[c, b]
+                r[a] -= f * r[c]
+    for c in range(size - 1, -1, -1):
+        acc = r[c]
+        for b in range(c + 1, size):
+            acc -= K[c, b] * r[b]
+        r[c] = acc / K[c, c]
+    for a in range(n):
+        z[a] = r[a]
+    row = n
+    for j in range(m):
+        lam[j] = 0.0
+        if lam_prev[j] != 0.0:
+            lam[j] = r[row]
+            row += 1
+            if (lam_prev[j] > 0.0 and lam[j] < -tol_dual) or (lam_prev[j] < 0.0 and lam[j] > tol_dual):
+                return False
+    for j in range(m):
+        if j < n:
+            value = z[j]
+        else:
+            value = 0.0
+            for b in range(n):
+                value += rows[j - n, b] * z[b]
+        if lam[j] == 0.0 and (value > hi[j] + tol_primal or value < lo[j] - tol_primal):
+            return False
+    return True
+
+
+def _newton(z, lam, H_diag, H_off, g, rows, lo, hi, k_j, curvature, c, S_k, S_d, k_min, k_max, tol, step_tol,
+            tol_primal, tol_dual, H, g_j, z_kkt, lam_kkt, K, r, iterations_left, m, xi_min, xi_max, e, v,
+            k, d, xi, F):
+    """After a DAQP solve (z, lam): assess, and while not converged take the next Newton iteration on
+    the same active set (`_kkt_step`). Returns (state, iterations): state 1 converged, -1 iterations
+    used up (both: k, d, xi, F from z as `_finish`), 0 the next iteration's QP (in H, g_j, rows, hi)
+    needs DAQP. Calls the module-level (compiled) kernels."""
+    done = 0
+    while True:
+        if assess(z, lam, k_j, curvature, c, S_k, S_d, k_min, k_max, tol, step_tol):
+            finish(z, m, xi_min, xi_max, S_k, S_d, k_min, k_max, e, v, k, d, xi, F)
+            return 1, done
+        if done >= iterations_left:
+            finish(z, m, xi_min, xi_max, S_k, S_d, k_min, k_max, e, v, k, d, xi, F)
+            return -1, done
+        iteration(H_diag, H_off, g, rows, hi, k_j, curvature, c, S_k, S_d, H, g_j)
+        if not kkt_step(H, g_j, rows, lo, hi, lam, z_kkt, lam_kkt, K, r, tol_primal, tol_dual):
+            return 0, done
+        for a in range(z.shape[0]):
+            z[a] = z_kkt[a]
+        for a in range(lam.shape[0]):
+            lam[a] = lam_kkt[a]
+        done += 1
+
+
+# One workspace buffer for a solver (numba's call overhead grows with the number of array
+# arguments, and at this size it would dominate): named slices at fixed offsets.
+_LAYOUT = (("H_diag", 6), ("H_off", 3), ("g", 6), ("g_j", 6), ("H", 36), ("rows", 42), ("lo", 13),
+           ("hi", 13), ("c", 3), ("w_ref", 3), ("k_prev", 3), ("k_j", 3), ("curvature", 3), ("z", 6),
+           ("lam", 13), ("z_kkt", 6), ("lam_kkt", 13), ("K", 361), ("r", 19), ("xi_min", 3),
+           ("xi_max", 3), ("k", 3), ("d", 3), ("xi", 3), ("F", 3), ("scalars", 8))
+OFFSET = {}
+_at = 0
+for _name, _size in _LAYOUT:
+    OFFSET[_name] = _at
+    _at += _size
+WORKSPACE_SIZE = _at
+(_H_DIAG, _H_OFF, _G, _G_J, _H, _ROWS, _LO, _HI, _C, _W_REF, _K_PREV, _K_J, _CURV, _Z, _LAM, _Z_KKT, _LAM_KKT,
+ _KM, _R, _XI_MIN, _XI_MAX, _KO, _DO, _XIO, _FO, _SC) = (OFFSET[n] for n, _ in _LAYOUT)
+SCALARS = ("k_min", "k_max", "Q", "R", "Rd", "step_tol", "tol_primal", "tol_dual")
+"""Solver constants in the workspace's `scalars` slice, in this order."""
+
+
+def views(W):
+    """Named numpy views of a workspace buffer (2-D ones shaped)."""
+    out = {}
+    for name, size in _LAYOUT:
+        v = W[OFFSET[name]:OFFSET[name] + size]
+        if name == "H":
+            v = v.reshape(6, 6)
+        elif name == "rows":
+            v = v.reshape(7, 6)
+        elif name == "K":
+            v = v.reshape(19, 19)
+        out[name] = v
+    return out
+
+
+def _prepare_w(W, e, v, F_d, m, k_prev_raw, F_min, F_max, use_force, headroom, use_tank, credit):
+    """`_prepare` on a workspace buffer; returns (S_d, dropped, c_max)."""
+    S = W[_SC:_SC + 8]
+    return prepare(e, v, F_d, m, k_prev_raw, W[_XI_MAX:_XI_MAX + 3], S[0], S[1], S[2], S[3], S[4], F_min,
+                   F_max, use_force, headroom, use_tank, credit, W[_H_DIAG:_H_DIAG + 6], W[_H_OFF:_H_OFF + 3],
+                   W[_G:_G + 6], W[_ROWS:_ROWS + 42].reshape(7, 6), W[_LO:_LO + 13], W[_HI:_HI + 13],
+                   W[_C:_C + 3], W[_W_REF:_W_REF + 3], W[_K_PREV:_K_PREV + 3], W[_K_J:_K_J + 3],
+                   W[_CURV:_CURV + 3], W[_H:_H + 36].reshape(6, 6), W[_G_J:_G_J + 6])
+
+
+def _newton_w(W, z, lam, m, e, v, S_d, tol, iterations_left):
+    """`_newton` on a workspace buffer (z, lam: DAQP's solution, copied in); the result k, d, xi, F
+    is in the workspace."""
+    S = W[_SC:_SC + 8]
+    Z, L = W[_Z:_Z + 6], W[_LAM:_LAM + 13]
+    for a in range(6):
+        Z[a] = z[a]
+    for a in range(13):
+        L[a] = lam[a]
+    return newton(Z, L, W[_H_DIAG:_H_DIAG + 6], W[_H_OFF:_H_OFF + 3], W[_G:_G + 6],
+                  W[_ROWS:_ROWS + 42].reshape(7, 6), W[_LO:_LO + 13], W[_HI:_HI + 13], W[_K_J:_K_J + 3],
+                  W[_CURV:_CURV + 3], W[_C:_C + 3], S[1], S_d, S[0], S[1], tol, S[5], S[6], S[7],
+                  W[_H:_H + 36].reshape(6, 6), W[_G_J:_G_J + 6], W[_Z_KKT:_Z_KKT + 6],
+                  W[_LAM_KKT:_LAM_KKT + 13], W[_KM:_KM + 361].reshape(19, 19), W[_R:_R + 19],
+                  iterations_left, m, W[_XI_MIN:_XI_MIN + 3], W[_XI_MAX:_XI_MAX + 3], e, v, W[_KO:_KO + 3],
+                  W[_DO:_DO + 3], W[_XIO:_XIO + 3], W[_FO:_FO + 3])
+
+
 COMPILED = njit is not None
 """True when the kernels run compiled (numba)."""
 if COMPILED:
@@ -138,5 +319,11 @@ if COMPILED:
     iteration = njit(cache=True)(_iteration)
     assess = njit(cache=True)(_assess)
     finish = njit(cache=True)(_finish)
+    kkt_step = njit(cache=True)(_kkt_step)
+    newton = njit(cache=True)(_newton)
+    prepare = njit(cache=True)(_prepare)
+    prepare_w = njit(cache=True)(_prepare_w)
+    newton_w = njit(cache=True)(_newton_w)
 else:  # pragma: no cover
-    setup, iteration, assess, finish = _setup, _iteration, _assess, _finish
+    setup, iteration, assess, finish, kkt_step = _setup, _iteration, _assess, _finish, _kkt_step
+    newton, prepare, prepare_w, newton_w = _newton, _prepare, _prepare_w, _newton_w
