@@ -8,8 +8,12 @@ In one process, on the simulated Panda (scene `table`, no rendering):
     controller, physics, recording), while tracking a moving reference sent at 100 Hz;
   * the real-time factor (simulated / wall time) of `trees/reach.yaml` run through the executive
     without rendering or output files.
-Reported as median and p99 in microseconds, with the ratio to the bare physics step.
-Targets on a 2-core machine: controller p99 <= 150 us, control step p99 <= 500 us, reach >= 5x.
+  * interleaved with each mode's controller, on the same joint state and smoothed reference, a
+    minimal Lambda-weighted operational-space law on the same pinocchio terms (`MinimalOsc`, solves
+    in eigenpy): the floor a law's cost is compared with.
+Reported as median and p99 in microseconds, with the ratios to the bare physics step and to the
+minimal law. Targets on a 2-core machine: controller median <= 40 us and p99 <= 100 us, within
+1.3x of the minimal law (median), control step p99 <= 500 us, reach >= 10x real time.
 A mode whose law needs a desired force (qp) gets one in every reference (5 N along z, with a 5 N
 external push on the tool so that the force is reachable), and the law's own optimisation (the
 stiffness QP) is timed on its own too: target p99 <= 100 us.
@@ -28,10 +32,12 @@ from pathlib import Path
 
 import numpy as np
 
-CONTROLLER_P99_TARGET_US = 150.0
+CONTROLLER_MEDIAN_TARGET_US = 40.0
+CONTROLLER_P99_TARGET_US = 100.0
+OSC_RATIO_TARGET = 1.3
 QP_P99_TARGET_US = 100.0
 STEP_P99_TARGET_US = 500.0
-REACH_RTF_TARGET = 5.0
+REACH_RTF_TARGET = 10.0
 REACH_TREE = Path(__file__).resolve().parents[2] / "trees" / "reach.yaml"
 
 
@@ -65,6 +71,44 @@ def baseline(steps: int) -> dict[str, tuple[float, float]]:
     return {"mj_step": _stats_us(physics), "computeAllTerms": _stats_us(terms)}
 
 
+class MinimalOsc:
+    """The reference a law's cost is compared with: a minimal Lambda-weighted operational-space law
+    on the same pinocchio terms, its solves in eigenpy (no smoothing, null space, damping design or
+    torque limits):
+
+        tau = J^T Lambda (k_p e + k_d (v_d - J dq) - J_dot dq) + C dq + g,  Lambda = (J M^-1 J^T)^-1
+    """
+
+    def __init__(self, arm, k_p: float = 400.0, k_d: float = 40.0) -> None:
+        import eigenpy
+
+        self.model, self.data, self.frame = arm.model, arm.model.createData(), arm.tcp_frame_id
+        self.k_p, self.k_d = k_p, k_d
+        self._zero = np.zeros(arm.model.nv)
+        self._eye6 = np.eye(6)
+        self._llt_M = eigenpy.LLT(np.eye(arm.model.nv))
+        self._llt_L = eigenpy.LLT(np.eye(6))
+
+    def __call__(self, q: np.ndarray, dq: np.ndarray, p_d: np.ndarray, R_d: np.ndarray,
+                 v_d: np.ndarray) -> np.ndarray:
+        import pinocchio as pin
+
+        m, d, f, lwa = self.model, self.data, self.frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        M = pin.crba(m, d, q)
+        nle = pin.rnea(m, d, q, dq, self._zero)
+        pin.computeJointJacobians(m, d, q)
+        pin.forwardKinematics(m, d, q, dq, self._zero)
+        H = pin.updateFramePlacement(m, d, f).homogeneous
+        J = pin.getFrameJacobian(m, d, f, lwa)
+        drift = pin.getFrameClassicalAcceleration(m, d, f, lwa).vector
+        self._llt_M.compute(M)
+        X = self._llt_M.solve(J.T)
+        self._llt_L.compute(J.dot(X))
+        Lam = self._llt_L.solve(self._eye6)
+        e = np.concatenate([p_d - H[:3, 3], pin.log3(R_d.dot(H[:3, :3].T))])
+        return J.T.dot(Lam.dot(self.k_p * e + self.k_d * (v_d - J.dot(dq)) - drift)) + nle
+
+
 def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
     """Controller and full-step cost while tracking a 5 cm circle at 0.5 Hz (references at 100 Hz)."""
     from sim.session import open_session
@@ -94,21 +138,35 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
 
         solver.solve = timed_solve
     centre, quat = state.tool_position_m + np.array([0.1, 0.0, -0.05]), state.tool_orientation_wxyz
-    wall, cpu, step_times = [], [], []
+    wall, cpu, step_times, osc_times = [], [], [], []
     compute, step = ctrl.compute, robot.step
+    osc, sm = MinimalOsc(ctrl.arm), ctrl.smoother
+
+    def timed_osc(q, dq) -> None:
+        p_d, R_d, v_d = sm.p, sm.R, np.array(sm.twist)
+        t0 = time.perf_counter()
+        osc(q, dq, p_d, R_d, v_d)
+        osc_times.append(time.perf_counter() - t0)
 
     def timed(t_s, q, dq):
+        first = len(wall) % 2  # the reference law runs before and after ours on alternate steps
+        if first:
+            timed_osc(q, dq)
         c0, w0 = time.thread_time_ns(), time.perf_counter()
         tau = compute(t_s, q, dq)
         w1, c1 = time.perf_counter(), time.thread_time_ns()
         wall.append(w1 - w0)
         cpu.append((c1 - c0) * 1e-9)
+        if not first:
+            timed_osc(q, dq)
         return tau
 
     def timed_step():
+        n_osc = len(osc_times)
         t0 = time.perf_counter()
         step()
-        step_times.append(time.perf_counter() - t0)
+        elapsed = time.perf_counter() - t0
+        step_times.append(elapsed - sum(osc_times[n_osc:]))  # without the reference law's time
 
     ctrl.compute = timed
     robot.step = timed_step  # advance() calls it once per control period
@@ -125,7 +183,7 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
         robot.advance(0.01)
     session.close()
     out = {"controller": _stats_us(wall[warmup:]), "controller_cpu": _stats_us(cpu[warmup:]),
-           "step": _stats_us(step_times[warmup:])}
+           "step": _stats_us(step_times[warmup:]), "minimal_osc": _stats_us(osc_times[warmup:])}
     if qp_times:
         out["qp_solve"] = _stats_us(qp_times[warmup:])
     return out
@@ -186,17 +244,20 @@ def main(argv: list[str]) -> int:
         print(f"baseline {name:16s} median {median:7.1f} us   p99 {p99:7.1f} us")
     print()
     print(f"{'mode':10s} {'controller (wall) us':>22s} {'controller (CPU) us':>22s} {'control step us':>22s} "
-          f"{'step / mj_step':>15s}")
-    print(f"{'':10s}" + f"{'median':>11s}{'p99':>11s}" * 3)
-    p99_ctrl, p99_step, p99_qp = {}, {}, {}
+          f"{'step / mj_step':>15s} {'minimal OSC law us':>22s} {'controller / OSC':>17s}")
+    print(f"{'':10s}" + f"{'median':>11s}{'p99':>11s}" * 3 + f"{'':15s}" + f"{'median':>12s}{'p99':>11s}"
+          + f"{'median':>10s}{'p99':>8s}")
+    p99_ctrl, p99_step, p99_qp, ctrl_median, osc_ratio = {}, {}, {}, {}, {}
     for mode in args.modes:
         r = measure_mode(mode, args.steps)
         if "qp_solve" in r:
             p99_qp[mode] = r["qp_solve"]
         (cm, cp), (um, up), (sm, sp) = r["controller"], r["controller_cpu"], r["step"]
-        p99_ctrl[mode], p99_step[mode] = cp, sp
+        om, op = r["minimal_osc"]
+        p99_ctrl[mode], p99_step[mode], ctrl_median[mode], osc_ratio[mode] = cp, sp, cm, (cm / om, cp / op)
         row = "".join(f"{v:11.1f}" for v in (cm, cp, um, up, sm, sp))
-        print(f"{mode:10s}{row}{sm / physics_median:14.1f}x")
+        print(f"{mode:10s}{row}{sm / physics_median:14.1f}x {om:11.1f}{op:11.1f}"
+              f"{cm / om:9.2f}x{cp / op:7.2f}x")
     for mode, (median, p99) in p99_qp.items():
         print(f"{mode:10s} stiffness QP solve alone: median {median:7.1f} us   p99 {p99:7.1f} us")
     sim, wall, rtf, status = reach_real_time_factor(args.reach_mode)
@@ -205,12 +266,18 @@ def main(argv: list[str]) -> int:
           f"{wall:.2f} s wall = {rtf:.1f}x real time ({status})")
     print()
     for mode in args.modes:
-        for what, value, limit in ((f"controller p99 <= {CONTROLLER_P99_TARGET_US:.0f} us", p99_ctrl[mode],
+        for what, value, limit in ((f"controller median <= {CONTROLLER_MEDIAN_TARGET_US:.0f} us",
+                                    ctrl_median[mode], CONTROLLER_MEDIAN_TARGET_US),
+                                   (f"controller p99 <= {CONTROLLER_P99_TARGET_US:.0f} us", p99_ctrl[mode],
                                     CONTROLLER_P99_TARGET_US),
                                    (f"control step p99 <= {STEP_P99_TARGET_US:.0f} us", p99_step[mode],
                                     STEP_P99_TARGET_US)):
             verdict = "met" if value <= limit else "MISSED"
             print(f"target {what:30s} {mode:10s} measured {value:8.1f} us  {verdict}")
+        ratio = osc_ratio[mode][0]
+        verdict = "met" if ratio <= OSC_RATIO_TARGET else "MISSED"
+        print(f"target {f'controller / OSC <= {OSC_RATIO_TARGET:.1f}x (median)':30s} {mode:10s} measured "
+              f"{ratio:8.2f}x   {verdict}")
     for mode, (_, p99) in p99_qp.items():
         verdict = "met" if p99 <= QP_P99_TARGET_US else "MISSED"
         print(f"target {f'QP solve p99 <= {QP_P99_TARGET_US:.0f} us':30s} {mode:10s} measured {p99:8.1f} us  "

@@ -59,11 +59,25 @@ def _check_damping(D: np.ndarray) -> np.ndarray:
     return D
 
 
+_LAST_STIFFNESS: list = [None, None]
+"""The last stiffness checked and its bounded value (a skill's profile often holds one for many ticks)."""
+
+
 def bounded_stiffness(K: np.ndarray) -> np.ndarray:
     """The 6x6 stiffness `K` with each block's eigenvalues saturated at the robot's bounds
     (`skills.control.limits`); `K` itself when it is within them. Non-finite, asymmetric or
     negative-definite stiffness is refused with a ValueError."""
     K = np.asarray(K, dtype=float)
+    last, bounded = _LAST_STIFFNESS
+    if last is not None and last.shape == K.shape and np.array_equal(last, K):
+        return K if bounded is last else bounded.copy()
+    out = _bounded_stiffness(K)
+    _LAST_STIFFNESS[0] = last = K.copy()
+    _LAST_STIFFNESS[1] = last if out is K else out
+    return out
+
+
+def _bounded_stiffness(K: np.ndarray) -> np.ndarray:
     if K.shape != (6, 6) or not np.isfinite(K).all():
         raise ValueError(f"reference stiffness must be a finite 6x6 matrix, got shape {K.shape}")
     out = K

@@ -13,25 +13,26 @@ the tool shows under a static force stays K (no operational-space gain scaling).
 
 from __future__ import annotations
 
-import eigenpy
 import numpy as np
+
+from skills.control import kernels
 
 
 class CriticalDamping:
-    """Reusable solver for D(K, Lambda, zeta); `floor_rad_s` keeps zero-stiffness modes damped."""
+    """Reusable solver for D(K, Lambda, zeta); `floor_rad_s` keeps zero-stiffness modes damped.
+
+    Compiled (`skills.control.kernels.critical_damping`): at 3x3 to 7x7 an eigen-solver call
+    from Python costs more than its arithmetic."""
 
     def __init__(self, n: int, floor_rad_s: float = 0.0) -> None:
-        self._solver = eigenpy.GeneralizedSelfAdjointEigenSolver(np.eye(n), np.eye(n))
+        self.n = n
         self._floor_sq = floor_rad_s * floor_rad_s
 
     def __call__(self, K: np.ndarray, Lambda: np.ndarray, zeta: float) -> np.ndarray:
-        s = self._solver
-        s.compute(K, Lambda)
-        LV = Lambda.dot(s.eigenvectors())
-        w = s.eigenvalues()  # ascending (a read-only view)
-        if w[0] < self._floor_sq:
-            w = np.maximum(w, self._floor_sq)
-        return (LV * np.sqrt(w * (4.0 * zeta * zeta))).dot(LV.T)
+        D = np.empty((self.n, self.n))
+        if not kernels.critical_damping(K, Lambda, float(zeta), self._floor_sq, D):
+            raise ValueError("critical damping needs a positive definite inertia")
+        return D
 
 
 def critical_damping(K: np.ndarray, Lambda: np.ndarray, zeta: float = 1.0) -> np.ndarray:

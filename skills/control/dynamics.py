@@ -5,19 +5,22 @@ torque-rate limits); `skills.control.robot` builds it and a backend hands it to 
 `ArmDynamics.update(q, dq)` fills every term the control laws use: the mass matrix M and its
 Cholesky factorisation, M^-1 J^T, the task-space inertia Lambda = (J M^-1 J^T)^-1, the non-linear
 effects (Coriolis + gravity), the TCP pose, the TCP Jacobian in the base frame, the TCP twist and
-its drift acceleration J_dot dq. Small dense solves use eigenpy (Eigen), which costs a few
-microseconds where numpy.linalg costs tens.
+its drift acceleration J_dot dq. The small dense solves run compiled (`skills.control.kernels`),
+which costs about a microsecond where numpy.linalg costs tens.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-import eigenpy
 import numpy as np
 import pinocchio as pin
 
+from skills.control import kernels
+
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_SINGULAR_GUARD = 1e-6
+"""Added to J M^-1 J^T before inversion: bounds Lambda near singular configurations."""
 
 
 @dataclass
@@ -49,10 +52,6 @@ class ArmDynamics:
         n = arm.model.nv
         self.n = n
         self._zero = np.zeros(n)
-        self._eye6 = np.eye(6)
-        self._singular_guard = 1e-6 * np.eye(6)
-        self._llt_M = eigenpy.LLT(np.eye(n))
-        self._llt_L = eigenpy.LLT(np.eye(6))
         self.M = np.eye(n)
         self.nle = np.zeros(n)
         self.J = np.zeros((6, n))
@@ -67,24 +66,29 @@ class ArmDynamics:
 
     def update(self, q: np.ndarray, dq: np.ndarray, *, task_inertia: bool = True) -> None:
         """All terms at (q, dq); `task_inertia=False` keeps the previous M^-1 J^T and Lambda."""
+        self.update_terms(q, dq)
+        self.homogeneous_rows = self.homogeneous.tolist()
+        self.twist = self.J.dot(dq)
+        if task_inertia:
+            self.update_task_inertia()
+
+    def update_terms(self, q: np.ndarray, dq: np.ndarray) -> None:
+        """The pinocchio terms only: M, C dq + g, the TCP pose, Jacobian and drift J_dot dq (a law
+        that does its own arithmetic in a compiled kernel calls this instead of `update`)."""
         m, d, f = self.model, self.data, self.frame
         # the four calls cost less than computeAllTerms, which also computes centroidal terms
-        self.M = M = pin.crba(m, d, q)  # symmetric mass matrix
+        self.M = pin.crba(m, d, q)  # symmetric mass matrix
         self.nle = pin.rnea(m, d, q, dq, self._zero)  # Coriolis + gravity
         pin.computeJointJacobians(m, d, q)
         pin.forwardKinematics(m, d, q, dq, self._zero)  # frame accelerations at ddq = 0: J_dot dq
-        self.homogeneous = H = pin.updateFramePlacement(m, d, f).homogeneous
-        self.homogeneous_rows = H.tolist()
-        self.J = J = pin.getFrameJacobian(m, d, f, _LWA)
-        self.twist = J.dot(dq)
+        self.homogeneous = pin.updateFramePlacement(m, d, f).homogeneous
+        self.J = pin.getFrameJacobian(m, d, f, _LWA)
         self.drift = pin.getFrameClassicalAcceleration(m, d, f, _LWA).vector
-        if task_inertia:
-            self._llt_M.compute(M)
-            self.MinvJt = X = self._llt_M.solve(J.T)
-            L_inv = J.dot(X)
-            L_inv += self._singular_guard  # bounds Lambda near singular configurations
-            self._llt_L.compute(L_inv)
-            self.Lambda = self._llt_L.solve(self._eye6)
+
+    def update_task_inertia(self) -> None:
+        """M^-1 J^T and Lambda from the current M and J (in place, compiled; a mass matrix that is not
+        positive definite, which a rigid arm's never is, keeps the previous values)."""
+        kernels.task_inertia(self.M, self.J, _SINGULAR_GUARD, self.MinvJt, self.Lambda)
 
     @property
     def position(self) -> np.ndarray:
@@ -96,9 +100,9 @@ class ArmDynamics:
         """TCP rotation (base frame) at the last update."""
         return self.homogeneous[:3, :3]
 
-    def kinematics_at(self, q: np.ndarray) -> tuple[list[list[float]], np.ndarray]:
-        """TCP pose (4x4 as nested lists) and base-frame Jacobian at `q` (separate scratch data)."""
+    def kinematics_at(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """TCP pose (4x4 homogeneous) and base-frame Jacobian at `q` (separate scratch data)."""
         d = self._kin_data
         pin.computeJointJacobians(self.model, d, q)
-        H = pin.updateFramePlacement(self.model, d, self.frame).homogeneous.tolist()
+        H = pin.updateFramePlacement(self.model, d, self.frame).homogeneous
         return H, pin.getFrameJacobian(self.model, d, self.frame, _LWA)

@@ -14,47 +14,33 @@ import math
 
 import numpy as np
 
+from skills.control.kernels import limit_torque, smooth_pose
 from skills.control.rotations import wxyz_from_rotation
 
 
 class TorqueLimiter:
     """|tau_i| <= limit_i and |tau_i(k) - tau_i(k-1)| <= rate_limit * dt, every step.
 
-    Works on Python floats (7 joints are cheaper that way than as numpy calls).
+    The per-step arithmetic is compiled (`skills.control.kernels.limit_torque`).
     """
 
     def __init__(self, limits_Nm: np.ndarray, rate_limit_Nm_s: float, dt_s: float) -> None:
         if rate_limit_Nm_s <= 0.0 or dt_s <= 0.0:
             raise ValueError("torque rate limit and control period must be positive")
         self.limits_Nm = np.asarray(limits_Nm, dtype=float).copy()
-        self._limits = self.limits_Nm.tolist()
-        self.step_Nm = rate_limit_Nm_s * dt_s
-        self._prev = [0.0] * len(self._limits)
+        self.step_Nm = float(rate_limit_Nm_s * dt_s)
         self.previous = np.zeros_like(self.limits_Nm)
         self.nonfinite_count = 0
 
     def reset(self, tau_Nm: np.ndarray) -> None:
-        self._prev = [min(max(float(t), -lim), lim) for t, lim in zip(tau_Nm, self._limits, strict=True)]
-        self.previous = np.array(self._prev)
+        lim = self.limits_Nm
+        self.previous = np.clip(np.asarray(tau_Nm, dtype=float), -lim, lim)
 
     def __call__(self, tau_Nm: np.ndarray) -> np.ndarray:
-        step = self.step_Nm
-        out = []
-        bad = False
-        for t, p, lim in zip(tau_Nm.tolist(), self._prev, self._limits, strict=True):
-            if not math.isfinite(t):  # NaN or +-inf: keep the last safe command
-                t, bad = p, True
-            lo = p - step
-            if lo < -lim:
-                lo = -lim
-            hi = p + step
-            if hi > lim:
-                hi = lim
-            out.append(lo if t < lo else (hi if t > hi else t))
-        if bad:
+        result = np.empty_like(self.limits_Nm)
+        if limit_torque(np.asarray(tau_Nm, dtype=float), self.previous, self.limits_Nm, self.step_Nm, result):
             self.nonfinite_count += 1
-        self._prev = out
-        self.previous = result = np.array(out)
+        self.previous = result
         return result
 
 
@@ -67,15 +53,6 @@ def _quat_mul(a, b):
             aw * bz + ax * by - ay * bx + az * bw)
 
 
-def _quat_exp(rx: float, ry: float, rz: float):
-    """Unit quaternion (w, x, y, z) of the rotation vector r."""
-    angle = math.sqrt(rx * rx + ry * ry + rz * rz)
-    if angle < 1e-12:
-        return (1.0, 0.5 * rx, 0.5 * ry, 0.5 * rz)
-    s = math.sin(0.5 * angle) / angle
-    return (math.cos(0.5 * angle), s * rx, s * ry, s * rz)
-
-
 def _quat_log(q):
     """Rotation vector of the unit quaternion q (shortest rotation)."""
     w, x, y, z = q
@@ -86,12 +63,6 @@ def _quat_log(q):
         return (2.0 * x, 2.0 * y, 2.0 * z)
     k = 2.0 * math.atan2(n, w) / n
     return (k * x, k * y, k * z)
-
-
-def _quat_normalized(q):
-    w, x, y, z = q
-    n = 1.0 / math.sqrt(w * w + x * x + y * y + z * z)
-    return (w * n, x * n, y * n, z * n)
 
 
 def _quat_from_rows(R) -> tuple[float, float, float, float]:
@@ -126,12 +97,13 @@ class ReferenceSmoother:
     Pose:  p'' = a_t + 2 w (v_t - p') + w^2 (p_t - p), the same on SO(3) with the error
     log(R_t R^T), acceleration bounded. Between reference updates the target (p_t, v_t, a_t) is
     extrapolated with the reference's velocity and acceleration (at most `extrapolate_max_s`), so a
-    reference sent at the tree rate gives a continuous target. The per-step arithmetic runs on
-    Python floats (3- and 4-vectors are cheaper that way than as numpy arrays).
+    reference sent at the tree rate gives a continuous target. The per-step arithmetic is compiled
+    (`skills.control.kernels.smooth_pose`).
 
-    What the control laws read: `p`, `R`, `twist`, `pose_error(...)`, the smoothed stiffness `K`,
-    feed-forward wrench `F` (`F_active`: not settled at zero) and acceleration `a_ff`; every
-    underscored attribute is the filter's own state.
+    What the control laws read: `p`, `R`, `twist`, `pose_error(...)`, `desired` (the compiled laws'
+    input: p, quaternion w x y z, v, omega in one array), the smoothed stiffness `K`, feed-forward
+    wrench `F` (`F_active`: not settled at zero) and acceleration `a_ff`; every underscored
+    attribute is the filter's own state.
     """
 
     def __init__(self, dt_s: float, bandwidth_rad_s: float, stiffness_time_s: float,
@@ -141,19 +113,22 @@ class ReferenceSmoother:
         self.acc_max = acceleration_max
         self.alpha_K = min(1.0, dt_s / stiffness_time_s)
         self.extrapolate_max_s = extrapolate_max_s
+        self.desired = np.zeros(13)
+        """Smoothed desired p (3), quaternion w, x, y, z (4), v (3), omega (3); read it, never write it."""
+        self._target = np.zeros(19)
+        """The reference: p (3), quaternion (4), v (3), omega (3), a (3), alpha (3)."""
         self.reset(0.0, np.zeros(3), np.eye(3), np.eye(6))
 
     def reset(self, t_s: float, p: np.ndarray, R: np.ndarray, K: np.ndarray) -> None:
-        zero = (0.0, 0.0, 0.0)
         self.t_ref = t_s
         self._t_state = t_s
-        self._p_ref = tuple(float(x) for x in p)
-        self._q_ref = tuple(wxyz_from_rotation(R).tolist())
-        self._v_ref = self._a_ref = self._w_ref = self._al_ref = zero
+        target = self._target
+        target[:] = 0.0
+        target[0:3] = np.asarray(p, dtype=float)
+        target[3:7] = wxyz_from_rotation(R)
         self._moving = False
-        self._p = self._p_ref
-        self._q = self._q_ref
-        self._v = self._om = zero
+        self.desired[:] = 0.0
+        self.desired[0:7] = target[0:7]
         self.K_ref = np.array(K, dtype=float)
         self.K = self.K_ref.copy()
         self.F_ref = np.zeros(6)
@@ -165,16 +140,16 @@ class ReferenceSmoother:
 
     def set_target(self, t_s: float, p, v, a, R, w, alpha, K, F) -> None:
         """New target: pose (p, R), twist (v, w), acceleration (a, alpha), stiffness K (6x6), wrench F."""
-        f = float
         self.t_ref = t_s
-        self._p_ref = (f(p[0]), f(p[1]), f(p[2]))
-        self._v_ref = (f(v[0]), f(v[1]), f(v[2]))
-        self._a_ref = (f(a[0]), f(a[1]), f(a[2]))
-        self._q_ref = tuple(wxyz_from_rotation(R).tolist())
-        self._w_ref = (f(w[0]), f(w[1]), f(w[2]))
-        self._al_ref = (f(alpha[0]), f(alpha[1]), f(alpha[2]))
-        self._moving = any(self._v_ref) or any(self._a_ref) or any(self._w_ref) or any(self._al_ref)
-        self.a_ff = np.array(self._a_ref + self._al_ref)
+        target = self._target
+        target[0:3] = p
+        target[3:7] = wxyz_from_rotation(R)
+        target[7:10] = v
+        target[10:13] = w
+        target[13:16] = a
+        target[16:19] = alpha
+        self._moving = bool(target[7:19].any())
+        self.a_ff = np.concatenate([target[13:16], target[16:19]])
         K = np.asarray(K, dtype=float)
         F = np.asarray(F, dtype=float)
         if not (np.array_equal(K, self.K_ref) and np.array_equal(F, self.F_ref)):
@@ -186,87 +161,42 @@ class ReferenceSmoother:
     @property
     def p(self) -> np.ndarray:
         """Smoothed desired position (m)."""
-        return np.array(self._p)
+        return self.desired[0:3].copy()
 
     @property
     def R(self) -> np.ndarray:
         """Smoothed desired orientation (rotation matrix)."""
-        return quat_to_matrix(self._q)
+        return quat_to_matrix(self.desired[3:7].tolist())
 
     @property
     def pose_floats(self) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
         """Smoothed desired position and orientation quaternion (w, x, y, z) as Python floats."""
-        return self._p, self._q
+        d = self.desired.tolist()
+        return (d[0], d[1], d[2]), (d[3], d[4], d[5], d[6])
 
     def pose_error(self, position: list[float], R: list[list[float]]) -> tuple[float, ...]:
         """(p_d - p, log(R_d R^T)) of a measured pose given as Python lists (6 floats)."""
-        sx, sy, sz = self._p
+        (sx, sy, sz), q_d = self.pose_floats
         q = _quat_from_rows(R)
-        ex, ey, ez = _quat_log(_quat_mul(self._q, (q[0], -q[1], -q[2], -q[3])))
+        ex, ey, ez = _quat_log(_quat_mul(q_d, (q[0], -q[1], -q[2], -q[3])))
         return (sx - position[0], sy - position[1], sz - position[2], ex, ey, ez)
 
     @property
     def twist(self) -> list[float]:
         """Smoothed desired twist (v, omega) as 6 floats."""
-        return [*self._v, *self._om]
+        return self.desired[7:13].tolist()
 
     def step(self, t_s: float) -> None:
         """Advance the smoothed reference to time `t_s` (one control period after the last call)."""
         if t_s - self._t_state < 0.5 * self.dt:
             return  # already at t_s (e.g. the first step after a reset)
         self._t_state = t_s
-        dt, w = self.dt, self.w
-        w2, c1 = w * w, 2.0 * w
-        px, py, pz = self._p_ref
-        ax, ay, az = self._a_ref
-        bx, by, bz = self._al_ref
-        q_t = self._q_ref
-        if self._moving:
-            # the target at the time of the current state (t_s - dt); integrating one period then
-            # lands on the target at t_s (a consistent ramp is followed without lead or lag)
-            te = t_s - dt - self.t_ref
-            te = -dt if te < -dt else (self.extrapolate_max_s if te > self.extrapolate_max_s else te)
-            vx, vy, vz = self._v_ref
-            wx, wy, wz = self._w_ref
-            h = 0.5 * te
-            px += (vx + h * ax) * te
-            py += (vy + h * ay) * te
-            pz += (vz + h * az) * te
-            q_t = _quat_mul(_quat_exp((wx + h * bx) * te, (wy + h * by) * te, (wz + h * bz) * te), q_t)
-            vx += ax * te
-            vy += ay * te
-            vz += az * te
-            wx += bx * te
-            wy += by * te
-            wz += bz * te
-        else:
-            vx = vy = vz = wx = wy = wz = 0.0
-        sx, sy, sz = self._p
-        ux, uy, uz = self._v
-        gx = ax + c1 * (vx - ux) + w2 * (px - sx)
-        gy = ay + c1 * (vy - uy) + w2 * (py - sy)
-        gz = az + c1 * (vz - uz) + w2 * (pz - sz)
-        n = math.sqrt(gx * gx + gy * gy + gz * gz)
-        if n > self.acc_max:
-            k = self.acc_max / n
-            gx, gy, gz = gx * k, gy * k, gz * k
-        ux, uy, uz = ux + dt * gx, uy + dt * gy, uz + dt * gz
-        self._v = (ux, uy, uz)
-        self._p = (sx + dt * ux, sy + dt * uy, sz + dt * uz)
-        q = self._q
-        qc = (q[0], -q[1], -q[2], -q[3])
-        ex, ey, ez = _quat_log(_quat_mul(q_t, qc))  # log(R_t R^T), base frame
-        ox, oy, oz = self._om
-        gx = bx + c1 * (wx - ox) + w2 * ex
-        gy = by + c1 * (wy - oy) + w2 * ey
-        gz = bz + c1 * (wz - oz) + w2 * ez
-        n = math.sqrt(gx * gx + gy * gy + gz * gz)
-        if n > 4.0 * self.acc_max:
-            k = 4.0 * self.acc_max / n
-            gx, gy, gz = gx * k, gy * k, gz * k
-        ox, oy, oz = ox + dt * gx, oy + dt * gy, oz + dt * gz
-        self._om = (ox, oy, oz)
-        self._q = _quat_normalized(_quat_mul(_quat_exp(dt * ox, dt * oy, dt * oz), q))
+        dt = self.dt
+        # the target at the time of the current state (t_s - dt); integrating one period then lands
+        # on the target at t_s (a consistent ramp is followed without lead or lag)
+        te = t_s - dt - self.t_ref
+        te = -dt if te < -dt else (self.extrapolate_max_s if te > self.extrapolate_max_s else te)
+        smooth_pose(self.desired, self._target, self._moving, te, dt, self.w, self.acc_max)
         if self._filtering:
             self.K = self.K + self.alpha_K * (self.K_ref - self.K)
             self.F = self.F + self.alpha_K * (self.F_ref - self.F)

@@ -20,8 +20,9 @@ arm included) are raised to K_min, a soft null-space posture spring.
 
 from __future__ import annotations
 
-import eigenpy
 import numpy as np
+
+from skills.control import kernels
 
 
 def map_level(k: float, k_min: float, k_max: float) -> float:
@@ -39,7 +40,8 @@ class JointStiffnessMap:
         map_level(0.0, k_min, k_max)  # validates the bounds
         self.k_min = k_min
         self.k_max = k_max
-        self._solver = eigenpy.SelfAdjointEigenSolver(np.eye(n))
+        self._w = np.empty(n)
+        self._V = np.empty((n, n))
 
     def operating_max(self, level: float, peak_ratio: float | None) -> float:
         """K_max of Eq. 22 for this level: the peak's joint level, within the robot's range."""
@@ -48,12 +50,9 @@ class JointStiffnessMap:
         return min(self.k_max, max(level / peak_ratio, self.k_min * (1.0 + 1e-9)))
 
     def __call__(self, J: np.ndarray, K_g: np.ndarray, peak_ratio: float | None = None) -> np.ndarray:
-        s = self._solver
-        s.compute(J.T.dot(K_g.dot(J)))
-        V = s.eigenvectors()
-        w = s.eigenvalues().tolist()
-        lo = self.k_min
-        level = w[-1]
-        scale = map_level(level, lo, self.operating_max(level, peak_ratio)) / level if level > lo else 1.0
-        k = [max(lo, scale * wi) for wi in w]
-        return (V * k).dot(V.T)
+        w, V = self._w, self._V
+        kernels.stiffness_eigen(J, K_g, w, V)  # compiled: K_jr = J^T K_g J, ascending eigenvalues
+        level = float(w[-1])
+        K_j = np.empty_like(V)
+        kernels.stiffness_assemble(w, V, self.k_min, self.operating_max(level, peak_ratio), K_j)
+        return K_j

@@ -13,7 +13,8 @@ D = diag(100, 100, 150) N s/m) replaces the translational block of that design (
 terms), the rotational block staying designed. Zero stiffness along an axis (collaboration) leaves
 that axis to the damping alone.
 Lambda (with M^-1 J^T) and D vary slowly with q and are refreshed on alternate steps (500 Hz each);
-everything else, including M, C dq, g, J and the pose, is computed every step. The null-space
+everything else, including M, C dq, g, J and the pose, is computed every step. The arithmetic
+after the pinocchio terms is one compiled call (`skills.control.kernels.cartesian_step`). The null-space
 posture gain K_o is w_n^2 (q_max - q_min)^2 per joint, i.e. a posture spring of natural frequency
 w_n. Settings: `controller: {cartesian: {nullspace_frequency_rad_s: 5.0}}`.
 """
@@ -25,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from skills.control.damping import CriticalDamping
+from skills.control.kernels import cartesian_step
 from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
 from skills.control.settings import Settings, number
@@ -48,14 +50,12 @@ class CartesianImpedance(ControlLaw):
         inv_range_sq = 1.0 / (q_range * q_range)
         w_n = config.nullspace_frequency_rad_s
         self.K_o = (w_n * w_n) * q_range * q_range
-        self._posture_gain_list = (self.K_o * inv_range_sq).tolist()  # K_o dQ/dq = gain (q_post - q)
+        self._posture_gain = self.K_o * inv_range_sq  # K_o dQ/dq = gain (q_post - q)
         self._null_damping = 2.0 * w_n
-        self._ee = np.zeros(12)
-        self._KD = np.zeros((6, 12))
         self._KD_K: np.ndarray | None = None
         self._D: np.ndarray | None = None
         self._phase = 0
-        self._inner = np.zeros(n)
+        self.n = n
 
     def reset(self, q: np.ndarray) -> None:
         self._D = None
@@ -64,43 +64,26 @@ class CartesianImpedance(ControlLaw):
     def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         ctx = self.context
         dyn, sm = ctx.dynamics, ctx.reference
+        dyn.update_terms(q, dq)
         # Lambda (with M^-1 J^T) and the damping designed on it change slowly with q: each is
         # refreshed on alternate steps (500 Hz), which halves the cost of the two per step
         self._phase ^= 1
         first = self._D is None
-        dyn.update(q, dq, task_inertia=first or self._phase == 1)
-        if first or self._phase == 0 or sm.K is not self._KD_K:
-            self._D = self._damping6(sm.K, dyn.Lambda, ctx.targets.damping_ratio)
+        if first or self._phase == 1:
+            dyn.update_task_inertia()
+        K = sm.K
+        if first or self._phase == 0 or K is not self._KD_K:
+            self._D = D = self._damping6(K, dyn.Lambda, ctx.targets.damping_ratio)
             D_t = ctx.targets.damping_translational
             if D_t is not None:  # explicit translational damping (e.g. paper 001's D), see the doc
-                self._D[:3, :3] = D_t
-                self._D[:3, 3:] = 0.0
-                self._D[3:, :3] = 0.0
-        H = dyn.homogeneous_rows
-        e = sm.pose_error([H[0][3], H[1][3], H[2][3]], [H[0][:3], H[1][:3], H[2][:3]])
-        vx, vy, vz, ox, oy, oz = sm.twist
-        t = dyn.twist.tolist()
-        ee = self._ee  # (pose error, twist error) against [K | D]
-        ee[:] = (*e, vx - t[0], vy - t[1], vz - t[2], ox - t[3], oy - t[4], oz - t[5])
-        Lam = dyn.Lambda
-        KD = self._KD
-        if sm.K is not self._KD_K:  # the smoother replaces K only while it filters a change
-            KD[:, :6] = self._KD_K = sm.K
-        KD[:, 6:] = self._D
-        # null-space posture torque (Eq. 12-13), inner term on Python floats
-        g, dn, posture = self._posture_gain_list, self._null_damping, ctx.targets.posture_list
-        inner = self._inner
-        inner[:] = [gi * (pi - qi) - dn * vi
-                    for gi, pi, qi, vi in zip(g, posture, q.tolist(), dq.tolist(), strict=True)]
-        tau_n = dyn.M.dot(inner)
-        # N^T tau_n = tau_n - J^T Lambda (J M^-1 tau_n), folded into the task wrench
-        acc = sm.a_ff - dyn.drift
-        acc -= dyn.MinvJt.T.dot(tau_n)
-        F = KD.dot(ee)
-        if sm.F_active:
-            F += sm.F
-        F += Lam.dot(acc)
-        tau = dyn.J.T.dot(F)
-        tau += tau_n
-        tau += dyn.nle
+                D[:3, :3] = D_t
+                D[:3, 3:] = 0.0
+                D[3:, :3] = 0.0
+            self._KD_K = K
+        tau = np.empty(self.n)
+        # null-space posture (Eq. 12-13) folded into the task wrench:
+        # N^T tau_n = tau_n - J^T Lambda J M^-1 tau_n
+        cartesian_step(dyn.M, dyn.nle, dyn.J, dyn.drift, dyn.homogeneous, q, dq, sm.desired,
+                       sm.a_ff, K, sm.F, sm.F_active, self._D, dyn.MinvJt, dyn.Lambda, ctx.targets.posture_q,
+                       self._posture_gain, self._null_damping, tau)
         return tau

@@ -9,9 +9,9 @@ inertial feed-forward ddq_d is dq_d differentiated and filtered over 10 ms.
 
 from __future__ import annotations
 
-import eigenpy
 import numpy as np
 
+from skills.control.kernels import joint_reference_step
 from skills.control.laws.base import LawContext
 
 
@@ -20,13 +20,11 @@ class JointReference:
 
     def __init__(self, context: LawContext, ik_gain_1_s: float, nullspace_frequency_rad_s: float) -> None:
         self.context = context
-        self.ik_gain_1_s = ik_gain_1_s
-        self.nullspace_frequency_rad_s = nullspace_frequency_rad_s
+        self.ik_gain_1_s = float(ik_gain_1_s)
+        self.nullspace_frequency_rad_s = float(nullspace_frequency_rad_s)
         n = context.arm.model.nv
         self._n = n
-        self._vd6 = np.zeros(6)
-        self._ik_damping = 1e-4 * np.eye(6)
-        self._llt_ik = eigenpy.LLT(np.eye(6))
+        self._ik_damping = 1e-4
         self._ddq_alpha = min(1.0, context.dt_s / 0.01)
         self.q_d = np.zeros(n)
         self.dq_d = np.zeros(n)
@@ -34,29 +32,18 @@ class JointReference:
         self._z_null = np.zeros(n)
 
     def reset(self, q: np.ndarray) -> None:
-        self.q_d = q.copy()
+        self.q_d = np.array(q, dtype=float)
         self.dq_d = np.zeros(self._n)
         self.ddq_ff = np.zeros(self._n)
         self._z_null = np.zeros(self._n)
 
     def advance(self) -> np.ndarray:
-        """One control period of Eq. 24: updates q_d, ddq_ff; returns dq_d."""
+        """One control period of Eq. 24 (compiled, `kernels.joint_reference_step`): updates q_d,
+        dq_d and ddq_ff in place; returns dq_d."""
         ctx = self.context
-        dyn, sm, dt = ctx.dynamics, ctx.reference, ctx.dt_s
+        dyn, sm = ctx.dynamics, ctx.reference
         H, Jd = dyn.kinematics_at(self.q_d)
-        u = self._vd6
-        u[:] = sm.twist
-        u += self.ik_gain_1_s * np.array(sm.pose_error([H[0][3], H[1][3], H[2][3]],
-                                                       [H[0][:3], H[1][:3], H[2][:3]]))
-        llt = self._llt_ik
-        llt.compute(Jd.dot(Jd.T) + self._ik_damping)
-        JdT = Jd.T
-        w_n = self.nullspace_frequency_rad_s
-        self._z_null += (w_n * dt) * (w_n * (ctx.targets.posture_q - self.q_d) - self._z_null)
-        z = self._z_null
-        dq_d = JdT.dot(llt.solve(u - Jd.dot(z)))
-        dq_d += z
-        self.ddq_ff += self._ddq_alpha * ((dq_d - self.dq_d) / dt - self.ddq_ff)
-        self.dq_d = dq_d
-        self.q_d = np.clip(self.q_d + dt * dq_d, ctx.arm.q_min, ctx.arm.q_max)
-        return dq_d
+        joint_reference_step(H, Jd, sm.desired, self.ik_gain_1_s, self._ik_damping,
+                             ctx.targets.posture_q, self.nullspace_frequency_rad_s, ctx.dt_s, self._ddq_alpha,
+                             ctx.arm.q_min, ctx.arm.q_max, self._z_null, self.q_d, self.dq_d, self.ddq_ff)
+        return self.dq_d

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from skills.control.damping import CriticalDamping
+from skills.control.kernels import joint_torque
 from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.laws.joint_reference import JointReference
 from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
@@ -57,6 +58,7 @@ class JointVariableStiffness(ControlLaw):
         self.joints = JointReference(context, config.ik_gain_1_s, config.nullspace_frequency_rad_s)
         self.stiffness_map = JointStiffnessMap(n, config.stiffness_min_Nm_rad, config.stiffness_max_Nm_rad)
         self._damping_n = CriticalDamping(n, floor_rad_s=1.0)
+        self._n = n
         self._K_j: np.ndarray | None = None
         self._D_j: np.ndarray | None = None
         self._phase = 0
@@ -70,11 +72,7 @@ class JointVariableStiffness(ControlLaw):
     def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         ctx = self.context
         dyn, sm = ctx.dynamics, ctx.reference
-        dyn.update(q, dq, task_inertia=False)
-        joints = self.joints
-        dq_d = joints.advance()
-        eq = joints.q_d - q
-        edq = dq_d - dq
+        dyn.update_terms(q, dq)
         # K_j (Eq. 22 with K_jr = J^T K J) and its damping change slowly with q: each is refreshed
         # on alternate steps (500 Hz), which halves the per-step cost of the two 7x7 eigenproblems
         self._phase ^= 1
@@ -82,11 +80,12 @@ class JointVariableStiffness(ControlLaw):
             self._K_j = self.stiffness_map(dyn.J, sm.K, ctx.targets.stiffness_peak_ratio)
         if self._D_j is None or not self._phase:
             self._D_j = self._damping_n(self._K_j, dyn.M, ctx.targets.damping_ratio)
-        K_j, D_j = self._K_j, self._D_j
-        # Eq. 23, plus the inertial feed-forward and the feed-forward wrench
-        tau = K_j.dot(eq) + D_j.dot(edq) + dyn.M.dot(joints.ddq_ff) + dyn.nle
-        if sm.F_active:
-            tau += dyn.J.T.dot(sm.F)
+        joints = self.joints
+        joints.advance()
+        # Eq. 23, plus the inertial feed-forward and the feed-forward wrench (compiled)
+        tau = np.empty(self._n)
+        joint_torque(self._K_j, self._D_j, dyn.M, dyn.nle, dyn.J, joints.q_d, joints.dq_d, joints.ddq_ff,
+                     q, dq, sm.F, sm.F_active, tau)
         return tau
 
     def applied_stiffness_N_m(self) -> np.ndarray:

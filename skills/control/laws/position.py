@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from skills.control.kernels import position_torque
 from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.laws.joint_reference import JointReference
 from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
@@ -37,6 +38,7 @@ class JointPosition(ControlLaw):
     def __init__(self, context: LawContext, config: Config) -> None:
         super().__init__(context, config)
         self.joints = JointReference(context, config.ik_gain_1_s, config.nullspace_frequency_rad_s)
+        self._w = float(config.frequency_rad_s)
 
     def applied_stiffness_N_m(self) -> np.ndarray:
         """Position control has no stiffness to speak of: NaN."""
@@ -47,10 +49,9 @@ class JointPosition(ControlLaw):
 
     def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         dyn = self.context.dynamics
-        dyn.update(q, dq, task_inertia=False)
+        dyn.update_terms(q, dq)
         joints = self.joints
-        dq_d = joints.advance()
-        eq = joints.q_d - q
-        edq = dq_d - dq
-        w = self.config.frequency_rad_s
-        return dyn.M.dot((w * w) * eq + (2.0 * w) * edq + joints.ddq_ff) + dyn.nle
+        joints.advance()
+        tau = np.empty(self.context.arm.model.nv)
+        position_torque(dyn.M, dyn.nle, joints.q_d, joints.dq_d, joints.ddq_ff, q, dq, self._w, tau)
+        return tau
