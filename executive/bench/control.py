@@ -7,13 +7,15 @@ In one process, on the simulated Panda (scene `table`, no rendering):
     latter excludes time the OS gave to other processes), and the full control step (encoders,
     controller, physics, recording), while tracking a moving reference sent at 100 Hz;
   * the real-time factor (simulated / wall time) of `trees/reach.yaml` run through the executive
-    without rendering or output files.
+    without rendering or output files, alone and under 100 force monitors (interleaved): the
+    slowdown and the cost of one condition reading the robot per tick.
   * interleaved with each mode's controller, on the same joint state and smoothed reference, a
     minimal Lambda-weighted operational-space law on the same pinocchio terms (`MinimalOsc`, solves
     in eigenpy): the floor a law's cost is compared with.
 Reported as median and p99 in microseconds, with the ratios to the bare physics step and to the
 minimal law. Targets on a 2-core machine: controller median <= 40 us and p99 <= 100 us, within
-1.3x of the minimal law (median), control step p99 <= 500 us, reach >= 10x real time.
+1.3x of the minimal law (median), control step p99 <= 500 us, reach >= 10x real time, 100 force monitors slow
+it by <= 1.5x, a condition costs <= 10 us per tick.
 A mode whose law needs a desired force (qp) gets one in every reference (5 N along z, with a 5 N
 external push on the tool so that the force is reachable), and the law's own optimisation (the
 stiffness QP) is timed on its own too: target p99 <= 100 us.
@@ -38,6 +40,9 @@ OSC_RATIO_TARGET = 1.3
 QP_P99_TARGET_US = 100.0
 STEP_P99_TARGET_US = 500.0
 REACH_RTF_TARGET = 10.0
+MONITORS = 100
+MONITOR_SLOWDOWN_TARGET = 1.5
+CONDITION_TARGET_US = 10.0
 REACH_TREE = Path(__file__).resolve().parents[2] / "trees" / "reach.yaml"
 
 
@@ -189,13 +194,33 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
     return out
 
 
-def reach_real_time_factor(mode: str) -> tuple[float, float, float, str]:
-    """(sim time, wall time, factor, status) of trees/reach.yaml without rendering or files."""
+def monitored_reach_text(monitors: int) -> str:
+    """trees/reach.yaml with its root under a monitor of `monitors` force_above conditions (thresholds
+    the reach never reaches, so every condition reads the robot on every tick and none fires)."""
+    lines = REACH_TREE.read_text().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("root:"))
+    conditions = ", ".join(f"{{force_above: {100.0 + 0.1 * i:.1f}}}" for i in range(monitors))
+    body = ["    " + line for line in lines[start + 1:]]
+    return "\n".join([*lines[:start], "root:", "  monitor:", f"    abort_if: [{conditions}]", "    child:",
+                      *body, ""])
+
+
+def reach_real_time_factor(mode: str, monitors: int = 0) -> tuple[float, float, float, str]:
+    """(sim time, wall time, factor, status) of trees/reach.yaml without rendering or files; with
+    `monitors` > 0 under that many force monitors (`monitored_reach_text`)."""
+    import tempfile
+
     from executive.execute import execute
     from executive.loader import load_tree
     from sim.session import open_session
 
-    doc = load_tree(REACH_TREE)
+    if monitors:
+        with tempfile.TemporaryDirectory() as folder:
+            path = Path(folder) / "reach_monitored.yaml"
+            path.write_text(monitored_reach_text(monitors))
+            doc = load_tree(path)
+    else:
+        doc = load_tree(REACH_TREE)
     controller = dict(doc.controller or {})
     controller["mode"] = mode
     session = open_session(doc.scene, controller=controller)
@@ -228,6 +253,8 @@ def main(argv: list[str]) -> int:
                         help="controller modes to measure (default: all)")
     parser.add_argument("--reach-mode", default="cartesian", choices=modes,
                         help="controller mode of the reach run")
+    parser.add_argument("--reach-repeats", type=int, default=3,
+                        help="reach runs (each with and without the force monitors, interleaved)")
     parser.add_argument("--normal-scheduling", action="store_true",
                         help="measure under the normal time-sharing scheduler instead of SCHED_FIFO")
     args = parser.parse_args(argv)
@@ -260,10 +287,22 @@ def main(argv: list[str]) -> int:
               f"{cm / om:9.2f}x{cp / op:7.2f}x")
     for mode, (median, p99) in p99_qp.items():
         print(f"{mode:10s} stiffness QP solve alone: median {median:7.1f} us   p99 {p99:7.1f} us")
-    sim, wall, rtf, status = reach_real_time_factor(args.reach_mode)
+    runs: dict[int, list[tuple[float, float, float, str]]] = {0: [], MONITORS: []}
+    for _ in range(args.reach_repeats):  # interleaved, so load changes hit both alike
+        for monitors in runs:
+            runs[monitors].append(reach_real_time_factor(args.reach_mode, monitors))
+    sim, wall, rtf, status = sorted(runs[0], key=lambda r: r[1])[len(runs[0]) // 2]
     print()
-    print(f"reach run ({REACH_TREE.name}, mode {args.reach_mode}, no rendering): {sim:.2f} s simulated in "
-          f"{wall:.2f} s wall = {rtf:.1f}x real time ({status})")
+    print(f"reach run ({REACH_TREE.name}, mode {args.reach_mode}, no rendering, median of "
+          f"{args.reach_repeats}): {sim:.2f} s simulated in {wall:.2f} s wall = {rtf:.1f}x real time "
+          f"({status})")
+    sim_m, wall_m, rtf_m, status_m = sorted(runs[MONITORS], key=lambda r: r[1])[len(runs[MONITORS]) // 2]
+    slowdown = float(np.median([m[1] / r[1] for r, m in zip(runs[0], runs[MONITORS], strict=True)]))
+    ticks = sim_m * 100.0  # reach.yaml ticks at 100 Hz
+    per_condition_us = max(0.0, (wall_m - wall) / ticks / MONITORS * 1e6)
+    print(f"same under {MONITORS} force monitors: {wall_m:.2f} s wall = {rtf_m:.1f}x real time ({status_m}); "
+          f"slowdown {slowdown:.2f}x (median of the interleaved pairs), {per_condition_us:.1f} us per "
+          f"condition per tick")
     print()
     for mode in args.modes:
         for what, value, limit in ((f"controller median <= {CONTROLLER_MEDIAN_TARGET_US:.0f} us",
@@ -283,7 +322,13 @@ def main(argv: list[str]) -> int:
         print(f"target {f'QP solve p99 <= {QP_P99_TARGET_US:.0f} us':30s} {mode:10s} measured {p99:8.1f} us  "
               f"{verdict}")
     ok = rtf >= REACH_RTF_TARGET
-    print(f"target reach real-time factor >= {REACH_RTF_TARGET:.0f}x       measured {rtf:8.1f}x  "
+    print(f"target reach real-time factor >= {REACH_RTF_TARGET:.0f}x      measured {rtf:8.1f}x  "
           f"{'met' if ok else 'MISSED'}")
+    ok = slowdown <= MONITOR_SLOWDOWN_TARGET
+    print(f"target {MONITORS} monitors slow reach <= {MONITOR_SLOWDOWN_TARGET:.1f}x  measured "
+          f"{slowdown:8.2f}x  {'met' if ok else 'MISSED'}")
+    ok = per_condition_us <= CONDITION_TARGET_US
+    print(f"target condition per tick <= {CONDITION_TARGET_US:.0f} us     measured "
+          f"{per_condition_us:8.1f} us {'met' if ok else 'MISSED'}")
     print("(wall-clock p99 includes time the OS gives to other processes; the CPU column does not)")
     return 0

@@ -12,6 +12,7 @@ What is here (the numpy formulation each one equals, checked in tests/control/te
   (`skills.control.damping`);
 - `stiffness_eigen`, `stiffness_assemble`: the two halves of Eq. 22's level map
   (`skills.control.stiffness_mapping`); the operating K_max between them is the caller's;
+- `applied_stiffness`: (J_v K_j^-1 J_v^T)^-1, a joint stiffness seen at the tool;
 - `pose_error`: (p_d - p, log(R_d R^T)) with the smoother's quaternion arithmetic;
 - `cartesian_step`, `joint_reference_step`, `joint_torque`, `position_torque`: one step of each law;
 - `limit_torque`: the torque saturation and torque-rate limit (`skills.control.safety`);
@@ -260,6 +261,37 @@ def stiffness_assemble(w, V, k_min, k_max, K_j):
                 s += V[i, c] * k[c] * V[j, c]
             K_j[i, j] = s
             K_j[j, i] = s
+
+
+@_jit
+def applied_stiffness(K_j, J, K_t):
+    """K_t = (J_v K_j^-1 J_v^T)^-1 with J_v = J[:3]: a joint stiffness seen at the tool (rotations
+    free). False if K_j or the compliance is not positive definite (K_t unchanged)."""
+    n = K_j.shape[0]
+    L = np.empty((n, n))
+    if not cholesky(K_j, L):
+        return False
+    X = np.empty((n, 3))
+    for i in range(n):
+        for c in range(3):
+            X[i, c] = J[c, i]
+    cholesky_solve(L, X, X)
+    C = np.empty((3, 3))
+    for i in range(3):
+        for c in range(3):
+            s = 0.0
+            for k in range(n):
+                s += J[i, k] * X[k, c]
+            C[i, c] = s
+    Lc = np.empty((3, 3))
+    if not cholesky(C, Lc):
+        return False
+    out = np.zeros((3, 3))
+    for i in range(3):
+        out[i, i] = 1.0
+    cholesky_solve(Lc, out, out)
+    K_t[:, :] = out
+    return True
 
 
 @_jit

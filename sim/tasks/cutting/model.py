@@ -289,7 +289,12 @@ class CuttingModel:
         e = np.ascontiguousarray(R[:, 0])
         if not math.isfinite(p @ p + v @ v + w_ang @ w_ang + e @ e):
             raise ValueError("CuttingModel.step: blade pose/velocity contains NaN or inf")
+        return self.advance(p, e, v, w_ang, dt_s, edge_mass_kg)
 
+    def advance(self, p: np.ndarray, e: np.ndarray, v: np.ndarray, w_ang: np.ndarray, dt_s: float,
+                edge_mass_kg: float = math.inf) -> CuttingStep:
+        """`step` on checked inputs: p, e (the edge direction, R[:, 0]), v, w_ang contiguous float
+        3-vectors, all finite, dt_s > 0 (the simulator's hook checks them in its compiled kernel)."""
         shape = self.material.shape
         num = self.numerics
         half_len = 0.5 * self.blade.edge_length_m

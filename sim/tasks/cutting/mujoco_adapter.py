@@ -4,9 +4,10 @@ Each step, before `mj_step`, the hook reads the knife's edge frame (the tool's `
 the edge, x along the edge, z from the spine towards the edge) and its velocity from the current
 joint state, expresses them in the object frame, steps the `CuttingModel` and applies the resulting
 wrench to the tool body through `data.xfrc_applied` (force at the body's centre of mass, torque moved
-there from the edge). The wrist force/torque sensor then measures the cutting forces like any other
-load. The vegetable itself must not collide with the knife (the model supplies those forces); it
-may collide with everything else, and the board stops the blade once the cut is through.
+there from the edge). The frame arithmetic is compiled (`sim.tasks.cutting.hook_kernels`). The wrist
+force/torque sensor then measures the cutting forces like any other load. The vegetable itself must
+not collide with the knife (the model supplies those forces); it may collide with everything else,
+and the board stops the blade once the cut is through.
 
 An object builder adds cutting to its vegetable with one call:
 
@@ -18,18 +19,17 @@ only, never for skills or monitors).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import mujoco
 import numpy as np
 
+from sim.tasks.cutting.hook_kernels import apply_wrench, edge_in_object
 from sim.tasks.cutting.materials import Material, material
 from sim.tasks.cutting.model import Blade, CuttingModel, CuttingNumerics, CuttingStep
 from skills.control.robot import Tool, get_tool
-
-_EDGE_FROM_TCP = np.diag([1.0, -1.0, -1.0])
-"""TCP axes (z from the spine towards the edge) to the model's edge-site axes (z towards the spine)."""
 
 
 def blade_of(tool: Tool) -> Blade:
@@ -72,6 +72,9 @@ class CuttingHook:
         self._jacp = np.zeros((3, m.nv))
         self._jacr = np.zeros((3, m.nv))
         self._minv_jt_u = np.zeros((1, m.nv))
+        self._jt_u = np.zeros((1, m.nv))
+        self._p_obj, self._v_obj, self._w_obj = np.zeros(3), np.zeros(3), np.zeros(3)
+        self._E_obj = np.zeros((3, 3))
         self._dt = float(m.opt.timestep)
         self._R = np.asarray(self.object_rotation, dtype=float)
         self._p = np.asarray(self.object_position_m, dtype=float)
@@ -92,37 +95,26 @@ class CuttingHook:
             return
         mujoco.mj_kinematics(m, d)  # poses of the current state, as mj_step will use them
         mujoco.mj_comPos(m, d)
-        p = d.site_xpos[self._site].copy()
-        R_tcp = d.site_xmat[self._site].reshape(3, 3)
         mujoco.mj_jacSite(m, d, self._jacp, self._jacr, self._site)
-        v = self._jacp @ d.qvel
-        w = self._jacr @ d.qvel
-        R = self._R
-        edge_rotation = R.T @ R_tcp @ _EDGE_FROM_TCP
-        step = self.cutting.step(R.T @ (p - self._p), edge_rotation, R.T @ v, R.T @ w, self._dt,
-                                 edge_mass_kg=self._edge_mass_kg(m, d, R @ edge_rotation[:, 0]))
+        site_pos = d.site_xpos[self._site]
+        p, E, v, w, jt_u = self._p_obj, self._E_obj, self._v_obj, self._w_obj, self._jt_u
+        finite = edge_in_object(site_pos, d.site_xmat[self._site], self._jacp, self._jacr, d.qvel, self._R,
+                                self._p, p, E, v, w, jt_u)
+        if not math.isfinite(finite):
+            raise ValueError("CuttingModel.step: blade pose/velocity contains NaN or inf")
+        # the knife's apparent mass along its edge, 1 / (u^T J M^-1 J^T u), with the mass matrix
+        # factor of the last step (the slice force is applied implicitly against it)
+        mujoco.mj_solveM(m, d, self._minv_jt_u, jt_u)
+        inverse_mass = float(jt_u[0] @ self._minv_jt_u[0])
+        edge_mass_kg = 1.0 / inverse_mass if inverse_mass > 0.0 else math.inf
+        step = self.cutting.advance(p, np.ascontiguousarray(E[:, 0]), v, w, self._dt, edge_mass_kg)
         self.last = step
-        wrench = np.zeros(6)
+        force_N = apply_wrench(self._R, step.force_N, step.torque_Nm, site_pos, d.xipos[self._body],
+                               self._applied, d.xfrc_applied[self._body])
         if step.in_contact:
-            force = R @ step.force_N
-            r = p - d.xipos[self._body]
-            torque = R @ step.torque_Nm + (r[1] * force[2] - r[2] * force[1],
-                                           r[2] * force[0] - r[0] * force[2],
-                                           r[0] * force[1] - r[1] * force[0])
-            wrench[:3], wrench[3:] = force, torque
-            self.force_max_N = max(self.force_max_N, float(np.sqrt(force @ force)))
-        d.xfrc_applied[self._body] += wrench - self._applied
-        self._applied = wrench
+            self.force_max_N = max(self.force_max_N, force_N)
         if self.cut_through_time_s is None and self.cutting.cut_through:
             self.cut_through_time_s = float(d.time)
-
-    def _edge_mass_kg(self, m: mujoco.MjModel, d: mujoco.MjData, edge_world: np.ndarray) -> float:
-        """The knife's apparent mass along its edge, 1 / (u^T J M^-1 J^T u), with the mass matrix
-        factor of the last step (the slice force is applied implicitly against it)."""
-        jt_u = self._jacp.T @ edge_world
-        mujoco.mj_solveM(m, d, self._minv_jt_u, jt_u.reshape(1, -1))
-        inverse_mass = float(jt_u @ self._minv_jt_u[0])
-        return 1.0 / inverse_mass if inverse_mass > 0.0 else float("inf")
 
     @property
     def force_world_N(self) -> np.ndarray:

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from skills.control.damping import CriticalDamping
-from skills.control.kernels import joint_torque
+from skills.control.kernels import applied_stiffness, joint_torque
 from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.laws.joint_reference import JointReference
 from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
@@ -95,7 +95,9 @@ class JointVariableStiffness(ControlLaw):
         if K_j is None:
             return super().applied_stiffness_N_m()
         if self._applied is None or self._applied[0] is not K_j:
-            J_v = self.context.dynamics.J[:3]
-            compliance = J_v @ np.linalg.solve(K_j, J_v.T)
-            self._applied = (K_j, np.linalg.inv(compliance))
+            J = self.context.dynamics.J
+            K_t = np.empty((3, 3))
+            if not applied_stiffness(K_j, J, K_t):  # compiled; numpy for the singular case
+                K_t = np.linalg.pinv(J[:3] @ np.linalg.solve(K_j, J[:3].T))
+            self._applied = (K_j, K_t)
         return self._applied[1]
