@@ -7,7 +7,6 @@ Naming: `T_a_b` maps points from frame b into frame a (p_a = T_a_b @ p_b), so
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 __all__ = [
     "apply",
@@ -19,6 +18,13 @@ __all__ = [
     "T_from_rotvec",
     "rotvec_from_T",
 ]
+
+
+def _rotation():
+    """scipy's Rotation, imported on first use (scipy.spatial takes about a second to import)."""
+    from scipy.spatial.transform import Rotation
+
+    return Rotation
 
 
 def make_T(R: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -44,17 +50,17 @@ def apply(T: np.ndarray, points: np.ndarray) -> np.ndarray:
 def T_from_rotvec(x6: np.ndarray) -> np.ndarray:
     """Transform from 6 numbers: rotation vector (rad) then translation (m)."""
     x6 = np.asarray(x6, dtype=float)
-    return make_T(Rotation.from_rotvec(x6[:3]).as_matrix(), x6[3:])
+    return make_T(_rotation().from_rotvec(x6[:3]).as_matrix(), x6[3:])
 
 
 def rotvec_from_T(T: np.ndarray) -> np.ndarray:
     """Inverse of `T_from_rotvec`."""
-    return np.concatenate([Rotation.from_matrix(T[:3, :3]).as_rotvec(), T[:3, 3]])
+    return np.concatenate([_rotation().from_matrix(T[:3, :3]).as_rotvec(), T[:3, 3]])
 
 
 def quat_wxyz_from_matrix(R: np.ndarray) -> np.ndarray:
     """Unit quaternion (w x y z, w >= 0) of a rotation matrix."""
-    x, y, z, w = Rotation.from_matrix(np.asarray(R, dtype=float)).as_quat()
+    x, y, z, w = _rotation().from_matrix(np.asarray(R, dtype=float)).as_quat()
     q = np.array([w, x, y, z])
     return q if q[0] >= 0 else -q
 
@@ -62,7 +68,7 @@ def quat_wxyz_from_matrix(R: np.ndarray) -> np.ndarray:
 def matrix_from_quat_wxyz(q: np.ndarray) -> np.ndarray:
     """Rotation matrix of a quaternion given as w x y z."""
     w, x, y, z = np.asarray(q, dtype=float)
-    return Rotation.from_quat([x, y, z, w]).as_matrix()
+    return _rotation().from_quat([x, y, z, w]).as_matrix()
 
 
 def rotation_angle_deg(R_a: np.ndarray, R_b: np.ndarray) -> float:

@@ -16,7 +16,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from perception.camera import CameraIntrinsics
 from perception.projection import project_points
@@ -93,6 +92,8 @@ def solve_eye_to_hand(
     B = np.concatenate([apply(ob.T_robot_tool @ T_tool_marker_guess, corners_marker) for ob in views])
     T0 = rigid_fit(A, B)
     x0 = np.concatenate([rotvec_from_T(T0), rotvec_from_T(T_tool_marker_guess)])
+    from scipy.optimize import least_squares  # on first use: scipy.optimize is slow to import
+
     if refine_mount:
         sol = least_squares(_residuals, x0, args=(views, corners_marker), method="lm", xtol=1e-12, ftol=1e-12)
         x = sol.x

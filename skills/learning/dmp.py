@@ -28,7 +28,6 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from scipy.signal import lfilter, lfiltic
 
 from skills.learning._checks import as_samples
 from skills.learning.io import data_hash
@@ -206,6 +205,8 @@ class DMP:
         a2 = 1.0 - dt_s * az / tau
         b0 = dt_s * dt_s / tau**2
         den = np.array([1.0, a1, a2])
+        from scipy.signal import lfilter, lfiltic  # here, not at import: scipy.signal takes ~1 s to import
+
         e = np.empty((n + 1, self.n_dims))
         e0 = y0 - goal
         e[0] = e0
