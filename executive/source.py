@@ -241,11 +241,19 @@ def _position(text: str, index: int) -> tuple[int, int]:
     return line, index - (text.rfind("\n", 0, index) + 1) + 1
 
 
+_FLOW_SPECIAL = re.compile(r"[\[\]{}'\"#\n]")
+"""The characters `_too_deep` acts on: brackets, quotes, comment starts and line ends."""
+
+
 def _too_deep(text: str) -> int | None:
     """The index where flow brackets ([ {) nest deeper than MAX_DEPTH, outside quotes and comments,
     or None; checked before parsing, which would recurse that deep."""
+    if text.count("[") + text.count("{") <= MAX_DEPTH:  # cannot nest deeper: skip the scan
+        return None
     depth, quote, comment = 0, "", False
-    for index, char in enumerate(text):
+    for match in _FLOW_SPECIAL.finditer(text):  # the other characters change no state
+        index = match.start()
+        char = text[index]
         if comment:
             comment = char != "\n"
         elif quote:

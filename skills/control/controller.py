@@ -23,6 +23,7 @@ import numpy as np
 
 from skills.control.config import ControllerConfig
 from skills.control.dynamics import ArmDynamics, ArmModel
+from skills.control.kernels import bound_stiffness
 from skills.control.kinematics import IkResult, solve_ik
 from skills.control.laws import LawContext, ReferenceTargets
 from skills.control.limits import ROBOT_LIMITS as LIMITS
@@ -80,21 +81,14 @@ def bounded_stiffness(K: np.ndarray) -> np.ndarray:
 def _bounded_stiffness(K: np.ndarray) -> np.ndarray:
     if K.shape != (6, 6) or not np.isfinite(K).all():
         raise ValueError(f"reference stiffness must be a finite 6x6 matrix, got shape {K.shape}")
-    out = K
-    bounds = ((slice(0, 3), LIMITS.stiffness_max_N_m), (slice(3, 6), LIMITS.stiffness_rot_max_Nm_rad))
-    for block, high in bounds:
-        part = K[block, block]
-        if not np.allclose(part, part.T, rtol=1e-9, atol=1e-9):
-            raise ValueError("reference stiffness must be symmetric")
-        values, vectors = np.linalg.eigh(0.5 * (part + part.T))
-        if values[0] < -1e-9 * max(1.0, abs(values[-1])):
-            raise ValueError(f"reference stiffness must be positive semi-definite, smallest eigenvalue "
-                             f"{values[0]:g}")
-        if values[-1] > high:
-            if out is K:
-                out = K.copy()
-            out[block, block] = (vectors * np.minimum(values, high)) @ vectors.T
-    return out
+    out = np.empty((6, 6))
+    status, smallest = bound_stiffness(K, LIMITS.stiffness_max_N_m, LIMITS.stiffness_rot_max_Nm_rad, out)
+    if status == -1:
+        raise ValueError("reference stiffness must be symmetric")
+    if status == -2:
+        raise ValueError(f"reference stiffness must be positive semi-definite, smallest eigenvalue "
+                         f"{smallest:g}")
+    return out if status == 1 else K
 
 
 def bounded_feedforward(F: np.ndarray) -> np.ndarray:

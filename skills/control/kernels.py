@@ -15,8 +15,10 @@ What is here (the numpy formulation each one equals, checked in tests/control/te
 - `applied_stiffness`: (J_v K_j^-1 J_v^T)^-1, a joint stiffness seen at the tool;
 - `pose_error`: (p_d - p, log(R_d R^T)) with the smoother's quaternion arithmetic;
 - `cartesian_step`, `joint_reference_step`, `joint_torque`, `position_torque`: one step of each law;
+- `bound_stiffness`: a reference stiffness's blocks saturated at the robot's bounds;
 - `limit_torque`: the torque saturation and torque-rate limit (`skills.control.safety`);
-- `smooth_pose`: one period of the reference smoother's pose filter (`skills.control.safety`).
+- `smooth_pose`, `filter_impedance`: one period of the reference smoother's pose filter and of its
+  stiffness and feed-forward wrench filter (`skills.control.safety`).
 
 The smoothed desired pose is one array `desired` = (p (3), quaternion w, x, y, z (4), v (3),
 omega (3)), so that the twist is `desired[7:13]`.
@@ -560,3 +562,59 @@ def smooth_pose(desired, target, moving, te, dt, w, acc_max):
     rw, rx, ry, rz = _quat_mul(ew, ex, ey, ez, qw, qx, qy, qz)
     r = 1.0 / math.sqrt(rw * rw + rx * rx + ry * ry + rz * rz)
     desired[3], desired[4], desired[5], desired[6] = rw * r, rx * r, ry * r, rz * r
+
+
+@_jit
+def filter_impedance(K, K_ref, F, F_ref, alpha, K_out, F_out):
+    """One first-order step of the smoother's stiffness and feed-forward wrench filter:
+    K_out = K + alpha (K_ref - K), F_out likewise. Returns True when both are within 1e-9 of
+    their references (settled)."""
+    err = 0.0
+    for i in range(K.shape[0]):
+        for j in range(K.shape[1]):
+            k = K[i, j] + alpha * (K_ref[i, j] - K[i, j])
+            K_out[i, j] = k
+            err = max(err, abs(K_ref[i, j] - k))
+    settled = err < 1e-9
+    err = 0.0
+    for i in range(F.shape[0]):
+        f = F[i] + alpha * (F_ref[i] - F[i])
+        F_out[i] = f
+        err = max(err, abs(F_ref[i] - f))
+    return settled and err < 1e-9
+
+
+@_jit
+def bound_stiffness(K, high_t, high_r, out):
+    """Each 3x3 diagonal block of the 6x6 K with its eigenvalues saturated at high_t (translation)
+    and high_r (rotation), into `out` (a copy of K first). Returns (status, value): 0 within the
+    bounds, 1 saturated, -1 a block not symmetric (numpy.allclose, rtol = atol = 1e-9), -2 a block
+    not positive semi-definite (value: its smallest eigenvalue)."""
+    for i in range(6):
+        for j in range(6):
+            out[i, j] = K[i, j]
+    status = 0
+    B = np.empty((3, 3))
+    w = np.empty(3)
+    V = np.empty((3, 3))
+    for b in range(2):
+        o = 3 * b
+        high = high_t if b == 0 else high_r
+        for i in range(3):
+            for j in range(3):
+                a, t = K[o + i, o + j], K[o + j, o + i]
+                if not abs(a - t) <= 1e-9 + 1e-9 * abs(t):
+                    return -1, 0.0
+                B[i, j] = 0.5 * (a + t)
+        symmetric_eigen(B, w, V)
+        if w[0] < -1e-9 * max(1.0, abs(w[2])):
+            return -2, w[0]
+        if w[2] > high:
+            status = 1
+            for i in range(3):
+                for j in range(3):
+                    s = 0.0
+                    for k in range(3):
+                        s += V[i, k] * min(w[k], high) * V[j, k]
+                    out[o + i, o + j] = s
+    return status, 0.0

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from skills.control.kernels import limit_torque, smooth_pose
+from skills.control.kernels import filter_impedance, limit_torque, smooth_pose
 from skills.control.rotations import wxyz_from_rotation
 
 
@@ -197,12 +197,10 @@ class ReferenceSmoother:
         te = t_s - dt - self.t_ref
         te = -dt if te < -dt else (self.extrapolate_max_s if te > self.extrapolate_max_s else te)
         smooth_pose(self.desired, self._target, self._moving, te, dt, self.w, self.acc_max)
-        if self._filtering:
-            self.K = self.K + self.alpha_K * (self.K_ref - self.K)
-            self.F = self.F + self.alpha_K * (self.F_ref - self.F)
-            settled = float(np.abs(self.K_ref - self.K).max()) < 1e-9
-            if settled and float(np.abs(self.F_ref - self.F).max()) < 1e-9:
-                self.K = self.K_ref.copy()
-                self.F = self.F_ref.copy()
+        if self._filtering:  # new arrays: a law may tell a changed K by its identity
+            K, F = np.empty_like(self.K), np.empty_like(self.F)
+            if filter_impedance(self.K, self.K_ref, self.F, self.F_ref, self.alpha_K, K, F):
+                K, F = self.K_ref.copy(), self.F_ref.copy()
                 self._filtering = False
-            self.F_active = self._filtering or bool(self.F.any())
+            self.K, self.F = K, F
+            self.F_active = self._filtering or bool(F.any())

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from skills.learning import spd
+from skills.learning.small_eigh import eigh, eigvalsh
 
 
 class EuclideanSpace:
@@ -72,7 +73,7 @@ class SPDSpace:
             raise ValueError("SPD outputs contain non-finite values")
         if np.abs(Y - np.swapaxes(Y, 1, 2)).max() > 1e-8 * max(1.0, np.abs(Y).max()):
             raise ValueError("SPD outputs must be symmetric matrices")
-        w = np.linalg.eigvalsh(Y)
+        w = eigvalsh(Y)
         if w.min() <= 0:
             bad = int(np.argmin(w.min(1)))
             raise ValueError(
@@ -93,7 +94,7 @@ class SPDSpace:
         Xs, Xis = spd.sqrt_pair(X)
         Ms, _ = spd.sqrt_pair(M)
         C = spd.symmetrise(Xis[:, None] @ M[None] @ Xis[:, None])
-        w, Q = np.linalg.eigh(C)
+        w, Q = eigh(C)  # (N, K) small matrices: one compiled call
         Qt = np.swapaxes(Q, -1, -2)
         log_C = (Q * np.log(w)[..., None, :]) @ Qt
         inv_sqrt_C = (Q / np.sqrt(w)[..., None, :]) @ Qt

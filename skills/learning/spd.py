@@ -1,7 +1,8 @@
 """The manifold of symmetric positive-definite (SPD) matrices with the affine-invariant metric.
 
-Paper 000 Eq. 3-6 and 10. Matrix functions use symmetric eigendecompositions (`numpy.linalg.eigh`)
-and every result is re-symmetrised. All functions are batched over leading axes.
+Paper 000 Eq. 3-6 and 10. Matrix functions use symmetric eigendecompositions (batched and compiled
+for small matrices, `skills.learning.small_eigh`) and every result is re-symmetrised. All functions
+are batched over leading axes.
 
 Mandel vectorisation (Eq. 10), ordering used throughout the project: the l diagonal entries first,
 then the off-diagonal entries of the upper triangle row by row, each multiplied by sqrt(2).
@@ -15,6 +16,8 @@ so Gaussians on the manifold are ordinary Gaussians on u (Eq. 9).
 from __future__ import annotations
 
 import numpy as np
+
+from skills.learning.small_eigh import eigh, eigvalsh
 
 SQRT2 = float(np.sqrt(2.0))
 
@@ -65,7 +68,7 @@ def symmetrise(S: np.ndarray) -> np.ndarray:
 
 def eig_apply(S: np.ndarray, fn) -> np.ndarray:
     """V fn(w) V^T for the symmetric eigendecomposition S = V diag(w) V^T."""
-    w, V = np.linalg.eigh(symmetrise(S))
+    w, V = eigh(symmetrise(S))
     return symmetrise((V * fn(w)[..., None, :]) @ np.swapaxes(V, -1, -2))
 
 
@@ -93,7 +96,7 @@ def expm(S):
 
 def sqrt_pair(X) -> tuple[np.ndarray, np.ndarray]:
     """(X^1/2, X^-1/2) from one eigendecomposition."""
-    w, V = np.linalg.eigh(symmetrise(X))
+    w, V = eigh(symmetrise(X))
     s = np.sqrt(_positive(w))
     Vt = np.swapaxes(V, -1, -2)
     return symmetrise((V * s[..., None, :]) @ Vt), symmetrise((V / s[..., None, :]) @ Vt)
@@ -126,7 +129,7 @@ def exp_coords(X, u) -> np.ndarray:
 def distance(X, Y) -> np.ndarray:
     """Affine-invariant distance ||log(X^-1/2 Y X^-1/2)||_F (Eq. 4)."""
     _, Xis = sqrt_pair(X)
-    w = np.linalg.eigvalsh(symmetrise(Xis @ Y @ Xis))
+    w = eigvalsh(symmetrise(Xis @ Y @ Xis))
     return np.sqrt((np.log(_positive(w)) ** 2).sum(-1))
 
 
@@ -188,7 +191,7 @@ def bound_condition(S, max_condition: float) -> np.ndarray:
     (they are rounding noise, possibly negative); bounding the condition keeps further SPD operations
     (square roots, logarithms, means) defined. Continuous in S; S is unchanged where already bounded.
     """
-    w, V = np.linalg.eigh(symmetrise(S))
+    w, V = eigh(symmetrise(S))
     w = np.maximum(w, w[..., -1:] / max_condition)
     return symmetrise((V * w[..., None, :]) @ np.swapaxes(V, -1, -2))
 

@@ -24,6 +24,7 @@ from skills.learning.gaussian import LOG_2PI, lower_factor_inverse, spd_solve
 from skills.learning.gmm import EMParams, initial_responsibilities, regularisation
 from skills.learning.io import data_hash
 from skills.learning.manifolds import EuclideanSpace, SPDSpace
+from skills.learning.small_eigh import eigvalsh
 
 
 def make_space(name: str, dim: int):
@@ -384,7 +385,7 @@ def well_conditioned(X, max_condition: float) -> np.ndarray:
     """For symmetric matrices X (N, n, n): finite, with eigenvalues in (w_max / max_condition, w_max]."""
     X = np.asarray(X, float)
     ok = np.isfinite(X).all(axis=(-2, -1))
-    w = np.linalg.eigvalsh(np.where(ok[:, None, None], X, np.eye(X.shape[-1])))
+    w = eigvalsh(np.where(ok[:, None, None], X, np.eye(X.shape[-1])))
     return ok & (w[:, 0] > w[:, -1] / max_condition)
 
 

@@ -220,3 +220,30 @@ def test_applied_stiffness():
         K_t = np.empty((3, 3))
         assert kernels.applied_stiffness(K_j, J, K_t)
         _close(K_t, np.linalg.inv(J[:3] @ np.linalg.solve(K_j, J[:3].T)), 1e-10)
+
+
+def test_filter_impedance():
+    K, K_ref, F, F_ref = _spd(6), _spd(6), RNG.normal(size=6), RNG.normal(size=6)
+    K_out, F_out = np.empty((6, 6)), np.empty(6)
+    assert not kernels.filter_impedance(K, K_ref, F, F_ref, 0.02, K_out, F_out)
+    _close(K_out, K + 0.02 * (K_ref - K), 0.0)
+    _close(F_out, F + 0.02 * (F_ref - F), 0.0)
+    assert kernels.filter_impedance(K_ref + 1e-12, K_ref, F_ref, F_ref, 0.5, K_out, F_out)
+
+
+def test_bound_stiffness():
+    for scale in (1.0, 1e4):
+        K = np.zeros((6, 6))
+        K[:3, :3], K[3:, 3:] = _spd(3, 300.0 * scale), _spd(3, 10.0 * scale)
+        out = np.empty((6, 6))
+        status, _ = kernels.bound_stiffness(K, 10_000.0, 500.0, out)
+        expected = K.copy()
+        for block, high in ((slice(0, 3), 10_000.0), (slice(3, 6), 500.0)):
+            w, V = np.linalg.eigh(K[block, block])
+            expected[block, block] = (V * np.minimum(w, high)) @ V.T
+        assert status == (1 if scale > 1.0 else 0)
+        _close(out, expected)
+    K[0, 1] += 1.0
+    assert kernels.bound_stiffness(K, 1e4, 500.0, out)[0] == -1
+    status, smallest = kernels.bound_stiffness(-np.eye(6), 1e4, 500.0, out)
+    assert status == -2 and smallest == -1.0

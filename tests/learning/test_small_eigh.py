@@ -1,0 +1,31 @@
+"""The batched small-matrix eigendecomposition against numpy.linalg.eigh."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from skills.learning import small_eigh
+
+
+@pytest.mark.parametrize("n", [2, 3, 6])
+def test_equals_numpy_on_random_symmetric_stacks(n):
+    rng = np.random.default_rng(n)
+    A = rng.normal(size=(200, n, n))
+    A = A + np.swapaxes(A, -1, -2)
+    A[:50] = A[:50] @ np.swapaxes(A[:50], -1, -2) + 1e-3 * np.eye(n)  # SPD ones too
+    w, V = small_eigh.eigh(A)
+    w_ref = np.linalg.eigvalsh(A)
+    assert np.abs(w - w_ref).max() <= 1e-12 * np.abs(w_ref).max()
+    assert np.allclose(np.swapaxes(V, -1, -2) @ V, np.eye(n), atol=1e-13)
+    assert np.abs((V * w[..., None, :]) @ np.swapaxes(V, -1, -2) - A).max() <= 1e-12 * np.abs(A).max()
+
+
+def test_shapes_degenerate_and_non_finite():
+    w, V = small_eigh.eigh(np.eye(3))  # one matrix; equal eigenvalues
+    assert w.shape == (3,) and np.allclose(w, 1.0) and np.allclose(V @ V.T, np.eye(3))
+    A = np.stack([np.diag([3.0, 1.0, 2.0]), np.eye(3)])
+    A[1, 0, 0] = np.nan
+    w, _ = small_eigh.eigh(A.reshape(1, 2, 3, 3))
+    assert w.shape == (1, 2, 3)
+    assert np.array_equal(w[0, 0], [1.0, 2.0, 3.0]) and np.isnan(w[0, 1]).all()
