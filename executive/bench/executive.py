@@ -6,7 +6,8 @@ blackboard changes and events); (b) by hand from py_trees classes, ticked with `
 shape: a root sequence of reactive selectors, each holding blackboard-condition leaves that fail and
 a last leaf that succeeds, so every leaf is ticked every tick. The hand-built leaves are py_trees'
 `CheckBlackboardVariableValue` on a py_trees blackboard, the YAML leaves are `compare` conditions.
-Reported: microseconds per node per tick (best of several repeats) and the ratio YAML / hand-built.
+Reported: microseconds per node per tick (best of several repeats) and the ratio YAML / hand-built;
+then the cost of loading (reading with marks, parsing, validating) a 2000-node tree of that shape.
 """
 
 from __future__ import annotations
@@ -24,6 +25,10 @@ from executive.builder import build_tree
 from executive.clock import ManualClock
 from executive.loader import load_tree
 from executive.trace import TraceRecorder
+
+LOADING_NODES = 2000
+LOADING_TARGET_MS = 0.1
+"""Target of tree loading per node for a 2000-node tree."""
 
 
 def _shape(n_nodes: int) -> list[int]:
@@ -131,6 +136,19 @@ def measure(n_nodes: int, ticks: int, repeats: int, leaves_kind: str = "conditio
     }
 
 
+def loading_ms_per_node(n_nodes: int, repeats: int = 3) -> tuple[int, float]:
+    """(nodes, best milliseconds per node) of `load_tree` (read, parse, validate) on the bench shape."""
+    groups = _shape(n_nodes)
+    with tempfile.TemporaryDirectory() as folder:
+        path = os.path.join(folder, "bench.yaml")
+        with open(path, "w", encoding="utf-8") as handle:
+            handle.write(yaml_text(groups, "condition"))
+        load_tree(path)  # first load: imports and caches
+        seconds = best_time(lambda: load_tree(path), repeat=repeats)
+    count = 1 + sum(1 + leaves for leaves in groups)
+    return count, seconds / count * 1e3
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="hybridtree bench executive", description=__doc__.split("\n\n")[0])
     parser.add_argument(
@@ -157,4 +175,7 @@ def main(argv: list[str] | None = None) -> int:
         "constant: succeed/fail leaves vs py_trees Success/Failure"
     )
     print("target: ratio <= 1.2x")
+    nodes, ms = loading_ms_per_node(LOADING_NODES)
+    print(f"tree loading (load_tree: YAML with marks, parsing, validation), {nodes} nodes: {ms:.3f} ms "
+          f"per node (target <= {LOADING_TARGET_MS:.1f} ms)")
     return 0

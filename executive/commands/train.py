@@ -6,6 +6,7 @@ adds its own options (`add_arguments`) and does the work (`run`).
 
 from __future__ import annotations
 
+import contextlib
 from importlib import import_module
 
 from skills.tasks import registered_tasks
@@ -29,6 +30,16 @@ def add_parser(subparsers) -> None:
         sub.set_defaults(run=_with_progress(module.run))
 
 
+def _one_blas_thread():
+    """BLAS limited to one thread while fitting: the fits' matrices are small, and BLAS threads
+    spinning on a shared machine made them 3x slower (threadpoolctl; no limit without it)."""
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # pragma: no cover - threadpoolctl is a dependency
+        return contextlib.nullcontext()
+    return threadpool_limits(limits=1)
+
+
 def _with_progress(train):
     """The task's `run(args)`, given `args.item_progress`: ItemProgress(total, what) with step(line) and
     close(), for per-item progress with the time left (the task packages do not import the executive)."""
@@ -36,7 +47,8 @@ def _with_progress(train):
 
     def run(args) -> int:
         args.item_progress = ItemProgress
-        return train(args)
+        with _one_blas_thread():
+            return train(args)
 
     return run
 
