@@ -141,10 +141,11 @@ def dtw_batch(refs, series, radius: int | None = None, return_path: bool = True)
         raise ValueError(f"expected (B, n, d) and (B, m, d) arrays; got {A.shape} and {Bs.shape}")
     if not (np.isfinite(A).all() and np.isfinite(Bs).all()):
         raise ValueError("series contain non-finite values")
-    if COMPILED:
-        D = np.stack([_accumulated_cost_of_series(a, b, radius) for a, b in zip(A, Bs, strict=True)])
-    else:
-        D = accumulated_cost(((A[:, :, None, :] - Bs[:, None, :, :]) ** 2).sum(-1), radius)
+    if COMPILED:  # pair by pair, without stacking the (B, n, m) costs: the loops need no batch
+        D = [_accumulated_cost_of_series(a, b, radius) for a, b in zip(A, Bs, strict=True)]
+        dists = np.sqrt(np.array([d[-1, -1] for d in D]))
+        return ([warping_path(d) for d in D], dists) if return_path else dists
+    D = accumulated_cost(((A[:, :, None, :] - Bs[:, None, :, :]) ** 2).sum(-1), radius)
     dists = np.sqrt(D[:, -1, -1])
     return ([warping_path(d) for d in D], dists) if return_path else dists
 
