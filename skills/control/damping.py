@@ -31,7 +31,7 @@ class CriticalDamping:
     def __call__(self, K: np.ndarray, Lambda: np.ndarray, zeta: float) -> np.ndarray:
         D = np.empty((self.n, self.n))
         if not kernels.critical_damping(K, Lambda, float(zeta), self._floor_sq, D):
-            raise ValueError("critical damping needs a positive definite inertia")
+            D[:] = np.nan  # non-finite state: NaN torques, which the torque limiter replaces
         return D
 
 

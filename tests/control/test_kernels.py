@@ -247,3 +247,30 @@ def test_bound_stiffness():
     assert kernels.bound_stiffness(K, 1e4, 500.0, out)[0] == -1
     status, smallest = kernels.bound_stiffness(-np.eye(6), 1e4, 500.0, out)
     assert status == -2 and smallest == -1.0
+
+
+def _quat_exp(r):
+    angle = float(np.linalg.norm(r))
+    if angle < 1e-12:
+        return (1.0, *(0.5 * r))
+    return (np.cos(0.5 * angle), *(np.sin(0.5 * angle) / angle * r))
+
+
+def test_smooth_pose_rotating_target():
+    """The orientation half of the pose filter, with an extrapolated, rotating target."""
+    for _ in range(20):
+        desired, target = _desired(), np.concatenate([_desired(), RNG.normal(size=6)])
+        w_bw, dt, te, acc_max = 40.0, 1e-3, 0.004, 10.0
+        before = desired.copy()
+        kernels.smooth_pose(desired, target, True, te, dt, w_bw, acc_max)
+        w_t, alpha = target[10:13] + te * target[16:19], target[16:19]
+        q_t = _quat_mul(_quat_exp((target[10:13] + 0.5 * te * alpha) * te), tuple(target[3:7]))
+        q = tuple(before[3:7])
+        e = np.array(_quat_log(_quat_mul(q_t, (q[0], -q[1], -q[2], -q[3]))))
+        g = alpha + 2.0 * w_bw * (w_t - before[10:13]) + w_bw * w_bw * e
+        if np.linalg.norm(g) > 4.0 * acc_max:
+            g *= 4.0 * acc_max / np.linalg.norm(g)
+        om = before[10:13] + dt * g
+        q_new = np.array(_quat_mul(_quat_exp(dt * om), q))
+        _close(desired[10:13], om)
+        _close(desired[3:7], q_new / np.linalg.norm(q_new))
