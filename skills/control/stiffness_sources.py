@@ -27,6 +27,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from skills.control.kernels import symmetric_eigen
 from skills.control.limits import ROBOT_LIMITS as _LIMITS
 from skills.control.reference import ImpedanceReference
 from skills.control.registry import register_source
@@ -41,12 +42,19 @@ def block_stiffness(K_t: np.ndarray, K_r: np.ndarray) -> np.ndarray:
     return K
 
 
+def _eigenvalues(K: np.ndarray) -> np.ndarray:
+    """Ascending eigenvalues of the symmetric 3x3 K (compiled: numpy's call costs 10x more here)."""
+    w = np.empty(3)
+    symmetric_eigen(np.ascontiguousarray(K, dtype=float), w, np.empty((3, 3)))
+    return w
+
+
 def _check_spd(name: str, K: np.ndarray) -> np.ndarray:
     K = np.asarray(K, dtype=float)
     if K.shape != (3, 3) or not np.isfinite(K).all():
         raise ValueError(f"{name} must be a finite 3x3 matrix, got shape {K.shape}")
     K = 0.5 * (K + K.T)
-    if np.linalg.eigvalsh(K).min() < 0.0:
+    if _eigenvalues(K)[0] < 0.0:
         raise ValueError(f"{name} must be symmetric positive semi-definite")
     return K
 
@@ -95,7 +103,7 @@ class ReferenceStiffness(StiffnessSource):
         peak = float(ref.stiffness_peak_N_m)
         if not (np.isfinite(peak) and peak > 0):
             raise ValueError(f"reference stiffness_peak_N_m must be positive, got {ref.stiffness_peak_N_m}")
-        return min(1.0, float(np.linalg.eigvalsh(K[:3, :3])[-1]) / peak)
+        return min(1.0, float(_eigenvalues(K[:3, :3])[-1]) / peak)
 
 
 @dataclass(frozen=True)
