@@ -6,6 +6,7 @@ external wrench at the tool, base frame) and `tool_position_m`.
 
 from __future__ import annotations
 
+import math
 import operator
 from collections.abc import Callable, Mapping
 from typing import Any
@@ -69,8 +70,11 @@ class _ForceThreshold(Condition):
         self.axis = axis
 
     def force_N(self, ctx: Any) -> float:
-        force = np.asarray(robot_state(ctx, self.kind).wrench_external, dtype=float)[:3]
-        return float(np.linalg.norm(force)) if self.axis == "norm" else float(force[_AXES[self.axis]])
+        wrench = robot_state(ctx, self.kind).wrench_external
+        # on Python floats: a monitor evaluates this every tick, and numpy's norm costs 2x more here
+        values = wrench.tolist() if isinstance(wrench, np.ndarray) else [float(v) for v in wrench]
+        fx, fy, fz = values[:3]
+        return math.sqrt(fx * fx + fy * fy + fz * fz) if self.axis == "norm" else values[_AXES[self.axis]]
 
     def _threshold(self, ctx: Any) -> float:
         return self.number("threshold_N", self.threshold_N, ctx)
@@ -132,8 +136,10 @@ class TorqueAbove(Condition):
         return self.number("threshold_Nm", self.threshold_Nm, ctx)
 
     def torque_Nm(self, ctx: Any) -> float:
-        wrench = np.asarray(robot_state(ctx, self.kind).wrench_external, dtype=float)
-        return float(np.linalg.norm(wrench[3:]))
+        wrench = robot_state(ctx, self.kind).wrench_external
+        values = wrench.tolist() if isinstance(wrench, np.ndarray) else [float(v) for v in wrench]
+        tx, ty, tz = values[3:6]
+        return math.sqrt(tx * tx + ty * ty + tz * tz)
 
     def holds(self, ctx: Any) -> bool:
         return self.torque_Nm(ctx) > self._threshold(ctx)
