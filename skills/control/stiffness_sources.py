@@ -160,7 +160,8 @@ class LowStiffness(ConstantStiffness):
 class TranslationalConstantConfig(Settings):
     """A constant isotropic translational stiffness (paper 002's constant k = 500 N/m)."""
 
-    stiffness_N_m: float = number(500.0, gt=0.0, doc="translational stiffness (N/m)")
+    stiffness_N_m: float = number(500.0, gt=0.0, le=_LIMITS.stiffness_max_N_m,
+                                  doc="translational stiffness (N/m)")
 
 
 class TranslationalConstant(ReferenceStiffness):
@@ -185,7 +186,8 @@ class MaximumStiffness(TranslationalConstant):
 
     @dataclass(frozen=True)
     class Config(TranslationalConstantConfig):
-        stiffness_N_m: float = number(5000.0, gt=0.0, doc="translational stiffness (N/m)")
+        stiffness_N_m: float = number(5000.0, gt=0.0, le=_LIMITS.stiffness_max_N_m,
+                                      doc="translational stiffness (N/m)")
 
 
 register_source(ReferenceStiffness)
