@@ -15,6 +15,10 @@ Output folder (written into a temporary sibling and moved into place only when c
     DIR/comparison.md               the table and the relative changes against the baseline mode
     DIR/comparison.json             the same numbers, machine-readable
     DIR/plots/fig*.png              figures in the style of paper 000 Figs. 6-10
+
+`protocol` (`executive.protocol`): `tree` measures every run as its tree ends it; `paper` runs every
+mode through the same held action and measures all modes of one object and seed over one common
+window, with the phases before and after the goal and the sensitivity to the window's length.
 """
 
 from __future__ import annotations
@@ -32,6 +36,7 @@ from executive.execute import task_contradictions
 from executive.loader import TreeDoc, controller_modes, load_tree, mode_problems
 from executive.metrics import JOINT_POWER_WEIGHTS, overall_rms
 from executive.output import RunFolder
+from executive.protocol import PHASE_METRICS, PROTOCOLS, TREE, paper_windows, run_params, sensitivity_holds
 from skills.tasks import registered_tasks
 
 COMPARED_METRICS: tuple[tuple[str, str], ...] = (
@@ -77,6 +82,8 @@ class ComparisonRequest:
     the same strategy (a fallback would compare different skills); True: the tree's full ranking."""
     video: Any = None
     """`executive.video.VideoOptions` (its path unused): every run records RUN/video.mp4."""
+    protocol: str = TREE
+    """`executive.protocol`: tree (each run as its tree ends it) or paper (a common action window)."""
 
     @property
     def seed_list(self) -> list[int]:
@@ -104,6 +111,8 @@ def check_request(request: ComparisonRequest) -> str:
                 f"unknown controller mode{'s' if len(unknown) > 1 else ''} {', '.join(unknown)} "
                 f"(known: {', '.join(known)})"
             )
+    if request.protocol not in PROTOCOLS:
+        raise ComparisonError(f"unknown protocol '{request.protocol}' (known: {', '.join(PROTOCOLS)})")
     if request.seeds < 1:
         raise ComparisonError(f"--seeds must be at least 1, got {request.seeds}")
     for name, value in (("max_time_s", request.max_time_s), ("tick_hz", request.tick_hz)):
@@ -210,7 +219,8 @@ def run_comparison(
         jobs = [
             RunJob(request.tree, None if obj == NO_OBJECT else obj, mode, seed,
                    folder.path(run_folder_name(obj, mode, seed, request.seeds)),
-                   request.max_time_s, request.tick_hz, request.fallback, video=request.video)
+                   request.max_time_s, request.tick_hz, request.fallback, video=request.video,
+                   params=run_params(request.protocol))
             for obj, mode, seed in combos
         ]
         entries: dict[int, dict[str, Any]] = {}
@@ -226,8 +236,28 @@ def run_comparison(
                     f"{report['wall_time_s']:.1f} s wall"
                 )
         runs = [entries[i] for i in range(len(combos))]
+        protocol: dict[str, Any] = {"name": request.protocol}
+        sensitivity = []
+        if request.protocol != TREE:
+            holds = sensitivity_holds(runs)
+            windowed, notes = paper_windows(runs, folder.tmp, [None, *holds])
+            runs = windowed[0]
+            protocol["notes"] = notes
+            protocol["hold_s"] = next((r["action"]["hold_s"] for r in runs if r.get("action")), None)
+            for hold, entries_h in zip(holds, windowed[1:], strict=True):
+                changes = summarise(request.tree, entries_h, request.modes, baseline)["relative_change"]
+                sensitivity.append({
+                    "hold_s": hold,
+                    "window_s": _window_lengths(entries_h),
+                    "changes": [{k: ch[k] for k in ("object", "mode", "baseline", "change_pct", "lower_in")}
+                                for ch in changes],
+                })
         comparison = summarise(request.tree, runs, request.modes, baseline)
         comparison["fallback"] = request.fallback
+        comparison["protocol"] = protocol
+        if request.protocol != TREE:
+            comparison["windows"] = _window_lengths(runs)
+            comparison["sensitivity"] = sensitivity
         if plots:
             from executive.comparison_plots import write_comparison_plots
 
@@ -247,9 +277,26 @@ def run_comparison(
             folder.discard()
 
 
+def _window_lengths(runs: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Per object and seed, the common window length and each mode's goal time (from its start)."""
+    out: dict[tuple[str, int], dict[str, Any]] = {}
+    for r in runs:
+        window = r.get("window")
+        if window is None:
+            continue
+        row = out.setdefault((r["object"], r["seed"]), {"object": r["object"], "seed": r["seed"],
+                                                        "length_s": {}, "goal_s": {}, "clipped": []})
+        row["length_s"][r["mode"]] = window["length_s"]
+        row["goal_s"][r["mode"]] = window["goal_s"]
+        if window["clipped"]:
+            row["clipped"].append(r["mode"])
+    return list(out.values())
+
+
 def run_entry(obj: str, mode: str, seed: int, folder: str, report: dict[str, Any]) -> dict[str, Any]:
     """The part of one run's report that the comparison keeps."""
     return {
+        "action": report.get("action"),
         "object": obj,
         "mode": mode,
         "seed": seed,
@@ -350,6 +397,7 @@ def summarise(tree: str, runs: list[dict[str, Any]], modes: list[str], baseline:
                 "sim_time_s": _mean([r["sim_time_s"] for r in group]),
                 "metrics": {k: _mean([m[k] for m in per_run]) for k in per_run[0]},
                 "task": task,
+                **_window_means(group),
             })
     changes = []
     for obj in objects:
@@ -381,6 +429,22 @@ def summarise(tree: str, runs: list[dict[str, Any]], modes: list[str], baseline:
         "cells": cells,
         "relative_change": changes,
     }
+
+
+def _window_means(group: list[dict[str, Any]]) -> dict[str, Any]:
+    """The cell's mean window length and per-phase metrics over its runs (paper protocol only)."""
+    windows = [r.get("window") for r in group]
+    if not all(windows):
+        return {}
+    phases: dict[str, Any] = {}
+    for phase in ("before_goal", "after_goal"):
+        values = [r["phases"][phase] for r in group if r["phases"][phase] is not None]
+        phases[phase] = None if not values else {
+            "runs": len(values),
+            **{k: _mean([v[k] for v in values]) for k in ("duration_s", *PHASE_METRICS)},
+        }
+    return {"window_s": _mean([w["length_s"] for w in windows]),
+            "goal": windows[0]["goal"], "after_goal": windows[0]["after_goal"], "phases": phases}
 
 
 def lower_in_paired_runs(runs: list[dict[str, Any]], obj: str, mode: str,
@@ -423,6 +487,76 @@ def _label(cell: dict[str, Any]) -> str:
     return cell["mode"] if cell["object"] == NO_OBJECT else f"{cell['object']} / {cell['mode']}"
 
 
+def _protocol_sentence(comparison: dict[str, Any]) -> str:
+    protocol = comparison.get("protocol") or {"name": TREE}
+    if protocol["name"] == TREE:
+        return ("Protocol tree: every run ends as its tree ends it and is measured over the whole run "
+                "(report.json's metrics).")
+    hold = protocol.get("hold_s")
+    return (f"Protocol {protocol['name']}: every mode runs the same action, held to its fixed end; all "
+            "modes of one object and seed are measured over one common window from the start of their "
+            f"action to {format_number(hold)} s after the latest goal among the modes (the rule of the "
+            "task's action record; the window lengths are below). Metrics are over that window, the "
+            "phase after the goal included.")
+
+
+def _protocol_markdown(comparison: dict[str, Any], lead: Callable[[dict], list[str]]) -> list[str]:
+    """The paper protocol's sections: windows, phases, sensitivity to the window."""
+    protocol = comparison.get("protocol") or {"name": TREE}
+    if protocol["name"] == TREE:
+        return []
+    modes = comparison["modes"]
+    objects = [o for o in comparison["objects"] if o != NO_OBJECT]
+    lines = ["", "## Windows", "",
+             "Per object and seed: the common window (from each mode's action start) and the time of "
+             "each mode's goal from its start ('-': not reached)."
+             + " A clipped mode's action ended before the window (it is measured to its end).", ""]
+    header = [*(["object"] if objects else []), "seed", "window [s]", *[f"{m} goal [s]" for m in modes],
+              "clipped"]
+    lines += [_row(header), _row(["---"] * len(header))]
+    for w in comparison.get("windows", []):
+        length = next(iter(w["length_s"].values()))
+        lines.append(_row([*lead(w), str(w["seed"]), format_number(length),
+                           *[format_number(w["goal_s"].get(m)) for m in modes],
+                           ", ".join(w["clipped"]) or "-"]))
+    phased = [c for c in comparison["cells"] if c.get("phases")]
+    if phased:
+        goal, after = phased[0]["goal"], phased[0]["after_goal"]
+        lines += ["", f"## Phases: before the {goal} and {after}", "",
+                  f"Means over the runs that have the phase (the {after} runs from the {goal} to the "
+                  "window's end).", ""]
+        header = [*(["object"] if objects else []), "mode", "phase", "runs", "duration [s]",
+                  "force mean [N]", "force max [N]", "energy [J]"]
+        lines += [_row(header), _row(["---"] * len(header))]
+        for c in phased:
+            for phase, title in (("before_goal", f"before the {goal}"), ("after_goal", after)):
+                values = c["phases"][phase]
+                if values is None:
+                    lines.append(_row([*lead(c), c["mode"], title, "0", "-", "-", "-", "-"]))
+                    continue
+                lines.append(_row([*lead(c), c["mode"], title, str(values["runs"]),
+                                   *[format_number(values[k]) for k in ("duration_s", *PHASE_METRICS)]]))
+    if comparison.get("sensitivity"):
+        lines += ["", "## Sensitivity to the window", "",
+                  f"Relative change against {comparison['baseline']} with the window ending HOLD after "
+                  "the latest goal; in brackets, in how many seeds the mode's value is lower.", ""]
+        header = ["hold [s]", *(["object"] if objects else []), "comparison", "force mean", "force max",
+                  "energy"]
+        lines += [_row(header), _row(["---"] * len(header))]
+        for block in comparison["sensitivity"]:
+            for ch in block["changes"]:
+                lines.append(_row([format_number(block["hold_s"]), *lead(ch),
+                                   f"{ch['mode']} vs {ch['baseline']}",
+                                   *[format_change(ch["change_pct"][k])
+                                     + (f" ({ch['lower_in'][k][0]}/{ch['lower_in'][k][1]})"
+                                        if ch.get("lower_in") else "")
+                                     for k in PHASE_METRICS]]))
+    if protocol.get("notes"):
+        lines += ["", "## Runs measured over the whole run", ""]
+        lines += [f"- {note}" for note in protocol["notes"]]
+    return lines
+
+
 def comparison_markdown(comparison: dict[str, Any]) -> str:
     """comparison.md: the runs table, the relative changes against the baseline, failures, figures."""
     cells, baseline = comparison["cells"], comparison["baseline"]
@@ -443,6 +577,8 @@ def comparison_markdown(comparison: dict[str, Any]) -> str:
         "energy integrates the weighted joint power sum_i pi_i |tau_i omega_i| with "
         f"pi = [{', '.join(f'{w:g}' for w in JOINT_POWER_WEIGHTS)}]; RMS values are over joints and time."
         + (" Numbers are means over the seeds." if len(seeds) > 1 else ""),
+        "",
+        _protocol_sentence(comparison),
         "",
         "## Runs",
         "",
@@ -475,6 +611,7 @@ def comparison_markdown(comparison: dict[str, Any]) -> str:
             + (f" (lower in {ch['lower_in'][key][0]}/{ch['lower_in'][key][1]})"
                if len(seeds) > 1 and ch.get("lower_in") else "")
             for key, _ in COMPARED_METRICS]]))
+    lines += _protocol_markdown(comparison, lead)
     failed = [c for c in cells if c["successes"] < c["runs"]]
     if failed:
         lines += ["", "## Runs that did not succeed", ""]

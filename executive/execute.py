@@ -18,6 +18,7 @@ from executive.output import RunFolder
 from executive.plots import write_plots
 from executive.runner import Progress, Runner
 from executive.trace import to_json
+from skills.protocol import ACTION_KEY
 
 TASK_ARRAYS_KEY = "arrays"
 """A ground-truth entry holding arrays (e.g. a task model's cell grid or contact log): written to the run
@@ -116,6 +117,9 @@ def execute(
         }
         if result.error:
             report["error"] = result.error
+        action = built.blackboard.get(ACTION_KEY)
+        if action is not None:  # a skill held its action under the comparison's paper protocol
+            report["action"] = to_json(action)
         warnings = contradictions(report)
         if warnings:
             report["warnings"] = warnings

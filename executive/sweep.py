@@ -47,6 +47,8 @@ class RunJob:
     fallback: bool = False
     video: Any = None
     """`executive.video.VideoOptions` to record the run (RUN/video.mp4), or None."""
+    params: tuple[tuple[str, Any], ...] = ()
+    """Run parameters merged over the tree's `params` (e.g. the comparison protocol)."""
     tasks: tuple[TaskEntry, ...] = field(default_factory=lambda: tuple(TASKS))
     """The task registry when the job was made (tasks registered at run time reach the workers)."""
     sys_path: tuple[str, ...] = field(default_factory=lambda: tuple(sys.path))
@@ -59,6 +61,7 @@ def run_job(job: RunJob, run: RunFunction | None = None) -> dict[str, Any]:
 
     doc = load_tree(job.tree, job.object_name)
     doc.max_strategy_attempts = None if job.fallback else 1
+    doc.params.update(dict(job.params))
     extra = {"video": job.video} if job.video is not None else {}
     return (run or simulate)(doc, job.mode, job.seed, job.out_dir, max_time_s=job.max_time_s,
                              tick_hz=job.tick_hz, **extra)

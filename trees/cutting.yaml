@@ -8,11 +8,12 @@ scene: cutting_vegetable
 tick_hz: 100
 max_time_s: 60
 # aic with law joint: the learned stiffness profile mapped to joint space (Eq. 22-24, as --mode joint_vs);
-# --mode hic / lic replace it by the constants below through the same law (baselines);
+# --mode hic / lic replace it by the constants below through the same law (baselines; lic: the
+# lowest stiffness the learned profiles command, 196.7 N/m, rounded down: docs/cutting.md);
 # --mode cartesian runs the learned profile through the Cartesian law instead.
 # damping_ratio 2 (every mode alike): an overdamped arm, as a braced human arm is while cutting, so
 # that the knife does not accelerate into the board when the material gives way at breakthrough
-controller: {mode: aic, law: joint, damping_ratio: 2.0, hic: {stiffness_N_m: 3000.0}, lic: {stiffness_N_m: 150.0}}
+controller: {mode: aic, law: joint, damping_ratio: 2.0, hic: {stiffness_N_m: 3000.0}, lic: {stiffness_N_m: 195.0}}
 blackboard:
   workspace: {min: [0.2, -0.35, 0.0], max: [0.8, 0.35, 0.5]}
 params:

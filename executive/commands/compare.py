@@ -63,6 +63,12 @@ def add_parser(subparsers) -> None:
                    help="let strategy selectors fall back to their next-ranked strategies (default: "
                    "each run tries only the first-ranked one, so all modes are compared on the same "
                    "strategy)")
+    p.add_argument("--protocol", choices=("tree", "paper"), default="tree",
+                   help="tree (default): every run ends as its tree ends it (a skill stops at its goal) "
+                   "and is measured over the whole run; paper: every mode runs the same action held "
+                   "to its fixed end, and all modes of one object and seed are measured over one "
+                   "common window (to a fixed hold after the latest goal among them), with the "
+                   "phases before and after the goal and the sensitivity to the window")
     p.add_argument("--workers", type=_workers, default=None, metavar="N",
                    help="worker processes running the runs (default: one per core; 1: in this process); "
                    "the results do not depend on it")
@@ -80,6 +86,7 @@ def run(args: argparse.Namespace) -> int:
     request = ComparisonRequest(
         tree=args.tree, modes=args.modes, objects=args.objects, seed=args.seed, seeds=args.seeds,
         baseline=args.baseline, max_time_s=args.max_time, tick_hz=args.tick_hz, fallback=args.fallback,
+        protocol=args.protocol,
     )
     if args.video:
         try:

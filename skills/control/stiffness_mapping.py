@@ -20,6 +20,8 @@ arm included) are raised to K_min, a soft null-space posture spring.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import eigenpy
 import numpy as np
 
@@ -47,13 +49,22 @@ class JointStiffnessMap:
             return self.k_max
         return min(self.k_max, max(level / peak_ratio, self.k_min * (1.0 + 1e-9)))
 
-    def __call__(self, J: np.ndarray, K_g: np.ndarray, peak_ratio: float | None = None) -> np.ndarray:
+    def __call__(self, J: np.ndarray, K_g: np.ndarray, peak_ratio: float | None = None,
+                 handover: Callable[[float], float] | None = None) -> np.ndarray:
+        """handover: filters the normalisation over time (the law's `NormalisationHandover`, given
+        1 / peak_ratio, the peak's level relative to the current one), so that a change of reference
+        (a new peak) reshapes the stiffness smoothly; None: unfiltered."""
         s = self._solver
         s.compute(J.T.dot(K_g.dot(J)))
         V = s.eigenvectors()
         w = s.eigenvalues().tolist()
         lo = self.k_min
         level = w[-1]
+        if handover is not None:
+            if peak_ratio is None:
+                handover.reset()
+            else:
+                peak_ratio = 1.0 / handover(1.0 / peak_ratio)
         scale = map_level(level, lo, self.operating_max(level, peak_ratio)) / level if level > lo else 1.0
         k = [max(lo, scale * wi) for wi in w]
         return (V * k).dot(V.T)

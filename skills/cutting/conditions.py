@@ -4,6 +4,10 @@ Reads the robot's state (tool height, estimated external wrench, tool velocity) 
 the blackboard (its box centre gives the board height) and feeds `skills.cutting.cut_through`'s
 detector: blade at board height, upward board force, blade stopped, for a dwell time. The simulator's
 crack depth is never read (it serves the metrics only).
+
+Under the comparison's paper protocol (`skills.protocol`) the condition never holds: the cutting skill
+holds the action to its fixed end and judges the cut itself, so a monitor's `succeed_if: cut_through`
+must not end the action at the cut-through.
 """
 
 from __future__ import annotations
@@ -15,6 +19,7 @@ import numpy as np
 from skills.conditions.base import Condition, ConditionError, register_condition, robot_state
 from skills.cutting.cut_through import CutThroughDetector, CutThroughParams, board_height_m
 from skills.params import Param
+from skills.protocol import holds_action
 
 _DEFAULTS = CutThroughParams()
 
@@ -85,6 +90,8 @@ class CutThrough(Condition):
         return self.detector.params.dwell_s > 0
 
     def holds(self, ctx: Any) -> bool:
+        if holds_action(getattr(ctx, "params", None) or {}):
+            return False
         state = robot_state(ctx, self.kind)
         target = ctx.blackboard.get(self.target_key)
         try:

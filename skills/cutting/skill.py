@@ -11,6 +11,14 @@ profile's last `stroke_window_s` while the reference sinks at `press_speed_m_s` 
 below the board. Within `landing_height_m` of the board the reference sinks at most at
 `landing_speed_m_s` (`LandingLimit`), so the blade meets the board as slowly as the demonstrators'.
 
+Under the comparison's paper protocol (`skills.protocol`, run parameter `protocol: paper`) the skill
+does not stop when it recognises the cut as through: it goes on with the same action (the profile,
+then the keep-cutting phase pressing on the board) to its fixed end, `continue_s` after the profile
+(and at least `PAPER_HOLD_SENSITIVITY_S[-1]` after the cut-through), records the action's start,
+cut-through and end on the blackboard (`skills.protocol.ACTION_KEY`), and then returns SUCCESS if
+the cut was recognised as through at any time, else FAILURE; the stall test is off, so that every
+mode runs the action to its end.
+
 Returns RUNNING while cutting; SUCCESS when the cut is recognised as through (`CutThroughDetector`:
 blade at board height, board-contact force, stopped); FAILURE with a reason when the blade makes no
 downward progress for `stall_time_s` while the reference is below it (stuck in the material), when
@@ -33,7 +41,17 @@ from skills.cutting.cut_through import CutThroughDetector, CutThroughParams, boa
 from skills.cutting.frames import TOOL_FROM_CUT, cut_rotation
 from skills.cutting.landing import LandingLimit, LandingParams
 from skills.cutting.profile import CuttingProfile
+from skills.protocol import ACTION_KEY, ActionRecord, holds_action
 from skills.sensing import calibration
+
+PAPER_HOLD_S = 0.30
+"""Paper protocol: the common window ends this long after the latest cut-through among the compared
+modes: the longest board dwell of the demonstrators (0.17-0.30 s; `phases_s.board` in the
+demonstrations' metadata), i.e. as long as a human kept the knife on the board after the cut."""
+
+PAPER_HOLD_SENSITIVITY_S = (0.17, 0.30, 1.00)
+"""The holds the comparison also reports: the shortest and longest demonstrated board dwell and a
+long press of 1 s (the sensitivity of the result to the window)."""
 
 COMMON_PARAMS: tuple[Param, ...] = (
     Param("target", "mapping", doc="the detection record (blackboard reference, e.g. target)", ref=True),
@@ -122,7 +140,23 @@ class CuttingSkill(Skill):
         self._t0 = self.ctx.clock.now_s()
         self._best_z = float(start[2])
         self._t_progress = self._t0
+        self._record: ActionRecord | None = None
+        if holds_action(self.ctx.params):
+            self._record = ActionRecord(start_s=self._t0, hold_s=PAPER_HOLD_S,
+                                        hold_sensitivity_s=list(PAPER_HOLD_SENSITIVITY_S),
+                                        goal="cut-through", after_goal="board phase")
+            self._write_record()
         self._send(0.0)
+
+    def _write_record(self) -> None:
+        self.ctx.blackboard.set(ACTION_KEY, self._record.as_dict())
+
+    def _held_end_s(self) -> float:
+        """Paper protocol: time since the start at which the held action ends (see module doc)."""
+        end = self.profile.duration_s + self.p["continue_s"]
+        if self._record.goal_s is not None:
+            end = max(end, self._record.goal_s - self._t0 + PAPER_HOLD_SENSITIVITY_S[-1])
+        return end
 
     def _reference_at(self, tau: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         prof = self.profile
@@ -166,10 +200,13 @@ class CuttingSkill(Skill):
         z = float(state.tool_position_m[2])
         force_up = float(np.asarray(state.wrench_external)[2])
         vz = float(np.asarray(state.tool_twist)[2])
-        if self._detector.update(now, z, self._board_z, force_up, vz):
+        through = self._detector.update(now, z, self._board_z, force_up, vz)
+        if through and self._record is None:
             self.cut_state = self._detector.last
             return Status.SUCCESS
         x_ref = self._send(tau)
+        if self._record is not None:
+            return self._update_held(now, tau, z, through)
         if z < self._best_z - self.p["stall_progress_m"] or x_ref[2] > z - 0.005:
             self._best_z = min(self._best_z, z)
             self._t_progress = now
@@ -187,6 +224,21 @@ class CuttingSkill(Skill):
             return Status.FAILURE
         return Status.RUNNING
 
+    def _update_held(self, now: float, tau: float, z: float, through: bool) -> Status:
+        """Paper protocol: the action goes on to its fixed end whatever happens before."""
+        record = self._record
+        if through and record.goal_s is None:
+            record.goal_s = now
+            self.cut_state = self._detector.last
+            self._write_record()
+        if tau < self._held_end_s():
+            return Status.RUNNING
+        if record.goal_s is not None:
+            return Status.SUCCESS
+        self.reason = (f"not through {self.p['continue_s']:.1f} s after the demonstrated cut ended: "
+                       f"{self._where(z)}")
+        return Status.FAILURE
+
     def _where(self, z: float) -> str:
         """Where the blade was left when the cut is not recognised as through, and what that means."""
         height_mm = (z - self._board_z) * 1e3
@@ -198,6 +250,9 @@ class CuttingSkill(Skill):
                 f"force at this stiffness is too low for the material)")
 
     def terminate(self, new_status: Status) -> None:
+        if getattr(self, "_record", None) is not None and self._record.end_s is None:
+            self._record.end_s = self.ctx.clock.now_s()
+            self._write_record()
         if self.ctx.controller is not None and self.profile is not None:
             self.ctx.controller.hold()
 

@@ -8,8 +8,12 @@ K_j of Eq. 22 (`skills.control.stiffness_mapping`), with damping critical for th
 
 The inertial feed-forward M ddq_d (part of the compensating torque of Eq. 23) leaves the static
 stiffness unchanged. K_j and D_j vary slowly with q and are refreshed on alternate steps (500 Hz
-each). Settings: `controller: {joint: {stiffness_min_Nm_rad: 5.0, stiffness_max_Nm_rad: 1500.0,
-ik_gain_1_s: 200.0, nullspace_frequency_rad_s: 5.0}}`.
+each). Eq. 22's normalisation (1 / peak_ratio: how much stiffer the reference's profile gets at its peak
+than now) steps when a skill hands over to the next with another peak; it is low-passed with the
+time constant `handover_time_s` (`NormalisationHandover`), so the joint stiffness, and with it the
+torque, changes smoothly between references instead of in one control period. Settings:
+`controller: {joint: {stiffness_min_Nm_rad: 5.0, stiffness_max_Nm_rad: 1500.0, ik_gain_1_s: 200.0,
+nullspace_frequency_rad_s: 5.0, handover_time_s: 0.05}}`.
 """
 
 from __future__ import annotations
@@ -28,6 +32,31 @@ from skills.control.settings import Settings, number
 from skills.control.stiffness_mapping import JointStiffnessMap
 
 
+class NormalisationHandover:
+    """First-order low-pass of Eq. 22's normalisation, stepped once per refresh of K_j.
+
+    The normalisation is the factor 1 / peak_ratio: how much stiffer the reference's profile gets at
+    its peak than now (K_max of Eq. 22 = the current joint level times it). Within one reference it
+    follows the profile; between references (e.g. a cut's learned profile, normalised to its peak,
+    then a lift at a constant stiffness, its own peak) it steps. Filtered, the step becomes an
+    exponential of time constant `time_constant_s`; a constant factor (e.g. 1, at a profile's peak
+    or a constant stiffness) passes unchanged, so the filter adds no lag to the stiffness level."""
+
+    def __init__(self, time_constant_s: float, step_s: float) -> None:
+        self.gain = min(1.0, step_s / time_constant_s)
+        self.value: float | None = None
+
+    def reset(self) -> None:
+        self.value = None
+
+    def __call__(self, factor: float) -> float:
+        if self.value is None:
+            self.value = factor
+        else:
+            self.value += self.gain * (factor - self.value)
+        return self.value
+
+
 class JointVariableStiffness(ControlLaw):
     """Joint variable stiffness tracking the IK joints of the reference (see module doc)."""
 
@@ -42,6 +71,8 @@ class JointVariableStiffness(ControlLaw):
         ik_gain_1_s: float = number(200.0, gt=0.0, le=_MAX_GAIN_1_S, doc="closed-loop IK gain of Eq. 24")
         nullspace_frequency_rad_s: float = number(5.0, gt=0.0, le=_MAX_FREQUENCY_RAD_S,
                                                   doc="bandwidth of the posture pull")
+        handover_time_s: float = number(0.05, gt=0.0, le=1.0,
+                                        doc="time constant of Eq. 22's normalisation between references")
 
         def check(self) -> list[tuple[str, str, str]]:
             low, high = self.stiffness_min_Nm_rad, self.stiffness_max_Nm_rad
@@ -57,6 +88,8 @@ class JointVariableStiffness(ControlLaw):
         self.joints = JointReference(context, config.ik_gain_1_s, config.nullspace_frequency_rad_s)
         self.stiffness_map = JointStiffnessMap(n, config.stiffness_min_Nm_rad, config.stiffness_max_Nm_rad)
         self._damping_n = CriticalDamping(n, floor_rad_s=1.0)
+        # K_j is refreshed on alternate control steps: the hand-over filter steps every 2 dt
+        self.handover = NormalisationHandover(config.handover_time_s, 2.0 * context.dt_s)
         self._K_j: np.ndarray | None = None
         self._D_j: np.ndarray | None = None
         self._phase = 0
@@ -66,6 +99,7 @@ class JointVariableStiffness(ControlLaw):
         self.joints.reset(q)
         self._K_j = self._D_j = None
         self._phase = 0
+        self.handover.reset()
 
     def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         ctx = self.context
@@ -79,7 +113,8 @@ class JointVariableStiffness(ControlLaw):
         # on alternate steps (500 Hz), which halves the per-step cost of the two 7x7 eigenproblems
         self._phase ^= 1
         if self._K_j is None or self._phase:
-            self._K_j = self.stiffness_map(dyn.J, sm.K, ctx.targets.stiffness_peak_ratio)
+            self._K_j = self.stiffness_map(dyn.J, sm.K, ctx.targets.stiffness_peak_ratio,
+                                         self.handover)
         if self._D_j is None or not self._phase:
             self._D_j = self._damping_n(self._K_j, dyn.M, ctx.targets.damping_ratio)
         K_j, D_j = self._K_j, self._D_j
