@@ -118,3 +118,31 @@ def test_arm_dynamics_terms_match_direct_pinocchio_calls():
         drift = (Jp - Jm) @ dq / (2 * h)
         # classical (not spatial) acceleration: linear part adds omega x v
         np.testing.assert_allclose(dyn.drift, drift, atol=1e-5)
+
+
+def test_eq22_normalisation_hands_over_smoothly_between_references():
+    from skills.control.laws.joint_vs import NormalisationHandover
+
+    J = _random_arm(2)
+    K = np.diag([140.0, 140.0, 100.0, 30.0, 30.0, 30.0])
+    kmap = JointStiffnessMap(7, 5.0, 1500.0)
+    assert np.linalg.eigvalsh(J.T @ K @ J)[-1] < 1000.0  # within the robot's range
+    handover = NormalisationHandover(time_constant_s=0.05, step_s=0.002)
+
+    def level(K_j):
+        return np.linalg.eigvalsh(K_j)[-1]
+
+    # a cut at 0.9 of its profile's peak, then a lift at a constant stiffness (its own peak): the
+    # unfiltered map steps by about 10 % in one refresh
+    cut = [level(kmap(J, K, 0.9, handover)) for _ in range(50)]
+    assert cut[-1] == pytest.approx(level(kmap(J, K, 0.9)), rel=1e-12)  # a constant factor: no lag
+    lift = [level(kmap(J, K, 1.0, handover)) for _ in range(200)]
+    unfiltered_step = level(kmap(J, K, 1.0)) - level(kmap(J, K, 0.9))
+    assert unfiltered_step > 0.09 * cut[-1]
+    steps = np.diff([cut[-1], *lift])
+    assert steps.max() < 0.05 * unfiltered_step  # spread over many refreshes
+    assert np.all(steps >= 0.0)  # monotone: no overshoot
+    assert lift[-1] == pytest.approx(level(kmap(J, K, 1.0)), rel=1e-3)  # settled after 0.4 s (8 tau)
+    # a reference without a peak resets the filter: the robot's range, unfiltered
+    np.testing.assert_allclose(kmap(J, K, None, handover), kmap(J, K), rtol=1e-12)
+    assert handover.value is None
