@@ -21,8 +21,9 @@ held action ended before its window (a monitor aborted it) is measured up to its
 the longest hold of `hold_sensitivity_s`), and a run's past does not depend on its future, so the
 metrics over the window are exactly those of the same run stopped at the window's end.
 
-Within the window the metrics split into two phases: before the goal (start to goal_s) and after it
-(goal_s to the window's end). The comparison also reports the changes against the baseline for
+Within the window the metrics split into two phases: before the goal and after it, at
+`goal_onset_s` (when the observations the goal was recognised from began, e.g. the blade's board
+contact), else at `goal_s`. The comparison also reports the changes against the baseline for
 every hold of `hold_sensitivity_s` (the sensitivity of the result to the window's length).
 """
 
@@ -96,7 +97,9 @@ def apply_window(entry: dict[str, Any], ts: Mapping[str, np.ndarray], length_s: 
     metrics = compute_metrics(slice_timeseries(ts, start, end))
     metrics["task"] = (entry.get("metrics") or {}).get("task") or {}
     goal = _goal_s(record)
-    goal_abs = None if goal is None or goal > end - start else start + goal
+    onset = record.get("goal_onset_s")
+    split = None if goal is None else (start + goal if onset is None else float(onset))
+    goal_abs = None if split is None or split > end else split
     phases = {
         "before_goal": _phase(ts, start, end if goal_abs is None else goal_abs),
         "after_goal": None if goal_abs is None else _phase(ts, goal_abs, end),
@@ -105,6 +108,7 @@ def apply_window(entry: dict[str, Any], ts: Mapping[str, np.ndarray], length_s: 
         **entry,
         "metrics": metrics,
         "window": {"start_s": start, "end_s": end, "length_s": length_s, "goal_s": goal,
+                   "phase_split_s": None if goal_abs is None else goal_abs - start,
                    "clipped": clipped, "goal": record.get("goal", "goal"),
                    "after_goal": record.get("after_goal", "after the goal")},
         "phases": phases,

@@ -44,6 +44,9 @@ class ActionRecord:
     hold_s: float
     hold_sensitivity_s: list[float] = field(default_factory=list)
     goal_s: float | None = None
+    goal_onset_s: float | None = None
+    """When the observations the goal was recognised from began (e.g. the blade's board contact, a
+    dwell before its recognition); the phases before and after the goal split here (None: goal_s)."""
     end_s: float | None = None
     goal: str = "goal"
     """What the goal is, in the task's words (e.g. 'cut through'), for the comparison's tables."""

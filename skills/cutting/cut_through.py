@@ -34,6 +34,11 @@ class CutThroughDetector:
         self.through = False
         self.last = ""
 
+    @property
+    def onset_s(self) -> float | None:
+        """When the current board-contact signature began (None: not on the board now)."""
+        return self._since
+
     def update(self, t_s: float, tool_z_m: float, board_z_m: float, force_up_N: float,
                vertical_speed_m_s: float) -> bool:
         """Feed one observation; True once the board-contact signature has lasted `dwell_s`."""

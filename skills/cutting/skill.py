@@ -229,6 +229,7 @@ class CuttingSkill(Skill):
         record = self._record
         if through and record.goal_s is None:
             record.goal_s = now
+            record.goal_onset_s = self._detector.onset_s
             self.cut_state = self._detector.last
             self._write_record()
         if tau < self._held_end_s():

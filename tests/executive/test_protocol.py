@@ -66,7 +66,10 @@ class FakeHeldRun:
                   "strategy": "slice", "sim_time_s": float(ts["t"][-1]), "wall_time_s": 0.01,
                   "metrics": metrics, "attempts": []}
         if doc.params.get(PROTOCOL_PARAM) == "paper":
+            # hic's goal is recognised 0.15 s after its signature began; aic gives no onset
+            onset = None if goal is None or mode != "hic" else 1.0 + goal - 0.15
             report["action"] = {"start_s": 1.0, "goal_s": None if goal is None else 1.0 + goal,
+                                "goal_onset_s": onset,
                                 "end_s": 5.5, "hold_s": HOLD_S, "hold_sensitivity_s": [0.17, 0.3, 1.0],
                                 "goal": "cut-through", "after_goal": "board phase"}
         os.makedirs(out_dir)
@@ -128,12 +131,15 @@ def test_metrics_are_those_of_the_window_and_its_phases(tree, tmp_path):
         if r["mode"] == "lic":
             assert after is None and before["duration_s"] == pytest.approx(window["length_s"])
         else:
-            assert before["duration_s"] == pytest.approx(window["goal_s"])
+            onset = window["goal_s"] - (0.15 if r["mode"] == "hic" else 0.0)
+            assert window["phase_split_s"] == pytest.approx(onset)
+            assert before["duration_s"] == pytest.approx(onset)
             assert before["duration_s"] + after["duration_s"] == pytest.approx(window["length_s"])
             assert after["force_mean_N"] > before["force_mean_N"]
-    # hic reaches the board 0.6 s before aic's goal: its board phase is 0.6 s longer
+    # hic reaches the board 0.6 s before aic's goal: its phase after the goal is 0.6 s longer, and
+    # 0.15 s more from the onset of the signature its goal was recognised from
     cells = {c["mode"]: c for c in comparison["cells"] if c["object"] == "potato"}
-    assert cells["hic"]["phases"]["after_goal"]["duration_s"] == pytest.approx(0.9)
+    assert cells["hic"]["phases"]["after_goal"]["duration_s"] == pytest.approx(0.9 + 0.15)
     assert cells["aic"]["phases"]["after_goal"]["duration_s"] == pytest.approx(HOLD_S)
     markdown = (root / "comparison.md").read_text()
     assert "Protocol paper" in markdown
