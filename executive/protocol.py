@@ -21,10 +21,11 @@ held action ended before its window (a monitor aborted it) is measured up to its
 the longest hold of `hold_sensitivity_s`), and a run's past does not depend on its future, so the
 metrics over the window are exactly those of the same run stopped at the window's end.
 
-Within the window the metrics split into two phases: before the goal and after it, at
-`goal_onset_s` (when the observations the goal was recognised from began, e.g. the blade's board
-contact), else at `goal_s`. The comparison also reports the changes against the baseline for
-every hold of `hold_sensitivity_s` (the sensitivity of the result to the window's length).
+Within the window the metrics split into two phases, before the goal and after it: at the
+simulator's time of the goal when the task names it (`Task.goal_time_metric`: when the goal was
+physically reached), else at `goal_onset_s` (when the observations the goal was recognised from
+began), else at `goal_s`. The comparison also reports the changes against the baseline for every
+hold of `hold_sensitivity_s` (the sensitivity of the result to the window's length).
 """
 
 from __future__ import annotations
@@ -86,6 +87,23 @@ def _phase(ts: Mapping[str, np.ndarray], start_s: float, end_s: float) -> dict[s
     return {"duration_s": end_s - start_s, **{k: metrics[k] for k in PHASE_METRICS}}
 
 
+def phase_split(record: Mapping[str, Any], task_metrics: Mapping[str, Any]) -> tuple[float | None, str]:
+    """Where the phases split (absolute time) and from what: the simulator's time of the goal when a
+    registered task names it (`Task.goal_time_metric`) and the run reached its goal, else the onset
+    of the observations the goal was recognised from, else the goal's recognition."""
+    from skills.tasks import registered_tasks
+
+    if record.get("goal_s") is None:
+        return None, "none"
+    for task in registered_tasks().values():
+        value = task_metrics.get(task.goal_time_metric) if task.goal_time_metric else None
+        if isinstance(value, int | float) and not isinstance(value, bool):
+            return float(value), "simulator"
+    if record.get("goal_onset_s") is not None:
+        return float(record["goal_onset_s"]), "onset"
+    return float(record["goal_s"]), "goal"
+
+
 def apply_window(entry: dict[str, Any], ts: Mapping[str, np.ndarray], length_s: float) -> dict[str, Any]:
     """One run's entry measured over its window of `length_s` (a new entry: metrics over the window,
     task metrics kept, `window` and `phases` added)."""
@@ -97,8 +115,7 @@ def apply_window(entry: dict[str, Any], ts: Mapping[str, np.ndarray], length_s: 
     metrics = compute_metrics(slice_timeseries(ts, start, end))
     metrics["task"] = (entry.get("metrics") or {}).get("task") or {}
     goal = _goal_s(record)
-    onset = record.get("goal_onset_s")
-    split = None if goal is None else (start + goal if onset is None else float(onset))
+    split, source = phase_split(record, metrics["task"])
     goal_abs = None if split is None or split > end else split
     phases = {
         "before_goal": _phase(ts, start, end if goal_abs is None else goal_abs),
@@ -109,6 +126,7 @@ def apply_window(entry: dict[str, Any], ts: Mapping[str, np.ndarray], length_s: 
         "metrics": metrics,
         "window": {"start_s": start, "end_s": end, "length_s": length_s, "goal_s": goal,
                    "phase_split_s": None if goal_abs is None else goal_abs - start,
+                   "phase_split_from": source,
                    "clipped": clipped, "goal": record.get("goal", "goal"),
                    "after_goal": record.get("after_goal", "after the goal")},
         "phases": phases,

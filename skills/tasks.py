@@ -73,6 +73,8 @@ class Task:
     benchmarks: more `hybridtree bench NAME` targets: NAME -> module with `main(argv) -> int` (a
         benchmark may run the simulator, so it lives on the task's simulation side).
     camera_scene: the scene `hybridtree calibrate` and `hybridtree detect` use by default.
+    goal_time_metric: the `metrics.task` key with the simulator's time of the task's goal (e.g. the
+        cut through); a paper-protocol comparison splits its phases there.
     """
 
     name: str
@@ -86,6 +88,7 @@ class Task:
     bench_tree: str | None = None
     benchmarks: Mapping[str, str] = field(default_factory=dict)
     camera_scene: str | None = None
+    goal_time_metric: str | None = None
 
 
 def register_task(entry: TaskEntry) -> None:

@@ -19,4 +19,5 @@ TASK = Task(
     bench_tree="trees/cutting.yaml",
     benchmarks={"perception": "sim.tasks.cutting.perception_bench"},
     camera_scene="cutting_vegetable",
+    goal_time_metric="cut_through_time_s",
 )

@@ -56,11 +56,14 @@ def test_paper_protocol_window_is_common_and_ends_after_the_latest_cut_through(t
             ts = {k: data[k] for k in data.files}
         window = compute_metrics(slice_timeseries(ts, r["window"]["start_s"], r["window"]["end_s"]))
         assert r["metrics"]["force_max_N"] == pytest.approx(window["force_max_N"])
-        # the board phase starts when the board-contact signature began, 0.15 s (the detector's
-        # dwell) before the cut-through was recognised
+        # the board-contact signature began 0.15 s (the detector's dwell) before the cut-through was
+        # recognised; the board phase starts earlier, when the simulator's crack went through
         assert action["goal_s"] - action["goal_onset_s"] == pytest.approx(0.15, abs=0.011)
+        through_s = report["metrics"]["task"]["cut_through_time_s"]
+        assert action["start_s"] < through_s < action["goal_onset_s"]
+        assert r["window"]["phase_split_from"] == "simulator"
         assert r["phases"]["after_goal"]["duration_s"] == pytest.approx(
-            lengths[mode] - (action["goal_onset_s"] - action["start_s"]))
+            lengths[mode] - (through_s - action["start_s"]), abs=0.002)
     # the earlier mode presses on the board longer, by the difference of the cut-through times
     first = min(goals, key=goals.get)
     assert runs[first]["phases"]["after_goal"]["duration_s"] >= PAPER_HOLD_S

@@ -61,6 +61,8 @@ class FakeHeldRun:
         ts = held_timeseries(self.SCALE[mode], goal)
         metrics = compute_metrics(ts)
         metrics["task"] = {"cut_through": goal is not None}
+        if mode == "aic":  # the simulator's record of the goal (the cutting task's goal_time_metric)
+            metrics["task"]["cut_through_time_s"] = 1.0 + goal - 0.4
         status = "SUCCESS" if goal is not None else "FAILURE"
         report = {"status": status, "reason": "" if goal is not None else "not through",
                   "strategy": "slice", "sim_time_s": float(ts["t"][-1]), "wall_time_s": 0.01,
@@ -131,8 +133,10 @@ def test_metrics_are_those_of_the_window_and_its_phases(tree, tmp_path):
         if r["mode"] == "lic":
             assert after is None and before["duration_s"] == pytest.approx(window["length_s"])
         else:
-            onset = window["goal_s"] - (0.15 if r["mode"] == "hic" else 0.0)
+            # hic: at the onset of the signature; aic: at the simulator's time of the goal
+            onset = window["goal_s"] - {"hic": 0.15, "aic": 0.4}[r["mode"]]
             assert window["phase_split_s"] == pytest.approx(onset)
+            assert window["phase_split_from"] == {"hic": "onset", "aic": "simulator"}[r["mode"]]
             assert before["duration_s"] == pytest.approx(onset)
             assert before["duration_s"] + after["duration_s"] == pytest.approx(window["length_s"])
             assert after["force_mean_N"] > before["force_mean_N"]
@@ -140,7 +144,7 @@ def test_metrics_are_those_of_the_window_and_its_phases(tree, tmp_path):
     # 0.15 s more from the onset of the signature its goal was recognised from
     cells = {c["mode"]: c for c in comparison["cells"] if c["object"] == "potato"}
     assert cells["hic"]["phases"]["after_goal"]["duration_s"] == pytest.approx(0.9 + 0.15)
-    assert cells["aic"]["phases"]["after_goal"]["duration_s"] == pytest.approx(HOLD_S)
+    assert cells["aic"]["phases"]["after_goal"]["duration_s"] == pytest.approx(HOLD_S + 0.4)
     markdown = (root / "comparison.md").read_text()
     assert "Protocol paper" in markdown
     phases = markdown_table(markdown, "Phases")
