@@ -20,6 +20,8 @@ arm included) are raised to K_min, a soft null-space posture spring.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from skills.control import kernels
@@ -49,10 +51,19 @@ class JointStiffnessMap:
             return self.k_max
         return min(self.k_max, max(level / peak_ratio, self.k_min * (1.0 + 1e-9)))
 
-    def __call__(self, J: np.ndarray, K_g: np.ndarray, peak_ratio: float | None = None) -> np.ndarray:
+    def __call__(self, J: np.ndarray, K_g: np.ndarray, peak_ratio: float | None = None,
+                 handover: Callable[[float], float] | None = None) -> np.ndarray:
+        """handover: filters the normalisation over time (the law's `NormalisationHandover`, given
+        1 / peak_ratio, the peak's level relative to the current one), so that a change of reference
+        (a new peak) reshapes the stiffness smoothly; None: unfiltered."""
         w, V = self._w, self._V
         kernels.stiffness_eigen(J, K_g, w, V)  # compiled: K_jr = J^T K_g J, ascending eigenvalues
         level = float(w[-1])
+        if handover is not None:
+            if peak_ratio is None:
+                handover.reset()
+            else:
+                peak_ratio = 1.0 / handover(1.0 / peak_ratio)
         K_j = np.empty_like(V)
         kernels.stiffness_assemble(w, V, self.k_min, self.operating_max(level, peak_ratio), K_j)
         return K_j
