@@ -28,6 +28,9 @@ MODEL_TYPES = {
     "tp_spd_gmm": "skills.learning.tp_spd_gmm:TPSPDGMM",
     "dmp": "skills.learning.dmp:DMP",
     "lpv_ds": "skills.learning.stable_ds:LPVDS",
+    "coupled_ds": "skills.learning.state_models:CoupledDS",
+    "frame_gmr": "skills.learning.state_models:FrameGMR",
+    "stroke": "skills.learning.state_models:Stroke",
 }
 
 
