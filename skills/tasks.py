@@ -47,10 +47,15 @@ TASKS: list[TaskEntry] = [
     TaskEntry("cutting", "skills.cutting", "sim.tasks.cutting"),
     TaskEntry("layup", "skills.layup", "sim.tasks.layup"),
     TaskEntry("scalpel", "skills.scalpel", "sim.tasks.scalpel"),
+    TaskEntry("grating", "skills.grating", None),
 ]
 """The registered tasks (add a line here when you add a task)."""
 
-SHARED_SKILL_MODULES: tuple[str, ...] = ("skills.motion.approach", "skills.sensing.detect")
+SHARED_SKILL_MODULES: tuple[str, ...] = (
+    "skills.motion.approach",
+    "skills.motion.reach",
+    "skills.sensing.detect",
+)
 """Skills every task may use."""
 
 SHARED_CONDITION_MODULES: tuple[str, ...] = (
@@ -73,6 +78,8 @@ class Task:
     benchmarks: more `hybridtree bench NAME` targets: NAME -> module with `main(argv) -> int` (a
         benchmark may run the simulator, so it lives on the task's simulation side).
     camera_scene: the scene `hybridtree calibrate` and `hybridtree detect` use by default.
+    segmentation: module defining `RECIPE` (a `skills.fsm_recipe.FsmRecipe`): how `hybridtree
+        segment` turns the task's segmented demonstrations into its fsm tree.
     """
 
     name: str
@@ -86,6 +93,7 @@ class Task:
     bench_tree: str | None = None
     benchmarks: Mapping[str, str] = field(default_factory=dict)
     camera_scene: str | None = None
+    segmentation: str | None = None
 
 
 def register_task(entry: TaskEntry) -> None:

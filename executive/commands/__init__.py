@@ -12,5 +12,6 @@ COMMAND_MODULES: tuple[str, ...] = (
     "executive.commands.detect",
     "executive.commands.compare",
     "executive.commands.train",
+    "executive.commands.segment",
     "executive.commands.teleop",
 )

@@ -136,7 +136,8 @@ class FrameGMR:
 class Stroke:
     """A contact state's passes, in its frame: from `top` to `bottom` in `stroke_duration_s`, lift
     by `lift_m` along the force axes, back to the top in `return_duration_s`; `passes` per
-    demonstration; `contact_force_N` the median force in contact on the force axes."""
+    demonstration; `contact_force_N` the median force in contact on the force axes; `rotation`
+    the mean tool orientation in contact (3x3, in the frame)."""
 
     top: np.ndarray
     bottom: np.ndarray
@@ -148,6 +149,7 @@ class Stroke:
     pass_axis: int
     contact_force_N: float
     frame: str = "base"
+    rotation: np.ndarray | None = None
     training_data_hash: str | None = None
 
     model_type = "stroke"
@@ -157,14 +159,17 @@ class Stroke:
                   "lift_m": self.lift_m, "passes": self.passes, "force_axes": list(self.force_axes),
                   "pass_axis": self.pass_axis, "contact_force_N": self.contact_force_N,
                   "frame": self.frame}
-        return header, {"top": np.asarray(self.top, float), "bottom": np.asarray(self.bottom, float)}
+        arrays = {"top": np.asarray(self.top, float), "bottom": np.asarray(self.bottom, float)}
+        if self.rotation is not None:
+            arrays["rotation"] = np.asarray(self.rotation, float)
+        return header, arrays
 
     @classmethod
     def from_arrays(cls, header, arrays):
         return cls(arrays["top"], arrays["bottom"], float(header["stroke_duration_s"]),
                    float(header["return_duration_s"]), float(header["lift_m"]), int(header["passes"]),
                    tuple(header["force_axes"]), int(header["pass_axis"]), float(header["contact_force_N"]),
-                   header.get("frame", "base"))
+                   header.get("frame", "base"), arrays.get("rotation"))
 
 
 @dataclass
@@ -256,11 +261,11 @@ def fit_state_models(demos: Sequence[DemoData], rotations: Sequence[np.ndarray |
             ds = fit_coupled_ds(pos, rots, dt_s, frame, seed=seed)
             out.append(StateModels(state, "reach", {"ds": ds}, lam_mean))
             continue
-        out.append(_fit_contact(state, pos, forces, dt_s, seed, lam_mean, seg))
+        out.append(_fit_contact(state, pos, forces, rots, dt_s, seed, lam_mean, seg))
     return out
 
 
-def _fit_contact(state, pos, forces, dt_s, seed, lam_mean, seg) -> StateModels:
+def _fit_contact(state, pos, forces, rots, dt_s, seed, lam_mean, seg) -> StateModels:
     frame, force_axes = state.frame, state.force_axes
     position_axes = [d for d in range(3) if d not in force_axes]
     P, Fs = np.vstack(pos), np.vstack(forces)
@@ -269,8 +274,8 @@ def _fit_contact(state, pos, forces, dt_s, seed, lam_mean, seg) -> StateModels:
     level = CONTACT_FRACTION * np.percentile(sign * f_normal, 90)
     pass_axis = position_axes[int(np.argmax(P[:, position_axes].var(axis=0)))] if position_axes else 0
     tops, bottoms, strokes, returns, lifts, counts, contact = [], [], [], [], [], [], []
-    xs, fs = [], []
-    for p, F in zip(pos, forces, strict=True):
+    xs, fs, in_contact = [], [], []
+    for p, F, Rs in zip(pos, forces, rots, strict=True):
         fn = sign * (F[:, force_axes].sum(axis=1))
         passes = _intervals(fn > level, int(0.3 / dt_s))
         counts.append(len(passes))
@@ -280,6 +285,7 @@ def _fit_contact(state, pos, forces, dt_s, seed, lam_mean, seg) -> StateModels:
             strokes.append((b - a) * dt_s)
             contact.append(np.median(fn[a:b]))
             xs.append(p[a:b, pass_axis])
+            in_contact.append(Rs[a:b])
             fs.append(F[a:b][:, force_axes])
             if k + 1 < len(passes):
                 nxt = passes[k + 1][0]
@@ -292,7 +298,7 @@ def _fit_contact(state, pos, forces, dt_s, seed, lam_mean, seg) -> StateModels:
     stroke = Stroke(np.mean(tops, axis=0), np.mean(bottoms, axis=0), float(np.median(strokes)),
                     float(np.median(returns)) if returns else 1.0,
                     float(np.median(lifts)) if lifts else 0.01, int(np.median(counts)), tuple(force_axes),
-                    int(pass_axis), float(np.median(contact)), frame)
+                    int(pass_axis), float(np.median(contact)), frame, mean_rotation(np.vstack(in_contact)))
     stroke.training_data_hash = data_hash(P)
     X_in, F_out = np.concatenate(xs), np.vstack(fs)
     force = fit_frame_gmr(X_in, F_out, [pass_axis], force_axes, "force", frame, seed=seed)
