@@ -84,7 +84,7 @@ class SegmentationParams:
     adaptive: bool = False
     adaptive_epsilon: float = 0.25
     adaptive_min_samples: int = 100
-    activity: float = 0.05
+    activity: float = 0.01
     significance: float = 0.1
 
     def __post_init__(self):
@@ -322,7 +322,7 @@ def _fill(values: np.ndarray, starts: Sequence[int], T: int, default) -> np.ndar
 
 
 def vote_frames(crit: Criteria, starts: Sequence[int],
-                activity: float = 0.05) -> tuple[np.ndarray, np.ndarray]:
+                activity: float = 0.01) -> tuple[np.ndarray, np.ndarray]:
     """Frame index per aligned sample, and each sample's vote (-1: none).
 
     Each sample votes for the frame with the largest criterion summed over the axes and the
@@ -346,7 +346,7 @@ def vote_frames(crit: Criteria, starts: Sequence[int],
 
 
 def vote_variables(crit: Criteria, frame_index: np.ndarray, starts: Sequence[int],
-                   activity: float = 0.05,
+                   activity: float = 0.01,
                    significance: float = 0.1) -> tuple[np.ndarray, np.ndarray]:
     """Variable of interest per aligned sample and axis (T, 3): 0 position, 1 force; and each
     sample's vote (T, 3).
