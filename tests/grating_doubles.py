@@ -18,13 +18,13 @@ from skills.control.backend import RobotBackend, RobotState
 class FollowingRobot(RobotBackend):
     dt_s = 0.001
 
-    def __init__(self, surface_R=np.eye(3), surface_d=np.zeros(3), start=(0.5, 0.0, 0.3),
+    def __init__(self, surface_R=None, surface_d=None, start=(0.5, 0.0, 0.3),
                  held_m: float = 0.1) -> None:
         self.held_m = held_m  # the tool stops this far above the surface (the held vegetable's length)
         self.clock = ManualClock()
         self._controller = ScriptedController("amp")
-        self.R = np.asarray(surface_R, float)
-        self.d = np.asarray(surface_d, float)
+        self.R = np.eye(3) if surface_R is None else np.asarray(surface_R, float)
+        self.d = np.zeros(3) if surface_d is None else np.asarray(surface_d, float)
         self.tool_position_m = np.asarray(start, float).copy()
         self.tool_orientation_wxyz = np.array([0.0, 1.0, 0.0, 0.0])
         self.force = np.zeros(3)

@@ -117,7 +117,8 @@ def _no_contact(robot):
 
 def test_a_missing_frame_is_a_failure_with_its_reason(tmp_path, store):
     path = tmp_path / "t.yaml"
-    path.write_text("name: t\nblackboard: {grater: 3}\nroot:\n  reach: {model: grating/test_reach, frame: grater}\n")
+    path.write_text("name: t\nblackboard: {grater: 3}\n"
+                    "root:\n  reach: {model: grating/test_reach, frame: grater}\n")
     h = Harness(load_tree(path), robot=FollowingRobot(), models=store.load)
     h.tick()
     h.assert_status("", "FAILURE")
