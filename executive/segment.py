@@ -145,7 +145,7 @@ def tree_text(task: Task, recipe: FsmRecipe, seg: Segmentation, states: list[Sta
         a, b = s.spans[ref]
         lines += _comment(f"state {s.index + 1}: frame {s.frame}; variables of interest: {voi}; lambda mean "
                           f"{[_num(v, 2) for v in m.lambda_mean]}; models: " + "; ".join(files), pad + "  ")
-        fields: dict[str, Any] = {"model": model_name, "frame": s.frame,
+        fields: dict[str, Any] = {"model": model_name, "frame": s.frame, "variables": list(s.variables),
                                   "stiffness_N_m": recipe.stiffness_N_m.get(m.kind, 1000.0)}
         if m.kind == "contact":
             fields.update(recipe.contact_fields)

@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from skills.base import Param, Skill, Status, register_skill
+from skills.base import Param, ParamProblem, Skill, Status, register_skill
 from skills.control.reference import ImpedanceReference
 from skills.control.rotations import rotation_from_wxyz, wxyz_from_rotation
 from skills.motion.minimum_jerk import minimum_jerk
@@ -56,6 +56,8 @@ class Grate(Skill):
         Param("frame", "read", doc="blackboard key of the located frame (the grater's)"),
         Param("out", "key", default="grating",
               doc="blackboard key of the record {passes, height_m, force_mean_N}"),
+        Param("variables", "strs", default=None,
+              doc="variable of interest per axis of the frame (position or force), as segmentation found it"),
         Param("force_min_N", "float", default=2.0, unit="N", min=0.0, max=100.0, ref=True,
               doc="lower end of the force band the learned force is clipped to"),
         Param("force_max_N", "float", default=30.0, unit="N", min=0.1, max=100.0, ref=True,
@@ -77,6 +79,17 @@ class Grate(Skill):
     writes = ("out",)
     reference_fields = ("desired_force_N",)
     record_fields = {"out": ("passes", "height_m", "force_mean_N")}
+
+    @classmethod
+    def check(cls, values, params, scene=None):
+        """`variables`: three of position / force."""
+        found = values.get("variables")
+        if found is None:
+            return []
+        if len(found) != 3 or any(v not in ("position", "force") for v in found):
+            return [ParamProblem("variables", f"{list(found)} is not three of position / force",
+                                 "give one of position / force per axis x, y, z of the frame")]
+        return []
 
     def initialise(self) -> None:
         self._failed = ""
@@ -106,6 +119,11 @@ class Grate(Skill):
                 self._failed = f"cannot replay: {exc}"
             return
         self._axes = list(self.stroke.force_axes)
+        declared = self.p.get("variables")
+        if declared is not None and [d for d, v in enumerate(declared) if v == "force"] != self._axes:
+            self._failed = (f"variables {list(declared)} do not match the model's force axes "
+                            f"{['xyz'[d] for d in self._axes]}; segment again or fix `variables`")
+            return
         self._pos_axes = [d for d in range(3) if d not in self._axes]
         self._pass = int(self.stroke.pass_axis)
         state = self.ctx.robot.state()

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from skills.base import Param, Skill, Status, register_skill
+from skills.base import Param, ParamProblem, Skill, Status, register_skill
 from skills.control.reference import ImpedanceReference
 from skills.control.rotations import log_rotation, rotation_angle, rotation_from_wxyz, wxyz_from_rotation
 from skills.motion.task_frame import SegmentReplay, frame_from_record, replays_demonstration
@@ -43,11 +43,25 @@ class Reach(Skill):
               doc="translational stiffness"),
         Param("stiffness_rot_Nm_rad", "float", default=40.0, unit="N m/rad", min=0.1, max=500.0,
               doc="rotational stiffness"),
+        Param("variables", "strs", default=None,
+              doc="variable of interest per axis of the frame (position or force), as segmentation found it"),
         Param("timeout_s", "float", default=20.0, unit="s", min=0.1, doc="FAILURE after this long"),
         Param("demonstration", "str", default="",
               doc="recorded demonstration (TASK/NAME) the replaying modes follow"),
         Param("samples", "floats", default=None, doc="[start, stop) samples of that demonstration"),
     )
+
+    @classmethod
+    def check(cls, values, params, scene=None):
+        """`variables`: three of position / force (a reaching state: all position)."""
+        found = values.get("variables")
+        if found is None:
+            return []
+        if len(found) != 3 or any(v not in ("position", "force") for v in found) or "force" in found:
+            return [ParamProblem("variables", f"{list(found)} is not three of position (a reaching state)",
+                                 "a reaching state has position of interest on x, y and z (a state "
+                                 "with force of interest is a contact state)")]
+        return []
 
     def initialise(self) -> None:
         self._failed = ""

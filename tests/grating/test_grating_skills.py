@@ -123,3 +123,21 @@ def test_a_missing_frame_is_a_failure_with_its_reason(tmp_path, store):
     h.tick()
     h.assert_status("", "FAILURE")
     assert "located frame" in h.events("skill_failed")[0]["reason"]
+
+
+def test_a_reach_state_with_force_of_interest_is_refused_at_load(tmp_path, store):
+    from executive.errors import ValidationError
+
+    with pytest.raises(ValidationError, match="reaching state"):
+        _tree(tmp_path, "reach: {model: grating/test_reach, frame: grater, "
+                        "variables: [position, force, position]}")
+
+
+def test_grate_variables_must_match_the_model(tmp_path, store):
+    top = np.array([TOP_X, 0.0, 0.12]) + FRAME["translation"]
+    robot = FollowingRobot(surface_d=np.array(FRAME["translation"]), start=top)
+    node = "grate: {model: grating/test_grate, frame: grater, variables: [force, position, position]}"
+    h = _harness(tmp_path, store, node, robot)
+    h.tick()
+    h.assert_status("", "FAILURE")
+    assert "do not match" in h.events("skill_failed")[0]["reason"]
