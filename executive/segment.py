@@ -67,7 +67,9 @@ def _task_of(demos: list[Demonstration], folder: Path) -> tuple[Task, FsmRecipe]
 
 def _substitute(value: Any, table: dict[str, str]) -> Any:
     if isinstance(value, str):
-        return table.get(value, value)
+        for placeholder, text in table.items():
+            value = value.replace(placeholder, text)
+        return value
     if isinstance(value, dict):
         return {k: _substitute(v, table) for k, v in value.items()}
     if isinstance(value, list | tuple):

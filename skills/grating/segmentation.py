@@ -14,7 +14,7 @@ RECIPE = FsmRecipe(
     mode="amp",
     skills={"reach": "reach", "contact": "grate"},
     stiffness_N_m={"reach": 800.0, "contact": 1500.0},
-    prelude=({"locate": {"marker": "$frame", "out": "$frame"}},),
+    prelude=({"locate": {"name": "locate_$frame", "marker": "$frame", "out": "$frame"}},),
     record=("grating", {"passes": 0, "height_m": 1.0, "force_mean_N": 0.0}),
     contact_fields={"force_min_N": "params.force_min_N", "force_max_N": "params.force_max_N"},
     contact_transitions=(
@@ -28,7 +28,7 @@ RECIPE = FsmRecipe(
     abort_if=("vegetable_broken",),
     params={
         "passes": TreeParam(5, "grating passes before carrying the remains to the bowl"),
-        "min_height_m": TreeParam(0.02, "end condition: stop grating when the tool is this close to the "
+        "min_height_m": TreeParam(0.04, "end condition: stop grating when the tool is this close to the "
                                         "blades (the vegetable used up)"),
         "force_min_N": TreeParam(2.0, "force band: the learned normal force is clipped to "
                                       "[force_min_N, force_max_N]"),
