@@ -181,6 +181,15 @@ class MujocoRobotBackend(RobotBackend):
             del arrays["F_d"]
         return arrays
 
+    def open_gripper(self) -> None:
+        """Open the gripper: the scene's object held in it (a step hook with `open_gripper`) is released."""
+        grippers = [h for h in self.step_hooks if callable(getattr(h, "open_gripper", None))]
+        if not grippers:
+            raise NotImplementedError(f"the tool {self.tool.name!r} holds nothing a gripper could release "
+                                      "(the scene has no held object)")
+        for hook in grippers:
+            hook.open_gripper()
+
     # ------------------------------------------------------------------ sensing
     @property
     def force_noise_N(self) -> float:

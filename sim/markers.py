@@ -18,7 +18,7 @@ from perception.calibration.marker import MarkerSpec
 from sim.objects import BuildContext, register_object
 from skills.control.robot import get_tool
 
-__all__ = ["ToolMarkerParams", "marker_pose_in_tool"]
+__all__ = ["ToolMarkerParams", "add_marker_plate", "marker_pose_in_tool"]
 
 
 @dataclass(frozen=True)
@@ -68,40 +68,39 @@ def _plate_mesh(side_m: float, thickness_m: float) -> tuple[list, list, list]:
     return verts, front + back + sides, uv
 
 
-@register_object("tool_marker", ToolMarkerParams)
-def build_tool_marker(ctx: BuildContext, p: ToolMarkerParams) -> None:
-    spec_marker = MarkerSpec(p.dictionary, p.marker_id, p.side_m)
+def add_marker_plate(ctx: BuildContext, body: mujoco.MjsBody, name: str, spec_marker: MarkerSpec,
+                     T_body_marker: np.ndarray, thickness_m: float = 0.001) -> None:
+    """A visual-only plate printed with `spec_marker` on `body`, its marker frame at `T_body_marker`
+    (OpenCV marker axes: x right, y up on the printed face, z out of it)."""
     ctx.spec.compiler.discardvisual = False  # the URDF default would drop the marker's material
     image = spec_marker.texture(pixels_per_cell=32, quiet_cells=1)
     plate_side = spec_marker.texture_side_m(quiet_cells=1)
     tex = ctx.spec.add_texture(
-        name=f"{p.name}_tex",
+        name=f"{name}_tex",
         type=mujoco.mjtTexture.mjTEXTURE_2D,
         width=image.shape[1],
         height=image.shape[0],
         nchannel=3,
     )
     tex.data = image.tobytes()
-    mat = ctx.spec.add_material(name=f"{p.name}_mat")
+    mat = ctx.spec.add_material(name=f"{name}_mat")
     mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = tex.name
     mat.specular = 0.0
     mat.shininess = 0.0
     mat.reflectance = 0.0
-    verts, faces, uv = _plate_mesh(plate_side, p.plate_thickness_m)
-    mesh = ctx.spec.add_mesh(name=f"{p.name}_mesh")
+    verts, faces, uv = _plate_mesh(plate_side, thickness_m)
+    mesh = ctx.spec.add_mesh(name=f"{name}_mesh")
     mesh.uservert = verts
     mesh.userface = faces
     mesh.usertexcoord = uv
-    T = marker_pose_in_tool(p)
     quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, T[:3, :3].flatten())
-    tool_body = ctx.spec.body("tool")
-    geom = tool_body.add_geom(
-        name=p.name,
+    mujoco.mju_mat2Quat(quat, np.asarray(T_body_marker)[:3, :3].flatten())
+    geom = body.add_geom(
+        name=name,
         type=mujoco.mjtGeom.mjGEOM_MESH,
         meshname=mesh.name,
         material=mat.name,
-        pos=list(T[:3, 3]),
+        pos=list(np.asarray(T_body_marker)[:3, 3]),
         quat=list(quat),
     )
     # no collisions: nothing has contype bit 8; not 0/0, which the URDF compiler discards as visual-only
@@ -109,6 +108,13 @@ def build_tool_marker(ctx: BuildContext, p: ToolMarkerParams) -> None:
     geom.conaffinity = 8
     geom.mass = 0.0
     geom.density = 0.0
+
+
+@register_object("tool_marker", ToolMarkerParams)
+def build_tool_marker(ctx: BuildContext, p: ToolMarkerParams) -> None:
+    spec_marker = MarkerSpec(p.dictionary, p.marker_id, p.side_m)
+    T = marker_pose_in_tool(p)
+    add_marker_plate(ctx, ctx.spec.body("tool"), p.name, spec_marker, T, p.plate_thickness_m)
     T_tcp_tool = np.eye(4)
     T_tcp_tool[:3, 3] = -np.asarray(get_tool(p.tool).tcp_pos_m)
     ctx.info[f"{p.name}.T_tcp_marker"] = T_tcp_tool @ T

@@ -59,6 +59,8 @@ class BuildContext:
     ground_truth_factories: list[GroundTruthFactory] = field(default_factory=list)
     info: dict[str, Any] = field(default_factory=dict)
     object_values: dict[str, Any] | None = None
+    seed: int = 0
+    """The run's seed (objects whose placement the seed draws, e.g. a task's object layout)."""
 
     @property
     def world(self) -> mujoco.MjsBody:

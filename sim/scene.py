@@ -223,7 +223,7 @@ def build_scene(name: str, *, object_name: str | None = None, seed: int = 0,
     spec = robot_spec(get_tool(preset.robot.tool))
     _add_environment(spec)
     ctx = BuildContext(spec=spec, object_name=object_name, rng=np.random.default_rng(seed),
-                       object_values=object_values)
+                       object_values=object_values, seed=int(seed))
     where = _shown(preset.path)
     for i, entry in enumerate(preset.objects):
         build_object(ctx, entry, f"{where}: objects[{i}]")

@@ -47,10 +47,12 @@ TASKS: list[TaskEntry] = [
     TaskEntry("cutting", "skills.cutting", "sim.tasks.cutting"),
     TaskEntry("layup", "skills.layup", "sim.tasks.layup"),
     TaskEntry("scalpel", "skills.scalpel", "sim.tasks.scalpel"),
+    TaskEntry("grating", "skills.grating", "sim.tasks.grating"),
 ]
 """The registered tasks (add a line here when you add a task)."""
 
-SHARED_SKILL_MODULES: tuple[str, ...] = ("skills.motion.approach", "skills.sensing.detect")
+SHARED_SKILL_MODULES: tuple[str, ...] = ("skills.motion.approach", "skills.sensing.detect",
+                                         "skills.sensing.locate", "skills.motion.release")
 """Skills every task may use."""
 
 SHARED_CONDITION_MODULES: tuple[str, ...] = (

@@ -56,3 +56,8 @@ class RobotBackend(ABC):
     @abstractmethod
     def timeseries(self) -> dict[str, np.ndarray]:
         """Recorded signals for the run folder: t, q, dq, tau, x, x_d, K, F_contact (see DESIGN.md)."""
+
+    def open_gripper(self) -> None:
+        """Open the tool's gripper, releasing what it holds. A robot whose tool has no gripper raises
+        NotImplementedError saying so."""
+        raise NotImplementedError(f"{type(self).__name__}: this robot's tool has no gripper to open")

@@ -27,7 +27,7 @@ from skills.control.kinematics import IkResult, solve_ik
 from skills.control.laws import LawContext, ReferenceTargets
 from skills.control.limits import ROBOT_LIMITS as LIMITS
 from skills.control.reference import ImpedanceReference
-from skills.control.registry import law_class, source_class
+from skills.control.registry import controller_mode, law_class, source_class
 from skills.control.rotations import rotation_from_wxyz
 from skills.control.safety import ReferenceSmoother, TorqueLimiter
 
@@ -170,6 +170,8 @@ class ImpedanceController:
         targets.desired_force_N = _optional_vector(ref.desired_force_N, "desired_force_N")
         targets.force_min_N = _optional_vector(ref.force_min_N, "force_min_N")
         targets.force_max_N = _optional_vector(ref.force_max_N, "force_max_N")
+        targets.selection_lambda = _selection_lambda(ref.selection_lambda)
+        targets.selection_frame_R = _selection_frame(ref.selection_frame_R)
         self.smoother.set_target(t, p, v, acc[:3], R, w, acc[3:], K, F)
         self._reference = ref
 
@@ -186,6 +188,12 @@ class ImpedanceController:
     def release(self) -> None:
         """A skill lets go of the controller: same as `hold()`."""
         self.hold()
+
+    @property
+    def replays_demonstration(self) -> bool:
+        """Whether the mode replays a recorded demonstration (`ControllerMode.replays_demonstration`):
+        skills then follow their recorded segment instead of their learned model."""
+        return controller_mode(self.mode).replays_demonstration
 
     @property
     def reference(self) -> ImpedanceReference | None:
@@ -249,3 +257,25 @@ def _optional_vector(value, name: str) -> np.ndarray | None:
     if not np.isfinite(v).all():
         raise ValueError(f"reference {name} must be finite, got {v}")
     return v
+
+
+def _selection_lambda(value) -> np.ndarray | None:
+    """A reference's per-axis lambda: 3 finite values in [0, 1], or None."""
+    if value is None:
+        return None
+    lam = np.asarray(value, dtype=float).reshape(-1)
+    if lam.shape != (3,) or not np.isfinite(lam).all() or lam.min() < 0.0 or lam.max() > 1.0:
+        raise ValueError(f"reference selection_lambda must be 3 values in [0, 1], got {value!r}")
+    return lam.copy()
+
+
+def _selection_frame(value) -> np.ndarray | None:
+    """A reference's selection frame: a proper 3x3 rotation, or None."""
+    if value is None:
+        return None
+    R = np.asarray(value, dtype=float)
+    if R.shape != (3, 3) or not np.isfinite(R).all() or not np.allclose(R.T @ R, np.eye(3), atol=1e-6) \
+            or np.linalg.det(R) < 0.0:
+        raise ValueError("reference selection_frame_R must be a 3x3 rotation (orthonormal columns, "
+                         "det +1: the frame's axes in the base frame)")
+    return R.copy()

@@ -15,6 +15,13 @@ qp         paper 002: per control step a QP chooses the diagonal stiffness and d
 qp_notank  the qp law without the tank constraint (ablation; the tank is still booked).
 constant   paper 002's baseline: constant translational stiffness 500 N/m, applied by `law`.
 kmax       paper 002's baseline: the QP's k_max (5000 N/m) all the time, applied by `law`.
+amp        paper 003's learned behaviour: the reference's stiffness, lambda and force, law `hybrid`
+           (Eq. 7).
+pos        paper 003's position-control baseline: skills replay their recorded demonstration
+           segment, stiff joint position control (law `position`).
+imp        paper 003's fixed-impedance baseline: skills replay their recorded demonstration segment
+           with the configured constant stiffness (`fixed` settings), Cartesian impedance, no force
+           term.
 
 aic, hic, lic and fixed choose the stiffness; the controller's `law` setting chooses how it is applied
 (`cartesian`, as mode cartesian, or `joint`, as mode joint_vs), so a comparison of the three runs one
@@ -39,6 +46,11 @@ for _mode in (
     ControllerMode("qp_notank", "reference", "qp_notank", "qp without the tank constraint (ablation)"),
     ControllerMode("constant", "constant", None, "constant stiffness 500 N/m, applied by `law`"),
     ControllerMode("kmax", "kmax", None, "stiffness k_max 5000 N/m, applied by `law`"),
+    ControllerMode("amp", "reference", "hybrid", "hybrid lambda law (paper 003 Eq. 7), learned behaviour"),
+    ControllerMode("pos", "reference", "position", "replay of a demonstration, joint position control",
+                   replays_demonstration=True),
+    ControllerMode("imp", "fixed", "cartesian", "replay of a demonstration, fixed impedance",
+                   replays_demonstration=True),
 ):
     register_mode(_mode)
 

@@ -35,7 +35,12 @@ class ImpedanceReference:
         `damping_ratio` (the rotational block keeps the design). None (default): designed damping.
     desired_force_N: optional 3 (base frame): the external force the environment should exert on
         the tool (as the wrist sensor reports it); the `qp` law chooses its stiffness to produce it
-        (paper 002). force_min_N / force_max_N: optional per-axis bounds on that force.
+        (paper 002). force_min_N / force_max_N: optional per-axis bounds on that force. The
+        `hybrid` law (paper 003 Eq. 7) applies its opposite as the pushing force F.
+    selection_lambda: optional 3 in [0, 1]: the hybrid law's per-axis weight of the stiffness along
+        the axes of `selection_frame_R` (1: impedance, 0: pure force control on that axis).
+    selection_frame_R: optional 3x3 rotation, columns = the selection frame's axes in the base frame
+        (None with a lambda: the base frame). Both None: lambda = 1 on every axis.
     """
 
     position_m: np.ndarray
@@ -52,3 +57,5 @@ class ImpedanceReference:
     desired_force_N: np.ndarray | None = None
     force_min_N: np.ndarray | None = None
     force_max_N: np.ndarray | None = None
+    selection_lambda: np.ndarray | None = None
+    selection_frame_R: np.ndarray | None = None

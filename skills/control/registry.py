@@ -24,12 +24,15 @@ HOST_KEYS = frozenset({"mode", "law", "damping_ratio", "acceleration_max_m_s2", 
 class ControllerMode:
     """A mode name (`controller: {mode: NAME}`): where the stiffness comes from and which law applies it.
 
-    law None: the law named by the `controller.law` setting (the stiffness-choosing baselines)."""
+    law None: the law named by the `controller.law` setting (the stiffness-choosing baselines).
+    replays_demonstration: skills follow their recorded demonstration segment instead of their learned
+    model (the replay baselines of paper 003, Table II)."""
 
     name: str
     source: str
     law: str | None
     doc: str = ""
+    replays_demonstration: bool = False
 
 
 _LAWS: dict[str, type[ControlLaw]] = {}

@@ -53,6 +53,10 @@ class ReferenceTargets:
     force_min_N: np.ndarray | None = None
     force_max_N: np.ndarray | None = None
     """Per-axis bounds on that force (None: unbounded)."""
+    selection_lambda: np.ndarray | None = None
+    """Per-axis stiffness weight lambda in [0, 1] along `selection_frame_R` (None: 1 on every axis)."""
+    selection_frame_R: np.ndarray | None = None
+    """Selection frame (3x3 rotation, columns = axes in the base frame; None: the base frame)."""
 
     def __post_init__(self) -> None:
         self.set_posture(self.posture_q)

@@ -1,4 +1,5 @@
-"""Tools mounted at the Panda flange: the knife (cutting), the layup roller and the scalpel.
+"""Tools mounted at the Panda flange: the knife (cutting), the layup roller, the scalpel and the
+gripper (grating: a parallel gripper holding the vegetable).
 
 A tool is rigid and welded to the flange: its mass and inertia enter the controller's dynamics model
 (`build_pinocchio`) and the simulator's physics model, its geoms (simple primitives, plain data
@@ -201,7 +202,43 @@ def _scalpel() -> Tool:
     )
 
 
-_TOOL_BUILDERS: dict[str, Callable[[], Tool]] = {"knife": _knife, "roller": _roller, "scalpel": _scalpel}
+def _gripper() -> Tool:
+    """A parallel gripper like the Franka hand (0.73 kg): a palm box along flange z and two fingers.
+
+    The fingers close on a vegetable held along tool z (the grating task's object builder adds the
+    vegetable itself: its length depends on the run). TCP = between the fingertips, 10.3 cm from the
+    flange as on the Franka hand. The vegetable's mass (< 0.1 kg) is left out of the tool's inertia.
+    """
+    palm_half = (0.025, 0.09, 0.03)
+    palm_pos = (0.0, 0.0, 0.03)
+    finger_half = (0.01, 0.006, 0.022)
+    finger_z = 0.1034 - 0.022
+    m_palm, m_finger = 0.65, 0.04
+    parts = [(m_palm, palm_half, palm_pos)] + [
+        (m_finger, finger_half, (0.0, side * 0.016, finger_z)) for side in (-1.0, 1.0)]
+    mass = sum(m for m, _, _ in parts)
+    com = sum(m * np.array(pos) for m, _, pos in parts) / mass
+    inertia = np.zeros(3)
+    for m, half, pos in parts:
+        d = np.array(pos) - com
+        inertia += _box_inertia(m, half) + m * (d @ d - d * d)
+    return Tool(
+        name="gripper",
+        mass_kg=mass,
+        com_m=tuple(float(c) for c in com),
+        inertia_diag_kg_m2=tuple(float(i) for i in inertia),
+        tcp_pos_m=(0.0, 0.0, 0.1034),
+        geoms=(
+            ToolGeom("gripper_palm", "box", palm_half, palm_pos, (0.9, 0.9, 0.92, 1.0)),
+            ToolGeom("gripper_finger_left", "box", finger_half, (0.0, -0.016, finger_z), (0.2,) * 3 + (1.0,)),
+            ToolGeom("gripper_finger_right", "box", finger_half, (0.0, 0.016, finger_z), (0.2,) * 3 + (1.0,)),
+        ),
+        doc="parallel gripper holding the vegetable along tool z, TCP between the fingertips",
+    )
+
+
+_TOOL_BUILDERS: dict[str, Callable[[], Tool]] = {"knife": _knife, "roller": _roller, "scalpel": _scalpel,
+                                                 "gripper": _gripper}
 
 
 def register_tool(name: str, builder: Callable[[], Tool]) -> None:

@@ -1,0 +1,122 @@
+"""The hybrid lambda-weighted law (paper 003 Eq. 7): tau = J^T R (lambda K (x - x_r) + F).
+
+In the selection frame R (the reference's `selection_frame_R`, columns = its axes in the base frame)
+each axis d weighs the stiffness by lambda_d in [0, 1] (`selection_lambda`): lambda_d = 1 is
+impedance (a static external force deflects the tool by K^-1 F), lambda_d = 0 is pure force
+control (the law applies exactly F along that axis, whatever the position). F is the force the law
+pushes with: the opposite of the reference's `desired_force_N` (which, as the wrist sensor reports
+it, is the force the environment should exert on the tool), saturated at the robot's feed-forward
+bound. The weighted stiffness is applied symmetrically, K_lambda = S K S with S = R diag(sqrt
+lambda) R^T, which is R diag(lambda) R^T K when K is diagonal in R (Eq. 7 literally) and stays
+symmetric positive semi-definite when it is not. Everything else is the `cartesian` law's: damping
+designed critical for the actual task-space inertia Lambda on the unweighted stiffness K (so a
+force-controlled axis keeps the damping of its impedance: no effect at rest, stable in contact),
+gravity and Coriolis compensation, null-space posture, feed-forward wrench and inertia shaping by
+feed-forward; the host enforces the torque and torque-rate limits. lambda and F are low-passed
+(`transition_time_s`) so a new state's weights do not step the torques.
+Settings: `controller: {hybrid: {nullspace_frequency_rad_s: 5.0, transition_time_s: 0.05}}`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from skills.control.damping import CriticalDamping
+from skills.control.laws.base import ControlLaw, LawContext
+from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
+from skills.control.limits import ROBOT_LIMITS
+from skills.control.settings import Settings, number
+
+
+class HybridImpedance(ControlLaw):
+    """Paper 003 Eq. 7 (see module doc)."""
+
+    name = "hybrid"
+    channels: ClassVar[dict[str, tuple[int, ...]]] = {"lambda": (3,), "F_hybrid": (3,)}
+
+    @dataclass(frozen=True)
+    class Config(Settings):
+        nullspace_frequency_rad_s: float = number(5.0, gt=0.0, le=_MAX_FREQUENCY_RAD_S,
+                                                  doc="natural frequency w_n of the posture")
+        transition_time_s: float = number(0.05, gt=0.0, le=2.0,
+                                          doc="time constant of the lambda and force low-pass")
+
+    def __init__(self, context: LawContext, config: Config) -> None:
+        super().__init__(context, config)
+        arm = context.arm
+        self._damping6 = CriticalDamping(6, floor_rad_s=1.0)
+        w_n = config.nullspace_frequency_rad_s
+        self._posture_gain = (w_n * w_n) * np.ones(arm.model.nv)  # K_o dQ/dq = w_n^2 (q_post - q)
+        self._null_damping = 2.0 * w_n
+        self._alpha = min(1.0, context.dt_s / config.transition_time_s)
+        self._lambda = np.ones(3)
+        self._force = np.zeros(3)
+        self._K_applied = np.zeros((3, 3))
+        self._ee = np.zeros(12)
+        self._KD = np.zeros((6, 12))
+
+    def reset(self, q: np.ndarray) -> None:
+        self._lambda[:] = 1.0
+        self._force[:] = 0.0
+
+    def _targets(self) -> tuple[np.ndarray, np.ndarray]:
+        """The low-passed lambda (3) and pushing force (3, base frame)."""
+        t = self.context.targets
+        lam = t.selection_lambda if t.selection_lambda is not None else np.ones(3)
+        force = np.zeros(3) if t.desired_force_N is None else -t.desired_force_N
+        norm = float(np.linalg.norm(force))
+        if norm > ROBOT_LIMITS.feedforward_force_max_N:
+            force = force * (ROBOT_LIMITS.feedforward_force_max_N / norm)
+        a = self._alpha
+        self._lambda += a * (lam - self._lambda)
+        self._force += a * (force - self._force)
+        return self._lambda, self._force
+
+    def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        ctx = self.context
+        dyn, sm = ctx.dynamics, ctx.reference
+        dyn.update(q, dq, task_inertia=True)
+        lam, force = self._targets()
+        K6 = sm.K
+        D = self._damping6(K6, dyn.Lambda, ctx.targets.damping_ratio)
+        D_t = ctx.targets.damping_translational
+        if D_t is not None:
+            D[:3, :3] = D_t
+            D[:3, 3:] = 0.0
+            D[3:, :3] = 0.0
+        R = ctx.targets.selection_frame_R
+        s = np.sqrt(lam)
+        S = (R * s) @ R.T if R is not None else np.diag(s)
+        KD = self._KD
+        KD[:, :6] = K6
+        KD[:3, :3] = S @ K6[:3, :3] @ S
+        KD[:3, 3:6] = S @ K6[:3, 3:]
+        KD[3:, :3] = K6[3:, :3] @ S
+        KD[:, 6:] = D
+        self._K_applied = KD[:3, :3].copy()
+        H = dyn.homogeneous_rows
+        e = sm.pose_error([H[0][3], H[1][3], H[2][3]], [H[0][:3], H[1][:3], H[2][:3]])
+        vx, vy, vz, ox, oy, oz = sm.twist
+        t = dyn.twist.tolist()
+        ee = self._ee
+        ee[:] = (*e, vx - t[0], vy - t[1], vz - t[2], ox - t[3], oy - t[4], oz - t[5])
+        tau_n = dyn.M.dot(self._posture_gain * (ctx.targets.posture_q - q) - self._null_damping * dq)
+        acc = sm.a_ff - dyn.drift
+        acc = acc - dyn.MinvJt.T.dot(tau_n)
+        F = KD.dot(ee)
+        if sm.F_active:
+            F += sm.F
+        F[:3] += force
+        F += dyn.Lambda.dot(acc)
+        tau = dyn.J.T.dot(F) + tau_n + dyn.nle
+        return tau
+
+    def record(self, rows: dict[str, np.ndarray], i: int) -> None:
+        rows["lambda"][i] = self._lambda
+        rows["F_hybrid"][i] = self._force
+
+    def applied_stiffness_N_m(self) -> np.ndarray:
+        return self._K_applied
