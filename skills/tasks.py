@@ -47,7 +47,7 @@ TASKS: list[TaskEntry] = [
     TaskEntry("cutting", "skills.cutting", "sim.tasks.cutting"),
     TaskEntry("layup", "skills.layup", "sim.tasks.layup"),
     TaskEntry("scalpel", "skills.scalpel", "sim.tasks.scalpel"),
-    TaskEntry("grating", "skills.grating", None),
+    TaskEntry("grating", "skills.grating", "sim.tasks.grating"),
 ]
 """The registered tasks (add a line here when you add a task)."""
 
@@ -55,6 +55,8 @@ SHARED_SKILL_MODULES: tuple[str, ...] = (
     "skills.motion.approach",
     "skills.motion.reach",
     "skills.sensing.detect",
+    "skills.sensing.locate",
+    "skills.motion.release",
 )
 """Skills every task may use."""
 
