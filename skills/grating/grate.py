@@ -43,7 +43,6 @@ from skills.motion.task_frame import SegmentReplay, frame_from_record, replays_d
 LIFT_S = 0.4
 """Duration of the lift after a stroke (s)."""
 
-_SELECTION = "selection_lambda" in ImpedanceReference.__dataclass_fields__
 
 
 @register_skill
@@ -154,9 +153,8 @@ class Grate(Skill):
             F = np.zeros(3)
             F[self._axes] = F_axes
             fields["desired_force_N"] = self._R @ F
-        if _SELECTION:
-            fields["selection_lambda"] = np.ones(3) if lam is None else np.clip(lam, 0.0, 1.0)
-            fields["selection_frame_R"] = self._R.copy()
+        fields["selection_lambda"] = np.ones(3) if lam is None else np.clip(lam, 0.0, 1.0)
+        fields["selection_frame_R"] = self._R.copy()
         self.ctx.controller.set_reference(ImpedanceReference(
             position_m=self._R @ x_ref + self._d, orientation_wxyz=wxyz_from_rotation(self._R_tool),
             linear_velocity_m_s=self._R @ v_ref,

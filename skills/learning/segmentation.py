@@ -346,30 +346,37 @@ def vote_frames(crit: Criteria, starts: Sequence[int],
 
 
 def vote_variables(crit: Criteria, frame_index: np.ndarray, starts: Sequence[int],
-                   activity: float = 0.01,
-                   significance: float = 0.1) -> tuple[np.ndarray, np.ndarray]:
+                   activity: float = 0.01, significance: float = 0.1,
+                   floor: float = 0.25) -> tuple[np.ndarray, np.ndarray]:
     """Variable of interest per aligned sample and axis (T, 3): 0 position, 1 force; and each
     sample's vote (T, 3).
 
     In each window and in the frame chosen at each sample, each variable's criterion is divided by
-    its largest magnitude over the window's samples and axes, so that the comparison asks on which
+    its largest (positive) value over the window's samples and axes (at least `floor` times its
+    largest value over the task, so that a variable that barely changes in the window, e.g. sensor
+    noise, is not blown up), so that the comparison asks on which
     axes each variable's significant change happens (position and force have different units and
-    sizes). Force is the variable of interest of an axis at a sample when it changes there
-    (normalised Var_win above `activity`), its window-normalised criterion exceeds `significance`
-    and the position's; the window takes the majority per axis. Position is the default: a pose to
-    hold is a position constraint."""
+    sizes). A sample votes, per axis, for the variable that changes there (normalised Var_win above
+    `activity`) with the larger window-normalised criterion, if that exceeds `significance`; samples
+    where neither is significant abstain (-1). The window takes the majority of the votes per axis;
+    position wins ties and windows without votes: a pose to hold is a position constraint."""
     T = crit.C.shape[-1]
     t = np.arange(T)
     C = crit.C[frame_index, :, :, t]  # (T, 2, 3)
     active = crit.var_win[frame_index, :, :, t] > activity
+    largest = np.where(active, C, 0.0).max(axis=(0, 2))[None, :, None]  # (1, 2, 1)
     out = np.empty((T, 3), dtype=int)
     votes = np.empty((T, 3), dtype=int)
     for a, b in zip(starts, [*starts[1:], T], strict=True):
         c = np.where(active[a:b], C[a:b], 0.0)
-        scale = np.abs(c).max(axis=(0, 2), keepdims=True)
+        # the largest (positive) criterion in the window, at least `floor` of the task's largest
+        scale = np.maximum(c.max(axis=(0, 2), keepdims=True), floor * largest)
         c = c / np.where(scale > 0, scale, 1.0)
-        votes[a:b] = (c[:, 1] > significance) & (c[:, 1] > c[:, 0])
-        out[a:b] = (votes[a:b].mean(axis=0) > 0.5).astype(int)
+        g = np.where(active[a:b], C[a:b], 0.0)  # the task-normalised criteria
+        force = (g[:, 1] > significance) & (g[:, 1] > g[:, 0]) & (c[:, 1] > c[:, 0])
+        position = ~force & ((c[:, 0] > significance) | (g[:, 0] > significance))
+        votes[a:b] = np.where(force, 1, np.where(position, 0, -1))
+        out[a:b] = (force.sum(axis=0) > position.sum(axis=0)).astype(int)
     return out, votes
 
 
@@ -382,16 +389,66 @@ def stiffness_modulation(crit: Criteria, frame_index: np.ndarray) -> np.ndarray:
 
 
 def segmentation_points(frame_index: np.ndarray, variable_index: np.ndarray, min_gap: int) -> list[int]:
-    """Starts of the states: where the frame changes, and where a variable of interest changes unless
-    that is within `min_gap` of a kept point; then the end."""
+    """Starts of the states: where the frame changes, and where a variable of interest changes
+    unless that is within `min_gap` of the start, the end or another kept change of the variables
+    of interest; then the end."""
     T = len(frame_index)
     frame_pts = [0] + [t for t in range(1, T) if frame_index[t] != frame_index[t - 1]]
     var_pts = [t for t in range(1, T) if (variable_index[t] != variable_index[t - 1]).any()]
-    points = list(frame_pts)
+    kept: list[int] = []
     for t in var_pts:
-        if all(abs(t - p) >= min_gap for p in points) and T - t >= min_gap:
-            points.append(t)
-    return sorted(points) + [T]
+        if t >= min_gap and T - t >= min_gap and all(abs(t - p) >= min_gap for p in kept):
+            kept.append(t)
+    return sorted(set(frame_pts) | set(kept)) + [T]
+
+
+def _absorb_short(states: list[SegmentedState], min_samples: int) -> list[SegmentedState]:
+    """A state shorter than `min_samples` (a sliver between nearby changes of frame and variables,
+    a third of `min_state_samples`) joins the
+    neighbour with the same variables of interest, else the one with the same frame, else the
+    previous one, taking that neighbour's constraints."""
+    states = list(states)
+    while len(states) > 1:
+        short = [k for k, s in enumerate(states) if s.stop - s.start < min_samples]
+        if not short:
+            break
+        k = min(short, key=lambda k: states[k].stop - states[k].start)
+        s = states[k]
+        neighbours = [j for j in (k - 1, k + 1) if 0 <= j < len(states)]
+        j = next((j for j in neighbours if states[j].variables == s.variables),
+                 next((j for j in neighbours if states[j].frame == s.frame), neighbours[0]))
+        other = states[j]
+        other.start, other.stop = min(other.start, s.start), max(other.stop, s.stop)
+        del states[k]
+    return states
+
+
+def _reaches_merged(states: list[SegmentedState], ends: dict[int, float],
+                    starts: dict[int, float]) -> list[SegmentedState]:
+    """A position-only state whose demonstrations end farther apart (in its frame) than they start
+    ends at no attractor: it is the first part of the next position-only state's reach, whose
+    frame (the attractor's) it takes."""
+    out: list[SegmentedState] = []
+    for s in states:
+        if out and all(v == "position" for v in out[-1].variables) and out[-1].variables == s.variables \
+                and ends[id(out[-1])] > starts[id(out[-1])]:
+            out[-1].stop = s.stop
+            out[-1].frame = s.frame
+            ends[id(out[-1])] = ends[id(s)]
+            continue
+        out.append(s)
+    return out
+
+
+def _merge_equal(states: list[SegmentedState]) -> list[SegmentedState]:
+    """Neighbouring states with the same frame and variables of interest become one."""
+    out: list[SegmentedState] = []
+    for s in states:
+        if out and out[-1].frame == s.frame and out[-1].variables == s.variables:
+            out[-1].stop = s.stop
+        else:
+            out.append(s)
+    return out
 
 
 def refine_point(before: np.ndarray, after: np.ndarray, lo: int, hi: int) -> int:
@@ -451,12 +508,19 @@ def segment(demos: Sequence[DemoData], params: SegmentationParams | None = None)
     states: list[SegmentedState] = []
     for a, b in zip(points[:-1], points[1:], strict=True):
         frame = _majority(frame_index[a:b], len(frames))
-        voi = tuple(VARIABLES[_majority(variable_index[a:b, d], 2)] for d in range(3))
-        if states and states[-1].frame == frames[frame] and states[-1].variables == voi:
-            prev = states[-1]
-            prev.stop = b
-            continue
+        votes = variable_votes[a:b]
+        voi = tuple(VARIABLES[int((votes[:, d] == 1).sum() > (votes[:, d] == 0).sum())] for d in range(3))
         states.append(SegmentedState(len(states), a, b, frames[frame], voi, [], np.empty((0, 3))))
+    states = _merge_equal(_absorb_short(states, params.min_state_samples // 3))
+    spread = {}
+    for s in states:
+        o = frames.index(s.frame)
+        spread[id(s), 0] = float(np.sqrt(signals[o, 0, :, s.start].var(axis=0).sum()))
+        spread[id(s), 1] = float(np.sqrt(signals[o, 0, :, s.stop - 1].var(axis=0).sum()))
+    states = _merge_equal(_reaches_merged(states, {id(s): spread[id(s), 1] for s in states},
+                                          {id(s): spread[id(s), 0] for s in states}))
+    for k, s in enumerate(states):
+        s.index = k
     for s in states:
         s.lambda_profile = lam[s.start:s.stop].copy()
         s.spans = [(int(round(index_map[i, s.start])),
