@@ -14,6 +14,8 @@ from executive.clock import ManualClock
 from executive.testing import ScriptedController
 from skills.control.backend import RobotBackend, RobotState
 
+SURFACE_STIFFNESS_N_M = 3000.0
+
 
 class FollowingRobot(RobotBackend):
     dt_s = 0.001
@@ -53,14 +55,18 @@ class FollowingRobot(RobotBackend):
         local = (target - self.d) @ self.R
         F = getattr(ref, "desired_force_N", None)
         pressing = F is not None and np.linalg.norm(F) > 1e-9
-        if pressing or local[2] <= self.held_m:
+        depth = self.held_m - local[2]  # how far a position reference reaches below the surface
+        if pressing or depth >= 0.0:
             local[2] = self.held_m  # the vegetable's end on the surface
         new = self.R @ local + self.d
         if self.stuck_along is not None:
             u = self.stuck_along / np.linalg.norm(self.stuck_along)
             new = new - u * ((new - self.tool_position_m) @ u)
         self.tool_position_m = new
-        self.force = np.asarray(F, float).copy() if pressing else np.zeros(3)
+        if pressing:
+            self.force = np.asarray(F, float).copy()
+        else:  # a position reference below the surface presses with the surface's stiffness
+            self.force = self.R[:, 2] * SURFACE_STIFFNESS_N_M * max(depth, 0.0)
 
     def timeseries(self) -> dict[str, np.ndarray]:
         return {}

@@ -6,9 +6,13 @@ bottom, durations, lift, orientation in contact), `_force` (F = f(x) on the forc
 `_lambda` (lambda = f(x) on every axis), all in the coordinates of the located `frame`.
 One activation is one pass:
 
-  press    position on the non-force axes at the top attractor; on the force axes no position
-           term (the reference follows the measured tool) and the desired force ramps up to the
-           force model's value; until the measured normal force reaches `contact_fraction` of it
+  approach position control on every axis: at the top attractor on the non-force axes, moving
+           towards the surface along the force axes at `approach_speed_m_s`, until the measured
+           normal force reaches `contact_N` (no impact: a force-controlled axis in free space
+           would accelerate the tool into the blades)
+  press    on the force axes no position term (the reference follows the measured tool) and the
+           desired force ramps up to the force model's value; until the measured normal force
+           reaches `contact_fraction` of it
   stroke   the position reference moves from top to bottom along a minimum-jerk profile over the
            demonstrated duration; the desired force is the force model's at the measured position,
            clipped to the band [force_min_N, force_max_N]; lambda from the lambda model
@@ -68,6 +72,10 @@ class Grate(Skill):
         Param("contact_fraction", "float", default=0.7, min=0.05, max=1.0,
               doc="press ends when the measured normal force reaches this fraction of the desired one"),
         Param("contact_timeout_s", "float", default=3.0, unit="s", min=0.1, doc="FAILURE without contact"),
+        Param("approach_speed_m_s", "float", default=0.03, unit="m/s", min=0.001, max=0.2,
+              doc="speed towards the surface before contact (position control: no impact)"),
+        Param("contact_N", "float", default=2.0, unit="N", min=0.05, max=20.0,
+              doc="rise of the normal force over its free-space value that counts as contact"),
         Param("stall_s", "float", default=1.0, unit="s", min=0.05, doc="stall detection time"),
         Param("stall_distance_m", "float", default=0.002, unit="m", min=0.0,
               doc="a stroke advancing less than this in stall_s while the reference is ahead stalls"),
@@ -132,7 +140,11 @@ class Grate(Skill):
         self._top = np.asarray(self.stroke.top, float).copy()
         self._bottom = np.asarray(self.stroke.bottom, float).copy()
         self._top[self._axes] = x[self._axes]
-        self._phase, self._phase_t0 = "press", self._t0
+        self._phase, self._phase_t0 = "approach", self._t0
+        self._baseline: float | None = None
+        self._touching = 0
+        self._normal = np.zeros(3)
+        self._normal[self._axes] = 1.0  # the outward normal: the force axes, pointing away from the surface
         self._x_start = x
         self._forces: list[float] = []
         self._progress: list[tuple[float, float]] = []
@@ -187,7 +199,22 @@ class Grate(Skill):
         x = self._to_frame(state.tool_position_m)
         t = now - self._phase_t0
         zero = np.zeros(3)
-        if self._phase == "press":
+        if self._phase == "approach":  # down to the surface under position control, slowly
+            x_ref = self._top.copy()
+            x_ref[self._axes] = self._x_start[self._axes] - self.p["approach_speed_m_s"] * t
+            self._send(x_ref, -self._normal * self.p["approach_speed_m_s"])
+            if self._baseline is None:  # tare: the estimate's offset in free space
+                self._baseline = self._normal_force(state)
+            touching = self._normal_force(state) - self._baseline >= self.p["contact_N"]
+            self._touching = self._touching + 1 if touching else 0
+            if self._touching >= 3:  # three ticks in a row: not a blip of the estimate
+                self._enter("press", now)
+            elif t > self.p["contact_timeout_s"]:
+                self.reason = (f"no contact with the surface within {self.p['contact_timeout_s']:.1f} s "
+                               f"(normal force {self._normal_force(state):.1f} N)")
+                return Status.FAILURE
+            return Status.RUNNING
+        if self._phase == "press":  # in contact: the force ramps up to the learned one
             target = self._desired_force(self._top)
             ramp = min(1.0, t / 0.5)
             x_ref = self._top.copy()
@@ -197,9 +224,9 @@ class Grate(Skill):
                 self._enter("stroke", now)
                 self._progress = [(now, float(x[self._pass]))]
             elif t > self.p["contact_timeout_s"]:
-                self.reason = (f"no contact with the surface within {self.p['contact_timeout_s']:.1f} s "
-                               f"(normal force {self._normal_force(state):.1f} N, "
-                               f"wanted {float(target.sum()):.1f} N)")
+                self.reason = (f"the normal force did not build up within "
+                               f"{self.p['contact_timeout_s']:.1f} s "
+                               f"({self._normal_force(state):.1f} N, wanted {float(target.sum()):.1f} N)")
                 return Status.FAILURE
             return Status.RUNNING
         if self._phase == "stroke":

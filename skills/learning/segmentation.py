@@ -508,7 +508,8 @@ def segment(demos: Sequence[DemoData], params: SegmentationParams | None = None)
     states: list[SegmentedState] = []
     for a, b in zip(points[:-1], points[1:], strict=True):
         frame = _majority(frame_index[a:b], len(frames))
-        votes = variable_votes[a:b]
+        edge = min(params.variable_window // 2, (b - a) // 3)  # windows straddling a boundary mix states
+        votes = variable_votes[a + edge:b - edge]
         voi = tuple(VARIABLES[int((votes[:, d] == 1).sum() > (votes[:, d] == 0).sum())] for d in range(3))
         states.append(SegmentedState(len(states), a, b, frames[frame], voi, [], np.empty((0, 3))))
     states = _merge_equal(_absorb_short(states, params.min_state_samples // 3))

@@ -200,14 +200,19 @@ def mean_rotation(Rs: np.ndarray) -> np.ndarray:
 
 
 def fit_coupled_ds(positions: Sequence[np.ndarray], rotations: Sequence[np.ndarray], dt_s: float,
-                   frame: str, n_components: int = 4, step: int = 5, seed: int = 0) -> CoupledDS:
+                   frame: str, n_components: int = 4, step: int = 5, seed: int = 0,
+                   margin: float = 1.0) -> CoupledDS:
     """The reaching model from per-demonstration positions (T_i, 3) and rotations (T_i, 3, 3) in the
-    frame; the attractor is the mean final position (the paper's avg_N x(t_s))."""
+    frame; the attractor is the mean final position (the paper's avg_N x(t_s)). margin: the
+    guaranteed contraction rate as a fraction of the demonstrated one (`LPVDSParams.margin`); 1.0
+    because people slow down long before they arrive: on the simulated grating reaches a margin of
+    0.3 arrives (within 5 mm) after 3.3 demonstration durations, 1.0 after 2.3, for a velocity RMSE
+    of 0.13 instead of 0.10 m/s."""
     pos = [np.asarray(p, float)[::step] for p in positions]
     vel = [np.gradient(p, dt_s * step, axis=0) for p in pos]
     attractor = np.mean([p[-1] for p in pos], axis=0)
     K = max(1, min(n_components, sum(len(p) for p in pos) // 20))
-    ds = LPVDS.fit(pos, vel, attractor, LPVDSParams(n_components=K, seed=seed))
+    ds = LPVDS.fit(pos, vel, attractor, LPVDSParams(n_components=K, margin=margin, seed=seed))
     R_star = mean_rotation(np.array([np.asarray(r)[-1] for r in rotations]))
     d, rv = [], []
     for p, Rs in zip(pos, rotations, strict=True):

@@ -130,7 +130,7 @@ class Reach(Skill):
         pos_err = float(np.linalg.norm(np.asarray(state.tool_position_m) - target))
         R_target = self._R @ self.model.rotation(self.model.attractor)
         rot_err = rotation_angle(rotation_from_wxyz(state.tool_orientation_wxyz), R_target)
-        arrived = float(np.linalg.norm(self._x - self.model.attractor)) <= 0.5 * self.p["tolerance_m"]
+        arrived = float(np.linalg.norm(self._x - self.model.attractor)) <= self.p["tolerance_m"]
         if arrived and pos_err <= self.p["tolerance_m"] and rot_err <= self.p["tolerance_rad"]:
             return Status.SUCCESS
         if elapsed > self.p["timeout_s"]:
