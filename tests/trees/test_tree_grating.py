@@ -44,7 +44,8 @@ def test_the_tree_has_the_segmented_states_with_their_frames_and_variables():
     states = fsm.values["states"]
     do = {name: s.node for name, s in states.items() if s.node is not None}
     assert list(do) == ["reach_grater", "grate", "reach_bowl", "release"]
-    assert [do[k].values["frame"] for k in ("reach_grater", "grate", "reach_bowl")] == ["grater", "grater", "bowl"]
+    frames = [do[k].values["frame"] for k in ("reach_grater", "grate", "reach_bowl")]
+    assert frames == ["grater", "grater", "bowl"]
     assert do["grate"].values["variables"] == ["position", "position", "force"]
     assert do["reach_grater"].values["variables"] == ["position"] * 3
     assert do["reach_bowl"].values["variables"] == ["position"] * 3
