@@ -143,6 +143,7 @@ class Grate(Skill):
         self._phase, self._phase_t0 = "approach", self._t0
         self._baseline: float | None = None
         self._touching = 0
+        self._contact_N = 0.0
         self._normal = np.zeros(3)
         self._normal[self._axes] = 1.0  # the outward normal: the force axes, pointing away from the surface
         self._x_start = x
@@ -208,6 +209,7 @@ class Grate(Skill):
             touching = self._normal_force(state) - self._baseline >= self.p["contact_N"]
             self._touching = self._touching + 1 if touching else 0
             if self._touching >= 3:  # three ticks in a row: not a blip of the estimate
+                self._contact_N = max(self._normal_force(state) - self._baseline, 0.0)
                 self._enter("press", now)
             elif t > self.p["contact_timeout_s"]:
                 self.reason = (f"no contact with the surface within {self.p['contact_timeout_s']:.1f} s "
@@ -219,7 +221,10 @@ class Grate(Skill):
             ramp = min(1.0, t / 0.5)
             x_ref = self._top.copy()
             x_ref[self._axes] = x[self._axes]
-            self._send(x_ref, zero, ramp * target, self.lam.predict_one(self._top))
+            # from the force the approach already pressed with (starting at zero would let go of
+            # the surface for a moment), up to the learned force
+            start = np.full_like(target, self._contact_N / max(len(self._axes), 1))
+            self._send(x_ref, zero, start + ramp * (target - start), self.lam.predict_one(self._top))
             if ramp >= 1.0 and self._normal_force(state) >= self.p["contact_fraction"] * float(target.sum()):
                 self._enter("stroke", now)
                 self._progress = [(now, float(x[self._pass]))]
