@@ -143,6 +143,19 @@ class GratingContact:
         return 0.0 <= p[0] <= self.grater.blade_length_m and abs(p[1]) <= self.grater.half_width_m
 
     # ------------------------------------------------------------------ one step
+    def idle(self, t_s: float, dt_s: float) -> None:
+        """A step with the end away from the plate (no contact): what `step` does there, cheaply."""
+        self.normal_N = 0.0
+        self.biting = False
+        if self.force_N.any():
+            self.force_N = np.zeros(3)
+        self._anchor = None
+        self._sliding = False
+        self._stuck_push_s = 0.0
+        self._last_p = None
+        self.sustained_N -= min(1.0, dt_s / self.num.break_time_constant_s) * self.sustained_N
+        self._passes(t_s, None, 0.0, dt_s)
+
     def step(self, t_s: float, p: np.ndarray, v: np.ndarray, dt_s: float) -> np.ndarray:
         """Force (grater frame, N) on the vegetable's end at `p` moving at `v`; updates the state."""
         force = np.zeros(3)

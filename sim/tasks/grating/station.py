@@ -220,8 +220,10 @@ class GratingHook:
         self._jacp = np.zeros((3, model.nv))
         self._jacr = np.zeros((3, model.nv))
         self._applied = np.zeros(6)
+        self._wrench = np.zeros(6)
+        self._o = self.o.tolist()
+        self._axes = [self.R[:, k].tolist() for k in range(3)]
         self._drawn_length = contact.length_m
-        self._reach_m = 0.45
         self.released = False
         self.in_bowl = False
         self.release_time_s: float | None = None
@@ -237,34 +239,49 @@ class GratingHook:
         """The contact model's force on the tool in the last step (world frame)."""
         return self._applied[:3].copy()
 
+    def _near(self, d: mujoco.MjData) -> bool:
+        """Whether the vegetable's end may touch the plate, judged on the last step's poses (1 ms old):
+        within 1 cm above the plate's plane and 3 cm of its outline."""
+        sx, sy, sz = d.site_xpos[self._site].tolist()
+        xm = d.site_xmat[self._site]
+        prot = self.protrusion_m
+        rx, ry, rz = (sx + prot * float(xm[2]) - self._o[0], sy + prot * float(xm[5]) - self._o[1],
+                      sz + prot * float(xm[8]) - self._o[2])
+        (ax, ay, az), (bx, by, bz), (nx, ny, nz) = self._axes
+        if nx * rx + ny * ry + nz * rz > 0.01:
+            return False
+        g = self.contact.grater
+        along, across = ax * rx + ay * ry + az * rz, bx * rx + by * ry + bz * rz
+        return g.plate_start_m - 0.03 <= along <= g.plate_end_m + 0.03 and abs(across) <= g.half_width_m + 0.03
+
     def __call__(self, m: mujoco.MjModel, d: mujoco.MjData) -> None:
-        gap = d.site_xpos[self._site] - self.o
-        if self.released or float(gap @ gap) > self._reach_m**2:
+        if self.released or not self._near(d):
             if self._applied.any():
                 d.xfrc_applied[self._body] -= self._applied
                 self._applied[:] = 0.0
             if not self.released:
-                far = np.array([0.0, 0.0, 1.0])  # out of reach: no contact (passes close, time runs)
-                self.contact.step(float(d.time), far, np.zeros(3), float(m.opt.timestep))
+                self.contact.idle(float(d.time), float(m.opt.timestep))
             return
         mujoco.mj_kinematics(m, d)  # the current state's poses, as mj_step will use them
         mujoco.mj_comPos(m, d)
-        R_tcp = d.site_xmat[self._site].reshape(3, 3)
-        axis = R_tcp[:, 2]
-        tip = d.site_xpos[self._site] + self.protrusion_m * axis
+        site = d.site_xpos[self._site]
+        tip = site + self.protrusion_m * d.site_xmat[self._site].reshape(3, 3)[:, 2]
         mujoco.mj_jacSite(m, d, self._jacp, self._jacr, self._site)
         v = self._jacp @ d.qvel
-        w = self._jacr @ d.qvel
-        v_tip = v + np.cross(w, tip - d.site_xpos[self._site])
+        wx, wy, wz = (self._jacr @ d.qvel).tolist()
+        rx, ry, rz = (tip - site).tolist()
+        v_tip = v + (wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx)
         f_g = self.contact.step(float(d.time), self.R.T @ (tip - self.o), self.R.T @ v_tip,
                                 float(m.opt.timestep))
-        wrench = np.zeros(6)
+        wrench = self._wrench
         if f_g.any():
-            f = self.R @ f_g
-            wrench[:3] = f
-            wrench[3:] = np.cross(tip - d.xipos[self._body], f)
+            fx, fy, fz = (self.R @ f_g).tolist()
+            cx, cy, cz = (tip - d.xipos[self._body]).tolist()
+            wrench[:] = (fx, fy, fz, cy * fz - cz * fy, cz * fx - cx * fz, cx * fy - cy * fx)
+        else:
+            wrench[:] = 0.0
         d.xfrc_applied[self._body] += wrench - self._applied
-        self._applied = wrench
+        self._applied[:] = wrench
         if abs(self._drawn_length - self.contact.length_m) > 2e-4 or (self.contact.broken and
                                                                        self._drawn_length > 0.0):
             self._redraw()

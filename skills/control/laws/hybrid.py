@@ -57,46 +57,75 @@ class HybridImpedance(ControlLaw):
         self._K_applied = np.zeros((3, 3))
         self._ee = np.zeros(12)
         self._KD = np.zeros((6, 12))
+        self._D: np.ndarray | None = None
+        self._D_K: np.ndarray | None = None
+        self._KD_key: tuple = ()
+        self._settled: tuple | None = None
+        self._phase = 0
 
     def reset(self, q: np.ndarray) -> None:
+        self._D = None
+        self._phase = 0
+        self._KD_key = ()
+        self._settled = None
         self._lambda[:] = 1.0
         self._force[:] = 0.0
 
     def _targets(self) -> tuple[np.ndarray, np.ndarray]:
         """The low-passed lambda (3) and pushing force (3, base frame)."""
         t = self.context.targets
+        sources = (t.selection_lambda, t.desired_force_N)
+        if self._settled is not None and self._settled[0] is sources[0] and self._settled[1] is sources[1]:
+            return self._lambda, self._force  # settled on this reference's values: nothing to filter
         lam = t.selection_lambda if t.selection_lambda is not None else np.ones(3)
         force = np.zeros(3) if t.desired_force_N is None else -t.desired_force_N
         norm = float(np.linalg.norm(force))
         if norm > ROBOT_LIMITS.feedforward_force_max_N:
             force = force * (ROBOT_LIMITS.feedforward_force_max_N / norm)
         a = self._alpha
-        self._lambda += a * (lam - self._lambda)
-        self._force += a * (force - self._force)
+        settled = True
+        for current, target in ((self._lambda, lam), (self._force, force)):
+            gap = target - current
+            if np.abs(gap).max() < 1e-6:  # settled: snap
+                current[:] = target
+            else:
+                current += a * gap
+                settled = False
+        self._settled = sources if settled else None
         return self._lambda, self._force
 
     def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         ctx = self.context
         dyn, sm = ctx.dynamics, ctx.reference
-        dyn.update(q, dq, task_inertia=True)
-        lam, force = self._targets()
+        # as the cartesian law: Lambda (with M^-1 J^T) and the damping designed on it change slowly
+        # with q, each is refreshed on alternate steps (500 Hz)
+        self._phase ^= 1
+        first = self._D is None
+        dyn.update(q, dq, task_inertia=first or self._phase == 1)
         K6 = sm.K
-        D = self._damping6(K6, dyn.Lambda, ctx.targets.damping_ratio)
-        D_t = ctx.targets.damping_translational
-        if D_t is not None:
-            D[:3, :3] = D_t
-            D[:3, 3:] = 0.0
-            D[3:, :3] = 0.0
+        if first or self._phase == 0 or K6 is not self._D_K:
+            self._D = self._damping6(K6, dyn.Lambda, ctx.targets.damping_ratio)
+            self._D_K = K6
+            D_t = ctx.targets.damping_translational
+            if D_t is not None:
+                self._D[:3, :3] = D_t
+                self._D[:3, 3:] = 0.0
+                self._D[3:, :3] = 0.0
+        lam, force = self._targets()
         R = ctx.targets.selection_frame_R
-        s = np.sqrt(lam)
-        S = (R * s) @ R.T if R is not None else np.diag(s)
         KD = self._KD
-        KD[:, :6] = K6
-        KD[:3, :3] = S @ K6[:3, :3] @ S
-        KD[:3, 3:6] = S @ K6[:3, 3:]
-        KD[3:, :3] = K6[3:, :3] @ S
-        KD[:, 6:] = D
-        self._K_applied = KD[:3, :3].copy()
+        lam_list = lam.tolist()
+        k_K, k_R, k_lam = self._KD_key or (None, None, None)
+        if K6 is not k_K or R is not k_R or lam_list != k_lam:  # the weighted stiffness changed
+            self._KD_key = (K6, R, lam_list)
+            s = np.sqrt(lam)
+            S = (R * s) @ R.T if R is not None else np.diag(s)
+            KD[:, :6] = K6
+            KD[:3, :3] = S @ K6[:3, :3] @ S
+            KD[:3, 3:6] = S @ K6[:3, 3:]
+            KD[3:, :3] = K6[3:, :3] @ S
+            self._K_applied = KD[:3, :3].copy()
+        KD[:, 6:] = self._D
         H = dyn.homogeneous_rows
         e = sm.pose_error([H[0][3], H[1][3], H[2][3]], [H[0][:3], H[1][:3], H[2][:3]])
         vx, vy, vz, ox, oy, oz = sm.twist
@@ -105,13 +134,15 @@ class HybridImpedance(ControlLaw):
         ee[:] = (*e, vx - t[0], vy - t[1], vz - t[2], ox - t[3], oy - t[4], oz - t[5])
         tau_n = dyn.M.dot(self._posture_gain * (ctx.targets.posture_q - q) - self._null_damping * dq)
         acc = sm.a_ff - dyn.drift
-        acc = acc - dyn.MinvJt.T.dot(tau_n)
+        acc -= dyn.MinvJt.T.dot(tau_n)
         F = KD.dot(ee)
         if sm.F_active:
             F += sm.F
         F[:3] += force
         F += dyn.Lambda.dot(acc)
-        tau = dyn.J.T.dot(F) + tau_n + dyn.nle
+        tau = dyn.J.T.dot(F)
+        tau += tau_n
+        tau += dyn.nle
         return tau
 
     def record(self, rows: dict[str, np.ndarray], i: int) -> None:
