@@ -155,9 +155,11 @@ def test_controller_config_errors_name_the_problem():
     with pytest.raises(ValueError, match="controller.hic.stiffness_N_m must be a number > 0 and <= 10000, "
                                          "got -1.0"):
         ControllerConfig.from_mapping({"hic": {"stiffness_N_m": -1.0}})
-    with pytest.raises(ValueError, match="controller.law must be one of cartesian, hybrid, joint, got 'joints'"):
+    with pytest.raises(ValueError, match="controller.law must be one of cartesian, hybrid, joint, "
+                                         "got 'joints'"):
         ControllerConfig(mode="aic", law="joints")
-    with pytest.raises(ValueError, match="controller.law must be one of cartesian, hybrid, joint, got 'position'"):
+    with pytest.raises(ValueError, match="controller.law must be one of cartesian, hybrid, joint, "
+                                         "got 'position'"):
         ControllerConfig(mode="aic", law="position")  # position control applies no stiffness
     with pytest.raises(ValueError, match="controller.damping_ratio must be a number >= 0.1 and <= 5 or null, "
                                          "got 'high'"):

@@ -252,7 +252,8 @@ class GratingHook:
             return False
         g = self.contact.grater
         along, across = ax * rx + ay * ry + az * rz, bx * rx + by * ry + bz * rz
-        return g.plate_start_m - 0.03 <= along <= g.plate_end_m + 0.03 and abs(across) <= g.half_width_m + 0.03
+        inside = g.plate_start_m - 0.03 <= along <= g.plate_end_m + 0.03
+        return inside and abs(across) <= g.half_width_m + 0.03
 
     def __call__(self, m: mujoco.MjModel, d: mujoco.MjData) -> None:
         if self.released or not self._near(d):
