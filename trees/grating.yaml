@@ -3,8 +3,8 @@
 # states (reach the grater, grate pass after pass, reach the bowl) and release the remains.
 # Edit freely: the pass count, the force band, a state's stiffness (`hybridtree validate`).
 # Run:  hybridtree run trees/grating.yaml --object carrot --seed 10
-# Source: 14 demonstrations in gd13; 3 states found (segmentation points at aligned samples [0, 228, 2326,
-# 2516]).
+# Source: 19 demonstrations in skills/grating/demonstrations; 3 states found (segmentation points at aligned
+# samples [0, 229, 2332, 2516]).
 name: grating
 scene: grating_table
 tick_hz: 100
@@ -32,28 +32,28 @@ root:
               initial: reach_grater
               states:
                 # state 1: frame grater; variables of interest: x position, y position, z position; lambda
-                # mean [0.49, 0.5, 0.5]; models: grating/reach_grater (coupled_ds: stable DS to the attractor
-                # [-0.024, 0.03, 0.096] m in grater, orientation coupled)
+                # mean [0.52, 0.47, 0.55]; models: grating/reach_grater (coupled_ds: stable DS to the
+                # attractor [-0.027, 0.028, 0.099] m in grater, orientation coupled)
                 reach_grater:
-                  do: {reach: {model: grating/reach_grater, frame: grater, variables: [position, position, position], stiffness_N_m: 800.0, demonstration: grating/00, samples: [0, 228]}}
+                  do: {reach: {model: grating/reach_grater, frame: grater, variables: [position, position, position], stiffness_N_m: 800.0, demonstration: grating/00, samples: [0, 229]}}
                   transitions:
                     - {on: success, to: grate}    # attractor reached
                     - {on: failure, to: failed}
                 # state 2: frame grater; variables of interest: x position, y position, z force; lambda mean
-                # [0.53, 0.54, 0.43]; models: grating/grate_stroke (passes top -> bottom); grating/grate_force
+                # [0.53, 0.54, 0.44]; models: grating/grate_stroke (passes top -> bottom); grating/grate_force
                 # (force GMR F = f(x) on z); grating/grate_lambda (lambda GMR)
                 grate:
-                  do: {grate: {model: grating/grate, frame: grater, variables: [position, position, force], stiffness_N_m: 1500.0, force_min_N: params.force_min_N, force_max_N: params.force_max_N, demonstration: grating/00, samples: [228, 2326]}}
+                  do: {grate: {model: grating/grate, frame: grater, variables: [position, position, force], stiffness_N_m: 1500.0, force_min_N: params.force_min_N, force_max_N: params.force_max_N, demonstration: grating/00, samples: [229, 2332]}}
                   transitions:
                     - {on: success, if: {compare: {key: grating.passes, op: '>=', value: params.passes}}, to: reach_bowl}
                     - {on: success, if: {compare: {key: grating.height_m, op: <=, value: params.min_height_m}}, to: reach_bowl}
                     - {on: success, to: grate}
                     - {on: failure, to: failed}
                 # state 3: frame bowl; variables of interest: x position, y position, z position; lambda mean
-                # [0.49, 0.57, 0.5]; models: grating/reach_bowl (coupled_ds: stable DS to the attractor
-                # [0.002, 0.003, 0.122] m in bowl, orientation coupled)
+                # [0.49, 0.58, 0.5]; models: grating/reach_bowl (coupled_ds: stable DS to the attractor
+                # [0.005, 0.003, 0.125] m in bowl, orientation coupled)
                 reach_bowl:
-                  do: {reach: {model: grating/reach_bowl, frame: bowl, variables: [position, position, position], stiffness_N_m: 800.0, demonstration: grating/00, samples: [2326, 2516]}}
+                  do: {reach: {model: grating/reach_bowl, frame: bowl, variables: [position, position, position], stiffness_N_m: 800.0, demonstration: grating/00, samples: [2332, 2516]}}
                   transitions:
                     - {on: success, to: release}    # attractor reached
                     - {on: failure, to: failed}

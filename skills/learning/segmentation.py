@@ -29,9 +29,15 @@ Steps and the choices made where the paper leaves room:
    and axis of the frame chosen at t, position or force votes by the larger criterion; each window
    takes the majority per axis.
 5. Segmentation points psi_s (Alg. 1): the window starts where the frame or any axis' variable of
-   interest changes, plus the end. A variable-of-interest change closer than `min_state_samples` to
-   another point is dropped (the frame's point is kept), and neighbouring states with the same
-   constraints merge.
+   interest changes, plus the end; each point is moved to the sample where the per-sample votes
+   change. A variable-of-interest change closer than `min_state_samples` to another one is
+   dropped; a sliver shorter than a third of it joins a neighbour; a state's variables are the
+   majority of the votes of its samples whose window lies inside it; neighbouring states with the
+   same constraints merge.
+5b. Reaching states (position of interest on every axis) are attractor-based (Sec. III-B): such a
+   state takes the candidate frame in which the demonstrations' positions at its end agree best
+   (the attractor's frame; the window votes can favour the frame of the start of a short reach),
+   and one that ends farther apart than it starts (no attractor) joins the next reaching state.
 6. Lambda (Eq. 6): Delta_d = C(x_d) - C(F_d) lies in [-2, 2]; lambda_d = (1 + Delta_d / Delta_max) / 2
    with Delta_max the largest |Delta| over the task (all axes), so lambda is in [0, 1]: 1 where
    position matters most, 0 where force matters most, 1/2 where they weigh the same. Computed
@@ -513,6 +519,11 @@ def segment(demos: Sequence[DemoData], params: SegmentationParams | None = None)
         voi = tuple(VARIABLES[int((votes[:, d] == 1).sum() > (votes[:, d] == 0).sum())] for d in range(3))
         states.append(SegmentedState(len(states), a, b, frames[frame], voi, [], np.empty((0, 3))))
     states = _merge_equal(_absorb_short(states, params.min_state_samples // 3))
+    for st in states:  # a reaching state is expressed in its attractor's frame
+        if all(v == "position" for v in st.variables):
+            ends = [float(signals[o, 0, :, st.stop - 1].var(axis=0).sum()) for o in range(len(frames))]
+            st.frame = frames[int(np.argmin(ends))]
+    states = _merge_equal(states)
     spread = {}
     for s in states:
         o = frames.index(s.frame)
