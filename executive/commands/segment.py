@@ -41,15 +41,18 @@ def run(args: argparse.Namespace) -> int:
         return 1
     took = time.perf_counter() - started
 
+    staged: list[str] = []
+
     def validate(path) -> None:
+        staged.append(str(path))
         load_tree(path)
 
     try:
         written = write_result(result, args.out, validate)
     except ValidationError as exc:
-        from executive.commands.validate import print_problems
-
-        print_problems(args.out, exc, "; nothing written")
+        for problem in exc.problems:  # reported at the tree's name, not at its staged copy
+            print(str(problem).replace(staged[-1], args.out) if staged else problem, file=sys.stderr)
+        print(f"{args.out}: {len(exc.problems)} problem(s) found; nothing written", file=sys.stderr)
         return 1
     except OSError as exc:
         print(f"error: cannot write {args.out}: {exc}", file=sys.stderr)

@@ -118,6 +118,8 @@ class Grate(Skill):
             self._failed = f"cannot load model {self.p['model']}: {exc}"
             return
         self._replay = None
+        self._forces: list[float] = []
+        self._height = float("nan")
         if replays_demonstration(self.ctx) and self.p.get("demonstration"):
             try:
                 self._replay = SegmentReplay(self.p["demonstration"], tuple(self.p["samples"] or (0, 1)),
@@ -147,7 +149,6 @@ class Grate(Skill):
         self._normal = np.zeros(3)
         self._normal[self._axes] = 1.0  # the outward normal: the force axes, pointing away from the surface
         self._x_start = x
-        self._forces: list[float] = []
         self._progress: list[tuple[float, float]] = []
         self._height = float(x[self._axes].mean())
 
