@@ -51,8 +51,13 @@ TASKS: list[TaskEntry] = [
 ]
 """The registered tasks (add a line here when you add a task)."""
 
-SHARED_SKILL_MODULES: tuple[str, ...] = ("skills.motion.approach", "skills.sensing.detect",
-                                         "skills.sensing.locate", "skills.motion.release")
+SHARED_SKILL_MODULES: tuple[str, ...] = (
+    "skills.motion.approach",
+    "skills.motion.reach",
+    "skills.sensing.detect",
+    "skills.sensing.locate",
+    "skills.motion.release",
+)
 """Skills every task may use."""
 
 SHARED_CONDITION_MODULES: tuple[str, ...] = (
@@ -75,6 +80,8 @@ class Task:
     benchmarks: more `hybridtree bench NAME` targets: NAME -> module with `main(argv) -> int` (a
         benchmark may run the simulator, so it lives on the task's simulation side).
     camera_scene: the scene `hybridtree calibrate` and `hybridtree detect` use by default.
+    segmentation: module defining `RECIPE` (a `skills.fsm_recipe.FsmRecipe`): how `hybridtree
+        segment` turns the task's segmented demonstrations into its fsm tree.
     """
 
     name: str
@@ -88,6 +95,7 @@ class Task:
     bench_tree: str | None = None
     benchmarks: Mapping[str, str] = field(default_factory=dict)
     camera_scene: str | None = None
+    segmentation: str | None = None
 
 
 def register_task(entry: TaskEntry) -> None:
