@@ -311,8 +311,10 @@ class GratingHook:
         R_tcp = d.site_xmat[self._site].reshape(3, 3)
         axis = R_tcp[:, 2]
         tcp = d.site_xpos[self._site].copy()
-        length = self.contact.length_m
+        # what is left in the gripper: the vegetable, or after a break the part behind the fingers
         end = self.protrusion_m if not self.contact.broken else 0.0
+        length = self.contact.length_m if not self.contact.broken else max(
+            0.02, self.contact.length_m - self.protrusion_m)
         centre = tcp + (end - 0.5 * length) * axis
         lowest = min(float((tcp + end * axis)[2]), float((tcp + (end - length) * axis)[2]))
         mujoco.mj_jacSite(m, d, self._jacp, self._jacr, self._site)
