@@ -1,7 +1,9 @@
 """How the grating task's segmented demonstrations become its fsm tree (`hybridtree segment`).
 
 Reaching states are played by `reach`, the contact state by `grate` (one pass per activation, the
-fsm loops it until the pass count or the height end condition holds). The tree first locates the
+fsm loops it until the pass count is reached or an end condition holds: the tool's height above the
+blades at the end of a pass below `min_height_m` (the vegetable used up), or the pass's mean normal
+force below `force_min_N` (nothing left to bite)). The tree first locates the
 grater and the bowl from their markers (the states' frames come from perception) and ends by
 releasing the remains over the bowl.
 """
@@ -22,6 +24,8 @@ RECIPE = FsmRecipe(
          "to": "$next"},
         {"on": "success", "if": {"compare": {"key": "grating.height_m", "op": "<=",
                                              "value": "params.min_height_m"}}, "to": "$next"},
+        {"on": "success", "if": {"compare": {"key": "grating.force_mean_N", "op": "<",
+                                             "value": "params.force_min_N"}}, "to": "$next"},
         {"on": "success", "to": "$self"},
     ),
     finale=("release", {"release": {}}),
@@ -31,7 +35,8 @@ RECIPE = FsmRecipe(
         "min_height_m": TreeParam(0.04, "end condition: stop grating when the tool is this close to the "
                                         "blades (the vegetable used up)"),
         "force_min_N": TreeParam(2.0, "force band: the learned normal force is clipped to "
-                                      "[force_min_N, force_max_N]"),
+                                      "[force_min_N, force_max_N]; a pass pressing less on average "
+                                      "ends grating"),
         "force_max_N": TreeParam(25.0, "(keep it below the softest vegetable's break force)"),
     },
     header=("Grating (paper 003), generated from demonstrations by `hybridtree segment`: locate the\n"

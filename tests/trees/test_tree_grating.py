@@ -113,3 +113,16 @@ def test_editing_the_pass_count_changes_the_run(tmp_path):
 @pytest.mark.parametrize("edit", ["force_max_N: 25.0", "stiffness_N_m: 1500.0"])
 def test_the_documented_edits_are_in_the_file(edit):
     assert edit in TREE.read_text()
+
+
+def test_a_pass_without_bite_ends_grating():
+    """The force end condition: a pass whose mean normal force stays below force_min_N."""
+    h, robot = _harness(scripts={**SCRIPTS, "grate": "S"})
+    for _ in range(3000):
+        h.tick()
+        if h.node("grating").state == "grate":
+            break
+    h.set("grating", {"passes": 1, "height_m": 0.1, "force_mean_N": 0.5})
+    h.tick(2)
+    assert _states(h)[-1] == "reach_bowl"
+    h.assert_event("fsm_transition", to="reach_bowl", why="grate returned success")
