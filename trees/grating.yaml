@@ -13,8 +13,9 @@ params:
   # grating passes before carrying the remains to the bowl
   passes: 5
   # end condition: stop grating when the tool is this close to the blades (the vegetable used up)
-  min_height_m: 0.04
-  # force band: the learned normal force is clipped to [force_min_N, force_max_N]
+  min_height_m: 0.03
+  # force band: the learned normal force is clipped to [force_min_N, force_max_N]; a pass pressing less on
+  # average ends grating
   force_min_N: 2.0
   # (keep it below the softest vegetable's break force)
   force_max_N: 25.0
@@ -47,6 +48,7 @@ root:
                   transitions:
                     - {on: success, if: {compare: {key: grating.passes, op: '>=', value: params.passes}}, to: reach_bowl}
                     - {on: success, if: {compare: {key: grating.height_m, op: <=, value: params.min_height_m}}, to: reach_bowl}
+                    - {on: success, if: {compare: {key: grating.force_mean_N, op: <, value: params.force_min_N}}, to: reach_bowl}
                     - {on: success, to: grate}
                     - {on: failure, to: failed}
                 # state 3: frame bowl; variables of interest: x position, y position, z position; lambda mean

@@ -10,9 +10,10 @@ One activation is one pass:
            towards the surface along the force axes at `approach_speed_m_s`, until the measured
            normal force reaches `contact_N` (no impact: a force-controlled axis in free space
            would accelerate the tool into the blades)
-  press    on the force axes no position term (the reference follows the measured tool) and the
-           desired force ramps up to the force model's value; until the measured normal force
-           reaches `contact_fraction` of it
+  press    the desired force ramps up from the contact force to the force model's value while the
+           approach's last reference keeps pressing; until the measured normal force reaches
+           `contact_fraction` of it. From the stroke on, the force axes carry no position term
+           (their reference follows the measured tool)
   stroke   the position reference moves from top to bottom along a minimum-jerk profile over the
            demonstrated duration; the desired force is the force model's at the measured position,
            clipped to the band [force_min_N, force_max_N]; lambda from the lambda model
@@ -146,6 +147,7 @@ class Grate(Skill):
         self._baseline: float | None = None
         self._touching = 0
         self._contact_N = 0.0
+        self._press_ref = np.zeros(len(self._axes))
         self._normal = np.zeros(3)
         self._normal[self._axes] = 1.0  # the outward normal: the force axes, pointing away from the surface
         self._x_start = x
@@ -211,6 +213,7 @@ class Grate(Skill):
             self._touching = self._touching + 1 if touching else 0
             if self._touching >= 3:  # three ticks in a row: not a blip of the estimate
                 self._contact_N = max(self._normal_force(state) - self._baseline, 0.0)
+                self._press_ref = x_ref[self._axes].copy()
                 self._enter("press", now)
             elif t > self.p["contact_timeout_s"]:
                 self.reason = (f"no contact with the surface within {self.p['contact_timeout_s']:.1f} s "
@@ -221,9 +224,10 @@ class Grate(Skill):
             target = self._desired_force(self._top)
             ramp = min(1.0, t / 0.5)
             x_ref = self._top.copy()
-            x_ref[self._axes] = x[self._axes]
-            # from the force the approach already pressed with (starting at zero would let go of
-            # the surface for a moment), up to the learned force
+            # the approach's reference stays (its stiffness keeps pressing) while the learned force
+            # ramps up from what the approach pressed with: letting go of the position term at once
+            # would leave the surface for a moment, until the (low-passed) force builds up
+            x_ref[self._axes] = self._press_ref
             start = np.full_like(target, self._contact_N / max(len(self._axes), 1))
             self._send(x_ref, zero, start + ramp * (target - start), self.lam.predict_one(self._top))
             if ramp >= 1.0 and self._normal_force(state) >= self.p["contact_fraction"] * float(target.sum()):

@@ -32,7 +32,7 @@ RECIPE = FsmRecipe(
     abort_if=("vegetable_broken",),
     params={
         "passes": TreeParam(5, "grating passes before carrying the remains to the bowl"),
-        "min_height_m": TreeParam(0.04, "end condition: stop grating when the tool is this close to the "
+        "min_height_m": TreeParam(0.03, "end condition: stop grating when the tool is this close to the "
                                         "blades (the vegetable used up)"),
         "force_min_N": TreeParam(2.0, "force band: the learned normal force is clipped to "
                                       "[force_min_N, force_max_N]; a pass pressing less on average "
