@@ -1,8 +1,9 @@
 """The grating task's conditions, from what the robot measures (wrist wrench, tool pose and twist)
 and the grater's located frame; never from the simulator's record.
 
-vegetable_broken  the TCP is nearer to the grater's surface than a whole vegetable allows: the end
-                  that stuck out of the gripper is gone (a vegetable pressed this close has snapped).
+vegetable_broken  the TCP is over the grater's plate and nearer to its surface than a whole vegetable
+                  allows: the end that stuck out of the gripper is gone (a vegetable pressed this
+                  close has snapped).
 pass_stalled      caught on the blades: the arm pushes along the grater's surface with at least
                   `force_min_N` while the tool does not move along it (speed below
                   `speed_max_m_s`), for `dwell_s`, with the vegetable pressed on the surface.
@@ -28,29 +29,38 @@ def _state(ctx: Any, kind: str):
 @register_condition
 class VegetableBroken(Condition):
     kind = "vegetable_broken"
-    doc = ("The TCP is within `height_min_m` of the grater's surface (along its normal, blackboard "
-           "frame `frame`): nearer than the held vegetable's end allows, so it has broken off.")
+    doc = ("The TCP is over the grater's plate (its projection along the surface normal inside the "
+           "plate's outline, blackboard frame `frame`) and within `height_min_m` of the surface: nearer "
+           "than the held vegetable's end allows, so it has broken off.")
     syntax = "vegetable_broken or {vegetable_broken: {frame: grater, height_min_m: 0.025}}"
     params = (
         Param("frame", "read", default="grater", doc="blackboard key of the grater's frame (locate)"),
         Param("height_min_m", "float", default=0.025, unit="m", min=0.0, max=0.2,
               doc="closest the TCP comes to the surface with the vegetable whole"),
+        Param("plate_x_m", "floats", default=[-0.09, 0.15], unit="m",
+              doc="the plate's extent along the pass (grater x, from the frame's origin)"),
+        Param("plate_half_width_m", "float", default=0.045, unit="m", min=0.0, max=0.5,
+              doc="the plate's half width (grater y)"),
     )
     shorthand = "frame"
     bare = True
 
-    def __init__(self, frame: str = "grater", height_min_m: float = 0.025) -> None:
+    def __init__(self, frame: str = "grater", height_min_m: float = 0.025,
+                 plate_x_m: list | tuple = (-0.09, 0.15), plate_half_width_m: float = 0.045) -> None:
         self.frame, self.height_min_m = frame, height_min_m
+        self.plate_x_m = (float(plate_x_m[0]), float(plate_x_m[1]))
+        self.plate_half_width_m = plate_half_width_m
         self._height = float("nan")
 
     def holds(self, ctx: Any) -> bool:
         R, d = frame_from_record(ctx.blackboard.get(self.frame), f"{self.kind}: {self.frame}")
         st = _state(ctx, self.kind)
-        self._height = float(R[:, 2] @ (np.asarray(st.tool_position_m) - d))
-        return self._height < self.height_min_m
+        x, y, self._height = (R.T @ (np.asarray(st.tool_position_m) - d)).tolist()
+        over = self.plate_x_m[0] <= x <= self.plate_x_m[1] and abs(y) <= self.plate_half_width_m
+        return over and self._height < self.height_min_m
 
     def reason(self, ctx: Any) -> str:
-        return (f"the TCP is {1000 * self._height:.1f} mm above the grater's surface (< "
+        return (f"the TCP is {1000 * self._height:.1f} mm above the grater's plate (< "
                 f"{1000 * self.height_min_m:.0f} mm): the vegetable's end is gone")
 
     def describe(self) -> str:
