@@ -64,6 +64,10 @@ class _Timed:
         finally:
             self.split.seconds[self.category] += time.perf_counter() - t0
 
+    def __getattr__(self, name: str) -> Any:
+        """The wrapped hook's other attributes (e.g. a held object's `open_gripper`), untimed."""
+        return getattr(self.fn, name)
+
 
 def _is_task_hook(hook: Any) -> bool:
     from sim.tasks import is_task_module
