@@ -122,3 +122,18 @@ def test_a_too_compliant_drive_catches_on_the_blades_and_stalls():
     _driven_pass(c, drive_N_m=100.0, force_N=12.0)
     s = c.summary()
     assert s["successful_passes"] == 0 and s["stalled_passes"] == 1
+
+
+def test_a_touch_down_that_bounces_off_before_the_stroke_is_no_pass():
+    c = _contact()
+    d = _press_depth(c, 6.0)
+    t = 0.0
+    for _ in range(80):  # 80 ms pressed where it touched down, no sliding
+        c.step(t, np.array([0.0, 0.0, -d]), np.zeros(3), DT)
+        t += DT
+    for _ in range(80):  # off again
+        c.step(t, np.array([0.0, 0.0, 0.002]), np.zeros(3), DT)
+        t += DT
+    assert c.summary()["passes"] == 0
+    _kinematic_pass(c, c.mat.band_middle_N, t0=t)
+    assert c.summary()["passes"] == 1 and c.summary()["successful_passes"] == 1

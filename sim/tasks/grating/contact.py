@@ -25,8 +25,10 @@ z = outward normal, x = pass direction) and returns the force the grater exerts 
 - Break: a sustained normal force at or above the break force breaks the vegetable (the force
   low-passed with `break_time_constant_s`: impact peaks of a few milliseconds carry too little
   energy to fracture the flesh); the run has failed.
-- Passes: a pass is one contact episode (debounced); it is successful when the blades cut along at
-  least `pass_coverage` of the blade rows' length during it, without a stall or a break.
+- Passes: a pass is one contact episode (debounced) in which the end slides at least
+  `pass_min_slide_m` along the plate (a touch-down that bounces off before the stroke is no pass);
+  it is successful when the blades cut along at least `pass_coverage` of the blade rows' length
+  during it, without a stall or a break (a stalled or breaking episode is a pass however short).
 """
 
 from __future__ import annotations
@@ -67,6 +69,7 @@ class ContactNumerics:
     contact_off_N: float = 0.2
     debounce_s: float = 0.05
     pass_coverage: float = 0.8
+    pass_min_slide_m: float = 0.02
     coverage_bin_m: float = 0.002
 
 
@@ -81,6 +84,8 @@ class PassRecord:
     stalled: bool = False
     removed_m: float = 0.0
     force_max_N: float = 0.0
+    slid_m: float = 0.0
+    """Distance the end slid along the plate while in contact."""
     successful: bool = False
 
 
@@ -179,9 +184,11 @@ class GratingContact:
             else:
                 mu_static = mu_kinetic = self.mat.plate_friction_coefficient
             force[:2] = self._tangential(p[:2], v[:2], normal, mu_static, mu_kinetic, biting, dt_s)
-            if biting and self._last_p is not None:
+            if self._last_p is not None:
                 ds = float(np.hypot(*(p[:2] - self._last_p[:2])))
-                if self._sliding and ds > 0.0:
+                if self.current_pass is not None:
+                    self.current_pass.slid_m += ds
+                if biting and self._sliding and ds > 0.0:
                     dh = self.wear_m2_N * normal * ds / self.area_m2
                     self.removed_m += dh
                     if self.current_pass is not None:
@@ -255,12 +262,15 @@ class GratingContact:
 
     def _end_pass(self, t_s: float) -> None:
         record = self.passes[-1]
+        self._in_pass = False
+        self._above_s = 0.0
+        if record.slid_m < self.num.pass_min_slide_m and not (record.stalled or self.broken):
+            self.passes.pop()  # a touch, not a pass
+            return
         record.end_s = t_s
         bins = int(math.ceil(self.grater.blade_length_m / self.num.coverage_bin_m))
         record.successful = (len(record.covered) >= self.num.pass_coverage * bins and not record.stalled
                              and not self.broken)
-        self._in_pass = False
-        self._above_s = 0.0
 
     def finish(self, t_s: float) -> None:
         """Close a pass still open at the end of the run."""
@@ -269,12 +279,16 @@ class GratingContact:
 
     # ------------------------------------------------------------------ report
     def summary(self) -> dict:
+        """The task record; a pass still open counts once it has slid far enough to be one."""
         done = [p for p in self.passes if p.end_s is not None]
+        open_ = [p for p in self.passes if p.end_s is None
+                 and (p.slid_m >= self.num.pass_min_slide_m or p.stalled or self.broken)]
+        passes = len(done) + len(open_)
         successful = sum(p.successful for p in done)
         return {
-            "passes": len(self.passes),
+            "passes": passes,
             "successful_passes": int(successful),
-            "sp_ratio": successful / len(self.passes) if self.passes else 0.0,
+            "sp_ratio": successful / passes if passes else 0.0,
             "grated_mass_g": self.grated_mass_g,
             "h_ratio": self.removed_m / self.length_init_m,
             "broken": self.broken,

@@ -346,6 +346,7 @@ class GratingHook:
             "layout_bowl_m": [float(v) for v in self.layout.bowl_center_m],
             "pass_log": [{"start_s": r.start_s, "end_s": r.end_s, "successful": r.successful,
                           "stalled": r.stalled, "removed_mm": 1000.0 * r.removed_m,
+                          "slid_mm": 1000.0 * r.slid_m,
                           "force_max_N": r.force_max_N} for r in self.contact.passes],
         })
         return truth
