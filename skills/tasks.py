@@ -47,10 +47,17 @@ TASKS: list[TaskEntry] = [
     TaskEntry("cutting", "skills.cutting", "sim.tasks.cutting"),
     TaskEntry("layup", "skills.layup", "sim.tasks.layup"),
     TaskEntry("scalpel", "skills.scalpel", "sim.tasks.scalpel"),
+    TaskEntry("grating", "skills.grating", "sim.tasks.grating"),
 ]
 """The registered tasks (add a line here when you add a task)."""
 
-SHARED_SKILL_MODULES: tuple[str, ...] = ("skills.motion.approach", "skills.sensing.detect")
+SHARED_SKILL_MODULES: tuple[str, ...] = (
+    "skills.motion.approach",
+    "skills.motion.reach",
+    "skills.sensing.detect",
+    "skills.sensing.locate",
+    "skills.motion.release",
+)
 """Skills every task may use."""
 
 SHARED_CONDITION_MODULES: tuple[str, ...] = (
@@ -75,6 +82,8 @@ class Task:
     camera_scene: the scene `hybridtree calibrate` and `hybridtree detect` use by default.
     goal_time_metric: the `metrics.task` key with the simulator's time of the task's goal (e.g. the
         cut through); a paper-protocol comparison splits its phases there.
+    segmentation: module defining `RECIPE` (a `skills.fsm_recipe.FsmRecipe`): how `hybridtree
+        segment` turns the task's segmented demonstrations into its fsm tree.
     """
 
     name: str
@@ -89,6 +98,7 @@ class Task:
     benchmarks: Mapping[str, str] = field(default_factory=dict)
     camera_scene: str | None = None
     goal_time_metric: str | None = None
+    segmentation: str | None = None
 
 
 def register_task(entry: TaskEntry) -> None:
