@@ -396,7 +396,7 @@ def test_a_non_number_parameter_default_is_reported_where_it_is_set(tmp_path):
 
 
 def test_a_hint_without_a_close_match_lists_the_names_or_the_command_that_does(tmp_path, capsys):
-    (tmp_path / "tree.yaml").write_text("root:\n  sequence: [{frobnicate: {}}, {condition: {wobble: 3}}]\n")
+    (tmp_path / "tree.yaml").write_text("root:\n  sequence: [{xqzvwk: {}}, {condition: {wobble: 3}}]\n")
     with pytest.raises(ValidationError) as info:
         load_tree(tmp_path / "tree.yaml")
     node_hint, condition_hint = (p.hint for p in info.value.problems)

@@ -61,7 +61,7 @@ CORPUS: list[tuple[str, str, str | None, str]] = [
      "does not tick even once in max_time_s"),
     ("undefined_alias", "name: case\nroot: *nothing\n", None, "YAML syntax"),
     ("control_character", "name: case\nroot: su\x07cceed\n", None, "is not allowed in a YAML file"),
-    ("object_without_scene_objects", "name: case\nscene: cutting_board\nroot: succeed\n", "carrot",
+    ("object_without_scene_objects", "name: case\nscene: cutting_board\nroot: succeed\n", "potato",
      "places no object"),
 ]
 

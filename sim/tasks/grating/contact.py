@@ -16,7 +16,8 @@ z = outward normal, x = pass direction) and returns the force the grater exerts 
   it catches again (D. Karnopp, ASME J. Dyn. Sys. 1985; P. Dupont et al., IEEE TAC 2002). An arm
   too compliant along the grater needs a long lag before its spring force frees the end, so the
   end trails the motion and stops short of the end of the blade rows, or stays caught: a stall
-  (caught while pushed with at least half the breakaway force for `stall_time_s`).
+  (caught while pushed along the surface with at least a fifth of the breakaway force, and at
+  least `stall_push_min_N`, for `stall_time_s`).
   Outside the rows or below the bite force the plate resists with plain wet friction.
 - Removal (Archard-like, J. F. Archard, J. Appl. Phys. 24, 1953): while the blades cut, the
   removed volume grows as dV = k_w F_n ds (s the sliding distance); the vegetable shortens by
@@ -65,6 +66,7 @@ class ContactNumerics:
     tangential_damping_N_s_m: float = 150.0
     stick_speed_m_s: float = 0.004
     stall_time_s: float = 0.5
+    stall_push_min_N: float = 1.0
     contact_on_N: float = 0.5
     contact_off_N: float = 0.2
     debounce_s: float = 0.05
@@ -227,8 +229,9 @@ class GratingContact:
         f = -k_t * e
         if not self._sliding:
             f = f - self.num.tangential_damping_N_s_m * vt
-        # stall: caught on the blades while the arm pushes with at least half the breakaway force
-        pushing = k_t * float(np.hypot(*e)) >= 0.5 * mu_s * normal
+        # stall: caught on the blades while the arm pushes along the surface (with at least a fifth
+        # of the breakaway force, and 1 N: pressing alone pushes with almost nothing)
+        pushing = k_t * float(np.hypot(*e)) >= max(self.num.stall_push_min_N, 0.2 * mu_s * normal)
         if biting and not self._sliding and pushing:
             self._stuck_push_s += dt_s
         else:
