@@ -117,7 +117,7 @@ def _arguments(value: Any, loc: Location, subtree: str, problems: Problems) -> d
             continue
         report_unknown_keys(decl, ARG_FIELDS, where, problems, context=f" for argument '{name}'")
         kind = decl.get("type", "any")
-        if kind not in ARG_TYPES:
+        if not isinstance(kind, str) or kind not in ARG_TYPES:
             problems.add(decl.where("type"), f"unknown argument type {show(kind)}",
                          did_you_mean(kind, ARG_TYPES))
             continue

@@ -69,4 +69,7 @@ def test_a_too_compliant_grate_state_stalls_on_the_blades_and_the_run_fails(tmp_
     report = _run(_edited(tmp_path, "carrot", edit), "carrot", seed=4)
     task = report["metrics"]["task"]
     assert report["status"] == "FAILURE"
-    assert task["successful_passes"] == 0 and task["stalled_passes"] >= 1
+    # the blades catch the compliant arm: the grate skill sees the stroke stop behind its reference
+    # (it ends the pass before the simulator's longer stall criterion would)
+    reasons = " ".join([str(report.get("reason"))] + [str(a.get("reason")) for a in report.get("attempts", [])])
+    assert task["successful_passes"] == 0 and "pass stalled" in reasons, reasons
