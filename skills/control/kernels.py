@@ -30,6 +30,8 @@ import math
 
 import numpy as np
 
+from skills.learning.small_eigh import jacobi_eigh
+
 try:
     from numba import njit
 except ImportError:  # pragma: no cover - only where numba has no wheel
@@ -81,62 +83,9 @@ def cholesky_solve(L, B, X):
             X[i, c] = s / L[i, i]
 
 
-@_jit
-def symmetric_eigen(A, w, V):
-    """Eigenvalues `w` (ascending) and orthonormal eigenvectors (columns of `V`) of the symmetric A
-    (its lower triangle is read), by cyclic Jacobi rotations."""
-    n = A.shape[0]
-    S = np.empty((n, n))
-    for i in range(n):
-        for j in range(n):
-            S[i, j] = A[i, j] if i >= j else A[j, i]
-            V[i, j] = 1.0 if i == j else 0.0
-    scale = 0.0
-    for i in range(n):
-        for j in range(n):
-            scale += S[i, j] * S[i, j]
-    threshold = 1e-300 + (1e-17 * 1e-17) * scale
-    for _ in range(100):
-        off = 0.0
-        for i in range(n):
-            for j in range(i):
-                off += S[i, j] * S[i, j]
-        if off <= threshold:
-            break
-        for p in range(n - 1):
-            for r in range(p + 1, n):
-                apr = S[p, r]
-                if apr == 0.0:
-                    continue
-                theta = (S[r, r] - S[p, p]) / (2.0 * apr)
-                t = 1.0 / (abs(theta) + math.sqrt(theta * theta + 1.0))
-                if theta < 0.0:
-                    t = -t
-                c = 1.0 / math.sqrt(t * t + 1.0)
-                s = t * c
-                for k in range(n):  # S <- S G (columns p, r)
-                    skp, skr = S[k, p], S[k, r]
-                    S[k, p] = c * skp - s * skr
-                    S[k, r] = s * skp + c * skr
-                for k in range(n):  # S <- G^T S (rows p, r)
-                    spk, srk = S[p, k], S[r, k]
-                    S[p, k] = c * spk - s * srk
-                    S[r, k] = s * spk + c * srk
-                S[p, r] = 0.0
-                S[r, p] = 0.0
-                for k in range(n):
-                    vkp, vkr = V[k, p], V[k, r]
-                    V[k, p] = c * vkp - s * vkr
-                    V[k, r] = s * vkp + c * vkr
-    for i in range(n):
-        w[i] = S[i, i]
-    for i in range(1, n):  # insertion sort, ascending
-        j = i
-        while j > 0 and w[j - 1] > w[j]:
-            w[j - 1], w[j] = w[j], w[j - 1]
-            for k in range(n):
-                V[k, j - 1], V[k, j] = V[k, j], V[k, j - 1]
-            j -= 1
+symmetric_eigen = jacobi_eigh
+"""Eigenvalues `w` (ascending) and orthonormal eigenvectors (columns of `V`) of the symmetric A (its
+lower triangle is read), by cyclic Jacobi rotations (`skills.learning.small_eigh`)."""
 
 
 @_jit

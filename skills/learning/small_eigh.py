@@ -25,64 +25,75 @@ MAX_COMPILED_DIM = 6
 """Largest matrix size sent to the compiled loop (beyond it LAPACK is as fast)."""
 
 
-def _jacobi_stack(A, w, V):
-    """w (N, n) ascending and V (N, n, n) of the symmetric A (N, n, n) (lower triangle read)."""
-    N, n = A.shape[0], A.shape[1]
+def _jacobi_eigh(A, w, V):
+    """w (n) ascending and V (n, n) of the symmetric A (n, n) (lower triangle read), by cyclic
+    Jacobi rotations; a NaN or inf anywhere gives NaN eigenvalues (as `numpy.linalg.eigh`)."""
+    n = A.shape[0]
     S = np.empty((n, n))
-    for b in range(N):
-        scale = 0.0
+    scale = 0.0
+    for i in range(n):
+        for j in range(n):
+            S[i, j] = A[i, j] if i >= j else A[j, i]
+            V[i, j] = 1.0 if i == j else 0.0
+            scale += S[i, j] * S[i, j]
+    threshold = 1e-300 + (1e-17 * 1e-17) * scale
+    for _ in range(100):
+        off = 0.0
         for i in range(n):
-            for j in range(n):
-                S[i, j] = A[b, i, j] if i >= j else A[b, j, i]
-                V[b, i, j] = 1.0 if i == j else 0.0
-                scale += S[i, j] * S[i, j]
-        threshold = 1e-300 + (1e-17 * 1e-17) * scale
-        for _ in range(100):
-            off = 0.0
-            for i in range(n):
-                for j in range(i):
-                    off += S[i, j] * S[i, j]
-            if off <= threshold:
-                break
-            for p in range(n - 1):
-                for r in range(p + 1, n):
-                    apr = S[p, r]
-                    if apr == 0.0:
-                        continue
-                    theta = (S[r, r] - S[p, p]) / (2.0 * apr)
-                    t = 1.0 / (abs(theta) + math.sqrt(theta * theta + 1.0))
-                    if theta < 0.0:
-                        t = -t
-                    c = 1.0 / math.sqrt(t * t + 1.0)
-                    s = t * c
-                    for k in range(n):
-                        skp, skr = S[k, p], S[k, r]
-                        S[k, p] = c * skp - s * skr
-                        S[k, r] = s * skp + c * skr
-                    for k in range(n):
-                        spk, srk = S[p, k], S[r, k]
-                        S[p, k] = c * spk - s * srk
-                        S[r, k] = s * spk + c * srk
-                    S[p, r] = 0.0
-                    S[r, p] = 0.0
-                    for k in range(n):
-                        vkp, vkr = V[b, k, p], V[b, k, r]
-                        V[b, k, p] = c * vkp - s * vkr
-                        V[b, k, r] = s * vkp + c * vkr
-        for i in range(n):
-            w[b, i] = S[i, i]
-        for i in range(1, n):  # insertion sort, ascending
-            j = i
-            while j > 0 and w[b, j - 1] > w[b, j]:
-                w[b, j - 1], w[b, j] = w[b, j], w[b, j - 1]
+            for j in range(i):
+                off += S[i, j] * S[i, j]
+        if off <= threshold:
+            break
+        for p in range(n - 1):
+            for r in range(p + 1, n):
+                apr = S[p, r]
+                if apr == 0.0:
+                    continue
+                theta = (S[r, r] - S[p, p]) / (2.0 * apr)
+                t = 1.0 / (abs(theta) + math.sqrt(theta * theta + 1.0))
+                if theta < 0.0:
+                    t = -t
+                c = 1.0 / math.sqrt(t * t + 1.0)
+                s = t * c
+                for k in range(n):  # S <- S G (columns p, r)
+                    skp, skr = S[k, p], S[k, r]
+                    S[k, p] = c * skp - s * skr
+                    S[k, r] = s * skp + c * skr
+                for k in range(n):  # S <- G^T S (rows p, r)
+                    spk, srk = S[p, k], S[r, k]
+                    S[p, k] = c * spk - s * srk
+                    S[r, k] = s * spk + c * srk
+                S[p, r] = 0.0
+                S[r, p] = 0.0
                 for k in range(n):
-                    V[b, k, j - 1], V[b, k, j] = V[b, k, j], V[b, k, j - 1]
-                j -= 1
-        for i in range(n):  # a NaN or inf anywhere: NaN eigenvalues (numpy.linalg.eigh's NaN too)
-            if not math.isfinite(w[b, i]):
-                for k in range(n):
-                    w[b, k] = math.nan
-                break
+                    vkp, vkr = V[k, p], V[k, r]
+                    V[k, p] = c * vkp - s * vkr
+                    V[k, r] = s * vkp + c * vkr
+    for i in range(n):
+        w[i] = S[i, i]
+    for i in range(1, n):  # insertion sort, ascending
+        j = i
+        while j > 0 and w[j - 1] > w[j]:
+            w[j - 1], w[j] = w[j], w[j - 1]
+            for k in range(n):
+                V[k, j - 1], V[k, j] = V[k, j], V[k, j - 1]
+            j -= 1
+    for i in range(n):
+        if not math.isfinite(w[i]):
+            for k in range(n):
+                w[k] = math.nan
+            break
+
+
+jacobi_eigh = njit(cache=True, nogil=True)(_jacobi_eigh) if COMPILED else _jacobi_eigh
+"""One symmetric matrix: `jacobi_eigh(A, w, V)` fills w (ascending) and V in place (compiled where
+numba is installed; the controller's kernels use it too)."""
+
+
+def _jacobi_stack(A, w, V):
+    """w (N, n) ascending and V (N, n, n) of the symmetric A (N, n, n), one matrix at a time."""
+    for b in range(A.shape[0]):
+        jacobi_eigh(A[b], w[b], V[b])
 
 
 _jacobi_compiled = njit(cache=True, nogil=True)(_jacobi_stack) if COMPILED else None
