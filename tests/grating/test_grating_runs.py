@@ -71,5 +71,6 @@ def test_a_too_compliant_grate_state_stalls_on_the_blades_and_the_run_fails(tmp_
     assert report["status"] == "FAILURE"
     # the blades catch the compliant arm: the grate skill sees the stroke stop behind its reference
     # (it ends the pass before the simulator's longer stall criterion would)
-    reasons = " ".join([str(report.get("reason"))] + [str(a.get("reason")) for a in report.get("attempts", [])])
+    attempts = report.get("attempts", [])
+    reasons = " ".join([str(report.get("reason"))] + [str(a.get("reason")) for a in attempts])
     assert task["successful_passes"] == 0 and "pass stalled" in reasons, reasons
