@@ -52,6 +52,10 @@ class Compare(Condition):
             f"{self.key} = {ctx.blackboard.get(self.key)!r} {self.op} {resolve(self.value, ctx.blackboard)!r}"
         )
 
+    def describe(self) -> str:
+        value = self.value.key if isinstance(self.value, Ref) else f"{self.value:g}"
+        return f"{self.key} {self.op} {value}"
+
     def number_reads(self) -> list[tuple[str, Any, Any]]:
         return [(key, loc, None) for key, loc in self.reads()]  # the key holds a number too
 
