@@ -209,12 +209,14 @@ def segment_folder(folder: str | os.PathLike, params: SegmentationParams | None 
     return SegmentResult(task, recipe, demos, names, seg, states, state_names, text, models)
 
 
-def write_result(result: SegmentResult, out: str | os.PathLike, validate=None) -> list[Path]:
-    """Write the model files into the task's models folder and the tree to `out`, all or nothing:
-    new files are written next to their targets first, previous files are kept aside until
-    `validate(tree_path)` (raising on a problem) accepted the new tree. Returns the paths written."""
+def write_result(result: SegmentResult, out: str | os.PathLike, validate=None,
+                 models_dir: str | os.PathLike | None = None) -> list[Path]:
+    """Write the model files into `models_dir` (default: the task's models folder) and the tree to
+    `out`, all or nothing: new files are written next to their targets first, previous files are
+    kept aside until `validate(tree_path)` (raising on a problem) accepted the new tree. Returns the
+    paths written."""
     out = Path(out)
-    models_dir = result.task.models_dir
+    models_dir = result.task.models_dir if models_dir is None else Path(models_dir)
     if models_dir is None:
         raise SegmentError(f"task {result.task.name!r} has no models folder (Task.models_dir)")
     models_dir.mkdir(parents=True, exist_ok=True)

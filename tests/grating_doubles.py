@@ -3,7 +3,8 @@
 `FollowingRobot` puts the tool at the latest reference position each tick; along the located
 surface's normal it stops `held_m` above the surface, and a reference carrying a desired force makes the
 surface push back with exactly that force (ideal force control). `stuck_along` freezes the tool's
-motion along a base-frame direction (a pass caught on the blades). No physics.
+motion along a base-frame direction (a pass caught on the blades); `broken` takes the held end away
+(nothing stops the tool above the surface and nothing pushes back). No physics.
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ class FollowingRobot(RobotBackend):
         self.tool_orientation_wxyz = np.array([0.0, 1.0, 0.0, 0.0])
         self.force = np.zeros(3)
         self.stuck_along: np.ndarray | None = None
+        self.broken = False
 
     @property
     def controller(self) -> ScriptedController:
@@ -56,7 +58,9 @@ class FollowingRobot(RobotBackend):
         F = getattr(ref, "desired_force_N", None)
         pressing = F is not None and np.linalg.norm(F) > 1e-9
         depth = self.held_m - local[2]  # how far a position reference reaches below the surface
-        if pressing or depth >= 0.0:
+        if self.broken:
+            pressing, depth = False, -1.0  # the end is gone: the reference is reached, nothing pushes
+        elif pressing or depth >= 0.0:
             local[2] = self.held_m  # the vegetable's end on the surface
         new = self.R @ local + self.d
         if self.stuck_along is not None:

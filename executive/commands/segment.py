@@ -1,9 +1,10 @@
-"""`hybridtree segment DEMOS_DIR --out TREE [--plots DIR]`: segment whole-task demonstrations into
-states and write the fsm tree that runs them, with the states' model files (paper 003)."""
+"""`hybridtree segment DEMOS_DIR --out TREE [--models DIR] [--plots DIR]`: segment whole-task
+demonstrations into states and write the fsm tree that runs them, with the states' model files (paper 003)."""
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 
@@ -20,6 +21,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("demos", metavar="DEMOS_DIR", help="folder of demonstration .npz files of one task")
     p.add_argument("--out", metavar="TREE", required=True,
                    help="tree YAML file to write, e.g. trees/grating.yaml")
+    p.add_argument("--models", metavar="DIR",
+                   help="write the model files here instead of the task's models folder (which holds the "
+                        "shipped models); run the tree with `hybridtree run TREE --models DIR`")
     p.add_argument("--plots", metavar="DIR", help="also write segmentation.png and criteria.png here")
     p.add_argument("--adaptive", action="store_true",
                    help="adaptive time windows (epsilon = |var_tw - var_ts|)")
@@ -33,6 +37,14 @@ def run(args: argparse.Namespace) -> int:
     from skills.learning.demonstration import DemonstrationError
     from skills.learning.segmentation import SegmentationError, SegmentationParams
 
+    if args.models:
+        from skills.model_store import model_store
+
+        if os.path.exists(args.models) and not os.path.isdir(args.models):
+            print(f"error: --models {args.models}: not a folder (hint: give a folder for the model "
+                  "files; it is created if missing)", file=sys.stderr)
+            return 2
+        model_store().search_first([args.models])  # the new tree validates against the new models
     started = time.perf_counter()
     try:
         result = segment_folder(args.demos, SegmentationParams(adaptive=args.adaptive))
@@ -48,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
         load_tree(path)
 
     try:
-        written = write_result(result, args.out, validate)
+        written = write_result(result, args.out, validate, models_dir=args.models)
     except ValidationError as exc:
         for problem in exc.problems:  # reported at the tree's name, not at its staged copy
             print(str(problem).replace(staged[-1], args.out) if staged else problem, file=sys.stderr)
@@ -62,7 +74,8 @@ def run(args: argparse.Namespace) -> int:
         voi = ", ".join(f"{'xyz'[d]}: {v}" for d, v in enumerate(s.variables))
         print(f"state {s.index + 1} {name}: frame {s.frame}; {voi}")
     print(f"segmented {len(result.demos)} demonstrations into {len(result.states)} states in {took:.1f} s; "
-          f"wrote {args.out} and {len(written) - 1} model files")
+          f"wrote {args.out} and {len(written) - 1} model files"
+          + (f" in {args.models} (run with --models {args.models})" if args.models else ""))
     if args.plots:
         from executive.segment_plots import write_segmentation_plots
         from skills.learning.segmentation import DemoData

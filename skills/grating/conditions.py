@@ -1,9 +1,9 @@
 """The grating task's conditions, from what the robot measures (wrist wrench, tool pose and twist)
 and the grater's located frame; never from the simulator's record.
 
-vegetable_broken  the TCP is over the grater's plate and nearer to its surface than a whole vegetable
-                  allows: the end that stuck out of the gripper is gone (a vegetable pressed this
-                  close has snapped).
+vegetable_broken  the held end gave way: over the grater's plate the measured normal force collapses
+                  within a few tens of milliseconds and the surface stays away although the tool
+                  does not leave it (the end that stuck out of the gripper has snapped off).
 pass_stalled      caught on the blades: the arm pushes along the grater's surface with at least
                   `force_min_N` while the tool does not move along it (speed below
                   `speed_max_m_s`), for `dwell_s`, with the vegetable pressed on the surface.
@@ -11,6 +11,7 @@ pass_stalled      caught on the blades: the arm pushes along the grater's surfac
 
 from __future__ import annotations
 
+from collections import deque
 from typing import Any
 
 import numpy as np
@@ -29,14 +30,25 @@ def _state(ctx: Any, kind: str):
 @register_condition
 class VegetableBroken(Condition):
     kind = "vegetable_broken"
-    doc = ("The TCP is over the grater's plate (its projection along the surface normal inside the "
-           "plate's outline, blackboard frame `frame`) and within `height_min_m` of the surface: nearer "
-           "than the held vegetable's end allows, so it has broken off.")
-    syntax = "vegetable_broken or {vegetable_broken: {frame: grater, height_min_m: 0.025}}"
+    doc = ("The held end gave way: over the grater's plate (blackboard frame `frame`) the measured normal "
+           "force fell from at least `drop_min_N` above its value to below `release_N` within `drop_s`, "
+           "and for `confirm_s` after it the surface did not push back again (the force averaged over 50 ms "
+           "stays below `release_N`) although the tool did not rise more than `lift_max_m` above where "
+           "it pressed hardest (a lift or a bounce is no break).")
+    syntax = "vegetable_broken or {vegetable_broken: {frame: grater, drop_min_N: 15.0, confirm_s: 0.2}}"
     params = (
         Param("frame", "read", default="grater", doc="blackboard key of the grater's frame (locate)"),
-        Param("height_min_m", "float", default=0.025, unit="m", min=0.0, max=0.2,
-              doc="closest the TCP comes to the surface with the vegetable whole"),
+        Param("drop_min_N", "float", default=15.0, unit="N", min=0.5, max=150.0,
+              doc="fall of the normal force within drop_s that can be a break"),
+        Param("release_N", "float", default=1.0, unit="N", min=0.1, max=50.0,
+              doc="normal force below which nothing pushes back"),
+        Param("drop_s", "float", default=0.03, unit="s", min=0.001, max=1.0,
+              doc="how fast the force falls at a break (a lift unloads more slowly)"),
+        Param("confirm_s", "float", default=0.2, unit="s", min=0.0, max=5.0,
+              doc="how long the surface must stay away while the tool stays near it"),
+        Param("lift_max_m", "float", default=0.0005, unit="m", min=0.0, max=0.1,
+              doc="moving away from the surface by more than this is a lift or a bounce (after a break the "
+                  "arm, unloaded, moves towards the surface)"),
         Param("plate_x_m", "floats", default=[-0.09, 0.15], unit="m",
               doc="the plate's extent along the pass (grater x, from the frame's origin)"),
         Param("plate_half_width_m", "float", default=0.045, unit="m", min=0.0, max=0.5,
@@ -45,23 +57,62 @@ class VegetableBroken(Condition):
     shorthand = "frame"
     bare = True
 
-    def __init__(self, frame: str = "grater", height_min_m: float = 0.025,
+    def __init__(self, frame: str = "grater", drop_min_N: float = 15.0, release_N: float = 1.0,
+                 drop_s: float = 0.03, confirm_s: float = 0.2, lift_max_m: float = 0.0005,
                  plate_x_m: list | tuple = (-0.09, 0.15), plate_half_width_m: float = 0.045) -> None:
-        self.frame, self.height_min_m = frame, height_min_m
+        self.frame, self.drop_min_N, self.release_N = frame, drop_min_N, release_N
+        self.drop_s, self.confirm_s, self.lift_max_m = drop_s, confirm_s, lift_max_m
         self.plate_x_m = (float(plate_x_m[0]), float(plate_x_m[1]))
         self.plate_half_width_m = plate_half_width_m
-        self._height = float("nan")
+        self.reset()
+
+    @property
+    def keeps_state(self) -> bool:
+        return True
+
+    def reset(self) -> None:
+        self._recent: deque[tuple[float, float, float]] = deque()  # (t, normal force, height), drop_s
+        self._after: deque[tuple[float, float]] = deque()  # (t, normal force) since the fall, MEAN_S
+        self._gave_way: tuple[float, float, float] | None = None  # (t, height at the peak, peak force)
+
+    MEAN_S = 0.05
+    """The force that counts as the surface pushing back again is averaged over this long: the
+    wrist's reading rings for a few tens of milliseconds with the tool's own inertia after an impact."""
 
     def holds(self, ctx: Any) -> bool:
         R, d = frame_from_record(ctx.blackboard.get(self.frame), f"{self.kind}: {self.frame}")
         st = _state(ctx, self.kind)
-        x, y, self._height = (R.T @ (np.asarray(st.tool_position_m) - d)).tolist()
+        x, y, height = (R.T @ (np.asarray(st.tool_position_m) - d)).tolist()
+        normal = float(R[:, 2] @ np.asarray(st.wrench_external[:3], dtype=float))
+        t = float(st.t_s)
+        recent = self._recent
+        while recent and recent[0][0] < t - self.drop_s - 1e-9:
+            recent.popleft()
+        peak = max(recent, key=lambda sample: sample[1], default=(t, normal, height))
+        recent.append((t, normal, height))
+        if self._gave_way is not None:
+            t0, h_peak, _ = self._gave_way
+            after = self._after
+            after.append((t, normal))
+            while after[0][0] < t - self.MEAN_S - 1e-9:
+                after.popleft()
+            pushed_back = sum(f for _, f in after) / len(after) >= self.release_N
+            if pushed_back or height - h_peak > self.lift_max_m:
+                self._gave_way = None  # the surface is there (a bounce) or the tool left it (a lift)
+            else:
+                return t - t0 >= self.confirm_s - 1e-9
         over = self.plate_x_m[0] <= x <= self.plate_x_m[1] and abs(y) <= self.plate_half_width_m
-        return over and self._height < self.height_min_m
+        if over and normal < self.release_N and peak[1] - normal >= self.drop_min_N:
+            self._gave_way = (t, peak[2], peak[1])
+            self._after = deque([(t, normal)])
+            return self.confirm_s <= 0.0
+        return False
 
     def reason(self, ctx: Any) -> str:
-        return (f"the TCP is {1000 * self._height:.1f} mm above the grater's plate (< "
-                f"{1000 * self.height_min_m:.0f} mm): the vegetable's end is gone")
+        t0, _, before = self._gave_way or (float("nan"),) * 3
+        return (f"the vegetable gave way at t = {t0:.2f} s: the normal force fell from {before:.1f} N to "
+                f"below {self.release_N:g} N within {1000 * self.drop_s:.0f} ms and the surface stayed "
+                f"away for {self.confirm_s:g} s with the tool still at it")
 
     def describe(self) -> str:
         return f"vegetable_broken({self.frame})"

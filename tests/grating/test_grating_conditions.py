@@ -39,16 +39,47 @@ class Ctx:
         self.blackboard = {"grater": GRATER}
 
 
-def test_vegetable_broken_only_over_the_plate_and_closer_than_a_whole_vegetable():
+def _press_then(ctx, cond, force_N, then, t0=0.0):
+    """Ticks at 100 Hz: 0.3 s pressing with `force_N` at 45 mm over the plate, then `then(k)` ->
+    (position, force) per tick; returns the time of the first tick the condition holds (or None)."""
+    for k in range(30):
+        ctx.robot.put([0.05, 0.0, 0.045], f_grater=(0.0, 0.0, force_N), t=t0 + 0.01 * k)
+        assert not cond.holds(ctx)
+    for k in range(60):
+        p, f = then(k)
+        ctx.robot.put(p, f_grater=(0.0, 0.0, f), t=t0 + 0.3 + 0.01 * k)
+        if cond.holds(ctx):
+            return round(0.01 * k, 3)
+    return None
+
+
+def test_vegetable_broken_when_the_force_collapses_and_the_surface_stays_away():
+    ctx, cond = Ctx(), VegetableBroken()  # confirm_s 0.2
+    fired = _press_then(ctx, cond, 20.0, lambda k: ([0.05 + 0.001 * k, 0.0, 0.044], 0.0))
+    assert fired == 0.2
+    assert "fell from 20.0 N" in cond.reason(ctx)
+    cond.reset()  # the wrist's reading rings with the tool's inertia after the fall: still a break
+    ringing = [-0.7, -3.7, -0.7, 2.2, 0.8, -0.3, 0.5]
+    assert _press_then(ctx, cond, 30.0, lambda k: ([0.05, 0.0, 0.044], ringing[k] if k < 7 else 0.0)) == 0.2
+
+
+def test_vegetable_broken_not_on_a_lift_a_bounce_a_slow_unload_or_off_the_plate():
     ctx, cond = Ctx(), VegetableBroken()
-    ctx.robot.put([0.05, 0.0, 0.045])  # grating: the vegetable's end on the surface
-    assert not cond.holds(ctx)
-    ctx.robot.put([0.05, 0.0, 0.012])  # the end is gone
-    assert cond.holds(ctx) and "12.0 mm" in cond.reason(ctx)
-    ctx.robot.put([0.40, 0.0, 0.012])  # below the plane far from the plate: not over the grater
-    assert not cond.holds(ctx)
-    ctx.robot.put([0.05, 0.2, -0.05])
-    assert not cond.holds(ctx)
+    # a lift: the force falls at once, but the tool moves away from the surface
+    assert _press_then(ctx, cond, 20.0, lambda k: ([0.05, 0.0, 0.045 + 0.002 * k], 0.0)) is None
+    cond.reset()
+    # a bounce: contact again within confirm_s
+    assert _press_then(ctx, cond, 20.0, lambda k: ([0.05, 0.0, 0.045], 0.0 if k < 10 else 5.0)) is None
+    cond.reset()
+    # unloading over 0.1 s (the force released by the controller) is no collapse
+    unload = lambda k: ([0.05, 0.0, 0.045], max(0.0, 20.0 - 2.0 * (k + 1)))  # noqa: E731
+    assert _press_then(ctx, cond, 20.0, unload) is None
+    cond.reset()
+    # a small force that vanishes (a touch) is no break
+    assert _press_then(ctx, cond, 5.0, lambda k: ([0.05, 0.0, 0.044], 0.0)) is None
+    cond.reset()
+    # the end slid off the plate: not over the grater any more
+    assert _press_then(ctx, cond, 20.0, lambda k: ([0.40, 0.0, 0.044], 0.0)) is None
 
 
 def test_pass_stalled_needs_push_press_standstill_and_the_dwell():

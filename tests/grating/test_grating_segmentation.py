@@ -97,3 +97,30 @@ def test_too_few_demonstrations_is_an_error(tmp_path, demos, capsys):
     assert main(["segment", str(folder), "--out", str(tmp_path / "t.yaml")]) == 1
     assert "at least 2" in capsys.readouterr().err
     assert not (tmp_path / "t.yaml").exists()
+
+
+def test_segment_models_option_leaves_the_shipped_models_alone(tmp_path, demos, capsys):
+    """`segment --models DIR` writes the state models into DIR; the task's models folder (the shipped
+    models) is untouched, and the tree validates and runs with `--models DIR`."""
+    folder = tmp_path / "demos"
+    for k in (0, 2, 5, 7, 11, 13):
+        save_demonstration(demos[k], folder / f"{k:02d}.npz")
+    shipped = DEMOS.parent / "models"
+    before = {p.name: p.read_bytes() for p in shipped.glob("*.npz")}
+    out, models = tmp_path / "mine.yaml", tmp_path / "my_models"
+    try:
+        assert main(["segment", str(folder), "--out", str(out), "--models", str(models)]) == 0
+        assert f"run with --models {models}" in capsys.readouterr().out
+        assert {p.name: p.read_bytes() for p in shipped.glob("*.npz")} == before
+        written = sorted(p.name for p in models.iterdir())
+        assert written and all(name.endswith(".npz") for name in written)
+        assert all(f"grating/{name[:-4]}" in out.read_text() or f"grating/{name[:-4].rsplit('_', 1)[0]}"
+                   in out.read_text() for name in written)
+        assert main(["validate", str(out), "--models", str(models)]) == 0
+    finally:
+        from skills.model_store import model_store
+
+        model_store().search_first([])
+    (tmp_path / "file").write_text("x")
+    assert main(["segment", str(folder), "--out", str(out), "--models", str(tmp_path / "file")]) == 2
+    assert "not a folder" in capsys.readouterr().err

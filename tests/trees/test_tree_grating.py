@@ -75,10 +75,15 @@ def test_the_height_end_condition_ends_grating_early():
 
 def test_a_break_aborts_the_fsm():
     h, robot = _harness()
-    h.tick(20)
-    assert h.node("grating").state == "reach_grater"
-    robot.tool_position_m = np.array(GRATER["translation"]) + [0.0, 0.0, 0.01]  # 1 cm above: broken off
-    h.tick()
+    for _ in range(3000):
+        h.tick()
+        if h.node("grating").state == "grate" and np.linalg.norm(robot.force) > 15.0:
+            break  # pressing on the blades
+    assert h.node("grating").state == "grate"
+    robot.broken = True  # the end snaps off: the force is gone, the tool stays at the surface
+    h.tick(19)
+    h.assert_status("", "RUNNING")  # not yet: a bounce would bring the force back within 0.2 s
+    h.tick(3)
     h.assert_status("", "FAILURE")
     h.assert_event("monitor", verdict="abort", condition="vegetable_broken(grater)")
 
