@@ -31,21 +31,21 @@ def _state(ctx: Any, kind: str):
 class VegetableBroken(Condition):
     kind = "vegetable_broken"
     doc = ("The held end gave way: over the grater's plate (blackboard frame `frame`) the measured normal "
-           "force fell from at least `drop_min_N` above its value to below `release_N` within `drop_s`, "
-           "and for `confirm_s` after it the surface did not push back again (the force averaged over 50 ms "
-           "stays below `release_N`) although the tool did not rise more than `lift_max_m` above where "
-           "it pressed hardest (a lift or a bounce is no break).")
+           "force fell by at least `drop_min_N` within `drop_s`, the tool did not rise more than "
+           "`lift_max_m` above where it pressed hardest for `confirm_s` after (a lift or a bounce does), "
+           "and then the surface does not push back (the force averaged over 50 ms is below `release_N`).")
     syntax = "vegetable_broken or {vegetable_broken: {frame: grater, drop_min_N: 15.0, confirm_s: 0.2}}"
     params = (
         Param("frame", "read", default="grater", doc="blackboard key of the grater's frame (locate)"),
         Param("drop_min_N", "float", default=15.0, unit="N", min=0.5, max=150.0,
-              doc="fall of the normal force within drop_s that can be a break"),
+              doc="fall of the normal force within drop_s that can be a break (below the softest "
+                  "vegetable's break force)"),
         Param("release_N", "float", default=1.0, unit="N", min=0.1, max=50.0,
-              doc="normal force below which nothing pushes back"),
+              doc="normal force (50 ms mean) below which nothing pushes back"),
         Param("drop_s", "float", default=0.03, unit="s", min=0.001, max=1.0,
-              doc="how fast the force falls at a break (a lift unloads more slowly)"),
+              doc="how fast the force falls at a break"),
         Param("confirm_s", "float", default=0.2, unit="s", min=0.0, max=5.0,
-              doc="how long the surface must stay away while the tool stays near it"),
+              doc="how long the tool must stay at the surface after the fall"),
         Param("lift_max_m", "float", default=0.0005, unit="m", min=0.0, max=0.1,
               doc="moving away from the surface by more than this is a lift or a bounce (after a break the "
                   "arm, unloaded, moves towards the surface)"),
@@ -96,23 +96,26 @@ class VegetableBroken(Condition):
             after.append((t, normal))
             while after[0][0] < t - self.MEAN_S - 1e-9:
                 after.popleft()
-            pushed_back = sum(f for _, f in after) / len(after) >= self.release_N
-            if pushed_back or height - h_peak > self.lift_max_m:
-                self._gave_way = None  # the surface is there (a bounce) or the tool left it (a lift)
-            else:
-                return t - t0 >= self.confirm_s - 1e-9
+            if height - h_peak > self.lift_max_m:
+                self._gave_way = None  # the tool left the surface: a lift or a bounce
+            elif t - t0 >= self.confirm_s - 1e-9:
+                if sum(f for _, f in after) / len(after) < self.release_N:
+                    return True
+                self._gave_way = None  # the surface pushes back: a drop of the press, not a break
+            return False
         over = self.plate_x_m[0] <= x <= self.plate_x_m[1] and abs(y) <= self.plate_half_width_m
-        if over and normal < self.release_N and peak[1] - normal >= self.drop_min_N:
+        if over and peak[1] - normal >= self.drop_min_N:
             self._gave_way = (t, peak[2], peak[1])
             self._after = deque([(t, normal)])
-            return self.confirm_s <= 0.0
+            return self.confirm_s <= 0.0 and normal < self.release_N
         return False
 
     def reason(self, ctx: Any) -> str:
         t0, _, before = self._gave_way or (float("nan"),) * 3
-        return (f"the vegetable gave way at t = {t0:.2f} s: the normal force fell from {before:.1f} N to "
-                f"below {self.release_N:g} N within {1000 * self.drop_s:.0f} ms and the surface stayed "
-                f"away for {self.confirm_s:g} s with the tool still at it")
+        return (f"the vegetable gave way at t = {t0:.2f} s: the normal force fell from {before:.1f} N "
+                f"by more than {self.drop_min_N:g} N within {1000 * self.drop_s:.0f} ms, the tool did "
+                f"not move away from the surface and {self.confirm_s:g} s later nothing pushes back "
+                f"(below {self.release_N:g} N)")
 
     def describe(self) -> str:
         return f"vegetable_broken({self.frame})"

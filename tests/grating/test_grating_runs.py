@@ -1,6 +1,7 @@
 """The generated grating tree (trees/grating.yaml) run end to end in the simulator at a layout never
 demonstrated: it completes under amp; a person's edit of the force band above the cucumber's break
-force breaks it and the run fails; a too-compliant grate state stalls on the blades."""
+force breaks it and the run fails, as does a position replay that breaks it; a too-compliant grate
+state stalls on the blades."""
 
 import re
 import shutil
@@ -57,6 +58,17 @@ def test_a_force_band_above_the_break_force_breaks_the_cucumber_and_the_run_fail
     task = report["metrics"]["task"]
     assert report["status"] == "FAILURE"
     assert task["broken"] and task["successful_passes"] == 0
+    assert "gave way" in report["reason"], report["reason"]  # the robot saw it: vegetable_broken
+
+
+def test_a_position_replay_that_breaks_the_cucumber_fails_the_run():
+    """pos presses the replayed path into a cucumber longer than the demonstration's: it snaps on a
+    touch-down; the break detector sees the force collapse and the monitor stops the run there."""
+    report = _run(TREE, "cucumber", seed=3, mode="pos")
+    task = report["metrics"]["task"]
+    assert task["broken"] and report["status"] == "FAILURE"
+    assert "gave way" in report["reason"], report["reason"]
+    assert not task["in_bowl"] and report["sim_time_s"] < 20.0
 
 
 def test_a_too_compliant_grate_state_stalls_on_the_blades_and_the_run_fails(tmp_path):
