@@ -10,12 +10,18 @@ from __future__ import annotations
 
 import math
 
+from skills.control import daqp_c
+
 try:
     from numba import njit
 except ImportError:  # pragma: no cover - only where numba has no wheel
     njit = None
 
 INF = 1e30
+_PROBLEM_SENSE = daqp_c.PROBLEM_SENSE_WORD
+_WORKSPACE_SENSE = daqp_c.WORKSPACE_SENSE_WORD
+_RESULT_EXITFLAG = daqp_c.RESULT_EXITFLAG_INT
+_SETTINGS_PRIMAL_TOL = daqp_c.SETTINGS_PRIMAL_TOL
 
 
 def _setup(e, v, F_d, m, k_prev_raw, xi_max, k_min, k_max, Q, R_w, Rd_w, F_min, F_max, use_force,
@@ -256,7 +262,8 @@ def _newton(z, lam, H_diag, H_off, g, rows, lo, hi, k_j, curvature, c, S_k, S_d,
 _LAYOUT = (("H_diag", 6), ("H_off", 3), ("g", 6), ("g_j", 6), ("H", 36), ("rows", 42), ("lo", 13),
            ("hi", 13), ("c", 3), ("w_ref", 3), ("k_prev", 3), ("k_j", 3), ("curvature", 3), ("z", 6),
            ("lam", 13), ("z_kkt", 6), ("lam_kkt", 13), ("K", 361), ("r", 19), ("xi_min", 3),
-           ("xi_max", 3), ("k", 3), ("d", 3), ("xi", 3), ("F", 3), ("scalars", 8))
+           ("xi_max", 3), ("k", 3), ("d", 3), ("xi", 3), ("F", 3), ("scalars", 8), ("daqp_x", 6),
+           ("daqp_lam", 13))
 OFFSET = {}
 _at = 0
 for _name, _size in _LAYOUT:
@@ -264,7 +271,7 @@ for _name, _size in _LAYOUT:
     _at += _size
 WORKSPACE_SIZE = _at
 (_H_DIAG, _H_OFF, _G, _G_J, _H, _ROWS, _LO, _HI, _C, _W_REF, _K_PREV, _K_J, _CURV, _Z, _LAM, _Z_KKT, _LAM_KKT,
- _KM, _R, _XI_MIN, _XI_MAX, _KO, _DO, _XIO, _FO, _SC) = (OFFSET[n] for n, _ in _LAYOUT)
+ _KM, _R, _XI_MIN, _XI_MAX, _KO, _DO, _XIO, _FO, _SC, _DX, _DLAM) = (OFFSET[n] for n, _ in _LAYOUT)
 SCALARS = ("k_min", "k_max", "Q", "R", "Rd", "step_tol", "tol_primal", "tol_dual")
 """Solver constants in the workspace's `scalars` slice, in this order."""
 
@@ -312,6 +319,89 @@ def _newton_w(W, z, lam, m, e, v, S_d, tol, iterations_left):
                   W[_DO:_DO + 3], W[_XIO:_XIO + 3], W[_FO:_FO + 3])
 
 
+# `solve_w`'s handles (addresses of DAQP's structs and buffers, as integers) and its status words
+(HANDLE_PROBLEM, HANDLE_WORKSPACE, HANDLE_RESULT, HANDLE_SETUP_TIME, HANDLE_ZERO_SENSE, HANDLE_SETUP,
+ HANDLE_UPDATE, HANDLE_SOLVE) = range(8)
+HANDLES = 8
+(STATE_SET_UP, STATE_COLD, STATE_SOLVES, STATE_KKT_STEPS, STATE_STATUS, STATE_DROPPED,
+ STATE_SETUP_FLAG) = range(7)
+STATE_SIZE = 7
+
+
+def _solve_w(W, e, v, F_d, m, k_prev_raw, F_min, F_max, use_force, headroom, use_tank, credit, cut_tolerance,
+             max_iterations, primal_tol, handles, problem_words, workspace_words, result_ints, settings_words,
+             state):
+    """One step of the stiffness QP on a workspace buffer, DAQP called through its C API
+    (`skills.control.daqp_c`): `_prepare`, then DAQP solves (warm-started from the previous solve's
+    working set, cold after a failure; the force bounds dropped if they conflict with the tank) and
+    `_newton` iterations, until converged; the result k, d, xi, F is in the workspace. The first call
+    on a fresh workspace sets DAQP up (`state[STATE_SET_UP]` 0); if that fails, returns with
+    `state[STATE_SETUP_FLAG]` < 0 and nothing solved."""
+    S = W[_SC:_SC + 8]
+    k_max = S[1]
+    S_d, dropped, c_max = prepare_w(W, e, v, F_d, m, k_prev_raw, F_min, F_max, use_force, headroom, use_tank,
+                                    credit)
+    tol = cut_tolerance * c_max * math.sqrt(k_max)
+    lo, hi = W[_LO:_LO + 13], W[_HI:_HI + 13]
+    x, lam = W[_DX:_DX + 6], W[_DLAM:_DLAM + 13]
+    qp, work, res = handles[HANDLE_PROBLEM], handles[HANDLE_WORKSPACE], handles[HANDLE_RESULT]
+    status, solves, kkt_steps, converged = 0, 0, 0, 0
+    left = max_iterations
+    while left > 0:
+        if state[STATE_SET_UP] == 0:  # the workspace, once (its memory is reused by every later solve)
+            for a in range(6):
+                x[a] = 0.0
+            for a in range(13):
+                lam[a] = 0.0
+            problem_words[_PROBLEM_SENSE] = handles[HANDLE_ZERO_SENSE]
+            flag = daqp_c.call_setup(handles[HANDLE_SETUP], qp, work, handles[HANDLE_SETUP_TIME])
+            state[STATE_SETUP_FLAG] = flag
+            if flag < 0:
+                return
+            settings_words[_SETTINGS_PRIMAL_TOL] = primal_tol
+            state[STATE_SET_UP] = 1
+        else:
+            # warm start: DAQP's constraint states from the previous solve; after a failure all free
+            if state[STATE_COLD] != 0:
+                problem_words[_PROBLEM_SENSE] = handles[HANDLE_ZERO_SENSE]
+            else:
+                problem_words[_PROBLEM_SENSE] = workspace_words[_WORKSPACE_SENSE]
+            daqp_c.call_update(handles[HANDLE_UPDATE], daqp_c.UPDATE_ALL, work, qp)
+        result_ints[_RESULT_EXITFLAG] = 0
+        daqp_c.call_solve(handles[HANDLE_SOLVE], res, work)
+        status = result_ints[_RESULT_EXITFLAG]
+        solves += 1
+        left -= 1
+        state[STATE_COLD] = 1 if status < 0 else 0
+        if status < 0:
+            bounded = False
+            for i in range(6, 9):
+                if hi[i] < INF:
+                    bounded = True
+            if bounded:  # the force bounds conflict with the tank: drop them
+                for i in range(6, 9):
+                    lo[i], hi[i] = -INF, INF
+                dropped = 3
+                continue
+            break
+        # further Newton iterations on this active set while it stays optimal (KKT-checked)
+        converged, steps = newton_w(W, x, lam, m, e, v, S_d, tol, left)
+        kkt_steps += steps
+        left -= steps
+        if converged != 0:
+            break
+    if converged == 0:  # no solution (cannot happen with consistent data): keep the previous stiffness
+        z = W[_Z:_Z + 6]
+        for i in range(3):
+            W[_CURV + i] = 0.0
+            z[i] = W[_K_PREV + i] / k_max
+            z[3 + i] = W[_W_REF + i]
+        finish(z, m, W[_XI_MIN:_XI_MIN + 3], W[_XI_MAX:_XI_MAX + 3], k_max, S_d, S[0], k_max, e, v,
+               W[_KO:_KO + 3], W[_DO:_DO + 3], W[_XIO:_XIO + 3], W[_FO:_FO + 3])
+    state[STATE_SOLVES], state[STATE_KKT_STEPS], state[STATE_STATUS] = solves, kkt_steps, status
+    state[STATE_DROPPED] = dropped
+
+
 COMPILED = njit is not None
 """True when the kernels run compiled (numba)."""
 if COMPILED:
@@ -324,6 +414,9 @@ if COMPILED:
     prepare = njit(cache=True)(_prepare)
     prepare_w = njit(cache=True)(_prepare_w)
     newton_w = njit(cache=True)(_newton_w)
+    solve_w = njit(cache=True)(_solve_w) if daqp_c.AVAILABLE else None
+    """One step through DAQP's C API (None: that API is not at hand, `daqp_c.UNAVAILABLE_REASON`)."""
 else:  # pragma: no cover
     setup, iteration, assess, finish, kkt_step = _setup, _iteration, _assess, _finish, _kkt_step
     newton, prepare, prepare_w, newton_w = _newton, _prepare, _prepare_w, _newton_w
+    solve_w = None  # DAQP's C functions are called from compiled code only

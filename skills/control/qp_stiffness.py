@@ -32,9 +32,14 @@ positive stiffness to give a force in [F_min, F_max]) that axis's force bound is
 Where the velocity error is zero the paper's objective does not determine d; a tie-break term
 R_d (d - d_ref)^2 with a tiny weight (1e-9, like R) prefers the damping at xi_max of the previous k.
 
-Solved with DAQP (dual active-set) through its reusable workspace (`daqp.Model`: set up once, no
-allocations per solve), warm-started from the previous solve's working set and the previous step's
-curvature; the variables are scaled (k / k_max, d / d_max) so that the problem is well conditioned.
+Solved with DAQP (dual active-set) through its reusable workspace (set up once, no allocations per
+solve), warm-started from the previous solve's working set and the previous step's curvature; the
+variables are scaled (k / k_max, d / d_max) so that the problem is well conditioned. DAQP's C
+library is called directly from compiled code (`skills.control.daqp_c`, `qp_kernels.solve_w`), so a
+whole step is one compiled call; where the installed daqp is not the version whose C structs that
+module was written against, the same iteration drives DAQP's Python `daqp.Model` (slower, same
+results).
+
 Every step's first iteration is a DAQP solve. A further Newton iteration only moves the tangent
 point, which seldom changes the active set: it is solved first on DAQP's active set from its KKT
 system (`qp_kernels.kkt_step`), and that point is accepted only if it satisfies every KKT condition
@@ -45,12 +50,14 @@ per-step arithmetic is in `skills.control.qp_kernels` (compiled by numba).
 
 from __future__ import annotations
 
+import ctypes
 import math
+import weakref
 from dataclasses import dataclass
 
-import daqp
 import numpy as np
 
+from skills.control import daqp_c
 from skills.control import qp_kernels as kernels
 
 _INF = 1e30
@@ -140,16 +147,16 @@ def reachable_forces(e: np.ndarray, v: np.ndarray, c: np.ndarray, k_lo: float,
 
 
 class StiffnessQp:
-    """Solves `QpProblem`s step after step, warm-started from the previous solution."""
+    """Solves `QpProblem`s step after step, warm-started from the previous solution.
+
+    With DAQP's C library at hand (`skills.control.daqp_c.AVAILABLE`) a step is one compiled call
+    (`qp_kernels.solve_w`); otherwise (another daqp version) DAQP is driven through its Python
+    `daqp.Model`, with the same workspace, warm starts and results. `backend` says which."""
 
     def __init__(self, params: QpParams) -> None:
         self.params = p = params
         self.xi_max = np.asarray(p.xi_max, dtype=float)
         self.xi_min = np.asarray(p.xi_min, dtype=float)
-        self._model: daqp.Model | None = None
-        self._cold = False
-        self._lo_set = np.zeros(13)
-        self._no_sense = np.zeros(13, dtype=np.int32)
         self._no_min = np.full(3, -_INF)
         self._no_max = np.full(3, _INF)
         self._W = np.zeros(kernels.WORKSPACE_SIZE)
@@ -157,23 +164,120 @@ class StiffnessQp:
         w["xi_min"][:], w["xi_max"][:] = self.xi_min, self.xi_max
         w["scalars"][:] = (p.k_min_N_m, p.k_max_N_m, p.weight_force, p.weight_stiffness, p.weight_damping,
                            _STEP_TOLERANCE, _PRIMAL_TOLERANCE, _DUAL_TOLERANCE)
+        if daqp_c.AVAILABLE and kernels.solve_w is not None:
+            self.backend = "daqp C API"
+            self._daqp = _DaqpWorkspace(self._W)
+        else:
+            self.backend = f"daqp Python interface ({daqp_c.UNAVAILABLE_REASON})"
+            self._daqp = _DaqpModel()
 
     def reset(self) -> None:
-        self._model = None
+        self._daqp.reset()
         self._w["curvature"][:] = 0.0
 
     def solve(self, prob: QpProblem) -> QpSolution:
-        p = self.params
-        k_max = p.k_max_N_m
-        W, w = self._W, self._w
-        e, v, m = prob.e, prob.v, prob.mass_kg
+        w = self._w
         F_min = self._no_min if prob.F_min is None else prob.F_min
         F_max = self._no_max if prob.F_max is None else prob.F_max
         use_tank = prob.tank_headroom_J is not None
+        solves, dropped, status, kkt_steps = self._daqp.solve(
+            self, prob.e, prob.v, prob.F_d, prob.mass_kg, prob.k_prev, F_min, F_max,
+            prob.F_min is not None or prob.F_max is not None, prob.tank_headroom_J if use_tank else 0.0,
+            use_tank, prob.dt_s * prob.sigma)
+        k, d, xi, F = w["k"].copy(), w["d"].copy(), w["xi"].copy(), w["F"].copy()
+        return QpSolution(k=k, d=d, xi=xi, F_ext=F, solves=solves, force_bounds_dropped=dropped,
+                          status=status, kkt_steps=kkt_steps)
+
+
+class _DaqpWorkspace:
+    """A DAQP workspace driven through DAQP's C API: the problem struct points into the solver's
+    buffer once and for all, and `qp_kernels.solve_w` updates, solves and iterates in one call."""
+
+    def __init__(self, W: np.ndarray) -> None:
+        offset = kernels.OFFSET
+        address = W.ctypes.data
+        self._W = W
+
+        def at(name: str) -> int:
+            return address + 8 * offset[name]
+
+        self._zero_sense = np.zeros(13, dtype=np.intc)
+        self._setup_time = np.zeros(1)
+        self._problem = daqp_c.Problem(6, 13, 6, at("H"), at("g_j"), at("rows"), at("hi"), at("lo"),
+                                       self._zero_sense.ctypes.data, None, 0, 0)
+        self._result = daqp_c.Result(at("daqp_x"), at("daqp_lam"))
+        self._work = daqp_c.Workspace()
+        self._problem_words = daqp_c.struct_words(self._problem, np.int64)
+        self._workspace_words = daqp_c.struct_words(self._work, np.int64)
+        self._result_ints = daqp_c.struct_words(self._result, np.int32)
+        self._handles = np.zeros(kernels.HANDLES, dtype=np.int64)
+        self._handles[kernels.HANDLE_SETUP] = daqp_c.SETUP_ADDRESS
+        self._handles[kernels.HANDLE_UPDATE] = daqp_c.UPDATE_ADDRESS
+        self._handles[kernels.HANDLE_SOLVE] = daqp_c.SOLVE_ADDRESS
+        self._handles[kernels.HANDLE_PROBLEM] = ctypes.addressof(self._problem)
+        self._handles[kernels.HANDLE_WORKSPACE] = ctypes.addressof(self._work)
+        self._handles[kernels.HANDLE_RESULT] = ctypes.addressof(self._result)
+        self._handles[kernels.HANDLE_SETUP_TIME] = self._setup_time.ctypes.data
+        self._handles[kernels.HANDLE_ZERO_SENSE] = self._zero_sense.ctypes.data
+        self._state = np.zeros(kernels.STATE_SIZE, dtype=np.int64)
+        self._settings_words = np.zeros(0)
+        self._finalizer = weakref.finalize(self, _free_workspace, self._work, self._problem)
+        self.reset()
+
+    def reset(self) -> None:
+        """A fresh workspace (set up by the next solve), as a new `daqp.Model` would be."""
+        _free_workspace(self._work)
+        ctypes.memset(ctypes.addressof(self._work), 0, ctypes.sizeof(self._work))
+        daqp_c.allocate_daqp_settings(ctypes.addressof(self._work))
+        self._settings_words = daqp_c.struct_words(daqp_c.settings_of(self._work), np.float64)
+        self._state[:] = 0
+
+    def solve(self, qp: StiffnessQp, e, v, F_d, m, k_prev, F_min, F_max, use_force, headroom, use_tank,
+              credit) -> tuple[int, int, int, int]:
+        state = self._state
+        kernels.solve_w(self._W, e, v, F_d, m, k_prev, F_min, F_max, use_force, headroom, use_tank, credit,
+                        qp.params.cut_tolerance, _MAX_ITERATIONS, _PRIMAL_TOLERANCE, self._handles,
+                        self._problem_words, self._workspace_words, self._result_ints, self._settings_words,
+                        state)
+        if state[kernels.STATE_SET_UP] == 0:
+            flag = int(state[kernels.STATE_SETUP_FLAG])
+            self.reset()  # a failed setup freed DAQP's settings
+            raise RuntimeError(f"DAQP could not set up the stiffness QP (exit flag {flag})")
+        return (int(state[kernels.STATE_SOLVES]), int(state[kernels.STATE_DROPPED]),
+                int(state[kernels.STATE_STATUS]), int(state[kernels.STATE_KKT_STEPS]))
+
+
+def _free_workspace(work: daqp_c.Workspace, problem: daqp_c.Problem | None = None) -> None:
+    """Free what DAQP allocated in `work` (as the Python interface's deallocation does); `problem`,
+    which `work` points to, is held until then."""
+    address = ctypes.addressof(work)
+    daqp_c.free_daqp_workspace(address)
+    daqp_c.free_daqp_ldp(address)
+
+
+class _DaqpModel:
+    """The same solve driven through DAQP's Python interface (`daqp.Model`), for a daqp version
+    whose C structs `skills.control.daqp_c` was not written against."""
+
+    def __init__(self) -> None:
+        self._model = None
+        self._cold = False
+        self._lo_set = np.zeros(13)
+        self._no_sense = np.zeros(13, dtype=np.int32)
+
+    def reset(self) -> None:
+        self._model = None
+
+    def solve(self, qp: StiffnessQp, e, v, F_d, m, k_prev, F_min, F_max, use_force, headroom, use_tank,
+              credit) -> tuple[int, int, int, int]:
+        import daqp
+
+        p = qp.params
+        k_max = p.k_max_N_m
+        W, w = qp._W, qp._w
         H, g_j, rows, lo, hi = w["H"], w["g_j"], w["rows"], w["lo"], w["hi"]
-        S_d, dropped, c_max = kernels.prepare_w(
-            W, e, v, prob.F_d, m, prob.k_prev, F_min, F_max, prob.F_min is not None or prob.F_max is not None,
-            prob.tank_headroom_J if use_tank else 0.0, use_tank, prob.dt_s * prob.sigma)
+        S_d, dropped, c_max = kernels.prepare_w(W, e, v, F_d, m, k_prev, F_min, F_max, use_force, headroom,
+                                                use_tank, credit)
         tol = p.cut_tolerance * c_max * math.sqrt(k_max)
         status, solves, kkt_steps, state = 0, 0, 0, 0
         left = _MAX_ITERATIONS
@@ -210,8 +314,6 @@ class StiffnessQp:
                 break
         if state == 0:  # no solution (cannot happen with consistent data): keep the previous stiffness
             w["curvature"][:] = 0.0
-            kernels.finish(np.concatenate([w["k_prev"] / k_max, w["w_ref"]]), m, self.xi_min, self.xi_max,
+            kernels.finish(np.concatenate([w["k_prev"] / k_max, w["w_ref"]]), m, qp.xi_min, qp.xi_max,
                            k_max, S_d, p.k_min_N_m, k_max, e, v, w["k"], w["d"], w["xi"], w["F"])
-        k, d, xi, F = w["k"].copy(), w["d"].copy(), w["xi"].copy(), w["F"].copy()
-        return QpSolution(k=k, d=d, xi=xi, F_ext=F, solves=solves, force_bounds_dropped=dropped,
-                          status=int(status), kkt_steps=kkt_steps)
+        return solves, dropped, int(status), kkt_steps
