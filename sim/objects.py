@@ -23,7 +23,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-OBJECT_MODULES: tuple[str, ...] = ("sim.markers",)
+OBJECT_MODULES: tuple[str, ...] = ("sim.markers", "sim.person")
 """Modules that register more object types (imported when a scene is built); each task's simulation
 package adds its own (`sim.tasks.object_modules`)."""
 

@@ -22,6 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+FLOOR_BAND_J = 1e-6
+"""Energy above epsilon that still counts as the tank being at its floor (its constraint binding)."""
+
 
 @dataclass(frozen=True)
 class TankParams:
@@ -46,10 +49,17 @@ class EnergyTank:
         self.energy_J = params.initial_J
         self.drawn_J = 0.0
         """Energy the stiffness increases drew so far (what a variable stiffness without a tank injects)."""
+        self.overdrawn_J = 0.0
+        self.held_s = 0.0
+        """The most the energy fell below epsilon so far: what the stiffness variations injected beyond
+        what the tank held (0 while the floor holds; the ablation's figure with the tank disabled)."""
+        self.held_s = 0.0
+        """Time in which the tank held the stiffness back (booked by the law that applies the floor)."""
 
     def reset(self) -> None:
         self.energy_J = self.params.initial_J
         self.drawn_J = 0.0
+        self.overdrawn_J = 0.0
 
     @property
     def state(self) -> float:
@@ -73,5 +83,6 @@ class EnergyTank:
     def update(self, k: np.ndarray, k_prev: np.ndarray, d: np.ndarray, e: np.ndarray, v: np.ndarray) -> float:
         """Book one period (see `next_energy`); returns the new energy."""
         self.drawn_J += max(0.0, 0.5 * float(np.dot(k - k_prev, e * e)))
-        self.energy_J = self.next_energy(k, k_prev, d, e, v)
-        return self.energy_J
+        self.energy_J = T = self.next_energy(k, k_prev, d, e, v)
+        self.overdrawn_J = max(self.overdrawn_J, self.params.epsilon_J - T)
+        return T

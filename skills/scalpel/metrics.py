@@ -13,6 +13,8 @@ COMPARISON_COLUMNS: tuple[str, ...] = (
     "force_rmse_N",
     "tank_energy_min_J",
     "tank_drawn_J",
+    "tank_overdrawn_J",
+    "tank_held_s",
 )
 
 

@@ -8,7 +8,9 @@ Ground truth (`metrics.task`, for reports only): material, target_depth_m, cut_d
 groove depth over the intended cut, 5 mm in from either end), cut_depth_max_m, cut_length_m (extent
 of the groove deeper than 0.1 mm), depth_reached (cut_depth_m >= 90 % of the target), force_rmse_N
 (RMS of |F_contact - F_d| over the samples that had a desired force, i.e. while the cut skill ran),
-and, under the qp law, tank_energy_min_J and tank_drawn_J (energy the stiffness increases drew).
+and, under the qp law, tank_energy_min_J, tank_drawn_J (energy the stiffness increases drew),
+tank_overdrawn_J (the most the tank fell below epsilon: energy injected beyond the tank, 0 while its
+floor holds) and tank_held_s (time in which the tank held the stiffness back).
 """
 
 from __future__ import annotations
@@ -116,6 +118,8 @@ class SheetTruth:
         if "tank_energy_J" in ts and len(ts["tank_energy_J"]):
             truth["tank_energy_min_J"] = float(np.min(ts["tank_energy_J"]))
             truth["tank_drawn_J"] = float(ts["tank_drawn_J"][-1])
+            truth["tank_overdrawn_J"] = float(ts["tank_overdrawn_J"][-1])
+            truth["tank_held_s"] = float(ts["tank_held_s"][-1])
         return truth
 
 

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from skills.control.damping import CriticalDamping
-from skills.control.energy_tank import EnergyTank, TankParams
+from skills.control.energy_tank import FLOOR_BAND_J, EnergyTank, TankParams
 from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.qp_stiffness import QpParams, QpProblem, StiffnessQp
 from skills.control.settings import Settings, flag, number
@@ -42,7 +42,8 @@ class QpImpedance(ControlLaw):
     applies_stiffness = False
     requires = ("desired_force_N",)
     channels = {"k_qp_N_m": (3,), "xi_qp": (3,), "F_model_N": (3,), "tank_energy_J": (),
-                "tank_state": (), "tank_drawn_J": (), "qp_solves": (), "qp_force_bounds_dropped": ()}
+                "tank_state": (), "tank_drawn_J": (), "tank_overdrawn_J": (), "tank_held_s": (),
+                "qp_solves": (), "qp_force_bounds_dropped": ()}
 
     @dataclass(frozen=True)
     class Config(Settings):
@@ -112,6 +113,8 @@ class QpImpedance(ControlLaw):
         rows["tank_energy_J"][i] = self.tank.energy_J
         rows["tank_state"][i] = self.tank.state
         rows["tank_drawn_J"][i] = self.tank.drawn_J
+        rows["tank_overdrawn_J"][i] = self.tank.overdrawn_J
+        rows["tank_held_s"][i] = self.tank.held_s
         rows["qp_solves"][i] = self.solves
         rows["qp_force_bounds_dropped"][i] = self.dropped
 
@@ -179,9 +182,13 @@ class QpImpedance(ControlLaw):
             xi_cap = np.full(3, targets.damping_ratio)
             d = 2.0 * xi_cap * np.sqrt(k) * root_m
             self.solves, self.dropped = 0, 0
-        if enabled and tank.next_energy(k, k_prev, d, e, v) < tank.params.epsilon_J:
+        eps = tank.params.epsilon_J
+        held = enabled and tank.next_energy(k, k_prev, d, e, v) < eps
+        if held:
             k, d = self._within_tank(k, k_prev, d, e, v, root_m, xi_cap)
         tank.update(k, k_prev, d, e, v)
+        if enabled and (held or tank.energy_J <= eps + FLOOR_BAND_J):
+            tank.held_s += tank.dt_s  # scaled back here, or the QP's tank row binding
         self.k, self.d = k, d
         self.xi = d / (2.0 * np.sqrt(k) * root_m)
         self.F_model = e * k + v * d
