@@ -185,6 +185,8 @@ except ImportError:  # pragma: no cover - only where numba has no wheel
     intrinsic = None
 
 if intrinsic is not None:
+    # numba's cache of the kernel that uses these (`qp_kernels.solve_w`) is keyed on qp_kernels.py:
+    # after changing them here, touch that file so that the kernel is compiled anew
     _i32, _i64 = ir.IntType(32), ir.IntType(64)
 
     def _call(builder, address, result, arguments, values):

@@ -1,6 +1,8 @@
 """The per-step arithmetic of the stiffness QP (`skills.control.qp_stiffness`) as plain loops,
 compiled by numba where it is installed (a runtime dependency; the uncompiled loops are the
 fallback and give the same numbers). At 6 variables numpy's per-call cost would dominate the step.
+`solve_w`, a whole step with DAQP called through its C API (`skills.control.daqp_c`), exists only
+compiled and with that API at hand.
 
 Variables z = (k / S_k, d / S_d); rows of the constraint matrix: force (3), tank (1), the damping
 bound's tangents (3); simple bounds on z first (DAQP's convention).

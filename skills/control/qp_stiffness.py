@@ -55,6 +55,7 @@ import math
 import weakref
 from dataclasses import dataclass
 
+import daqp
 import numpy as np
 
 from skills.control import daqp_c
@@ -164,11 +165,12 @@ class StiffnessQp:
         w["xi_min"][:], w["xi_max"][:] = self.xi_min, self.xi_max
         w["scalars"][:] = (p.k_min_N_m, p.k_max_N_m, p.weight_force, p.weight_stiffness, p.weight_damping,
                            _STEP_TOLERANCE, _PRIMAL_TOLERANCE, _DUAL_TOLERANCE)
-        if daqp_c.AVAILABLE and kernels.solve_w is not None:
+        if kernels.solve_w is not None:
             self.backend = "daqp C API"
             self._daqp = _DaqpWorkspace(self._W)
         else:
-            self.backend = f"daqp Python interface ({daqp_c.UNAVAILABLE_REASON})"
+            why = daqp_c.UNAVAILABLE_REASON or "numba, which calls the C API, is not installed"
+            self.backend = f"daqp Python interface ({why})"
             self._daqp = _DaqpModel()
 
     def reset(self) -> None:
@@ -270,8 +272,6 @@ class _DaqpModel:
 
     def solve(self, qp: StiffnessQp, e, v, F_d, m, k_prev, F_min, F_max, use_force, headroom, use_tank,
               credit) -> tuple[int, int, int, int]:
-        import daqp
-
         p = qp.params
         k_max = p.k_max_N_m
         W, w = qp._W, qp._w
