@@ -197,31 +197,67 @@ def row(label: str, ours_s: float, ref_s: float | None, ref_name: str, unit: str
             f"{ref_s / ours_s:8.2f}x  ({ref_name})")
 
 
+def _max_abs_diff(a, b) -> float:
+    """max |a - b| over weights, means and covariances of two mixtures (each a tuple of the three)."""
+    return max(float(np.abs(np.asarray(x) - np.asarray(y)).max()) for x, y in zip(a, b, strict=True))
+
+
 def bench_em(quick: bool) -> list[str]:
+    """EM against scikit-learn and gmr running the same algorithm from the same start.
+
+    All three start from the parameters of our k-means++ labels (an E-step first). Against
+    scikit-learn: its stopping rule (stopping="change": |change of the mean log-likelihood| < tol,
+    after that iteration's M-step) and its absolute reg_covar. gmr stops on the change of the
+    responsibilities (Frobenius norm < R_diff, before the M-step) and adds no regularisation, so it
+    runs the iteration count of the first comparison, with R_diff = 0, against ours with tol = 0
+    and reg_covar = 0 for that many iterations."""
     import gmr
     from sklearn.mixture import GaussianMixture
 
-    from skills.learning.gmm import GMM, EMParams
+    from skills.learning.gmm import GMM, EMParams, initial_responsibilities
 
     rng = np.random.default_rng(0)
     n = 5000 if quick else 20000
-    centres = rng.normal(scale=4.0, size=(5, 3))
-    X = np.vstack([rng.multivariate_normal(c, np.diag(rng.uniform(0.3, 1.0, 3)), size=n // 5)
+    K = 5
+    centres = rng.normal(scale=4.0, size=(K, 3))
+    X = np.vstack([rng.multivariate_normal(c, np.diag(rng.uniform(0.3, 1.0, 3)), size=n // K)
                    for c in centres])
-    params = EMParams(5, init="kmeans++", tol=1e-3, max_iter=100, seed=0)
-    ours = GMM.fit(X, params)
-    t_ours = best_time(lambda: GMM.fit(X, params), repeat=3)
-    sk = GaussianMixture(5, covariance_type="full", tol=1e-3, max_iter=100, reg_covar=1e-6,
-                         init_params="k-means++", random_state=0)
+    reg_covar, tol = 1e-6, 1e-3
+    labels = initial_responsibilities(X, EMParams(K, init="kmeans++", seed=0)).argmax(1)
+    w0 = np.bincount(labels, minlength=K) / len(X)
+    m0 = np.array([X[labels == k].mean(0) for k in range(K)])
+    S0 = np.array([np.cov(X[labels == k].T, bias=True) + reg_covar * np.eye(3) for k in range(K)])
+    start = {"priors": w0, "means": m0, "covariances": S0}
+
+    params = EMParams(K, tol=tol, max_iter=100, reg_covar=reg_covar, reg_mode="absolute", stopping="change")
+    ours = GMM.fit(X, params, init=start)
+    t_ours = best_time(lambda: GMM.fit(X, params, init=start), repeat=3)
+    sk = GaussianMixture(K, covariance_type="full", tol=tol, max_iter=100, reg_covar=reg_covar,
+                         weights_init=w0, means_init=m0, precisions_init=np.linalg.inv(S0))
     t_sk = best_time(lambda: sk.fit(X), repeat=3)
-    ref = gmr.GMM(5, random_state=0)
-    t_gmr = best_time(lambda: ref.from_samples(X, n_iter=100, init_params="kmeans++"), repeat=1)
+    d_sk = _max_abs_diff((ours.priors, ours.means, ours.covariances),
+                         (sk.weights_, sk.means_, sk.covariances_))
+
+    n_iter = ours.n_iter_
+    fixed = EMParams(K, tol=0.0, max_iter=n_iter, reg_covar=0.0, reg_mode="absolute", stopping="change")
+    ours_fixed = GMM.fit(X, fixed, init=start)
+    t_fixed = best_time(lambda: GMM.fit(X, fixed, init=start), repeat=3)
+
+    def fit_gmr():  # from_samples overwrites the parameters it starts from: a fresh model each time
+        return gmr.GMM(K, priors=w0.copy(), means=m0.copy(), covariances=S0.copy()).from_samples(
+            X, R_diff=0.0, n_iter=n_iter)
+
+    ref = fit_gmr()
+    t_gmr = best_time(fit_gmr, repeat=3)
+    d_gmr = _max_abs_diff((ours_fixed.priors, ours_fixed.means, ours_fixed.covariances),
+                          (ref.priors, ref.means, ref.covariances))
     return [
-        row(f"EM fit, {len(X)} x 3, K=5 ({ours.n_iter_} it)", t_ours, t_sk,
-            f"sklearn GaussianMixture, {sk.n_iter_} it, tol 1e-3"),
-        row("EM fit (same data)", t_ours, t_gmr, "gmr GMM.from_samples, n_iter=100"),
-        f"{'':44s} mean log-likelihood: ours {ours.log_likelihood_:.4f}, sklearn {sk.score(X):.4f}, "
-        f"gmr {np.log(ref.to_probability_density(X).clip(1e-300)).mean():.4f}",
+        row(f"EM fit, {len(X)} x 3, K={K}, same start ({ours.n_iter_} it)", t_ours, t_sk,
+            f"sklearn GaussianMixture, {sk.n_iter_} it, tol {tol:g}, max |diff| {d_sk:.1e}"),
+        row(f"EM fit, same start, {n_iter} iterations, no reg.", t_fixed, t_gmr,
+            f"gmr GMM.from_samples, n_iter={n_iter}, max |diff| {d_gmr:.1e}"),
+        f"{'':44s} max |diff| over weights, means and covariances; mean log-likelihood: ours "
+        f"{ours.log_likelihood_:.6f}, sklearn lower_bound_ {sk.lower_bound_:.6f}",
     ]
 
 

@@ -18,6 +18,7 @@ from skills.learning.io import data_hash
 
 INIT_METHODS = ("kmeans++", "time", "random")
 REG_MODES = ("relative", "absolute")
+STOPPING_RULES = ("gain", "change")
 
 
 @dataclass(frozen=True)
@@ -27,8 +28,14 @@ class EMParams:
     init: "kmeans++" (seeded k-means++ then Lloyd iterations, on standardised data), "time" (equal
     slices of the first column, e.g. time) or "random" (random responsibilities); `GMM.fit` can
     instead start from given parameters or responsibilities (its `init` argument).
-    tol: stop when the mean log-likelihood per sample improves by less than this (finite, >= 0; 0
-    runs until the likelihood stops increasing or max_iter).
+    tol: the convergence threshold on the mean log-likelihood per sample (finite, >= 0), tested after
+    each E-step as `stopping` says:
+      "gain" (the default): stop when the likelihood improves by less than tol, before that
+        iteration's M-step, so the model is the one whose likelihood was measured last (tol = 0 runs
+        until the likelihood stops increasing or max_iter);
+      "change": stop when |change| < tol, after that iteration's M-step (scikit-learn's
+        GaussianMixture: the same parameters, n_iter_ and log_likelihood_ as its weights_, means_,
+        covariances_, n_iter_ and lower_bound_); tol = 0 runs exactly max_iter iterations.
     reg_covar: added to each covariance diagonal (finite, >= 0). With reg_mode="relative" (the
     default) it is relative to that feature's variance in the data, so the fit is invariant to
     feature scaling (see `covariance_regularisation`); scikit-learn's GaussianMixture(reg_covar=...)
@@ -43,6 +50,7 @@ class EMParams:
     reg_covar: float = 1e-6
     seed: int = 0
     reg_mode: str = "relative"
+    stopping: str = "gain"
 
     def __post_init__(self):
         check_positive_int(self.n_components, "n_components")
@@ -56,6 +64,13 @@ class EMParams:
                              f"got {self.tol}")
         if self.reg_mode not in REG_MODES:
             raise ValueError(f"reg_mode must be one of {REG_MODES}; got {self.reg_mode!r}")
+        if self.stopping not in STOPPING_RULES:
+            raise ValueError(f"stopping must be one of {STOPPING_RULES}; got {self.stopping!r}")
+
+    def stops(self, log_likelihood: float, previous: float) -> bool:
+        """Whether EM has converged, given the mean log-likelihoods of this and the previous E-step."""
+        change = log_likelihood - previous
+        return abs(change) < self.tol if self.stopping == "change" else change < self.tol
 
 
 def component_log_densities(X: np.ndarray, means: np.ndarray, covariances: np.ndarray) -> np.ndarray:
@@ -169,11 +184,13 @@ class GMM:
             log_resp, ll = model._e_step(X)
             model.n_iter_ = it
             model.log_likelihood_ = ll
-            if ll - prev < params.tol:
-                model.converged_ = True
+            model.converged_ = params.stops(ll, prev)
+            if model.converged_ and params.stopping == "gain":
                 break
             prev = ll
             model.priors, model.means, model.covariances = _m_step(X, np.exp(log_resp), reg, mask)
+            if model.converged_:
+                break
         return model
 
     def _e_step(self, X):

@@ -85,11 +85,14 @@ class ManifoldGMM:
         for it in range(1, params.max_iter + 1):
             log_resp, ll = model._e_step(T, Y)
             model.n_iter_, model.log_likelihood_ = it, ll
-            if ll - prev < params.tol:
+            converged = params.stops(ll, prev)
+            if converged and params.stopping == "gain":
                 break
             prev = ll
             model.priors, model.mu_in, model.mu_out, model.covariances = _m_step(
                 space, T, Y, np.exp(log_resp), reg, d_in, model.mu_out)
+            if converged:
+                break
         return model
 
     def tangent_residuals(self, T, Y) -> np.ndarray:

@@ -89,12 +89,15 @@ class TPSPDGMM:
             weighted = log_p + np.log(np.maximum(models[0].priors, 1e-300))
             norm = logsumexp(weighted, axis=1, keepdims=True)
             ll = float(norm.mean())
-            if ll - prev < params.tol:
+            converged = params.stops(ll, prev)
+            if converged and params.stopping == "gain":
                 break
             prev = ll
             resp = np.exp(weighted - norm)
             models = [ManifoldGMM(space, *_m_step(space, T, Y, resp, reg, 1, m.mu_out))
                       for m, Y, reg in zip(models, local, regs, strict=True)]
+            if converged:
+                break
         digest = data_hash(T, Ks, np.asarray(rotations, float))
         for m in models:
             m.em_params, m.training_data_hash = params, digest

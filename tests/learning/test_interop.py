@@ -87,6 +87,54 @@ def test_fit_from_given_parameters_matches_scikit_learn_step_for_step():
         np.testing.assert_allclose(ours.covariances, sk.covariances_, rtol=1e-9, atol=1e-12)
 
 
+def _start(X, seed=5):
+    rng = np.random.default_rng(seed)
+    means0 = X[rng.choice(len(X), 3, replace=False)]
+    covs0 = np.repeat(np.eye(3)[None], 3, 0) * np.array([1.0, 2.0, 0.5])[:, None, None]
+    return {"weights": np.array([0.2, 0.3, 0.5]), "means": means0, "covariances": covs0}
+
+
+def _max_abs_diff(model, weights, means, covariances):
+    return max(np.abs(model.priors - weights).max(), np.abs(model.means - means).max(),
+               np.abs(model.covariances - covariances).max())
+
+
+@pytest.mark.parametrize("tol", [1e-2, 1e-4, 1e-8])
+def test_change_stopping_rule_converges_exactly_like_scikit_learn(tol):
+    X = _blobs(1)
+    start = _start(X)
+    ours = GMM.fit(X, EMParams(3, max_iter=500, tol=tol, reg_covar=1e-6, reg_mode="absolute",
+                               stopping="change"), init=start)
+    sk = GaussianMixture(3, covariance_type="full", max_iter=500, tol=tol, reg_covar=1e-6,
+                         weights_init=start["weights"], means_init=start["means"],
+                         precisions_init=np.linalg.inv(start["covariances"])).fit(X)
+    assert sk.converged_ and ours.converged_ and ours.n_iter_ == sk.n_iter_ > 2
+    assert _max_abs_diff(ours, sk.weights_, sk.means_, sk.covariances_) <= 1e-9
+    assert ours.log_likelihood_ == pytest.approx(sk.lower_bound_, abs=1e-12)
+    # the default rule stops at the same E-step but keeps the parameters it measured there: those
+    # of one M-step fewer
+    gain = GMM.fit(X, EMParams(3, max_iter=500, tol=tol, reg_covar=1e-6, reg_mode="absolute"), init=start)
+    assert gain.converged_ and gain.n_iter_ == sk.n_iter_
+    fewer = GMM.fit(X, EMParams(3, max_iter=sk.n_iter_ - 1, tol=0.0, reg_covar=1e-6, reg_mode="absolute",
+                                stopping="change"), init=start)
+    assert fewer.n_iter_ == sk.n_iter_ - 1 and not fewer.converged_
+    assert _max_abs_diff(gain, fewer.priors, fewer.means, fewer.covariances) == 0.0
+
+
+def test_fixed_iteration_count_matches_gmr():
+    """gmr stops on the change of the responsibilities and adds no regularisation: with R_diff = 0
+    it runs n_iter iterations, as ours with stopping="change", tol = 0 and reg_covar = 0."""
+    X = _blobs(3)
+    start = _start(X, seed=8)
+    for n_iter in (1, 10):
+        ours = GMM.fit(X, EMParams(3, max_iter=n_iter, tol=0.0, reg_covar=0.0, reg_mode="absolute",
+                                   stopping="change"), init=start)
+        ref = gmr.GMM(3, priors=start["weights"].copy(), means=start["means"].copy(),
+                      covariances=start["covariances"].copy()).from_samples(X, R_diff=0.0, n_iter=n_iter)
+        assert ours.n_iter_ == n_iter
+        assert _max_abs_diff(ours, ref.priors, ref.means, ref.covariances) <= 1e-9
+
+
 def test_fit_from_responsibilities_and_from_a_fitted_model():
     X = _blobs(2)
     params = EMParams(3, init="time", seed=0)
@@ -112,7 +160,8 @@ def test_fit_from_responsibilities_and_from_a_fitted_model():
 
 @pytest.mark.parametrize("field,value", [("tol", -np.inf), ("tol", np.nan), ("tol", -1e-3),
                                          ("reg_covar", np.inf), ("reg_covar", -1e-6),
-                                         ("reg_covar", np.nan), ("reg_mode", "scaled")])
+                                         ("reg_covar", np.nan), ("reg_mode", "scaled"),
+                                         ("stopping", "sklearn")])
 def test_em_parameters_are_validated(field, value):
     with pytest.raises(ValueError, match=field):
         EMParams(3, **{field: value})
