@@ -12,8 +12,9 @@ cumulative sum and one cumulative minimum per row. Rows of several pairs of equa
 processed together (`dtw_batch`).
 
 Where numba is installed (a runtime dependency of the project), the same recurrence and the
-backtracking run as compiled loops instead (`COMPILED`); the whole-row numpy path stays as the
-fallback and both are tested to agree.
+backtracking run as one compiled loop over all pairs instead (`COMPILED`): local costs in the band
+only, one padded accumulated-cost buffer reused by every pair, the paths written into one array;
+the whole-row numpy path stays as the fallback and both are tested to agree.
 """
 
 from __future__ import annotations
@@ -116,12 +117,39 @@ def local_cost(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return ((a[:, None, :] - b[None, :, :]) ** 2).sum(-1)
 
 
+def _band(n: int, m: int, radius: int | None) -> tuple[np.ndarray, np.ndarray]:
+    lo, hi = band_limits(n, m, radius)
+    return lo.astype(np.int64), hi.astype(np.int64)
+
+
 def _accumulated_cost_of_series(a: np.ndarray, b: np.ndarray, radius: int | None) -> np.ndarray:
-    """Accumulated cost of two checked series: compiled with band-only costs, else whole-row numpy."""
+    """Accumulated cost of two checked series (inf outside the band): compiled with band-only costs
+    where numba is installed, else whole-row numpy."""
     if not COMPILED:
         return accumulated_cost(local_cost(a, b), radius)
-    lo, hi = (x.astype(np.int64) for x in band_limits(a.shape[0], b.shape[0], radius))
-    return _accumulate_series_compiled(np.ascontiguousarray(a), np.ascontiguousarray(b), lo, hi)
+    n, m = a.shape[0], b.shape[0]
+    lo, hi = _band(n, m, radius)
+    Dp = np.full((n + 1, m + 1), np.inf)
+    no_path = np.empty((1, n + m), np.int64)
+    _dtw_pairs_compiled(np.ascontiguousarray(a)[None], np.ascontiguousarray(b)[None], lo, hi, Dp,
+                        no_path, no_path, False)
+    return Dp[1:, 1:]
+
+
+def _compiled_pairs(A: np.ndarray, Bs: np.ndarray, radius: int | None, return_path: bool):
+    """Squared distances (P,) and, if asked, the paths (lists of (i, j)) of checked pairs (P, n, d)
+    and (P, m, d), in one compiled call."""
+    P, n, m = A.shape[0], A.shape[1], Bs.shape[1]
+    lo, hi = _band(n, m, radius)
+    Dp = np.empty((n + 1, m + 1))  # the kernel writes every cell it reads
+    path_i, path_j = np.empty((P, n + m), np.int64), np.empty((P, n + m), np.int64)
+    dist2, first = _dtw_pairs_compiled(np.ascontiguousarray(A), np.ascontiguousarray(Bs), lo, hi, Dp,
+                                       path_i, path_j, return_path)
+    if not return_path:
+        return dist2, None
+    paths = [list(zip(pi[f:].tolist(), pj[f:].tolist(), strict=True))
+             for pi, pj, f in zip(path_i, path_j, first.tolist(), strict=True)]
+    return dist2, paths
 
 
 def dtw(a, b, radius: int | None = None, return_path: bool = True):
@@ -129,7 +157,11 @@ def dtw(a, b, radius: int | None = None, return_path: bool = True):
     a, b = _series(a, "a"), _series(b, "b")
     if a.shape[1] != b.shape[1]:
         raise ValueError(f"series have {a.shape[1]} and {b.shape[1]} dimensions")
-    D = _accumulated_cost_of_series(a, b, radius)
+    if COMPILED:
+        dist2, paths = _compiled_pairs(a[None], b[None], radius, return_path)
+        dist = float(np.sqrt(dist2[0]))
+        return (paths[0], dist) if return_path else dist
+    D = accumulated_cost(local_cost(a, b), radius)
     dist = float(np.sqrt(D[-1, -1]))
     return (warping_path(D), dist) if return_path else dist
 
@@ -139,12 +171,14 @@ def dtw_batch(refs, series, radius: int | None = None, return_path: bool = True)
     A, Bs = np.asarray(refs, float), np.asarray(series, float)
     if A.ndim != 3 or Bs.ndim != 3 or A.shape[0] != Bs.shape[0] or A.shape[2] != Bs.shape[2]:
         raise ValueError(f"expected (B, n, d) and (B, m, d) arrays; got {A.shape} and {Bs.shape}")
+    if min(A.shape[1], Bs.shape[1]) < 1:
+        raise ValueError("a series to align needs at least one sample")
     if not (np.isfinite(A).all() and np.isfinite(Bs).all()):
         raise ValueError("series contain non-finite values")
-    if COMPILED:  # pair by pair, without stacking the (B, n, m) costs: the loops need no batch
-        D = [_accumulated_cost_of_series(a, b, radius) for a, b in zip(A, Bs, strict=True)]
-        dists = np.sqrt(np.array([d[-1, -1] for d in D]))
-        return ([warping_path(d) for d in D], dists) if return_path else dists
+    if COMPILED:
+        dist2, paths = _compiled_pairs(A, Bs, radius, return_path)
+        dists = np.sqrt(dist2)
+        return (paths, dists) if return_path else dists
     D = accumulated_cost(((A[:, :, None, :] - Bs[:, None, :, :]) ** 2).sum(-1), radius)
     dists = np.sqrt(D[:, -1, -1])
     return ([warping_path(d) for d in D], dists) if return_path else dists
@@ -166,28 +200,59 @@ def align_to_reference(reference, demos, radius: int | None = None) -> np.ndarra
     return out
 
 
-def _accumulate_series_loops(a: np.ndarray, b: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """The DTW recurrence of two series with their local costs computed in the band only (compiled)."""
-    n, m, d = a.shape[0], b.shape[0], a.shape[1]
-    D = np.full((n, m), np.inf)
-    for i in range(n):
-        for j in range(lo[i], hi[i] + 1):
-            c = 0.0
-            for k in range(d):
-                diff = a[i, k] - b[j, k]
-                c += diff * diff
-            if i == 0 and j == 0:
-                D[0, 0] = c
-                continue
-            best = np.inf
-            if i > 0 and j > 0:
-                best = D[i - 1, j - 1]
-            if i > 0 and D[i - 1, j] < best:
-                best = D[i - 1, j]
-            if j > 0 and D[i, j - 1] < best:
-                best = D[i, j - 1]
-            D[i, j] = c + best
-    return D
+def _dtw_pairs_loops(A, Bs, lo, hi, Dp, path_i, path_j, return_path):
+    """The DTW recurrence and backtracking of every pair (A[p], Bs[p]) (compiled by numba).
+
+    Dp (n + 1, m + 1) is the padded accumulated cost of one pair at a time, Dp[i + 1, j + 1] =
+    D[i, j], reused by every pair: per row, only the band's cells and the inf cells bordering it
+    (which the next row and the backtracking read) are written, so the buffer needs no reset.
+    Paths are written back to front into path_i, path_j (P, n + m); returns the squared distances
+    (P,) and the index of each path's first step."""
+    P, n, m, d = A.shape[0], A.shape[1], Bs.shape[1], A.shape[2]
+    inf = np.inf
+    dist2 = np.empty(P)
+    first = np.zeros(P, dtype=np.int64)
+    for p in range(P):
+        a, b = A[p], Bs[p]
+        Dp[0, 0] = 0.0
+        for j in range(1, hi[0] + 2):
+            Dp[0, j] = inf
+        for i in range(n):
+            above, row = Dp[i], Dp[i + 1]
+            row[lo[i]] = inf  # left of the band
+            left = inf  # D[i, j-1]
+            for j in range(lo[i], hi[i] + 1):
+                c = 0.0
+                for k in range(d):
+                    diff = a[i, k] - b[j, k]
+                    c += diff * diff
+                left = c + min(min(above[j], above[j + 1]), left)  # D[i-1, j-1], D[i-1, j], D[i, j-1]
+                row[j + 1] = left
+            if i + 1 < n:  # right of the band, as far as the next row reaches
+                for j in range(hi[i] + 2, hi[i + 1] + 2):
+                    Dp[i + 1, j] = inf
+        dist2[p] = Dp[n, m]
+        if not return_path:
+            continue
+        i, j, k = n - 1, m - 1, n + m - 1
+        path_i[p, k], path_j[p, k] = i, j
+        while i > 0 or j > 0:
+            if i == 0:
+                j -= 1
+            elif j == 0:
+                i -= 1
+            else:  # ties prefer diagonal, then (i-1, j), then (i, j-1)
+                diag, up, left = Dp[i, j], Dp[i, j + 1], Dp[i + 1, j]
+                if diag <= up and diag <= left:
+                    i, j = i - 1, j - 1
+                elif up <= left:
+                    i -= 1
+                else:
+                    j -= 1
+            k -= 1
+            path_i[p, k], path_j[p, k] = i, j
+        first[p] = k
+    return dist2, first
 
 
 def _backtrack_loops(D: np.ndarray) -> np.ndarray:
@@ -215,5 +280,5 @@ def _backtrack_loops(D: np.ndarray) -> np.ndarray:
 
 
 if COMPILED:
-    _accumulate_series_compiled = njit(cache=True)(_accumulate_series_loops)
+    _dtw_pairs_compiled = njit(cache=True)(_dtw_pairs_loops)
     _backtrack_compiled = njit(cache=True)(_backtrack_loops)

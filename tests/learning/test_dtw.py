@@ -43,6 +43,22 @@ def test_batch_matches_single_calls():
         assert p == paths[k] and d == pytest.approx(dists[k], abs=1e-12)
 
 
+@pytest.mark.parametrize("n, m, radius", CASES)
+def test_batch_equals_tslearn_pair_by_pair(n, m, radius):
+    """One accumulated-cost buffer serves every pair of a batch: each pair still gets tslearn's path
+    and, bit for bit, its distance (the same sums in the same order)."""
+    rng = np.random.default_rng(n * m)
+    A, B = rng.normal(size=(6, n, 2)).cumsum(1), rng.normal(size=(6, m, 2)).cumsum(1)
+    A[3] = A[2][::-1]  # pairs whose paths run far apart in the buffer
+    kwargs = {} if radius is None else {"global_constraint": "sakoe_chiba", "sakoe_chiba_radius": radius}
+    paths, dists = dtw_batch(A, B, radius=radius)
+    assert np.array_equal(dtw_batch(A, B, radius=radius, return_path=False), dists)
+    for k in range(6):
+        path_ref, dist_ref = tslearn_dtw_path(A[k], B[k], be="numpy", **kwargs)
+        assert paths[k] == [tuple(p) for p in path_ref]
+        assert dists[k] == dist_ref
+
+
 def test_alignment_recovers_a_common_timeline():
     t = np.linspace(0, 1, 100)
     ref = np.c_[np.sin(2 * np.pi * t), t]
@@ -81,3 +97,18 @@ def test_compiled_and_numpy_paths_agree_exactly(n, m, radius):
     assert np.array_equal(finite, np.isfinite(D_compiled))
     np.testing.assert_allclose(D_compiled[finite], D_numpy[finite], rtol=1e-12, atol=1e-9)
     assert dtw_module.warping_path(D_numpy, compiled=True) == dtw_module.warping_path(D_numpy, compiled=False)
+
+
+def test_numpy_fallback_gives_the_compiled_results(monkeypatch):
+    from skills.learning import dtw as dtw_module
+
+    if not dtw_module.COMPILED:
+        pytest.skip("numba is not installed: only the numpy path exists")
+    rng = np.random.default_rng(11)
+    A, B = rng.normal(size=(3, 30, 2)).cumsum(1), rng.normal(size=(3, 40, 2)).cumsum(1)
+    compiled = [dtw_batch(A, B, radius=r) for r in (None, 5)] + [dtw(A[0], B[0])]
+    monkeypatch.setattr(dtw_module, "COMPILED", False)
+    fallback = [dtw_batch(A, B, radius=r) for r in (None, 5)] + [dtw(A[0], B[0])]
+    for (p_c, d_c), (p_f, d_f) in zip(compiled, fallback, strict=True):
+        assert p_c == p_f
+        np.testing.assert_allclose(d_f, d_c, rtol=1e-12)
