@@ -2,9 +2,11 @@
 
 Each reference runs on its fastest path in the same process (see DESIGN.md): scikit-learn's
 GaussianMixture and gmr for EM, gmr's batch `predict`, movement-primitives' Cython Euler integrator,
-tslearn's numba DTW with be="numpy", pyriemann's Riemannian mean. Times are the best of several
-repeats (the machine is shared); everything runs twice, first with BLAS pinned to one thread on both
-sides (threadpoolctl: the fair comparison, since the references' BLAS calls would otherwise take
+tslearn's numba DTW with be="numpy", pyriemann's Riemannian mean; each comparison starts both
+sides from the same input (for EM: the same initial parameters and the same algorithm) and prints
+how far their results differ. Times are the best of several repeats, ours and the reference's
+interleaved (the machine is shared); everything runs twice, first with BLAS pinned to one thread on
+both sides (threadpoolctl: the fair comparison, since the references' BLAS calls would otherwise take
 both cores where ours are too small to), then with all threads.
 
 `hybridtree bench learning --lasa` instead evaluates the stable dynamical system on the 26
@@ -24,7 +26,7 @@ import zlib
 
 import numpy as np
 
-from executive.bench.timing import best_time
+from executive.bench.timing import best_time, best_times
 
 MULTI_PATTERN = ("Multi_Models_1", "Multi_Models_2", "Multi_Models_3", "Multi_Models_4")
 REFERENCES = {"gmr": "gmr", "sklearn": "scikit-learn", "movement_primitives": "movement-primitives",
@@ -231,24 +233,22 @@ def bench_em(quick: bool) -> list[str]:
 
     params = EMParams(K, tol=tol, max_iter=100, reg_covar=reg_covar, reg_mode="absolute", stopping="change")
     ours = GMM.fit(X, params, init=start)
-    t_ours = best_time(lambda: GMM.fit(X, params, init=start), repeat=3)
     sk = GaussianMixture(K, covariance_type="full", tol=tol, max_iter=100, reg_covar=reg_covar,
                          weights_init=w0, means_init=m0, precisions_init=np.linalg.inv(S0))
-    t_sk = best_time(lambda: sk.fit(X), repeat=3)
+    t_ours, t_sk = best_times(lambda: GMM.fit(X, params, init=start), lambda: sk.fit(X), repeat=3)
     d_sk = _max_abs_diff((ours.priors, ours.means, ours.covariances),
                          (sk.weights_, sk.means_, sk.covariances_))
 
     n_iter = ours.n_iter_
     fixed = EMParams(K, tol=0.0, max_iter=n_iter, reg_covar=0.0, reg_mode="absolute", stopping="change")
     ours_fixed = GMM.fit(X, fixed, init=start)
-    t_fixed = best_time(lambda: GMM.fit(X, fixed, init=start), repeat=3)
 
     def fit_gmr():  # from_samples overwrites the parameters it starts from: a fresh model each time
         return gmr.GMM(K, priors=w0.copy(), means=m0.copy(), covariances=S0.copy()).from_samples(
             X, R_diff=0.0, n_iter=n_iter)
 
     ref = fit_gmr()
-    t_gmr = best_time(fit_gmr, repeat=3)
+    t_fixed, t_gmr = best_times(lambda: GMM.fit(X, fixed, init=start), fit_gmr, repeat=3)
     d_gmr = _max_abs_diff((ours_fixed.priors, ours_fixed.means, ours_fixed.covariances),
                           (ref.priors, ref.means, ref.covariances))
     return [
@@ -277,20 +277,23 @@ def bench_gmr(quick: bool) -> tuple[list[str], dict]:
     Q = rng.uniform(0, 1, size=(n_q, 1))
     idx = np.array([0])
     diff = np.abs(ours.predict(Q) - ref.predict(idx, Q)).max()
-    t_ours = best_time(lambda: ours.predict(Q))
-    t_ref = best_time(lambda: ref.predict(idx, Q))
-    q1 = Q[:1]
-    t1_ours = best_time(lambda: ours.predict_one(0.37), number=2000)
-    t1_ref = best_time(lambda: ref.predict(idx, q1), number=200)
+    t_ours, t_ref = best_times(lambda: ours.predict(Q), lambda: ref.predict(idx, Q))
+    q1 = np.array([[0.37]])
+    diff1 = np.abs(ours.predict_one(0.37) - ref.predict(idx, q1)[0]).max()
+    t1_ours, t1_ref = best_times(lambda: ours.predict_one(0.37), lambda: ref.predict(idx, q1),
+                                 number=(2000, 200))
     ours2 = GMR(model, [0, 1])
     q2 = np.array([0.37, 0.5])
-    t2_ours = best_time(lambda: ours2.predict_one(q2), number=2000)
-    t2_ref = best_time(lambda: ref.predict(np.array([0, 1]), q2[None]), number=200)
+    diff2 = np.abs(ours2.predict_one(q2) - ref.predict(np.array([0, 1]), q2[None])[0]).max()
+    t2_ours, t2_ref = best_times(lambda: ours2.predict_one(q2),
+                                 lambda: ref.predict(np.array([0, 1]), q2[None]), number=(2000, 200))
     lines = [
         row(f"GMR batch, {n_q} points, K=8, 1 -> 3 (per point)", t_ours / n_q, t_ref / n_q,
             f"gmr predict, same model and points, max |diff| {diff:.1e}", "us"),
-        row("GMR single query, 1 -> 3", t1_ours, t1_ref, "gmr predict on one point", "us"),
-        row("GMR single query, 2 -> 2", t2_ours, t2_ref, "gmr predict on one point", "us"),
+        row("GMR single query, 1 -> 3", t1_ours, t1_ref,
+            f"gmr predict on one point, |diff| {diff1:.1e}", "us"),
+        row("GMR single query, 2 -> 2", t2_ours, t2_ref,
+            f"gmr predict on one point, |diff| {diff2:.1e}", "us"),
     ]
     return lines, {"gmr_single_us": t1_ours * 1e6}
 
@@ -336,11 +339,11 @@ def bench_dmp(quick: bool) -> list[str]:
     ref.imitate(T, Y)
     _, y_ref = ref.open_loop(step_function="euler-cython")
     diff = np.abs(ours.rollout(dt_s=0.001)[1] - y_ref).max()
-    t_ours = best_time(lambda: ours.rollout(dt_s=0.001), number=5)
-    t_euler = best_time(lambda: ref.open_loop(step_function="euler-cython"), number=2)
-    t_rk4 = best_time(lambda: ref.open_loop(step_function="rk4-cython"), number=2)
-    t_fit = best_time(lambda: DMP.fit((T, Y), DMPParams(scale_forcing=False, regularisation=0.0)), number=5)
-    t_fit_ref = best_time(lambda: ref.imitate(T, Y), number=5)
+    t_ours, t_euler, t_rk4 = best_times(lambda: ours.rollout(dt_s=0.001),
+                                        lambda: ref.open_loop(step_function="euler-cython"),
+                                        lambda: ref.open_loop(step_function="rk4-cython"), number=(5, 2, 2))
+    t_fit, t_fit_ref = best_times(lambda: DMP.fit((T, Y), DMPParams(scale_forcing=False, regularisation=0.0)),
+                                  lambda: ref.imitate(T, Y), number=5)
     return [
         row("DMP rollout, 3 dims, 1000 steps of 1 ms", t_ours, t_euler,
             f"movement-primitives euler-cython (same integrator), max |diff| {diff:.1e}"),
@@ -360,20 +363,27 @@ def bench_dtw(quick: bool) -> list[str]:
     p_ref, d_ref = dtw_path(a, b, be="numpy")
     p, d = dtw(a, b)
     same = p == [tuple(x) for x in p_ref]
-    t_ours = best_time(lambda: dtw(a, b), number=3)
-    t_ref = best_time(lambda: dtw_path(a, b, be="numpy"), number=3)
+    t_ours, t_ref = best_times(lambda: dtw(a, b), lambda: dtw_path(a, b, be="numpy"), number=3)
     dtw_path(a, b, be="numpy", global_constraint="sakoe_chiba", sakoe_chiba_radius=20)
-    t_band = best_time(lambda: dtw(a, b, radius=20), number=3)
-    t_band_ref = best_time(lambda: dtw_path(a, b, be="numpy", global_constraint="sakoe_chiba",
-                                            sakoe_chiba_radius=20), number=3)
+    t_band, t_band_ref = best_times(lambda: dtw(a, b, radius=20), lambda: dtw_path(
+        a, b, be="numpy", global_constraint="sakoe_chiba", sakoe_chiba_radius=20), number=3)
+    (p_band, d_band), (p_band_ref, d_band_ref) = dtw(a, b, radius=20), dtw_path(
+        a, b, be="numpy", global_constraint="sakoe_chiba", sakoe_chiba_radius=20)
+    same_band = p_band == [tuple(x) for x in p_band_ref]
     A, B = rng.normal(size=(20, 200, 2)).cumsum(1), rng.normal(size=(20, 200, 2)).cumsum(1)
-    t_batch = best_time(lambda: dtw_batch(A, B), repeat=3)
-    t_batch_ref = best_time(lambda: [dtw_path(A[k], B[k], be="numpy") for k in range(20)], repeat=3)
+    paths, dists = dtw_batch(A, B)
+    refs = [dtw_path(A[k], B[k], be="numpy") for k in range(20)]
+    same_batch = all(p == [tuple(x) for x in r[0]] for p, r in zip(paths, refs, strict=True))
+    d_batch = float(np.abs(dists - np.array([r[1] for r in refs])).max())
+    t_batch, t_batch_ref = best_times(lambda: dtw_batch(A, B),
+                                      lambda: [dtw_path(A[k], B[k], be="numpy") for k in range(20)])
     return [
         row("DTW path, 200 x 220, 2-D", t_ours, t_ref,
             f"tslearn dtw_path be='numpy' (numba); |d diff| {abs(d - d_ref):.1e}, same path {same}"),
-        row("DTW path, Sakoe-Chiba radius 20", t_band, t_band_ref, "tslearn, same band"),
-        row("DTW paths, 20 pairs 200 x 200 (batched)", t_batch, t_batch_ref, "tslearn, 20 calls"),
+        row("DTW path, Sakoe-Chiba radius 20", t_band, t_band_ref,
+            f"tslearn, same band; |d diff| {abs(d_band - d_band_ref):.1e}, same path {same_band}"),
+        row("DTW paths, 20 pairs 200 x 200 (batched)", t_batch, t_batch_ref,
+            f"tslearn, 20 calls; max |d diff| {d_batch:.1e}, same paths {same_batch}"),
     ]
 
 
@@ -393,8 +403,8 @@ def bench_karcher(quick: bool) -> list[str]:
     ours = spd.karcher_mean(S, w, tol=1e-12)
     ref = mean_riemann(S, tol=1e-12, maxiter=200, sample_weight=w)
     diff = float(np.abs(ours - ref).max() / np.abs(ref).max())
-    t_ours = best_time(lambda: spd.karcher_mean(S, w, tol=1e-12), repeat=3)
-    t_ref = best_time(lambda: mean_riemann(S, tol=1e-12, maxiter=200, sample_weight=w), repeat=3)
+    t_ours, t_ref = best_times(lambda: spd.karcher_mean(S, w, tol=1e-12),
+                               lambda: mean_riemann(S, tol=1e-12, maxiter=200, sample_weight=w))
     return [row(f"Karcher mean, {n} SPD 3x3, tol 1e-12", t_ours, t_ref,
                 f"pyriemann mean_riemann, relative |diff| {diff:.1e}")]
 

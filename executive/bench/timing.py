@@ -15,3 +15,21 @@ def best_time(fn: Callable[[], object], *, number: int = 1, repeat: int = 5) -> 
             fn()
         best = min(best, (time.perf_counter() - t0) / number)
     return best
+
+
+def best_times(*fns: Callable[[], object], number: int | tuple[int, ...] = 1, repeat: int = 5) -> list[float]:
+    """`best_time` of each of `fns` with their runs interleaved (first, second, ..., first, ...), so
+    that a change of the machine's load during the measurement reaches all of them alike and their
+    ratios stay fair; `number` is the calls per run, one value for all or one per function."""
+    numbers = (number,) * len(fns) if isinstance(number, int) else tuple(number)
+    if len(numbers) != len(fns):
+        raise ValueError(f"give one number of calls per function: {len(fns)} functions, "
+                         f"{len(numbers)} numbers")
+    best = [float("inf")] * len(fns)
+    for _ in range(repeat):
+        for k, (fn, n) in enumerate(zip(fns, numbers, strict=True)):
+            t0 = time.perf_counter()
+            for _ in range(n):
+                fn()
+            best[k] = min(best[k], (time.perf_counter() - t0) / n)
+    return best
