@@ -10,11 +10,11 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from scipy.special import logsumexp
 
 from skills.learning._checks import as_samples, check_positive_int
 from skills.learning.gaussian import LOG_2PI, lower_factor_inverse
 from skills.learning.io import data_hash
+from skills.learning.log_domain import logsumexp_rows
 
 INIT_METHODS = ("kmeans++", "time", "random")
 REG_MODES = ("relative", "absolute")
@@ -77,10 +77,11 @@ def component_log_densities(X: np.ndarray, means: np.ndarray, covariances: np.nd
     """(n_samples, n_components) array of log N(x_n | mu_k, S_k), via Cholesky factors."""
     n, d = X.shape
     out = np.empty((n, means.shape[0]))
-    for k, (mu, S) in enumerate(zip(means, covariances, strict=True)):
-        L, L_inv = lower_factor_inverse(S)
-        Z = (X - mu) @ L_inv.T  # whitened residuals: one matrix product per component
-        out[:, k] = -0.5 * (np.einsum("ij,ij->i", Z, Z) + d * LOG_2PI) - np.log(np.diag(L)).sum()
+    L, L_inv = lower_factor_inverse(covariances)  # all components in one call (the same LAPACK calls)
+    half_log_det = np.log(np.diagonal(L, axis1=1, axis2=2)).sum(1)
+    for k, mu in enumerate(means):
+        Z = (X - mu) @ L_inv[k].T  # whitened residuals: one matrix product per component
+        out[:, k] = -0.5 * (np.einsum("ij,ij->i", Z, Z) + d * LOG_2PI) - half_log_det[k]
     return out
 
 
@@ -196,14 +197,15 @@ class GMM:
     def _e_step(self, X):
         weighted = component_log_densities(X, self.means, self.covariances) + np.log(
             np.maximum(self.priors, 1e-300))
-        norm = logsumexp(weighted, axis=1, keepdims=True)
+        norm = logsumexp_rows(weighted)
         return weighted - norm, float(norm.mean())
 
     # ----- evaluation ----------------------------------------------------------------------------
     def score_samples(self, X) -> np.ndarray:
         """log p(x) for each row of X."""
         X = as_samples(X, "X", n_features=self.n_features)
-        return logsumexp(component_log_densities(X, self.means, self.covariances) + np.log(self.priors), 1)
+        log_p = component_log_densities(X, self.means, self.covariances) + np.log(self.priors)
+        return logsumexp_rows(log_p)[:, 0]
 
     def responsibilities(self, X) -> np.ndarray:
         """Posterior p(k | x) for each row of X, shape (n_samples, K)."""

@@ -16,13 +16,13 @@ from __future__ import annotations
 from dataclasses import asdict
 
 import numpy as np
-from scipy.special import logsumexp
 
 from skills.learning import spd
 from skills.learning._checks import as_samples
 from skills.learning.gaussian import LOG_2PI, lower_factor_inverse, spd_solve
 from skills.learning.gmm import EMParams, initial_responsibilities, regularisation
 from skills.learning.io import data_hash
+from skills.learning.log_domain import logsumexp_rows
 from skills.learning.manifolds import EuclideanSpace, SPDSpace
 from skills.learning.small_eigh import eigvalsh
 
@@ -111,7 +111,7 @@ class ManifoldGMM:
 
     def _e_step(self, T, Y):
         weighted = self.component_log_densities(T, Y) + np.log(np.maximum(self.priors, 1e-300))
-        norm = logsumexp(weighted, axis=1, keepdims=True)
+        norm = logsumexp_rows(weighted)
         return weighted - norm, float(norm.mean())
 
     # ----- conversion to ambient tangent coordinates -------------------------------------------
@@ -243,7 +243,7 @@ class ManifoldGMR:
         D = T[:, None, :] - self.model.mu_in[None]
         Z = np.einsum("kij,nkj->nki", self.L_inv, D)
         log_w = self.log_norm - 0.5 * (Z * Z).sum(-1)
-        return np.exp(log_w - logsumexp(log_w, axis=1, keepdims=True))
+        return np.exp(log_w - logsumexp_rows(log_w))
 
     def predict(self, T, return_covariance: bool = False):
         """Outputs for inputs T (N, d_in): (N, n, n) SPD (or (N, m)); optionally covariances (N, m, m)

@@ -9,13 +9,13 @@ the world, and fuses them by a product of Gaussians on the manifold.
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import logsumexp
 
 from skills.learning import spd
 from skills.learning._checks import as_samples
 from skills.learning.gaussian import product_of_gaussians
 from skills.learning.gmm import EMParams, initial_responsibilities, regularisation
 from skills.learning.io import data_hash
+from skills.learning.log_domain import logsumexp_rows
 from skills.learning.manifolds import SPDSpace
 from skills.learning.spd import rotation_coords_map
 from skills.learning.spd_gmm import ManifoldGMM, ManifoldGMR, _m_step
@@ -87,7 +87,7 @@ class TPSPDGMM:
         for _ in range(params.max_iter):
             log_p = sum(m.component_log_densities(T, Y) for m, Y in zip(models, local, strict=True))
             weighted = log_p + np.log(np.maximum(models[0].priors, 1e-300))
-            norm = logsumexp(weighted, axis=1, keepdims=True)
+            norm = logsumexp_rows(weighted)
             ll = float(norm.mean())
             converged = params.stops(ll, prev)
             if converged and params.stopping == "gain":
