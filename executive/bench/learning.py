@@ -235,7 +235,7 @@ def bench_em(quick: bool) -> list[str]:
     ours = GMM.fit(X, params, init=start)
     sk = GaussianMixture(K, covariance_type="full", tol=tol, max_iter=100, reg_covar=reg_covar,
                          weights_init=w0, means_init=m0, precisions_init=np.linalg.inv(S0))
-    t_ours, t_sk = best_times(lambda: GMM.fit(X, params, init=start), lambda: sk.fit(X), repeat=3)
+    t_ours, t_sk = best_times(lambda: GMM.fit(X, params, init=start), lambda: sk.fit(X), repeat=5)
     d_sk = _max_abs_diff((ours.priors, ours.means, ours.covariances),
                          (sk.weights_, sk.means_, sk.covariances_))
 
@@ -248,7 +248,7 @@ def bench_em(quick: bool) -> list[str]:
             X, R_diff=0.0, n_iter=n_iter)
 
     ref = fit_gmr()
-    t_fixed, t_gmr = best_times(lambda: GMM.fit(X, fixed, init=start), fit_gmr, repeat=3)
+    t_fixed, t_gmr = best_times(lambda: GMM.fit(X, fixed, init=start), fit_gmr, repeat=5)
     d_gmr = _max_abs_diff((ours_fixed.priors, ours_fixed.means, ours_fixed.covariances),
                           (ref.priors, ref.means, ref.covariances))
     return [
@@ -363,10 +363,10 @@ def bench_dtw(quick: bool) -> list[str]:
     p_ref, d_ref = dtw_path(a, b, be="numpy")
     p, d = dtw(a, b)
     same = p == [tuple(x) for x in p_ref]
-    t_ours, t_ref = best_times(lambda: dtw(a, b), lambda: dtw_path(a, b, be="numpy"), number=3)
+    t_ours, t_ref = best_times(lambda: dtw(a, b), lambda: dtw_path(a, b, be="numpy"), number=3, repeat=10)
     dtw_path(a, b, be="numpy", global_constraint="sakoe_chiba", sakoe_chiba_radius=20)
     t_band, t_band_ref = best_times(lambda: dtw(a, b, radius=20), lambda: dtw_path(
-        a, b, be="numpy", global_constraint="sakoe_chiba", sakoe_chiba_radius=20), number=3)
+        a, b, be="numpy", global_constraint="sakoe_chiba", sakoe_chiba_radius=20), number=3, repeat=10)
     (p_band, d_band), (p_band_ref, d_band_ref) = dtw(a, b, radius=20), dtw_path(
         a, b, be="numpy", global_constraint="sakoe_chiba", sakoe_chiba_radius=20)
     same_band = p_band == [tuple(x) for x in p_band_ref]
@@ -376,7 +376,8 @@ def bench_dtw(quick: bool) -> list[str]:
     same_batch = all(p == [tuple(x) for x in r[0]] for p, r in zip(paths, refs, strict=True))
     d_batch = float(np.abs(dists - np.array([r[1] for r in refs])).max())
     t_batch, t_batch_ref = best_times(lambda: dtw_batch(A, B),
-                                      lambda: [dtw_path(A[k], B[k], be="numpy") for k in range(20)])
+                                      lambda: [dtw_path(A[k], B[k], be="numpy") for k in range(20)],
+                                      repeat=10)
     return [
         row("DTW path, 200 x 220, 2-D", t_ours, t_ref,
             f"tslearn dtw_path be='numpy' (numba); |d diff| {abs(d - d_ref):.1e}, same path {same}"),
