@@ -410,6 +410,30 @@ def bench_karcher(quick: bool) -> list[str]:
                 f"pyriemann mean_riemann, relative |diff| {diff:.1e}")]
 
 
+def load_thread_pools() -> None:
+    """Import every reference and our learning modules before BLAS is pinned: threadpoolctl limits
+    only the thread pools already loaded, and scipy's own OpenBLAS (scipy.linalg, used by gmr and
+    scikit-learn) and scikit-learn's OpenMP runtime are loaded by these imports."""
+    import gmr  # noqa: F401
+    import movement_primitives.dmp  # noqa: F401
+    import pyriemann  # noqa: F401
+    import scipy.linalg  # noqa: F401
+    import sklearn.mixture  # noqa: F401
+    import tslearn.metrics  # noqa: F401
+
+    import skills.learning.dmp  # noqa: F401
+    import skills.learning.dtw  # noqa: F401
+    import skills.learning.gmr  # noqa: F401
+    import skills.learning.spd_gmm  # noqa: F401
+
+
+def thread_pools() -> str:
+    """The loaded BLAS/OpenMP thread pools and their thread counts, e.g. "openblas 1, openmp 1"."""
+    from threadpoolctl import threadpool_info
+
+    return ", ".join(f"{pool['internal_api']} {pool['num_threads']}" for pool in threadpool_info())
+
+
 def run_benchmarks(quick: bool, label: str) -> tuple[list[str], dict, dict]:
     """Every speed benchmark once; returns the table lines and the single-query statistics."""
     from executive.progress import ItemProgress
@@ -454,11 +478,13 @@ def main(argv: list[str] | None = None) -> int:
           "the single-query paths are a few dozen such calls)")
     from threadpoolctl import threadpool_limits
 
+    load_thread_pools()
     for threads, label in ((1, "one BLAS thread, ours and the reference alike"),
                            (None, f"all BLAS threads ({os.cpu_count()} cores)")):
         with threadpool_limits(limits=threads):
+            pools = thread_pools()
             lines, gmr_stats, spd_stats = run_benchmarks(args.quick, label)
-        print(f"\n{label}:")
+        print(f"\n{label} (thread pools: {pools}):")
         print(f"{'benchmark':44s} {'ours':>15s} {'reference':>15s} {'ref/ours':>9s}", flush=True)
         for line in lines:
             print(line, flush=True)
