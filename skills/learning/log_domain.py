@@ -14,9 +14,15 @@ import numpy as np
 def logsumexp_rows(a: np.ndarray) -> np.ndarray:
     """log(sum_k exp(a[n, k])) for each row n, shape (N, 1)."""
     a = np.asarray(a, float)
-    a_max = a.max(axis=1, keepdims=True)
+    # The row maxima and their counts are exact in any order: taken column by column, which numpy
+    # does much faster than reductions along short rows. (The sum below is not, and stays numpy's.)
+    a_max = a[:, :1].copy()
+    for k in range(1, a.shape[1]):
+        np.maximum(a_max, a[:, k:k + 1], out=a_max)
     is_max = a == a_max
-    count = is_max.sum(axis=1, keepdims=True, dtype=a.dtype)
+    count = is_max[:, :1].astype(a.dtype)
+    for k in range(1, a.shape[1]):
+        count += is_max[:, k:k + 1]
     with np.errstate(divide="ignore", invalid="ignore"):
         rest = np.exp(np.where(is_max, -np.inf, a) - a_max).sum(axis=1, keepdims=True)
         rest = np.where(rest == 0, rest, rest / count)
