@@ -2,9 +2,11 @@
 
 Each reference runs on its fastest path in the same process (see DESIGN.md): scikit-learn's
 GaussianMixture and gmr for EM, gmr's batch `predict`, movement-primitives' Cython Euler integrator,
-tslearn's numba DTW with be="numpy", pyriemann's Riemannian mean. Times are the best of several
-repeats (the machine is shared); everything runs twice, first with BLAS pinned to one thread on both
-sides (threadpoolctl: the fair comparison, since the references' BLAS calls would otherwise take
+tslearn's numba DTW with be="numpy", pyriemann's Riemannian mean; each comparison starts both
+sides from the same input (for EM: the same initial parameters and the same algorithm) and prints
+how far their results differ. Times are the best of several repeats, ours and the reference's
+interleaved (the machine is shared); everything runs twice, first with BLAS pinned to one thread on
+both sides (threadpoolctl: the fair comparison, since the references' BLAS calls would otherwise take
 both cores where ours are too small to), then with all threads.
 
 `hybridtree bench learning --lasa` instead evaluates the stable dynamical system on the 26
@@ -24,7 +26,7 @@ import zlib
 
 import numpy as np
 
-from executive.bench.timing import best_time
+from executive.bench.timing import best_time, best_times
 
 MULTI_PATTERN = ("Multi_Models_1", "Multi_Models_2", "Multi_Models_3", "Multi_Models_4")
 REFERENCES = {"gmr": "gmr", "sklearn": "scikit-learn", "movement_primitives": "movement-primitives",
@@ -197,31 +199,65 @@ def row(label: str, ours_s: float, ref_s: float | None, ref_name: str, unit: str
             f"{ref_s / ours_s:8.2f}x  ({ref_name})")
 
 
+def _max_abs_diff(a, b) -> float:
+    """max |a - b| over weights, means and covariances of two mixtures (each a tuple of the three)."""
+    return max(float(np.abs(np.asarray(x) - np.asarray(y)).max()) for x, y in zip(a, b, strict=True))
+
+
 def bench_em(quick: bool) -> list[str]:
+    """EM against scikit-learn and gmr running the same algorithm from the same start.
+
+    All three start from the parameters of our k-means++ labels (an E-step first). Against
+    scikit-learn: its stopping rule (stopping="change": |change of the mean log-likelihood| < tol,
+    after that iteration's M-step) and its absolute reg_covar. gmr stops on the change of the
+    responsibilities (Frobenius norm < R_diff, before the M-step) and adds no regularisation, so it
+    runs the iteration count of the first comparison, with R_diff = 0, against ours with tol = 0
+    and reg_covar = 0 for that many iterations."""
     import gmr
     from sklearn.mixture import GaussianMixture
 
-    from skills.learning.gmm import GMM, EMParams
+    from skills.learning.gmm import GMM, EMParams, initial_responsibilities
 
     rng = np.random.default_rng(0)
     n = 5000 if quick else 20000
-    centres = rng.normal(scale=4.0, size=(5, 3))
-    X = np.vstack([rng.multivariate_normal(c, np.diag(rng.uniform(0.3, 1.0, 3)), size=n // 5)
+    K = 5
+    centres = rng.normal(scale=4.0, size=(K, 3))
+    X = np.vstack([rng.multivariate_normal(c, np.diag(rng.uniform(0.3, 1.0, 3)), size=n // K)
                    for c in centres])
-    params = EMParams(5, init="kmeans++", tol=1e-3, max_iter=100, seed=0)
-    ours = GMM.fit(X, params)
-    t_ours = best_time(lambda: GMM.fit(X, params), repeat=3)
-    sk = GaussianMixture(5, covariance_type="full", tol=1e-3, max_iter=100, reg_covar=1e-6,
-                         init_params="k-means++", random_state=0)
-    t_sk = best_time(lambda: sk.fit(X), repeat=3)
-    ref = gmr.GMM(5, random_state=0)
-    t_gmr = best_time(lambda: ref.from_samples(X, n_iter=100, init_params="kmeans++"), repeat=1)
+    reg_covar, tol = 1e-6, 1e-3
+    labels = initial_responsibilities(X, EMParams(K, init="kmeans++", seed=0)).argmax(1)
+    w0 = np.bincount(labels, minlength=K) / len(X)
+    m0 = np.array([X[labels == k].mean(0) for k in range(K)])
+    S0 = np.array([np.cov(X[labels == k].T, bias=True) + reg_covar * np.eye(3) for k in range(K)])
+    start = {"priors": w0, "means": m0, "covariances": S0}
+
+    params = EMParams(K, tol=tol, max_iter=100, reg_covar=reg_covar, reg_mode="absolute", stopping="change")
+    ours = GMM.fit(X, params, init=start)
+    sk = GaussianMixture(K, covariance_type="full", tol=tol, max_iter=100, reg_covar=reg_covar,
+                         weights_init=w0, means_init=m0, precisions_init=np.linalg.inv(S0))
+    t_ours, t_sk = best_times(lambda: GMM.fit(X, params, init=start), lambda: sk.fit(X), repeat=5)
+    d_sk = _max_abs_diff((ours.priors, ours.means, ours.covariances),
+                         (sk.weights_, sk.means_, sk.covariances_))
+
+    n_iter = ours.n_iter_
+    fixed = EMParams(K, tol=0.0, max_iter=n_iter, reg_covar=0.0, reg_mode="absolute", stopping="change")
+    ours_fixed = GMM.fit(X, fixed, init=start)
+
+    def fit_gmr():  # from_samples overwrites the parameters it starts from: a fresh model each time
+        return gmr.GMM(K, priors=w0.copy(), means=m0.copy(), covariances=S0.copy()).from_samples(
+            X, R_diff=0.0, n_iter=n_iter)
+
+    ref = fit_gmr()
+    t_fixed, t_gmr = best_times(lambda: GMM.fit(X, fixed, init=start), fit_gmr, repeat=5)
+    d_gmr = _max_abs_diff((ours_fixed.priors, ours_fixed.means, ours_fixed.covariances),
+                          (ref.priors, ref.means, ref.covariances))
     return [
-        row(f"EM fit, {len(X)} x 3, K=5 ({ours.n_iter_} it)", t_ours, t_sk,
-            f"sklearn GaussianMixture, {sk.n_iter_} it, tol 1e-3"),
-        row("EM fit (same data)", t_ours, t_gmr, "gmr GMM.from_samples, n_iter=100"),
-        f"{'':44s} mean log-likelihood: ours {ours.log_likelihood_:.4f}, sklearn {sk.score(X):.4f}, "
-        f"gmr {np.log(ref.to_probability_density(X).clip(1e-300)).mean():.4f}",
+        row(f"EM fit, {len(X)} x 3, K={K}, same start ({ours.n_iter_} it)", t_ours, t_sk,
+            f"sklearn GaussianMixture, {sk.n_iter_} it, tol {tol:g}, max |diff| {d_sk:.1e}"),
+        row(f"EM fit, same start, {n_iter} iterations, no reg.", t_fixed, t_gmr,
+            f"gmr GMM.from_samples, n_iter={n_iter}, max |diff| {d_gmr:.1e}"),
+        f"{'':44s} max |diff| over weights, means and covariances; mean log-likelihood: ours "
+        f"{ours.log_likelihood_:.6f}, sklearn lower_bound_ {sk.lower_bound_:.6f}",
     ]
 
 
@@ -241,20 +277,23 @@ def bench_gmr(quick: bool) -> tuple[list[str], dict]:
     Q = rng.uniform(0, 1, size=(n_q, 1))
     idx = np.array([0])
     diff = np.abs(ours.predict(Q) - ref.predict(idx, Q)).max()
-    t_ours = best_time(lambda: ours.predict(Q))
-    t_ref = best_time(lambda: ref.predict(idx, Q))
-    q1 = Q[:1]
-    t1_ours = best_time(lambda: ours.predict_one(0.37), number=2000)
-    t1_ref = best_time(lambda: ref.predict(idx, q1), number=200)
+    t_ours, t_ref = best_times(lambda: ours.predict(Q), lambda: ref.predict(idx, Q))
+    q1 = np.array([[0.37]])
+    diff1 = np.abs(ours.predict_one(0.37) - ref.predict(idx, q1)[0]).max()
+    t1_ours, t1_ref = best_times(lambda: ours.predict_one(0.37), lambda: ref.predict(idx, q1),
+                                 number=(2000, 200))
     ours2 = GMR(model, [0, 1])
     q2 = np.array([0.37, 0.5])
-    t2_ours = best_time(lambda: ours2.predict_one(q2), number=2000)
-    t2_ref = best_time(lambda: ref.predict(np.array([0, 1]), q2[None]), number=200)
+    diff2 = np.abs(ours2.predict_one(q2) - ref.predict(np.array([0, 1]), q2[None])[0]).max()
+    t2_ours, t2_ref = best_times(lambda: ours2.predict_one(q2),
+                                 lambda: ref.predict(np.array([0, 1]), q2[None]), number=(2000, 200))
     lines = [
         row(f"GMR batch, {n_q} points, K=8, 1 -> 3 (per point)", t_ours / n_q, t_ref / n_q,
             f"gmr predict, same model and points, max |diff| {diff:.1e}", "us"),
-        row("GMR single query, 1 -> 3", t1_ours, t1_ref, "gmr predict on one point", "us"),
-        row("GMR single query, 2 -> 2", t2_ours, t2_ref, "gmr predict on one point", "us"),
+        row("GMR single query, 1 -> 3", t1_ours, t1_ref,
+            f"gmr predict on one point, |diff| {diff1:.1e}", "us"),
+        row("GMR single query, 2 -> 2", t2_ours, t2_ref,
+            f"gmr predict on one point, |diff| {diff2:.1e}", "us"),
     ]
     return lines, {"gmr_single_us": t1_ours * 1e6}
 
@@ -300,11 +339,11 @@ def bench_dmp(quick: bool) -> list[str]:
     ref.imitate(T, Y)
     _, y_ref = ref.open_loop(step_function="euler-cython")
     diff = np.abs(ours.rollout(dt_s=0.001)[1] - y_ref).max()
-    t_ours = best_time(lambda: ours.rollout(dt_s=0.001), number=5)
-    t_euler = best_time(lambda: ref.open_loop(step_function="euler-cython"), number=2)
-    t_rk4 = best_time(lambda: ref.open_loop(step_function="rk4-cython"), number=2)
-    t_fit = best_time(lambda: DMP.fit((T, Y), DMPParams(scale_forcing=False, regularisation=0.0)), number=5)
-    t_fit_ref = best_time(lambda: ref.imitate(T, Y), number=5)
+    t_ours, t_euler, t_rk4 = best_times(lambda: ours.rollout(dt_s=0.001),
+                                        lambda: ref.open_loop(step_function="euler-cython"),
+                                        lambda: ref.open_loop(step_function="rk4-cython"), number=(5, 2, 2))
+    t_fit, t_fit_ref = best_times(lambda: DMP.fit((T, Y), DMPParams(scale_forcing=False, regularisation=0.0)),
+                                  lambda: ref.imitate(T, Y), number=5)
     return [
         row("DMP rollout, 3 dims, 1000 steps of 1 ms", t_ours, t_euler,
             f"movement-primitives euler-cython (same integrator), max |diff| {diff:.1e}"),
@@ -324,20 +363,28 @@ def bench_dtw(quick: bool) -> list[str]:
     p_ref, d_ref = dtw_path(a, b, be="numpy")
     p, d = dtw(a, b)
     same = p == [tuple(x) for x in p_ref]
-    t_ours = best_time(lambda: dtw(a, b), number=3)
-    t_ref = best_time(lambda: dtw_path(a, b, be="numpy"), number=3)
+    t_ours, t_ref = best_times(lambda: dtw(a, b), lambda: dtw_path(a, b, be="numpy"), number=3, repeat=10)
     dtw_path(a, b, be="numpy", global_constraint="sakoe_chiba", sakoe_chiba_radius=20)
-    t_band = best_time(lambda: dtw(a, b, radius=20), number=3)
-    t_band_ref = best_time(lambda: dtw_path(a, b, be="numpy", global_constraint="sakoe_chiba",
-                                            sakoe_chiba_radius=20), number=3)
+    t_band, t_band_ref = best_times(lambda: dtw(a, b, radius=20), lambda: dtw_path(
+        a, b, be="numpy", global_constraint="sakoe_chiba", sakoe_chiba_radius=20), number=3, repeat=10)
+    (p_band, d_band), (p_band_ref, d_band_ref) = dtw(a, b, radius=20), dtw_path(
+        a, b, be="numpy", global_constraint="sakoe_chiba", sakoe_chiba_radius=20)
+    same_band = p_band == [tuple(x) for x in p_band_ref]
     A, B = rng.normal(size=(20, 200, 2)).cumsum(1), rng.normal(size=(20, 200, 2)).cumsum(1)
-    t_batch = best_time(lambda: dtw_batch(A, B), repeat=3)
-    t_batch_ref = best_time(lambda: [dtw_path(A[k], B[k], be="numpy") for k in range(20)], repeat=3)
+    paths, dists = dtw_batch(A, B)
+    refs = [dtw_path(A[k], B[k], be="numpy") for k in range(20)]
+    same_batch = all(p == [tuple(x) for x in r[0]] for p, r in zip(paths, refs, strict=True))
+    d_batch = float(np.abs(dists - np.array([r[1] for r in refs])).max())
+    t_batch, t_batch_ref = best_times(lambda: dtw_batch(A, B),
+                                      lambda: [dtw_path(A[k], B[k], be="numpy") for k in range(20)],
+                                      repeat=10)
     return [
         row("DTW path, 200 x 220, 2-D", t_ours, t_ref,
             f"tslearn dtw_path be='numpy' (numba); |d diff| {abs(d - d_ref):.1e}, same path {same}"),
-        row("DTW path, Sakoe-Chiba radius 20", t_band, t_band_ref, "tslearn, same band"),
-        row("DTW paths, 20 pairs 200 x 200 (batched)", t_batch, t_batch_ref, "tslearn, 20 calls"),
+        row("DTW path, Sakoe-Chiba radius 20", t_band, t_band_ref,
+            f"tslearn, same band; |d diff| {abs(d_band - d_band_ref):.1e}, same path {same_band}"),
+        row("DTW paths, 20 pairs 200 x 200 (batched)", t_batch, t_batch_ref,
+            f"tslearn, 20 calls; max |d diff| {d_batch:.1e}, same paths {same_batch}"),
     ]
 
 
@@ -357,10 +404,34 @@ def bench_karcher(quick: bool) -> list[str]:
     ours = spd.karcher_mean(S, w, tol=1e-12)
     ref = mean_riemann(S, tol=1e-12, maxiter=200, sample_weight=w)
     diff = float(np.abs(ours - ref).max() / np.abs(ref).max())
-    t_ours = best_time(lambda: spd.karcher_mean(S, w, tol=1e-12), repeat=3)
-    t_ref = best_time(lambda: mean_riemann(S, tol=1e-12, maxiter=200, sample_weight=w), repeat=3)
+    t_ours, t_ref = best_times(lambda: spd.karcher_mean(S, w, tol=1e-12),
+                               lambda: mean_riemann(S, tol=1e-12, maxiter=200, sample_weight=w))
     return [row(f"Karcher mean, {n} SPD 3x3, tol 1e-12", t_ours, t_ref,
                 f"pyriemann mean_riemann, relative |diff| {diff:.1e}")]
+
+
+def load_thread_pools() -> None:
+    """Import every reference and our learning modules before BLAS is pinned: threadpoolctl limits
+    only the thread pools already loaded, and scipy's own OpenBLAS (scipy.linalg, used by gmr and
+    scikit-learn) and scikit-learn's OpenMP runtime are loaded by these imports."""
+    import gmr  # noqa: F401
+    import movement_primitives.dmp  # noqa: F401
+    import pyriemann  # noqa: F401
+    import scipy.linalg  # noqa: F401
+    import sklearn.mixture  # noqa: F401
+    import tslearn.metrics  # noqa: F401
+
+    import skills.learning.dmp  # noqa: F401
+    import skills.learning.dtw  # noqa: F401
+    import skills.learning.gmr  # noqa: F401
+    import skills.learning.spd_gmm  # noqa: F401
+
+
+def thread_pools() -> str:
+    """The loaded BLAS/OpenMP thread pools and their thread counts, e.g. "openblas 1, openmp 1"."""
+    from threadpoolctl import threadpool_info
+
+    return ", ".join(f"{pool['internal_api']} {pool['num_threads']}" for pool in threadpool_info())
 
 
 def run_benchmarks(quick: bool, label: str) -> tuple[list[str], dict, dict]:
@@ -407,11 +478,13 @@ def main(argv: list[str] | None = None) -> int:
           "the single-query paths are a few dozen such calls)")
     from threadpoolctl import threadpool_limits
 
+    load_thread_pools()
     for threads, label in ((1, "one BLAS thread, ours and the reference alike"),
                            (None, f"all BLAS threads ({os.cpu_count()} cores)")):
         with threadpool_limits(limits=threads):
+            pools = thread_pools()
             lines, gmr_stats, spd_stats = run_benchmarks(args.quick, label)
-        print(f"\n{label}:")
+        print(f"\n{label} (thread pools: {pools}):")
         print(f"{'benchmark':44s} {'ours':>15s} {'reference':>15s} {'ref/ours':>9s}", flush=True)
         for line in lines:
             print(line, flush=True)
