@@ -198,24 +198,31 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
     return out
 
 
+def random_qp_problem(rng: np.random.Generator):
+    """One stiffness-QP step of random data with every constraint in play: force bounds (60 %), a
+    tank with little headroom (60 %), desired forces for stiffnesses beyond the bounds."""
+    from skills.control.qp_stiffness import QpProblem
+
+    e = rng.uniform(0.0005, 0.015, 3) * rng.choice([-1.0, 1.0], 3)
+    F_d = np.exp(rng.uniform(np.log(3.0), np.log(12000.0), 3)) * e + rng.normal(0.0, 2.0, 3)
+    bounded = rng.random() < 0.6
+    return QpProblem(e=e, v=rng.uniform(-0.05, 0.05, 3), F_d=F_d,
+                     F_min=np.minimum(F_d, 0.0) * 0.7 - 0.5 if bounded else None,
+                     F_max=np.maximum(F_d, 0.0) * 0.7 + 0.5 if bounded else None,
+                     mass_kg=rng.uniform(1.0, 5.0, 3),
+                     k_prev=np.exp(rng.uniform(np.log(10.0), np.log(5000.0), 3)),
+                     tank_headroom_J=float(rng.uniform(0.0, 0.01)) if rng.random() < 0.6 else None)
+
+
 def qp_random_instances(count: int, seed: int = 0) -> tuple[float, float]:
-    """(median, p99) us of the stiffness QP on independent random step data with every constraint in
-    play (force bounds, a tank with little headroom, desired forces for stiffnesses beyond the bounds)."""
-    from skills.control.qp_stiffness import QpParams, QpProblem, StiffnessQp
+    """(median, p99) us of the stiffness QP on independent random step data (`random_qp_problem`)."""
+    from skills.control.qp_stiffness import QpParams, StiffnessQp
 
     rng = np.random.default_rng(seed)
     qp = StiffnessQp(QpParams())
     times = []
     for i in range(count + 100):
-        e = rng.uniform(0.0005, 0.015, 3) * rng.choice([-1.0, 1.0], 3)
-        F_d = np.exp(rng.uniform(np.log(3.0), np.log(12000.0), 3)) * e + rng.normal(0.0, 2.0, 3)
-        bounded = rng.random() < 0.6
-        problem = QpProblem(e=e, v=rng.uniform(-0.05, 0.05, 3), F_d=F_d,
-                            F_min=np.minimum(F_d, 0.0) * 0.7 - 0.5 if bounded else None,
-                            F_max=np.maximum(F_d, 0.0) * 0.7 + 0.5 if bounded else None,
-                            mass_kg=rng.uniform(1.0, 5.0, 3),
-                            k_prev=np.exp(rng.uniform(np.log(10.0), np.log(5000.0), 3)),
-                            tank_headroom_J=float(rng.uniform(0.0, 0.01)) if rng.random() < 0.6 else None)
+        problem = random_qp_problem(rng)
         t0 = time.perf_counter()
         qp.solve(problem)
         if i >= 100:

@@ -6,6 +6,7 @@ import importlib.metadata
 import daqp
 import numpy as np
 
+from executive.bench.control import random_qp_problem
 from skills.control import daqp_c
 from skills.control.qp_stiffness import QpParams, QpProblem, StiffnessQp, _DaqpModel
 
@@ -17,15 +18,8 @@ def _stream(rng, count):
     prob = None
     for _ in range(count):
         if prob is None or rng.random() < 0.5:
-            e = rng.uniform(0.0005, 0.015, 3) * rng.choice([-1.0, 1.0], 3)
-            F_d = np.exp(rng.uniform(np.log(3.0), np.log(12000.0), 3)) * e + rng.normal(0.0, 2.0, 3)
-            bounded = rng.random() < 0.6
-            prob = QpProblem(e=e, v=rng.uniform(-0.05, 0.05, 3), F_d=F_d,
-                             F_min=np.minimum(F_d, 0.0) * 0.7 - 0.5 if bounded else None,
-                             F_max=np.maximum(F_d, 0.0) * 0.7 + 0.5 if bounded else None,
-                             mass_kg=rng.uniform(1.0, 5.0, 3),
-                             k_prev=np.exp(rng.uniform(np.log(10.0), np.log(5000.0), 3)),
-                             tank_headroom_J=float(rng.uniform(0.0, 0.01)) if rng.random() < 0.6 else None)
+            prob = random_qp_problem(rng)
+            F_d = prob.F_d
             if rng.random() < 0.1:  # a force the previous stiffness cannot give, and no energy to stiffen
                 prob.k_prev = np.full(3, 20.0)
                 prob.F_min, prob.F_max = np.minimum(0.9 * F_d, F_d), np.maximum(0.9 * F_d, F_d)
