@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from fake_runs import tree_with_objects, write_run_folder
 from markdown_tables import markdown_table
 
 from executive.compare import (
@@ -91,21 +92,12 @@ class FakeRun:
         status = "FAILURE" if mode == "lic" else "SUCCESS"
         report = report_for(ts, status, "stalled: knife embedded" if mode == "lic" else "",
                             cut_through=mode != "lic", cut_depth_m=0.01)
-        os.makedirs(out_dir)
-        np.savez(os.path.join(out_dir, "timeseries.npz"), **ts)
-        with open(os.path.join(out_dir, "report.json"), "w") as handle:
-            json.dump(report, handle)
-        return report
+        return write_run_folder(out_dir, ts, report)
 
 
 @pytest.fixture
 def cutting_like_tree(tmp_path: Path) -> Path:
-    tree = tmp_path / "wait_a_bit.yaml"
-    tree.write_text(TREE)
-    (tmp_path / "objects").mkdir()
-    for name in ("potato", "carrot"):
-        (tmp_path / "objects" / f"{name}.yaml").write_text("")
-    return tree
+    return tree_with_objects(tmp_path, "wait_a_bit", TREE)
 
 
 # ---------------------------------------------------------------------------------------- metrics

@@ -4,12 +4,11 @@ in simulation is in tests/cutting/test_paper_protocol_sim.py."""
 
 from __future__ import annotations
 
-import json
-import os
 from pathlib import Path
 
 import numpy as np
 import pytest
+from fake_runs import tree_with_objects, write_run_folder
 from markdown_tables import markdown_table
 
 from executive.compare import ComparisonError, ComparisonRequest, check_request, run_comparison
@@ -74,21 +73,12 @@ class FakeHeldRun:
                                 "goal_onset_s": onset,
                                 "end_s": 5.5, "hold_s": HOLD_S, "hold_sensitivity_s": [0.17, 0.3, 1.0],
                                 "goal": "cut-through", "after_goal": "board phase"}
-        os.makedirs(out_dir)
-        np.savez(os.path.join(out_dir, "timeseries.npz"), **ts)
-        with open(os.path.join(out_dir, "report.json"), "w") as handle:
-            json.dump(report, handle)
-        return report
+        return write_run_folder(out_dir, ts, report)
 
 
 @pytest.fixture
 def tree(tmp_path: Path) -> Path:
-    path = tmp_path / "hold_a_bit.yaml"
-    path.write_text(TREE)
-    (tmp_path / "objects").mkdir()
-    for name in ("potato", "carrot"):
-        (tmp_path / "objects" / f"{name}.yaml").write_text("")
-    return path
+    return tree_with_objects(tmp_path, "hold_a_bit", TREE)
 
 
 def _paper(tree: Path, tmp_path: Path, run: FakeHeldRun, seeds: int = 2) -> dict:
