@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from blackboard_double import DictBlackboard
 
 from sim.session import open_session
 from skills.base import SkillContext, Status, get_skill
@@ -13,19 +14,6 @@ from skills.motion.minimum_jerk import minimum_jerk
 
 REPO = Path(__file__).resolve().parents[2]
 DOWN = [0.0, 1.0, 0.0, 0.0]  # tool z pointing down, tool x along base x
-
-
-class DictBlackboard:
-    """Test double of the executive's blackboard: a plain dict."""
-
-    def __init__(self):
-        self.values = {}
-
-    def get(self, key, default=None):
-        return self.values.get(key, default)
-
-    def set(self, key, value):
-        self.values[key] = value
 
 
 def _params(**values):

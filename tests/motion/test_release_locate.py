@@ -2,23 +2,11 @@
 
 import numpy as np
 import pytest
+from blackboard_double import DictBlackboard
 
 from skills.base import SkillContext, Status
 from skills.motion.release import Release
 from skills.sensing.locate import Locate
-
-
-class DictBlackboard:
-    """Test double of the executive's blackboard: a plain dict."""
-
-    def __init__(self):
-        self.values = {}
-
-    def get(self, key, default=None):
-        return self.values.get(key, default)
-
-    def set(self, key, value):
-        self.values[key] = value
 
 
 class ClockDouble:
