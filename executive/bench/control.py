@@ -118,6 +118,19 @@ class MinimalOsc:
         return J.T.dot(Lam.dot(self.k_p * e + self.k_d * (v_d - J.dot(dq)) - drift)) + nle
 
 
+def time_qp_solves(solver, times: list[float]) -> None:
+    """Wrap the stiffness QP's `solve` so that every call appends its wall time (s) to `times`."""
+    solve = solver.solve
+
+    def timed_solve(problem):
+        t0 = time.perf_counter()
+        solution = solve(problem)
+        times.append(time.perf_counter() - t0)
+        return solution
+
+    solver.solve = timed_solve
+
+
 def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
     """Controller and full-step cost while tracking a 5 cm circle at 0.5 Hz (references at 100 Hz)."""
     from sim.session import open_session
@@ -137,15 +150,7 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
         robot.step_hooks.append(push)
     solver = getattr(ctrl.law, "qp", None)
     if solver is not None:
-        solve = solver.solve
-
-        def timed_solve(problem):
-            t0 = time.perf_counter()
-            solution = solve(problem)
-            qp_times.append(time.perf_counter() - t0)
-            return solution
-
-        solver.solve = timed_solve
+        time_qp_solves(solver, qp_times)
     centre, quat = state.tool_position_m + np.array([0.1, 0.0, -0.05]), state.tool_orientation_wxyz
     wall, cpu, step_times, osc_times = [], [], [], []
     compute, step = ctrl.compute, robot.step
@@ -248,15 +253,7 @@ def qp_tree_run(tree: str, object_name: str | None, mode: str | None) -> tuple[f
         session.close()
         raise SystemExit(f"error: mode {controller.get('mode')} of {tree} has no stiffness QP to time")
     times: list[float] = []
-    solve = solver.solve
-
-    def timed_solve(problem):
-        t0 = time.perf_counter()
-        solution = solve(problem)
-        times.append(time.perf_counter() - t0)
-        return solution
-
-    solver.solve = timed_solve
+    time_qp_solves(solver, times)
     report = execute(doc, robot=session.robot, mode=controller.get("mode"))
     session.close()
     median, p99 = _stats_us(times[100:])
