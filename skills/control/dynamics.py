@@ -5,7 +5,9 @@ torque-rate limits); `skills.control.robot` builds it and a backend hands it to 
 `ArmDynamics.update(q, dq)` fills every term the control laws use: the mass matrix M and its
 Cholesky factorisation, M^-1 J^T, the task-space inertia Lambda = (J M^-1 J^T)^-1, the non-linear
 effects (Coriolis + gravity), the TCP pose, the TCP Jacobian in the base frame, the TCP twist and
-its drift acceleration J_dot dq. The small dense solves run compiled (`skills.control.kernels`),
+its drift acceleration J_dot dq. For a serial chain of revolute joints (the Panda) the pinocchio
+terms are one compiled call (`skills.control.rigid_body`, equal to pinocchio's to rounding); other
+models use pinocchio's algorithms. The small dense solves run compiled (`skills.control.kernels`),
 which costs about a microsecond where numpy.linalg costs tens.
 """
 
@@ -17,6 +19,7 @@ import numpy as np
 import pinocchio as pin
 
 from skills.control import kernels
+from skills.control.rigid_body import SerialChain
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 _SINGULAR_GUARD = 1e-6
@@ -63,6 +66,8 @@ class ArmDynamics:
         self.twist = np.zeros(6)
         self.drift = np.zeros(6)
         self._kin_data = arm.model.createData()
+        self.chain = SerialChain.from_model(arm.model, arm.tcp_frame_id)
+        """The compiled rigid-body terms, or None where pinocchio's algorithms are used."""
 
     def update(self, q: np.ndarray, dq: np.ndarray, *, task_inertia: bool = True) -> None:
         """All terms at (q, dq); `task_inertia=False` keeps the previous M^-1 J^T and Lambda."""
@@ -74,7 +79,14 @@ class ArmDynamics:
 
     def update_terms(self, q: np.ndarray, dq: np.ndarray) -> None:
         """The pinocchio terms only: M, C dq + g, the TCP pose, Jacobian and drift J_dot dq (a law
-        that does its own arithmetic in a compiled kernel calls this instead of `update`)."""
+        that does its own arithmetic in a compiled kernel calls this instead of `update`). Each call
+        fills new arrays, so a term kept from an earlier step keeps its value."""
+        if self.chain is not None:
+            n = self.n
+            self.M, self.nle, self.homogeneous = np.empty((n, n)), np.empty(n), np.empty((4, 4))
+            self.J, self.drift = np.empty((6, n)), np.empty(6)
+            self.chain.terms(q, dq, self.M, self.nle, self.homogeneous, self.J, self.drift)
+            return
         m, d, f = self.model, self.data, self.frame
         # the four calls cost less than computeAllTerms, which also computes centroidal terms
         self.M = pin.crba(m, d, q)  # symmetric mass matrix
