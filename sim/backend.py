@@ -18,7 +18,33 @@ import numpy as np
 
 from skills.control.backend import RobotBackend, RobotState
 from skills.control.controller import ImpedanceController
+from skills.control.kernels import jit
 from skills.control.robot import ARM_JOINTS, Tool
+
+
+@jit
+def _record_row(i, t, q, dq, tau, H, desired, K, K_applied, F_d, F_contact,
+                t_rows, q_rows, dq_rows, tau_rows, x_rows, x_d_rows, K_rows, K_applied_rows, F_d_rows,
+                F_contact_rows):
+    """Row i of the fixed channels in one call (x from the TCP pose H, x_d from the smoother's
+    `desired`, K the smoothed 6x6 stiffness's translational block)."""
+    t_rows[i] = t
+    for j in range(q.shape[0]):
+        q_rows[i, j] = q[j]
+        dq_rows[i, j] = dq[j]
+        tau_rows[i, j] = tau[j]
+    for r in range(3):
+        x_rows[i, r] = H[r, 3]
+        x_d_rows[i, r] = desired[r]
+        F_d_rows[i, r] = F_d[r]
+        F_contact_rows[i, r] = F_contact[r]
+        for c in range(3):
+            K_rows[i, r, c] = K[r, c]
+            K_applied_rows[i, r, c] = K_applied[r, c]
+
+
+_NO_FORCE = np.full(3, np.nan)
+"""F_d's row where the reference gives no desired force."""
 
 
 class _Recorder:
@@ -278,20 +304,14 @@ class MujocoRobotBackend(RobotBackend):
         i = self._rec.next_index()
         b = self._rec.buffers
         c = self._controller
-        b["t"][i] = t
-        b["q"][i] = q
-        b["dq"][i] = dq
-        b["tau"][i] = tau
-        b["x"][i] = c.dyn.position
-        b["x_d"][i] = c.smoother.p
-        b["K"][i] = c.smoother.K[:3, :3]
-        b["K_applied"][i] = c.applied_stiffness_N_m
         F_d = c.targets.desired_force_N
         if F_d is None:
-            b["F_d"][i] = np.nan
+            F_d = _NO_FORCE
         else:
-            b["F_d"][i] = F_d
             self._F_d_recorded = True
+        _record_row(i, t, q, dq, tau, c.dyn.homogeneous, c.smoother.desired, c.smoother.K,
+                    c.applied_stiffness_N_m, F_d, self.force_on_tool_truth(),
+                    b["t"], b["q"], b["dq"], b["tau"], b["x"], b["x_d"], b["K"], b["K_applied"], b["F_d"],
+                    b["F_contact"])
         if self._law_channels:
             self._law.record(b, i)
-        b["F_contact"][i] = self.force_on_tool_truth()

@@ -23,7 +23,7 @@ import numpy as np
 
 from skills.control.config import ControllerConfig
 from skills.control.dynamics import ArmDynamics, ArmModel
-from skills.control.kernels import bound_stiffness
+from skills.control.kernels import bound_feedforward, bound_stiffness, reference_target
 from skills.control.kinematics import IkResult, solve_ik
 from skills.control.laws import LawContext, ReferenceTargets
 from skills.control.limits import ROBOT_LIMITS as LIMITS
@@ -138,28 +138,19 @@ class ImpedanceController:
     # ----------------------------------------------------------------- skill-facing API
     def set_reference(self, ref: ImpedanceReference) -> None:
         """Adopt `ref` as the new target (smoothed; the mode's stiffness source may replace its stiffness)."""
-        p = np.asarray(ref.position_m, dtype=float).reshape(3).copy()
-        if not np.isfinite(p).all():
-            raise ValueError(f"reference position must be finite, got {p}")
-        R = rotation_from_wxyz(np.asarray(ref.orientation_wxyz, dtype=float).reshape(4))
-        v = np.asarray(ref.linear_velocity_m_s, dtype=float).reshape(3).copy()
-        w = np.asarray(ref.angular_velocity_rad_s, dtype=float).reshape(3).copy()
+        target, twist = np.empty(19), self._last_ref_v.copy()  # kept only if the whole reference is valid
+        status = reference_target(_array(ref.position_m, 3), _array(ref.orientation_wxyz, 4),
+                                  _array(ref.linear_velocity_m_s, 3), _array(ref.angular_velocity_rad_s, 3),
+                                  twist, self.t_s + self.dt_s - self._last_ref_t,
+                                  self.config.acceleration_max_m_s2, target)
+        if status:
+            raise ValueError(_REFERENCE_ERRORS[status](ref))
         K = bounded_stiffness(self.source.stiffness(ref))
-        F = np.asarray(ref.feedforward_wrench, dtype=float).reshape(6).copy()
-        if not (np.isfinite(v).all() and np.isfinite(w).all() and np.isfinite(F).all()):
+        F = np.empty(6)
+        if not bound_feedforward(_array(ref.feedforward_wrench, 6), LIMITS.feedforward_force_max_N,
+                                 LIMITS.feedforward_torque_max_Nm, F):
             raise ValueError("reference velocity and feed-forward wrench must be finite")
-        F = bounded_feedforward(F)
         t = self.t_s + self.dt_s  # references are set between steps: they hold from the next step on
-        vw = np.concatenate([v, w])
-        dt_ref = t - self._last_ref_t
-        if 1e-9 < dt_ref <= 0.05:
-            acc = (vw - self._last_ref_v) / dt_ref
-            a_max = self.config.acceleration_max_m_s2
-            acc = np.clip(acc, -a_max, a_max)
-        else:
-            acc = np.zeros(6)
-        self._last_ref_t = t
-        self._last_ref_v = vw
         zeta = float(ref.damping_ratio) if self.config.damping_ratio is None else self.config.damping_ratio
         if not LIMITS.damping_ratio_min <= zeta <= LIMITS.damping_ratio_max:
             raise ValueError(f"reference damping_ratio must be in [{LIMITS.damping_ratio_min:g}, "
@@ -180,7 +171,8 @@ class ImpedanceController:
         targets.force_max_N = _optional_vector(ref.force_max_N, "force_max_N")
         targets.selection_lambda = _selection_lambda(ref.selection_lambda)
         targets.selection_frame_R = _selection_frame(ref.selection_frame_R)
-        self.smoother.set_target(t, p, v, acc[:3], R, w, acc[3:], K, F)
+        self.smoother.set_target_vector(t, target, K, F)
+        self._last_ref_t, self._last_ref_v = t, twist
         self._reference = ref
 
     def hold(self) -> None:
@@ -255,6 +247,20 @@ class ImpedanceController:
     def applied_stiffness_N_m(self) -> np.ndarray:
         """The translational stiffness the tool sees (see `ControlLaw.applied_stiffness_N_m`)."""
         return self.law.applied_stiffness_N_m()
+
+
+def _array(value, n: int) -> np.ndarray:
+    """`value` as a contiguous float n-vector (what the compiled intake reads)."""
+    return np.ascontiguousarray(value, dtype=float).reshape(n)
+
+
+_REFERENCE_ERRORS = {
+    1: lambda ref: f"reference position must be finite, got {np.asarray(ref.position_m, dtype=float)}",
+    2: lambda ref: f"orientation quaternion {np.asarray(ref.orientation_wxyz, dtype=float).tolist()} "
+                   "has zero norm or is not finite",
+    3: lambda ref: "reference velocity and feed-forward wrench must be finite",
+}
+"""What a `reference_target` status other than 0 says about the reference."""
 
 
 def _optional_vector(value, name: str) -> np.ndarray | None:

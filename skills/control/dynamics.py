@@ -113,7 +113,11 @@ class ArmDynamics:
         return self.homogeneous[:3, :3]
 
     def kinematics_at(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """TCP pose (4x4 homogeneous) and base-frame Jacobian at `q` (separate scratch data)."""
+        """TCP pose (4x4 homogeneous) and base-frame Jacobian at `q` (new arrays; separate scratch data)."""
+        if self.chain is not None:
+            H, J = np.empty((4, 4)), np.empty((6, self.n))
+            self.chain.kinematics(q, H, J)
+            return H, J
         d = self._kin_data
         pin.computeJointJacobians(self.model, d, q)
         H = pin.updateFramePlacement(self.model, d, self.frame).homogeneous

@@ -17,6 +17,8 @@ What is here (the numpy formulation each one equals, checked in tests/control/te
 - `cartesian_step`, `joint_reference_step`, `joint_torque`, `position_torque`: one step of each law;
 - `bound_stiffness`: a reference stiffness's blocks saturated at the robot's bounds;
 - `limit_torque`: the torque saturation and torque-rate limit (`skills.control.safety`);
+- `reference_target`, `bound_feedforward`: a reference's checked pose, twist and acceleration
+  estimate, and its feed-forward wrench within the robot's bounds (`skills.control.controller`);
 - `smooth_pose`, `filter_impedance`: one period of the reference smoother's pose filter and of its
   stiffness and feed-forward wrench filter (`skills.control.safety`).
 
@@ -40,11 +42,12 @@ except ImportError:  # pragma: no cover - only where numba has no wheel
 COMPILED = njit is not None
 
 
-def _jit(fn):
+def jit(fn):
+    """`fn` compiled by numba (cached, without the GIL), or `fn` itself where numba is missing."""
     return njit(cache=True, nogil=True)(fn) if COMPILED else fn
 
 
-@_jit
+@jit
 def cholesky(A, L):
     """L (lower) with A = L L^T; False if A is not positive definite."""
     n = A.shape[0]
@@ -66,7 +69,7 @@ def cholesky(A, L):
     return True
 
 
-@_jit
+@jit
 def cholesky_solve(L, B, X):
     """X = (L L^T)^-1 B for a lower-triangular L (B and X may be the same array)."""
     n, m = B.shape
@@ -88,7 +91,7 @@ symmetric_eigen = jacobi_eigh
 lower triangle is read), by cyclic Jacobi rotations (`skills.learning.small_eigh`)."""
 
 
-@_jit
+@jit
 def task_inertia(M, J, guard, MinvJt, Lambda):
     """M^-1 J^T and Lambda = (J M^-1 J^T + guard I)^-1, in place; False if M or J M^-1 J^T + guard I
     is not positive definite (the outputs are then unchanged)."""
@@ -121,7 +124,7 @@ def task_inertia(M, J, guard, MinvJt, Lambda):
     return True
 
 
-@_jit
+@jit
 def critical_damping(K, Lambda, zeta, floor_sq, D):
     """D = 2 zeta Lambda V diag(sqrt(max(w, floor_sq))) V^T Lambda with K V = Lambda V diag(w),
     V^T Lambda V = I; computed as L U diag(.) U^T L^T with Lambda = L L^T and
@@ -170,7 +173,7 @@ def critical_damping(K, Lambda, zeta, floor_sq, D):
     return True
 
 
-@_jit
+@jit
 def stiffness_eigen(J, K_g, w, V):
     """Eigen-decomposition (ascending) of K_jr = J^T K_g J (Eq. 22's joint stiffness before the map)."""
     m, n = J.shape
@@ -192,7 +195,7 @@ def stiffness_eigen(J, K_g, w, V):
     symmetric_eigen(A, w, V)
 
 
-@_jit
+@jit
 def stiffness_assemble(w, V, k_min, k_max, K_j):
     """K_j = V diag(max(k_min, f(k) / k * w)) V^T, with k = max(w) and f Eq. 22's map onto
     [k_min, k_max] (scale 1 when k <= k_min)."""
@@ -214,7 +217,7 @@ def stiffness_assemble(w, V, k_min, k_max, K_j):
             K_j[j, i] = s
 
 
-@_jit
+@jit
 def applied_stiffness(K_j, J, K_t):
     """K_t = (J_v K_j^-1 J_v^T)^-1 with J_v = J[:3]: a joint stiffness seen at the tool (rotations
     free). False if K_j or the compliance is not positive definite (K_t unchanged)."""
@@ -245,7 +248,7 @@ def applied_stiffness(K_j, J, K_t):
     return True
 
 
-@_jit
+@jit
 def pose_error(H, desired, e):
     """e = (p_d - p, log(R_d R^T)) of the pose H (4x4) against the position p_d = desired[0:3] and
     quaternion q_d = desired[3:7] (w, x, y, z); the same arithmetic as `ReferenceSmoother.pose_error`."""
@@ -283,7 +286,7 @@ def pose_error(H, desired, e):
     e[5] = k * z
 
 
-@_jit
+@jit
 def cartesian_step(M, nle, J, drift, H, q, dq, desired, a_ff, K, F, F_active, D,
                    MinvJt, Lambda, posture, posture_gain, null_damping, tau):
     """One step of the Cartesian impedance law (`skills.control.laws.cartesian`) into `tau`:
@@ -330,7 +333,7 @@ def cartesian_step(M, nle, J, drift, H, q, dq, desired, a_ff, K, F, F_active, D,
         tau[i] = s + tau_n[i] + nle[i]
 
 
-@_jit
+@jit
 def joint_reference_step(H, Jd, desired, ik_gain, ik_damping, posture, w_n, dt, ddq_alpha,
                          q_min, q_max, z_null, q_des, dq_des, ddq_ff):
     """One period of closed-loop IK (paper 000 Eq. 24, `skills.control.laws.joint_reference`),
@@ -377,7 +380,7 @@ def joint_reference_step(H, Jd, desired, ik_gain, ik_damping, posture, w_n, dt, 
         q_des[i] = q_min[i] if qi < q_min[i] else (q_max[i] if qi > q_max[i] else qi)
 
 
-@_jit
+@jit
 def joint_torque(K_j, D_j, M, nle, J, q_des, dq_des, ddq_ff, q, dq, F, F_active, tau):
     """Eq. 23: tau = K_j (q_d - q) + D_j (dq_d - dq) + M ddq_d + C dq + g [+ J^T F_ff]."""
     n = M.shape[0]
@@ -391,7 +394,7 @@ def joint_torque(K_j, D_j, M, nle, J, q_des, dq_des, ddq_ff, q, dq, F, F_active,
         tau[i] = s + nle[i]
 
 
-@_jit
+@jit
 def position_torque(M, nle, q_des, dq_des, ddq_ff, q, dq, w, tau):
     """Computed torque: tau = M (w^2 (q_d - q) + 2 w (dq_d - dq) + ddq_d) + C dq + g."""
     n = M.shape[0]
@@ -406,7 +409,7 @@ def position_torque(M, nle, q_des, dq_des, ddq_ff, q, dq, w, tau):
         tau[i] = s + nle[i]
 
 
-@_jit
+@jit
 def limit_torque(tau, prev, limits, step, out):
     """out_i = clip(tau_i, max(prev_i - step, -limit_i), min(prev_i + step, limit_i)); a non-finite
     tau_i is replaced by prev_i first. Returns True if any was non-finite. `prev` may be `out`."""
@@ -426,7 +429,69 @@ def limit_torque(tau, prev, limits, step, out):
     return bad
 
 
-@_jit
+@jit
+def reference_target(position, orientation, velocity, omega, last_twist, dt_ref, acc_max, target):
+    """A reference's pose and twist as the smoother's 19-vector `target` (p, unit quaternion with
+    w >= 0, v, omega, a, alpha): the acceleration is (twist - last_twist) / dt_ref clipped at
+    +-acc_max when 1e-9 < dt_ref <= 0.05 s, else zero; `last_twist` becomes the twist. Returns 0, or
+    1 (position not finite), 2 (orientation not finite or of zero norm), 3 (twist not finite), in
+    which case nothing is written."""
+    for i in range(3):
+        if not math.isfinite(position[i]):
+            return 1
+    n2 = 0.0
+    for i in range(4):
+        if not math.isfinite(orientation[i]):
+            return 2
+        n2 += orientation[i] * orientation[i]
+    n = math.sqrt(n2)
+    if not n > 1e-9:
+        return 2
+    for i in range(3):
+        if not (math.isfinite(velocity[i]) and math.isfinite(omega[i])):
+            return 3
+    if orientation[0] < 0.0:
+        n = -n
+    for i in range(3):
+        target[i] = position[i]
+        target[7 + i] = velocity[i]
+        target[10 + i] = omega[i]
+    for i in range(4):
+        target[3 + i] = orientation[i] / n
+    estimate = 1e-9 < dt_ref <= 0.05
+    for i in range(6):
+        vw = target[7 + i]
+        a = 0.0
+        if estimate:
+            a = (vw - last_twist[i]) / dt_ref
+            a = -acc_max if a < -acc_max else (acc_max if a > acc_max else a)
+        target[13 + i] = a
+        last_twist[i] = vw
+    return 0
+
+
+@jit
+def bound_feedforward(F, force_max, torque_max, out):
+    """out = F with its force and its torque each scaled down to at most their bound (direction kept);
+    False (nothing written) if F is not finite."""
+    f2 = 0.0
+    t2 = 0.0
+    for i in range(6):
+        if not math.isfinite(F[i]):
+            return False
+    for i in range(3):
+        f2 += F[i] * F[i]
+        t2 += F[3 + i] * F[3 + i]
+    f, t = math.sqrt(f2), math.sqrt(t2)
+    kf = force_max / f if f > force_max else 1.0
+    kt = torque_max / t if t > torque_max else 1.0
+    for i in range(3):
+        out[i] = F[i] * kf
+        out[3 + i] = F[3 + i] * kt
+    return True
+
+
+@jit
 def _quat_mul(aw, ax, ay, az, bw, bx, by, bz):
     return (aw * bw - ax * bx - ay * by - az * bz,
             aw * bx + ax * bw + ay * bz - az * by,
@@ -434,7 +499,7 @@ def _quat_mul(aw, ax, ay, az, bw, bx, by, bz):
             aw * bz + ax * by - ay * bx + az * bw)
 
 
-@_jit
+@jit
 def _quat_exp(rx, ry, rz):
     angle = math.sqrt(rx * rx + ry * ry + rz * rz)
     if angle < 1e-12:
@@ -443,7 +508,7 @@ def _quat_exp(rx, ry, rz):
     return (math.cos(0.5 * angle), s * rx, s * ry, s * rz)
 
 
-@_jit
+@jit
 def _quat_log(w, x, y, z):
     if w < 0.0:
         w, x, y, z = -w, -x, -y, -z
@@ -454,7 +519,7 @@ def _quat_log(w, x, y, z):
     return (k * x, k * y, k * z)
 
 
-@_jit
+@jit
 def smooth_pose(desired, target, moving, te, dt, w, acc_max):
     """One period of the pose filter of `ReferenceSmoother` (see its doc), `desired` in place.
 
@@ -513,7 +578,7 @@ def smooth_pose(desired, target, moving, te, dt, w, acc_max):
     desired[3], desired[4], desired[5], desired[6] = rw * r, rx * r, ry * r, rz * r
 
 
-@_jit
+@jit
 def filter_impedance(K, K_ref, F, F_ref, alpha, K_out, F_out):
     """One first-order step of the smoother's stiffness and feed-forward wrench filter:
     K_out = K + alpha (K_ref - K), F_out likewise. Returns True when both are within 1e-9 of
@@ -533,7 +598,7 @@ def filter_impedance(K, K_ref, F, F_ref, alpha, K_out, F_out):
     return settled and err < 1e-9
 
 
-@_jit
+@jit
 def bound_stiffness(K, high_t, high_r, out):
     """Each 3x3 diagonal block of the 6x6 K with its eigenvalues saturated at high_t (translation)
     and high_r (rotation), into `out` (a copy of K first). Returns (status, value): 0 within the

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from skills.control.kernels import _jit
+from skills.control.kernels import jit
 
 _AXES = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
 
@@ -100,20 +100,86 @@ class SerialChain:
                     self.inertia_com, self.armature, self.gravity_m_s2, self.tcp_R, self.tcp_p,
                     q, dq, M, nle, H, J, drift)
 
+    def kinematics(self, q: np.ndarray, H: np.ndarray, J: np.ndarray) -> None:
+        """The TCP pose H (4x4) and Jacobian J (6 x n, base frame at the TCP) at q, in place."""
+        chain_kinematics(self.placement_R, self.placement_p, self.axis, self.tcp_R, self.tcp_p, q, H, J)
 
-@_jit
+
+@jit
 def _cross(a0, a1, a2, b0, b1, b2):
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
-@_jit
+@jit
+def _advance(R, p, PR, Pp, u, angle, R_new):
+    """(R, p) <- (R, p) x placement (PR, Pp) x rotation about the unit axis u by `angle`, in place;
+    returns the axis in the world."""
+    for r in range(3):
+        R_new[r, 0] = p[r] + R[r, 0] * Pp[0] + R[r, 1] * Pp[1] + R[r, 2] * Pp[2]
+    p[0], p[1], p[2] = R_new[0, 0], R_new[1, 0], R_new[2, 0]
+    for r in range(3):
+        for c in range(3):
+            R_new[r, c] = R[r, 0] * PR[0, c] + R[r, 1] * PR[1, c] + R[r, 2] * PR[2, c]
+    ux, uy, uz = u[0], u[1], u[2]
+    cq, sq = np.cos(angle), np.sin(angle)
+    vq = 1.0 - cq
+    # Rodrigues: rotation about the unit axis u
+    E00, E01, E02 = cq + ux * ux * vq, ux * uy * vq - uz * sq, ux * uz * vq + uy * sq
+    E10, E11, E12 = uy * ux * vq + uz * sq, cq + uy * uy * vq, uy * uz * vq - ux * sq
+    E20, E21, E22 = uz * ux * vq - uy * sq, uz * uy * vq + ux * sq, cq + uz * uz * vq
+    for r in range(3):
+        a, b, c = R_new[r, 0], R_new[r, 1], R_new[r, 2]
+        R[r, 0] = a * E00 + b * E10 + c * E20
+        R[r, 1] = a * E01 + b * E11 + c * E21
+        R[r, 2] = a * E02 + b * E12 + c * E22
+    return (R[0, 0] * ux + R[0, 1] * uy + R[0, 2] * uz,
+            R[1, 0] * ux + R[1, 1] * uy + R[1, 2] * uz,
+            R[2, 0] * ux + R[2, 1] * uy + R[2, 2] * uz)
+
+
+@jit
+def _tcp_pose_and_jacobian(R, p, S, tcp_R, tcp_p, H, J):
+    """H = (R, p) x TCP placement; J's columns from the motion subspaces S about the origin (rows
+    n x 6), moved to the TCP point: v_tcp = v_O + w x p_tcp. Returns p_tcp."""
+    for r in range(3):
+        H[r, 3] = p[r] + R[r, 0] * tcp_p[0] + R[r, 1] * tcp_p[1] + R[r, 2] * tcp_p[2]
+        for c in range(3):
+            H[r, c] = R[r, 0] * tcp_R[0, c] + R[r, 1] * tcp_R[1, c] + R[r, 2] * tcp_R[2, c]
+        H[3, r] = 0.0
+    H[3, 3] = 1.0
+    px, py, pz = H[0, 3], H[1, 3], H[2, 3]
+    for j in range(S.shape[0]):
+        w0, w1, w2 = S[j, 3], S[j, 4], S[j, 5]
+        a0, a1, a2 = _cross(w0, w1, w2, px, py, pz)
+        J[0, j] = S[j, 0] + a0
+        J[1, j] = S[j, 1] + a1
+        J[2, j] = S[j, 2] + a2
+        J[3, j], J[4, j], J[5, j] = w0, w1, w2
+    return px, py, pz
+
+
+@jit
+def chain_kinematics(placement_R, placement_p, axis, tcp_R, tcp_p, q, H, J):
+    """The TCP pose H (4x4) and Jacobian J (6 x n, base frame at the TCP) at q only."""
+    n = q.shape[0]
+    R = np.eye(3)
+    p = np.zeros(3)
+    S = np.empty((n, 6))
+    R_new = np.empty((3, 3))
+    for i in range(n):
+        z0, z1, z2 = _advance(R, p, placement_R[i], placement_p[i], axis[i], q[i], R_new)
+        l0, l1, l2 = _cross(p[0], p[1], p[2], z0, z1, z2)
+        S[i, 0], S[i, 1], S[i, 2], S[i, 3], S[i, 4], S[i, 5] = l0, l1, l2, z0, z1, z2
+    _tcp_pose_and_jacobian(R, p, S, tcp_R, tcp_p, H, J)
+
+
+@jit
 def chain_terms(placement_R, placement_p, axis, mass, com, inertia_com, armature, gravity,
                 tcp_R, tcp_p, q, dq, M, nle, H, J, drift):
     """See the module doc; spatial vectors are (linear, angular) about the world origin."""
     n = q.shape[0]
     R = np.eye(3)
     p = np.zeros(3)
-    Rn = np.empty(3)
     S = np.empty((n, 6))
     V = np.zeros(6)
     A = np.zeros(6)  # with gravity, for C dq + g
@@ -123,30 +189,7 @@ def chain_terms(placement_R, placement_p, axis, mass, com, inertia_com, armature
     inertia = np.empty((n, 6, 6))
     R_new = np.empty((3, 3))
     for i in range(n):
-        # pose of joint i: parent pose x placement x rotation about the axis by q_i
-        PR, Pp = placement_R[i], placement_p[i]
-        for r in range(3):
-            Rn[r] = p[r] + R[r, 0] * Pp[0] + R[r, 1] * Pp[1] + R[r, 2] * Pp[2]
-        p[0], p[1], p[2] = Rn[0], Rn[1], Rn[2]
-        for r in range(3):
-            for c in range(3):
-                R_new[r, c] = R[r, 0] * PR[0, c] + R[r, 1] * PR[1, c] + R[r, 2] * PR[2, c]
-        ux, uy, uz = axis[i, 0], axis[i, 1], axis[i, 2]
-        cq, sq = np.cos(q[i]), np.sin(q[i])
-        vq = 1.0 - cq
-        # Rodrigues: rotation about the unit axis u by q_i
-        E00, E01, E02 = cq + ux * ux * vq, ux * uy * vq - uz * sq, ux * uz * vq + uy * sq
-        E10, E11, E12 = uy * ux * vq + uz * sq, cq + uy * uy * vq, uy * uz * vq - ux * sq
-        E20, E21, E22 = uz * ux * vq - uy * sq, uz * uy * vq + ux * sq, cq + uz * uz * vq
-        for r in range(3):
-            a, b, c = R_new[r, 0], R_new[r, 1], R_new[r, 2]
-            R[r, 0] = a * E00 + b * E10 + c * E20
-            R[r, 1] = a * E01 + b * E11 + c * E21
-            R[r, 2] = a * E02 + b * E12 + c * E22
-        # axis in the world and the joint's motion subspace about the origin
-        z0 = R[0, 0] * ux + R[0, 1] * uy + R[0, 2] * uz
-        z1 = R[1, 0] * ux + R[1, 1] * uy + R[1, 2] * uz
-        z2 = R[2, 0] * ux + R[2, 1] * uy + R[2, 2] * uz
+        z0, z1, z2 = _advance(R, p, placement_R[i], placement_p[i], axis[i], q[i], R_new)
         l0, l1, l2 = _cross(p[0], p[1], p[2], z0, z1, z2)
         S[i, 0], S[i, 1], S[i, 2], S[i, 3], S[i, 4], S[i, 5] = l0, l1, l2, z0, z1, z2
         # velocity and velocity-product acceleration (V_i x S_i) dq_i
@@ -225,21 +268,7 @@ def chain_terms(placement_R, placement_p, axis, mass, com, inertia_com, armature
             M[j, i] = s
         M[i, i] += armature[i]
     # TCP pose, Jacobian at the TCP (base frame) and classical drift acceleration
-    for r in range(3):
-        Rn[r] = p[r] + R[r, 0] * tcp_p[0] + R[r, 1] * tcp_p[1] + R[r, 2] * tcp_p[2]
-        for c in range(3):
-            H[r, c] = R[r, 0] * tcp_R[0, c] + R[r, 1] * tcp_R[1, c] + R[r, 2] * tcp_R[2, c]
-        H[r, 3] = Rn[r]
-        H[3, r] = 0.0
-    H[3, 3] = 1.0
-    px, py, pz = Rn[0], Rn[1], Rn[2]
-    for j in range(n):
-        w0, w1, w2 = S[j, 3], S[j, 4], S[j, 5]
-        a0, a1, a2 = _cross(w0, w1, w2, px, py, pz)  # v_tcp = v_O + w x p
-        J[0, j] = S[j, 0] + a0
-        J[1, j] = S[j, 1] + a1
-        J[2, j] = S[j, 2] + a2
-        J[3, j], J[4, j], J[5, j] = w0, w1, w2
+    px, py, pz = _tcp_pose_and_jacobian(R, p, S, tcp_R, tcp_p, H, J)
     # classical acceleration of the TCP point: a_O + alpha x p + w x (v_O + w x p)
     b0, b1, b2 = _cross(A_drift[3], A_drift[4], A_drift[5], px, py, pz)
     t0, t1, t2 = _cross(V[3], V[4], V[5], px, py, pz)

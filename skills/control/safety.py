@@ -140,21 +140,25 @@ class ReferenceSmoother:
 
     def set_target(self, t_s: float, p, v, a, R, w, alpha, K, F) -> None:
         """New target: pose (p, R), twist (v, w), acceleration (a, alpha), stiffness K (6x6), wrench F."""
-        self.t_ref = t_s
-        target = self._target
+        target = np.empty(19)
         target[0:3] = p
         target[3:7] = wxyz_from_rotation(R)
         target[7:10] = v
         target[10:13] = w
         target[13:16] = a
         target[16:19] = alpha
+        self.set_target_vector(t_s, target, K, F)
+
+    def set_target_vector(self, t_s: float, target: np.ndarray, K: np.ndarray, F: np.ndarray) -> None:
+        """New target as one 19-vector (p, unit quaternion w x y z, v, omega, a, alpha), stiffness K
+        (6x6) and wrench F (6); the smoother keeps `target` (the caller passes a new array)."""
+        self.t_ref = t_s
+        self._target = target
         self._moving = bool(target[7:19].any())
-        self.a_ff = np.concatenate([target[13:16], target[16:19]])
-        K = np.asarray(K, dtype=float)
-        F = np.asarray(F, dtype=float)
+        self.a_ff = target[13:19].copy()
         if not (np.array_equal(K, self.K_ref) and np.array_equal(F, self.F_ref)):
-            self.K_ref = K.copy()
-            self.F_ref = F.copy()
+            self.K_ref = np.array(K, dtype=float)
+            self.F_ref = np.array(F, dtype=float)
             self._filtering = True
             self.F_active = True
 

@@ -105,3 +105,18 @@ def test_models_that_are_not_revolute_chains_keep_pinocchio():
     mid.addJoint(a, pin.JointModelRZ(), pin.SE3.Identity(), "b")
     frame = mid.addFrame(pin.Frame("tcp", a, 0, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
     assert SerialChain.from_model(mid, frame) is None  # the TCP is not on the last joint
+
+
+def test_kinematics_equal_the_full_terms():
+    from skills.control.robot import build_pinocchio, get_tool
+
+    arm = build_pinocchio(get_tool("knife"))
+    chain = SerialChain.from_model(arm.model, arm.tcp_frame_id)
+    rng = np.random.default_rng(11)
+    for _ in range(20):
+        q = rng.uniform(arm.q_min, arm.q_max)
+        _, _, H, J, _ = _chain_terms(chain, q, rng.normal(0.0, 1.0, 7))
+        H_k, J_k = np.empty((4, 4)), np.empty((6, 7))
+        chain.kinematics(q, H_k, J_k)
+        np.testing.assert_array_equal(H_k, H)
+        np.testing.assert_array_equal(J_k, J)
