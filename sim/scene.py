@@ -185,6 +185,9 @@ class Scene:
 def _add_environment(spec: mujoco.MjSpec) -> None:
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 960
+    # shadow maps of 2048^2 instead of MuJoCo's 4096^2: a software-rendered colour image costs 2.5x
+    # less; the depth image (which the detectors segment) is the same bit for bit
+    spec.visual.quality.shadowsize = 2048
     spec.stat.extent = 2.0
     spec.stat.center = [0.4, 0.0, 0.2]
     spec.visual.map.znear = 0.01
