@@ -6,6 +6,7 @@ import mujoco
 import numpy as np
 
 from perception.camera import Camera, CameraIntrinsics
+from sim.offscreen import OffscreenRenderer
 from sim.scene import CameraPreset
 
 
@@ -29,7 +30,7 @@ class MujocoCamera(Camera):
             cx_px=(preset.width_px - 1) / 2.0,
             cy_px=(preset.height_px - 1) / 2.0,
         )
-        self._renderer: mujoco.Renderer | None = None
+        self._renderer: OffscreenRenderer | None = None
 
     @property
     def T_base_camera(self) -> np.ndarray:
@@ -46,28 +47,22 @@ class MujocoCamera(Camera):
         """Same as `T_base_camera`: camera-to-base transform (x_base = T @ x_camera)."""
         return self.T_base_camera
 
-    def _render(self, depth: bool) -> np.ndarray:
+    def _frames(self) -> OffscreenRenderer:
         if self._renderer is None:
             try:
-                self._renderer = mujoco.Renderer(self._model, self.preset.height_px, self.preset.width_px)
+                self._renderer = OffscreenRenderer(self._model, self.preset.height_px, self.preset.width_px)
             except Exception as exc:  # no GL context: say how to get one
                 raise RuntimeError(
                     f"cannot create an offscreen renderer for camera {self.name!r} ({exc}); on a machine "
                     "without a display set MUJOCO_GL=egl (or osmesa) before starting"
                 ) from exc
-        r = self._renderer
-        if depth:
-            r.enable_depth_rendering()
-        else:
-            r.disable_depth_rendering()
-        r.update_scene(self._data, camera=self.name)
-        return r.render()
+        return self._renderer
 
     def rgb(self) -> np.ndarray:
-        return self._render(depth=False).copy()
+        return self._frames().rgb(self._data, self.name)
 
     def depth_m(self) -> np.ndarray:
-        depth = self._render(depth=True).astype(float)
+        depth = self._frames().depth(self._data, self.name).astype(float)
         far = self._model.vis.map.zfar * self._model.stat.extent
         depth[depth >= far * (1.0 - 1e-4)] = np.inf
         return depth
