@@ -68,6 +68,7 @@ class ArmDynamics:
         self._kin_data = arm.model.createData()
         self.chain = SerialChain.from_model(arm.model, arm.tcp_frame_id)
         """The compiled rigid-body terms, or None where pinocchio's algorithms are used."""
+        self._chain_terms = None if self.chain is None else self.chain.bound_terms()
 
     def update(self, q: np.ndarray, dq: np.ndarray, *, task_inertia: bool = True) -> None:
         """All terms at (q, dq); `task_inertia=False` keeps the previous M^-1 J^T and Lambda."""
@@ -79,13 +80,10 @@ class ArmDynamics:
 
     def update_terms(self, q: np.ndarray, dq: np.ndarray) -> None:
         """The pinocchio terms only: M, C dq + g, the TCP pose, Jacobian and drift J_dot dq (a law
-        that does its own arithmetic in a compiled kernel calls this instead of `update`). Each call
-        fills new arrays, so a term kept from an earlier step keeps its value."""
-        if self.chain is not None:
-            n = self.n
-            self.M, self.nle, self.homogeneous = np.empty((n, n)), np.empty(n), np.empty((4, 4))
-            self.J, self.drift = np.empty((6, n)), np.empty(6)
-            self.chain.terms(q, dq, self.M, self.nle, self.homogeneous, self.J, self.drift)
+        that does its own arithmetic in a compiled kernel calls this instead of `update`). The
+        compiled chain writes them in place: read them within the step, copy what is kept."""
+        if self._chain_terms is not None:
+            self._chain_terms(q, dq, self.M, self.nle, self.homogeneous, self.J, self.drift)
             return
         m, d, f = self.model, self.data, self.frame
         # the four calls cost less than computeAllTerms, which also computes centroidal terms

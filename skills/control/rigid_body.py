@@ -22,6 +22,7 @@ pinocchio's calls.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
@@ -99,6 +100,11 @@ class SerialChain:
         chain_terms(self.placement_R, self.placement_p, self.axis, self.mass_kg, self.com_m,
                     self.inertia_com, self.armature, self.gravity_m_s2, self.tcp_R, self.tcp_p,
                     q, dq, M, nle, H, J, drift)
+
+    def bound_terms(self):
+        """`terms` with the chain's constants bound (one call less per control step)."""
+        return partial(chain_terms, self.placement_R, self.placement_p, self.axis, self.mass_kg, self.com_m,
+                       self.inertia_com, self.armature, self.gravity_m_s2, self.tcp_R, self.tcp_p)
 
     def kinematics(self, q: np.ndarray, H: np.ndarray, J: np.ndarray) -> None:
         """The TCP pose H (4x4) and Jacobian J (6 x n, base frame at the TCP) at q, in place."""

@@ -25,6 +25,7 @@ from typing import ClassVar
 import numpy as np
 
 from skills.control.damping import CriticalDamping
+from skills.control.kernels import cartesian_step
 from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
 from skills.control.limits import ROBOT_LIMITS
@@ -55,18 +56,19 @@ class HybridImpedance(ControlLaw):
         self._lambda = np.ones(3)
         self._force = np.zeros(3)
         self._K_applied = np.zeros((3, 3))
-        self._ee = np.zeros(12)
-        self._KD = np.zeros((6, 12))
+        self._K_w = np.zeros((6, 6))
+        """The weighted stiffness K_lambda (translational block S K S, cross blocks weighted once)."""
+        self._F = np.zeros(6)
         self._D: np.ndarray | None = None
         self._D_K: np.ndarray | None = None
-        self._KD_key: tuple = ()
+        self._K_key: tuple = ()
         self._settled: tuple | None = None
         self._phase = 0
 
     def reset(self, q: np.ndarray) -> None:
         self._D = None
         self._phase = 0
-        self._KD_key = ()
+        self._K_key = ()
         self._settled = None
         self._lambda[:] = 1.0
         self._force[:] = 0.0
@@ -97,11 +99,13 @@ class HybridImpedance(ControlLaw):
     def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         ctx = self.context
         dyn, sm = ctx.dynamics, ctx.reference
+        dyn.update_terms(q, dq)
         # as the cartesian law: Lambda (with M^-1 J^T) and the damping designed on it change slowly
         # with q, each is refreshed on alternate steps (500 Hz)
         self._phase ^= 1
         first = self._D is None
-        dyn.update(q, dq, task_inertia=first or self._phase == 1)
+        if first or self._phase == 1:
+            dyn.update_task_inertia()
         K6 = sm.K
         if first or self._phase == 0 or K6 is not self._D_K:
             self._D = self._damping6(K6, dyn.Lambda, ctx.targets.damping_ratio)
@@ -113,36 +117,29 @@ class HybridImpedance(ControlLaw):
                 self._D[3:, :3] = 0.0
         lam, force = self._targets()
         R = ctx.targets.selection_frame_R
-        KD = self._KD
         lam_list = lam.tolist()
-        k_K, k_R, k_lam = self._KD_key or (None, None, None)
+        k_K, k_R, k_lam = self._K_key or (None, None, None)
         if K6 is not k_K or R is not k_R or lam_list != k_lam:  # the weighted stiffness changed
-            self._KD_key = (K6, R, lam_list)
+            self._K_key = (K6, R, lam_list)
             s = np.sqrt(lam)
             S = (R * s) @ R.T if R is not None else np.diag(s)
-            KD[:, :6] = K6
-            KD[:3, :3] = S @ K6[:3, :3] @ S
-            KD[:3, 3:6] = S @ K6[:3, 3:]
-            KD[3:, :3] = K6[3:, :3] @ S
-            self._K_applied = KD[:3, :3].copy()
-        KD[:, 6:] = self._D
-        H = dyn.homogeneous_rows
-        e = sm.pose_error([H[0][3], H[1][3], H[2][3]], [H[0][:3], H[1][:3], H[2][:3]])
-        vx, vy, vz, ox, oy, oz = sm.twist
-        t = dyn.twist.tolist()
-        ee = self._ee
-        ee[:] = (*e, vx - t[0], vy - t[1], vz - t[2], ox - t[3], oy - t[4], oz - t[5])
-        tau_n = dyn.M.dot(self._posture_gain * (ctx.targets.posture_q - q) - self._null_damping * dq)
-        acc = sm.a_ff - dyn.drift
-        acc -= dyn.MinvJt.T.dot(tau_n)
-        F = KD.dot(ee)
+            K_w = K6.copy()
+            K_w[:3, :3] = S @ K6[:3, :3] @ S
+            K_w[:3, 3:] = S @ K6[:3, 3:]
+            K_w[3:, :3] = K6[3:, :3] @ S
+            self._K_w = K_w
+            self._K_applied = K_w[:3, :3].copy()
+        F = self._F
         if sm.F_active:
-            F += sm.F
+            F[:] = sm.F
+        else:
+            F[:] = 0.0
         F[:3] += force
-        F += dyn.Lambda.dot(acc)
-        tau = dyn.J.T.dot(F)
-        tau += tau_n
-        tau += dyn.nle
+        # the Cartesian law's step with the weighted stiffness and the pushing force as feed-forward
+        tau = np.empty(q.shape[0])
+        cartesian_step(dyn.M, dyn.nle, dyn.J, dyn.drift, dyn.homogeneous, q, dq, sm.desired, sm.a_ff,
+                       self._K_w, F, True, self._D, dyn.MinvJt, dyn.Lambda, ctx.targets.posture_q,
+                       self._posture_gain, self._null_damping, tau)
         return tau
 
     def record(self, rows: dict[str, np.ndarray], i: int) -> None:
