@@ -40,6 +40,13 @@ class TankParams:
                              f"{self.epsilon_J}, {self.initial_J}, {self.max_J}")
 
 
+def _dot(a: np.ndarray, b: np.ndarray) -> float:
+    """a . b of two 3-vectors on Python floats (numpy's dot costs more than the arithmetic here)."""
+    a0, a1, a2 = a.tolist()
+    b0, b1, b2 = b.tolist()
+    return a0 * b0 + a1 * b1 + a2 * b2
+
+
 class EnergyTank:
     """Tank energy T (J) and state x_t = sqrt(2 T); `budget` and `update` per control period."""
 
@@ -75,14 +82,13 @@ class EnergyTank:
     def next_energy(self, k: np.ndarray, k_prev: np.ndarray, d: np.ndarray, e: np.ndarray,
                     v: np.ndarray) -> float:
         """T after one period with stiffness k (was k_prev) and damping d at error e, error rate v."""
-        ee = e * e
-        dissipated = self.dt_s * self.sigma * float(np.dot(d, v * v))
-        drawn = 0.5 * float(np.dot(k - k_prev, ee))
+        dissipated = self.dt_s * self.sigma * _dot(d, v * v)
+        drawn = 0.5 * _dot(k - k_prev, e * e)
         return min(self.params.max_J, self.energy_J + dissipated - drawn)
 
     def update(self, k: np.ndarray, k_prev: np.ndarray, d: np.ndarray, e: np.ndarray, v: np.ndarray) -> float:
         """Book one period (see `next_energy`); returns the new energy."""
-        self.drawn_J += max(0.0, 0.5 * float(np.dot(k - k_prev, e * e)))
+        self.drawn_J += max(0.0, 0.5 * _dot(k - k_prev, e * e))
         self.energy_J = T = self.next_energy(k, k_prev, d, e, v)
         self.overdrawn_J = max(self.overdrawn_J, self.params.epsilon_J - T)
         return T

@@ -30,6 +30,7 @@ import numpy as np
 
 from skills.control.damping import CriticalDamping
 from skills.control.energy_tank import FLOOR_BAND_J, EnergyTank, TankParams
+from skills.control.kernels import cartesian_step, pose_error
 from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.qp_stiffness import QpParams, QpProblem, StiffnessQp
 from skills.control.settings import Settings, flag, number
@@ -82,7 +83,7 @@ class QpImpedance(ControlLaw):
                                context.dt_s)
         self.xi_max = np.array(self.qp_params.xi_max)
         w_n = config.nullspace_frequency_rad_s
-        self._posture_gain_list = ((w_n * w_n) * np.ones(arm.model.nv)).tolist()
+        self._posture_gain = (w_n * w_n) * np.ones(arm.model.nv)
         self._null_damping = 2.0 * w_n
         self._damping3 = CriticalDamping(3, floor_rad_s=1.0)
         self._D_rot: np.ndarray | None = None
@@ -94,10 +95,15 @@ class QpImpedance(ControlLaw):
         self.solves = 0
         self.dropped = 0
         self._started = False
-        self._F6 = np.zeros(6)
+        self._K6 = np.zeros((6, 6))
+        self._D6 = np.zeros((6, 6))
+        """The step's 6x6 stiffness and damping: diag(k), diag(d) and the rotational blocks."""
+        self._e6 = np.zeros(6)
+        self._K_source: np.ndarray | None = None
 
     def reset(self, q: np.ndarray) -> None:
         self._D_rot = None
+        self._K_source = None
         self._phase = 0
         self.qp.reset()
         self.tank.reset()
@@ -123,41 +129,34 @@ class QpImpedance(ControlLaw):
         dyn, sm, targets = ctx.dynamics, ctx.reference, ctx.targets
         self._phase ^= 1
         first = self._D_rot is None
-        dyn.update(q, dq, task_inertia=first or self._phase == 1)
+        dyn.update_terms(q, dq)
+        if first or self._phase == 1:
+            dyn.update_task_inertia()
         Lam = dyn.Lambda
-        K_rot = sm.K[3:, 3:]
+        K6, D6 = self._K6, self._D6
+        if sm.K is not self._K_source:  # the smoother gives a new array when its stiffness changes
+            self._K_source = sm.K
+            K6[3:, 3:] = sm.K[3:, 3:]
         if first or self._phase == 0:
-            self._D_rot = self._damping3(K_rot, Lam[3:, 3:], targets.damping_ratio)
-        H = dyn.homogeneous_rows
-        err = sm.pose_error([H[0][3], H[1][3], H[2][3]], [H[0][:3], H[1][:3], H[2][:3]])
-        twist = dyn.twist
-        v_d = sm.twist
-        x_err = -np.array(err[:3])
-        x_err_dot = twist[:3] - np.array(v_d[:3])
-        mass = np.ones(3) if self.config.unit_mass else np.diag(Lam)[:3].copy()
+            self._D_rot = self._damping3(K6[3:, 3:], Lam[3:, 3:], targets.damping_ratio)
+            D6[3:, 3:] = self._D_rot
+        e6 = self._e6
+        pose_error(dyn.homogeneous, sm.desired, e6)  # (p_d - p, log(R_d R^T))
+        x_err = -e6[:3]
+        x_err_dot = dyn.J[:3].dot(dq) - sm.desired[7:10]
+        mass = np.ones(3) if self.config.unit_mass else np.array([Lam[0, 0], Lam[1, 1], Lam[2, 2]])
         if not self._started:
             self.k = np.clip(np.diag(sm.K[:3, :3]), self.qp_params.k_min_N_m, self.qp_params.k_max_N_m)
             self._started = True
-        k_prev = self.k
-        self._choose_impedance(x_err, x_err_dot, mass, k_prev, targets)
-        # the translational wrench -(K x_err + D x_err_dot), the rotational impedance, feed-forward
-        F = self._F6
-        F[:3] = -self.F_model
-        w_err = np.array(v_d[3:]) - twist[3:]
-        F[3:] = K_rot.dot(err[3:]) + self._D_rot.dot(w_err)
-        g, dn, posture = self._posture_gain_list, self._null_damping, targets.posture_list
-        inner = [gi * (pi - qi) - dn * vi for gi, pi, qi, vi in zip(g, posture, q.tolist(), dq.tolist(),
-                                                                       strict=True)]
-        tau_n = dyn.M.dot(inner)
-        acc = sm.a_ff - dyn.drift
-        acc -= dyn.MinvJt.T.dot(tau_n)
-        wrench = F.copy()
-        if sm.F_active:
-            wrench += sm.F
-        wrench += Lam.dot(acc)
-        tau = dyn.J.T.dot(wrench)
-        tau += tau_n
-        tau += dyn.nle
+        self._choose_impedance(x_err, x_err_dot, mass, self.k, targets)
+        # the Cartesian law's step with K = diag(k), D = diag(d) on the translation: its wrench
+        # is -(K x_err + D x_err_dot); the rotational impedance and everything else as there
+        K6[0, 0], K6[1, 1], K6[2, 2] = self.k.tolist()
+        D6[0, 0], D6[1, 1], D6[2, 2] = self.d.tolist()
+        tau = np.empty(q.shape[0])
+        cartesian_step(dyn.M, dyn.nle, dyn.J, dyn.drift, dyn.homogeneous, q, dq, sm.desired, sm.a_ff, K6,
+                       sm.F, sm.F_active, D6, dyn.MinvJt, Lam, targets.posture_q, self._posture_gain,
+                       self._null_damping, tau)
         return tau
 
     def _choose_impedance(self, e: np.ndarray, v: np.ndarray, mass: np.ndarray, k_prev: np.ndarray,
