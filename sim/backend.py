@@ -43,6 +43,34 @@ def _record_row(i, t, q, dq, tau, H, desired, K, K_applied, F_d, F_contact,
             K_applied_rows[i, r, c] = K_applied[r, c]
 
 
+@jit
+def _external_wrench(R_site, force_sensor, torque_sensor, site, com, tcp, weight, noise, out):
+    """The wrench estimate of `MujocoRobotBackend.wrench_estimate` into `out`: the sensor's reading in
+    the base frame (R_site row-major 3x3), the tool's weight removed with its moment about the
+    sensor (centre of mass `com`), the torque moved to the TCP, plus the noise sample."""
+    f = np.empty(3)
+    m = np.empty(3)
+    for r in range(3):
+        fr = R_site[3 * r] * force_sensor[0] + R_site[3 * r + 1] * force_sensor[1] \
+            + R_site[3 * r + 2] * force_sensor[2]
+        tr = R_site[3 * r] * torque_sensor[0] + R_site[3 * r + 1] * torque_sensor[1] \
+            + R_site[3 * r + 2] * torque_sensor[2]
+        f[r] = -fr - weight[r]
+        m[r] = -tr
+    # torque about the sensor origin: t_meas + r_com x weight + t_ext_about_site = 0 (static),
+    # then moved to the TCP: t_ext_tcp = t_ext_site - r_tcp x f_ext
+    rx, ry, rz = com[0] - site[0], com[1] - site[1], com[2] - site[2]
+    wx, wy, wz = weight[0], weight[1], weight[2]
+    mx = m[0] - (ry * wz - rz * wy)
+    my = m[1] - (rz * wx - rx * wz)
+    mz = m[2] - (rx * wy - ry * wx)
+    rx, ry, rz = tcp[0] - site[0], tcp[1] - site[1], tcp[2] - site[2]
+    fx, fy, fz = f[0], f[1], f[2]
+    mx, my, mz = mx - (ry * fz - rz * fy), my - (rz * fx - rx * fz), mz - (rx * fy - ry * fx)
+    out[0], out[1], out[2] = fx + noise[0], fy + noise[1], fz + noise[2]
+    out[3], out[4], out[5] = mx + noise[3], my + noise[4], mz + noise[5]
+
+
 _NO_FORCE = np.full(3, np.nan)
 """F_d's row where the reference gives no desired force."""
 
@@ -236,24 +264,13 @@ class MujocoRobotBackend(RobotBackend):
         an acceleration model); Gaussian noise is added.
         """
         d = self.data
-        R = d.site_xmat[self._ft_site].reshape(3, 3)
-        f_meas = R @ d.sensordata[self._force_adr:self._force_adr + 3]
-        t_meas = R @ d.sensordata[self._torque_adr:self._torque_adr + 3]
-        sx, sy, sz = d.site_xpos[self._ft_site].tolist()
         com = d.subtree_com[self._tool_body] if self._tool_has_bodies else d.xipos[self._tool_body]
-        cx, cy, cz = com.tolist()
-        tx, ty, tz = d.site_xpos[self._tcp_site].tolist()
-        wx, wy, wz = self._tool_weight_N.tolist()
-        fx, fy, fz = (-f_meas - self._tool_weight_N).tolist()
-        mx, my, mz = (-t_meas).tolist()
-        # torque about the sensor origin: t_meas + r_com x weight + t_ext_about_site = 0 (static),
-        # then moved to the TCP: t_ext_tcp = t_ext_site - r_tcp x f_ext (cross products on floats)
-        rx, ry, rz = cx - sx, cy - sy, cz - sz
-        mx, my, mz = mx - (ry * wz - rz * wy), my - (rz * wx - rx * wz), mz - (rx * wy - ry * wx)
-        rx, ry, rz = tx - sx, ty - sy, tz - sz
-        mx, my, mz = mx - (ry * fz - rz * fy), my - (rz * fx - rx * fz), mz - (rx * fy - ry * fx)
         noise = self.rng.normal(0.0, 1.0, 6) * self._noise_std
-        return np.array([fx, fy, fz, mx, my, mz]) + noise
+        wrench = np.empty(6)
+        _external_wrench(d.site_xmat[self._ft_site], d.sensordata[self._force_adr:self._force_adr + 3],
+                         d.sensordata[self._torque_adr:self._torque_adr + 3], d.site_xpos[self._ft_site], com,
+                         d.site_xpos[self._tcp_site], self._tool_weight_N, noise, wrench)
+        return wrench
 
     def force_on_tool_truth(self) -> np.ndarray:
         """Ground truth: the total force (N, base frame) the scene applies to the tool, MuJoCo's

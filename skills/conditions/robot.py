@@ -42,6 +42,11 @@ def workspace_box_problem(box: Any) -> str | None:
     return None
 
 
+def _corners(box: Mapping) -> tuple:
+    """A box's corners as plain values, to tell whether a mapping seen before still holds them."""
+    return tuple(tuple(np.asarray(box[name]).tolist()) for name in ("min", "max"))
+
+
 def _short(value: Any) -> str:
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
@@ -178,6 +183,8 @@ class LeftWorkspace(Condition):
         self.box: tuple[np.ndarray, np.ndarray] | Ref = (
             Ref(box) if box is not None else (np.array(min, dtype=float), np.array(max, dtype=float))
         )
+        self._checked: tuple[Any, Any, tuple[np.ndarray, np.ndarray]] | None = None
+        """The blackboard box last checked, its corners then and its bounds (skips re-checking it)."""
 
     @classmethod
     def check(cls, values: Mapping[str, Any]) -> list[ParamProblem]:
@@ -204,16 +211,22 @@ class LeftWorkspace(Condition):
     def _bounds(self, ctx: Any) -> tuple[np.ndarray, np.ndarray]:
         if isinstance(self.box, Ref):
             box = self.box.resolve(ctx.blackboard)
+            checked = self._checked
+            if checked is not None and checked[0] is box and checked[1] == _corners(box):
+                return checked[2]  # the same box as at the last tick: checked then
             wrong = workspace_box_problem(box)
             if wrong:
                 raise ConditionError(f"left_workspace: blackboard key '{self.box.key}': {wrong}")
-            return np.asarray(box["min"], dtype=float), np.asarray(box["max"], dtype=float)
+            bounds = np.asarray(box["min"], dtype=float), np.asarray(box["max"], dtype=float)
+            self._checked = (box, _corners(box), bounds)
+            return bounds
         return self.box
 
     def holds(self, ctx: Any) -> bool:
-        position = np.asarray(robot_state(ctx, self.kind).tool_position_m, dtype=float)
+        x, y, z = np.asarray(robot_state(ctx, self.kind).tool_position_m, dtype=float).tolist()
         low, high = self._bounds(ctx)
-        return bool(np.any(position < low) or np.any(position > high))
+        (lx, ly, lz), (hx, hy, hz) = low.tolist(), high.tolist()
+        return x < lx or y < ly or z < lz or x > hx or y > hy or z > hz
 
     def reason(self, ctx: Any) -> str:
         position = np.asarray(robot_state(ctx, self.kind).tool_position_m, dtype=float)

@@ -19,6 +19,8 @@ What is here (the numpy formulation each one equals, checked in tests/control/te
 - `limit_torque`: the torque saturation and torque-rate limit (`skills.control.safety`);
 - `reference_target`, `bound_feedforward`: a reference's checked pose, twist and acceleration
   estimate, and its feed-forward wrench within the robot's bounds (`skills.control.controller`);
+- `symmetrised_smallest_eigenvalue`: a stiffness block's symmetric part and the check that it is
+  positive semi-definite (`skills.control.stiffness_sources`);
 - `smooth_pose`, `filter_impedance`: one period of the reference smoother's pose filter and of its
   stiffness and feed-forward wrench filter (`skills.control.safety`).
 
@@ -468,6 +470,24 @@ def reference_target(position, orientation, velocity, omega, last_twist, dt_ref,
         target[13 + i] = a
         last_twist[i] = vw
     return 0
+
+
+@jit
+def symmetrised_smallest_eigenvalue(K, out):
+    """out = (K + K^T) / 2 of a square K; returns out's smallest eigenvalue, or NaN (out unset) if
+    K is not finite."""
+    n = K.shape[0]
+    for i in range(n):
+        for j in range(n):
+            if not math.isfinite(K[i, j]):
+                return math.nan
+    for i in range(n):
+        for j in range(n):
+            out[i, j] = 0.5 * (K[i, j] + K[j, i])
+    w = np.empty(n)
+    V = np.empty((n, n))
+    symmetric_eigen(out, w, V)
+    return w[0]
 
 
 @jit

@@ -21,13 +21,14 @@ A constant stiffness is its own peak. A new source is a `StiffnessSource` subcla
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 
-from skills.control.kernels import symmetric_eigen
+from skills.control.kernels import symmetric_eigen, symmetrised_smallest_eigenvalue
 from skills.control.limits import ROBOT_LIMITS as _LIMITS
 from skills.control.reference import ImpedanceReference
 from skills.control.registry import register_source
@@ -50,13 +51,17 @@ def _eigenvalues(K: np.ndarray) -> np.ndarray:
 
 
 def _check_spd(name: str, K: np.ndarray) -> np.ndarray:
+    """K's symmetric part, checked finite 3x3 and positive semi-definite (one compiled call)."""
     K = np.asarray(K, dtype=float)
-    if K.shape != (3, 3) or not np.isfinite(K).all():
+    if K.shape != (3, 3):
         raise ValueError(f"{name} must be a finite 3x3 matrix, got shape {K.shape}")
-    K = 0.5 * (K + K.T)
-    if _eigenvalues(K)[0] < 0.0:
+    out = np.empty((3, 3))
+    smallest = symmetrised_smallest_eigenvalue(K, out)
+    if not math.isfinite(smallest):
+        raise ValueError(f"{name} must be a finite 3x3 matrix, got shape {K.shape}")
+    if smallest < 0.0:
         raise ValueError(f"{name} must be symmetric positive semi-definite")
-    return K
+    return out
 
 
 class StiffnessSource(ABC):

@@ -61,6 +61,23 @@ def test_force_and_workspace_read_the_robot_state():
     assert box.reads() == [("box", HERE)]
 
 
+def test_workspace_box_on_the_blackboard_is_rechecked_when_it_changes():
+    ctx = _ctx(box={"min": [0.0, -1.0, 0.0], "max": [1.0, 1.0, 1.0]})
+    box_value = ctx.blackboard.get("box")
+    box, _ = _parse({"left_workspace": "box"})
+    ctx.robot.tool_position_m = np.array([0.5, 0.0, 0.8])
+    assert not box.holds(ctx)
+    box_value["max"] = [1.0, 1.0, 0.5]  # the same mapping, changed in place
+    assert box.holds(ctx)
+    box_value["max"] = [1.0, 1.0, -0.5]  # now below min on z: the check runs again
+    with pytest.raises(ConditionError, match="must be below max"):
+        box.holds(ctx)
+    ctx.blackboard.set("box", {"min": [0.0, -1.0, 0.0], "max": [1.0, 1.0, 1.0]})  # a new mapping
+    assert not box.holds(ctx)
+    ctx.robot.tool_position_m = np.array([np.nan, 0.0, 0.2])
+    assert not box.holds(ctx)  # a position that is not a number is outside no box (as before)
+
+
 def test_conditions_needing_a_robot_say_so():
     condition, _ = _parse({"force_below": 3})
     with pytest.raises(ConditionError, match="reads the robot state but the run has no robot"):
