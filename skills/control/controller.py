@@ -23,7 +23,7 @@ import numpy as np
 
 from skills.control.config import ControllerConfig
 from skills.control.dynamics import ArmDynamics, ArmModel
-from skills.control.kernels import bound_feedforward, bound_stiffness, reference_target
+from skills.control.kernels import bound_feedforward, bound_stiffness, reference_target, same_values
 from skills.control.kinematics import IkResult, solve_ik
 from skills.control.laws import LawContext, ReferenceTargets
 from skills.control.limits import ROBOT_LIMITS as LIMITS
@@ -42,7 +42,7 @@ def _explicit_damping(D: np.ndarray | None) -> np.ndarray | None:
         return None
     D = np.asarray(D, dtype=float)
     last, checked = _LAST_DAMPING
-    if last is not None and last.shape == D.shape and np.array_equal(last, D):
+    if last is not None and same_values(last, D):
         return checked
     _LAST_DAMPING[0] = D.copy()
     _LAST_DAMPING[1] = _check_damping(D)
@@ -70,7 +70,7 @@ def bounded_stiffness(K: np.ndarray) -> np.ndarray:
     negative-definite stiffness is refused with a ValueError."""
     K = np.asarray(K, dtype=float)
     last, bounded = _LAST_STIFFNESS
-    if last is not None and last.shape == K.shape and np.array_equal(last, K):
+    if last is not None and same_values(last, K):
         return K if bounded is last else bounded.copy()
     out = _bounded_stiffness(K)
     _LAST_STIFFNESS[0] = last = K.copy()

@@ -44,6 +44,13 @@ except ImportError:  # pragma: no cover - only where numba has no wheel
 COMPILED = njit is not None
 
 
+def same_values(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether two float arrays hold the same numbers bit for bit (shape and bytes): a cheap test of
+    "seen before" for small arrays, where `np.array_equal` costs several microseconds. Stricter than
+    ==: 0.0 and -0.0 differ, which only costs a recomputation."""
+    return a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
+
+
 def jit(fn):
     """`fn` compiled by numba (cached, without the GIL), or `fn` itself where numba is missing."""
     return njit(cache=True, nogil=True)(fn) if COMPILED else fn

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from skills.control.kernels import filter_impedance, limit_torque, smooth_pose
+from skills.control.kernels import filter_impedance, limit_torque, same_values, smooth_pose
 from skills.control.rotations import wxyz_from_rotation
 
 
@@ -156,7 +156,7 @@ class ReferenceSmoother:
         self._target = target
         self._moving = bool(target[7:19].any())
         self.a_ff = target[13:19].copy()
-        if not (np.array_equal(K, self.K_ref) and np.array_equal(F, self.F_ref)):
+        if not (same_values(K, self.K_ref) and same_values(F, self.F_ref)):
             self.K_ref = np.array(K, dtype=float)
             self.F_ref = np.array(F, dtype=float)
             self._filtering = True

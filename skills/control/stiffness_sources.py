@@ -28,7 +28,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from skills.control.kernels import symmetric_eigen, symmetrised_smallest_eigenvalue
+from skills.control.kernels import same_values, symmetric_eigen, symmetrised_smallest_eigenvalue
 from skills.control.limits import ROBOT_LIMITS as _LIMITS
 from skills.control.reference import ImpedanceReference
 from skills.control.registry import register_source
@@ -95,7 +95,7 @@ class ReferenceStiffness(StiffnessSource):
         K_t = np.asarray(ref.stiffness_translational_N_m, dtype=float)
         K_r = np.asarray(ref.stiffness_rotational_Nm_rad, dtype=float)
         last = self._last
-        if last is not None and np.array_equal(K_t, last[0]) and np.array_equal(K_r, last[1]):
+        if last is not None and same_values(K_t, last[0]) and same_values(K_r, last[1]):
             return last[2]  # skills resend the same stiffness every tick: checked once
         K = block_stiffness(_check_spd("stiffness_translational_N_m", K_t),
                             _check_spd("stiffness_rotational_Nm_rad", K_r))

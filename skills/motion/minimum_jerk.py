@@ -9,7 +9,8 @@ import numpy as np
 
 def minimum_jerk(tau):
     """s(tau) and its first two derivatives w.r.t. tau, tau clipped to [0, 1] (floats or arrays)."""
-    t = np.clip(tau, 0.0, 1.0)
+    # a skill calls this with one float every tick, where np.clip costs more than the polynomial
+    t = min(max(float(tau), 0.0), 1.0) if isinstance(tau, float | int) else np.clip(tau, 0.0, 1.0)
     s = t * t * t * (10.0 - 15.0 * t + 6.0 * t * t)
     ds = 30.0 * t * t * (1.0 - t) * (1.0 - t)
     dds = 60.0 * t * (1.0 - t) * (1.0 - 2.0 * t)
