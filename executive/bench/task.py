@@ -132,7 +132,8 @@ def bare_step_us(session: Any, steps: int) -> float:
     return float(np.median(samples) * 1e6)
 
 
-def measure_run(doc: Any, mode: str | None, seed: int, max_time_s: float | None) -> tuple[WallSplit, float]:
+def measure_run(doc: Any, mode: str | None, seed: int, max_time_s: float | None,
+                tick_hz: float | None = None) -> tuple[WallSplit, float]:
     """One full run without output files; returns its wall split and the scene's bare mj_step (us)."""
     from executive.execute import execute
     from sim.session import open_session
@@ -148,7 +149,7 @@ def measure_run(doc: Any, mode: str | None, seed: int, max_time_s: float | None)
         gaps = instrument(session, split)
         cpu0, wall0 = time.process_time(), time.perf_counter()
         report = execute(doc, robot=session.robot, camera=session.camera, mode=controller.get("mode"),
-                         seed=seed, max_time_s=max_time_s, ground_truth=session.ground_truth)
+                         seed=seed, max_time_s=max_time_s, tick_hz=tick_hz, ground_truth=session.ground_truth)
         wall1, cpu1 = time.perf_counter(), time.process_time()
     finally:
         session.close()
@@ -188,6 +189,7 @@ def default_objects(tree: Path) -> list[str]:
 
 
 def main(argv: list[str], task: str) -> int:
+    from executive.commands.options import tick_rate_hz
     from skills.tasks import get_task
 
     default_tree = get_task(task).bench_tree
@@ -201,6 +203,10 @@ def main(argv: list[str], task: str) -> int:
     parser.add_argument("--mode", default=None, help="controller mode (default: the tree's)")
     parser.add_argument("--seed", type=int, default=0, help="simulation seed (default 0)")
     parser.add_argument("--max-time", type=float, default=None, help="limit in s of simulated time per run")
+    parser.add_argument("--tick-hz", type=tick_rate_hz, default=None,
+                        help="tree tick rate (default: the tree's), e.g. 1000 to tick at the control rate")
+    parser.add_argument("--target", type=float, default=RTF_TARGET,
+                        help=f"real-time factor the slowest warm run must reach (default {RTF_TARGET:g})")
     parser.add_argument("--no-warmup", action="store_true",
                         help="skip the warm-up run (then the first run includes one-time process costs)")
     args = parser.parse_args(argv)
@@ -226,8 +232,9 @@ def main(argv: list[str], task: str) -> int:
         for problem in exc.problems:
             print(problem, file=sys.stderr)
         return 1
-    print(f"bench {task}: {tree.name}, mode {args.mode or 'from the tree'}, seed {args.seed}, no viewer, "
-          f"no output files")
+    tick = f"{args.tick_hz:g} Hz" if args.tick_hz else "from the tree"
+    print(f"bench {task}: {tree.name}, mode {args.mode or 'from the tree'}, seed {args.seed}, tick rate "
+          f"{tick}, no viewer, no output files")
     print(f"{'object':17s} {'status':8s} {'sim s':>7s} {'wall s':>7s} {'RTF wall':>9s} {'RTF CPU':>8s} "
           f"{'us/step':>8s} {'mj_step us':>10s} {'x floor':>8s}")
     splits: list[tuple[str, WallSplit]] = []
@@ -241,7 +248,7 @@ def main(argv: list[str], task: str) -> int:
     for index, (object_name, warmup) in enumerate(runs):
         # a fresh document per run: parsed conditions may keep state (e.g. a dwell timer)
         doc = docs[0] if index == 0 else load_tree(str(tree), object_name)
-        split, floor_us = measure_run(doc, args.mode, args.seed, args.max_time)
+        split, floor_us = measure_run(doc, args.mode, args.seed, args.max_time, args.tick_hz)
         name = (doc.object_name or doc.name) + (" (cold)" if warmup else "")
         rtf_wall = split.sim_s / split.wall_s if split.wall_s > 0 else float("inf")
         rtf_cpu = split.sim_s / split.cpu_s if split.cpu_s > 0 else float("inf")
@@ -264,8 +271,8 @@ def main(argv: list[str], task: str) -> int:
                  for c in CATEGORIES]
         print(f"{name:17s} " + " ".join(f"{c:>22s}" for c in cells))
     print()
-    verdict = "met" if slowest >= RTF_TARGET else "MISSED"
-    print(f"target real-time factor >= {RTF_TARGET:g}x (wall clock, every run): slowest {slowest:.2f}x  "
+    verdict = "met" if slowest >= args.target else "MISSED"
+    print(f"target real-time factor >= {args.target:g}x (wall clock, every run): slowest {slowest:.2f}x  "
           f"{verdict}")
     print("(wall clock includes time the OS gives to other processes; the CPU column does not; "
           "the cold run is not counted in the target)")

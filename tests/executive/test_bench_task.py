@@ -45,6 +45,19 @@ def test_bench_of_a_task_prints_the_factor_and_the_target(tmp_path, capsys):
     assert "tree file not found" in capsys.readouterr().err
 
 
+def test_bench_ticks_at_the_rate_asked_and_judges_the_target_asked(tmp_path, capsys):
+    tree = tmp_path / "hold_still.yaml"
+    tree.write_text(TREE)
+    assert main(["bench", "cutting", "--tree", str(tree), "--no-warmup", "--tick-hz", "1000",
+                 "--target", "1e6"]) == 0
+    out = capsys.readouterr().out
+    assert "tick rate 1000 Hz" in out
+    assert "target real-time factor >= 1e+06x" in out and "MISSED" in out
+    with pytest.raises(SystemExit):
+        main(["bench", "cutting", "--tree", str(tree), "--tick-hz", "5000"])
+    assert "the tree ticks at most once per control step" in capsys.readouterr().err
+
+
 def test_objects_none_runs_a_tree_with_objects_next_to_it_once(tmp_path, capsys):
     tree = tmp_path / "hold_still.yaml"
     tree.write_text(TREE)
