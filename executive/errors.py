@@ -31,6 +31,9 @@ def shorten(text: str, limit: int = 80) -> str:
     return f"{text[:head]}...[{len(text) - head - tail} characters]...{text[-tail:]}"
 
 
+_set_attribute = object.__setattr__
+
+
 @dataclass(frozen=True)
 class Location:
     """A position in a source file; line and column are 1-based. `via`: the subtree uses (outermost
@@ -40,6 +43,11 @@ class Location:
     line: int = 1
     col: int = 1
     via: tuple[Use, ...] = field(default=(), compare=False, repr=False)
+
+    def __init__(self, file: str, line: int = 1, col: int = 1, via: tuple[Use, ...] = ()) -> None:
+        # One assignment of the instance's attributes instead of a frozen dataclass's four
+        # `object.__setattr__` calls: a tree file makes tens of thousands of locations.
+        _set_attribute(self, "__dict__", {"file": file, "line": line, "col": col, "via": via})
 
     def __str__(self) -> str:
         return f"{self.file}:{self.line}:{self.col}"

@@ -8,8 +8,11 @@ that are read but never written).
 
 from __future__ import annotations
 
+import gc
 import os
 import re
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -311,9 +314,27 @@ def _setting_location(controller: SourceMap, path: tuple[str, ...], at_key: bool
     return node.where_key(path[-1]) if at_key else node.where(path[-1])
 
 
+@contextmanager
+def _without_cycle_collection() -> Iterator[None]:
+    """Python's cycle collector paused: loading makes tens of thousands of objects that all stay
+    alive, and the collector would traverse them again and again (up to half of the loading time)
+    without finding garbage; whatever cycles loading leaves are collected once it runs again."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
 def load_tree(path: str | os.PathLike, object_name: str | None = None) -> TreeDoc:
     """Load and validate a tree file (and `objects/<object_name>.yaml`); raises ValidationError."""
-    path = str(path)
+    with _without_cycle_collection():
+        return _load_tree(str(path), object_name)
+
+
+def _load_tree(path: str, object_name: str | None) -> TreeDoc:
     problems = Problems()
     loader = _Loader(problems)
     data = load_yaml_file(path, problems)

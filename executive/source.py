@@ -110,15 +110,26 @@ _Reader.add_implicit_resolver(  # YAML 1.2 exponents: 1e6, 1.5E-3 (YAML 1.1 read
 
 
 def _mark(file: str, node: yaml.Node) -> Location:
-    return Location(file, node.start_mark.line + 1, node.start_mark.column + 1)
+    mark = node.start_mark
+    return Location(file, mark.line + 1, mark.column + 1)
 
 
 def _tag_name(tag: str) -> str:
     return "!!" + tag[len(_STANDARD):] if tag.startswith(_STANDARD) else tag
 
 
+_STR_TAG = _STANDARD + "str"
+_FLATTEN_TAGS = (_STANDARD + "merge", _STANDARD + "value")
+"""Key tags that `flatten_mapping` acts on (merge keys `<<`, `!!value` keys); other mappings skip it."""
+_COLLECTIONS = (SourceMap, SourceList)
+
+
 class _Builder:
-    """Turns a composed YAML node graph into SourceMap / SourceList / scalars, within the budget."""
+    """Turns a composed YAML node graph into SourceMap / SourceList / scalars, within the budget.
+
+    Text keys and values, the most common by far, are read in the loops over a mapping's or a
+    sequence's items (their `!!str` value is the node's text); everything else goes through `build`.
+    A collection's own location is also the location of its entry in the parent."""
 
     def __init__(self, reader: _Reader, file: str, problems: Problems) -> None:
         self.reader, self.file, self.problems = reader, file, problems
@@ -127,6 +138,9 @@ class _Builder:
         """The budget ran out: nothing more is built or reported."""
         self.failed = False
         """A value could not be read (reported): the document is not used."""
+        self.scalars: dict[tuple[str, str], Any] = {}
+        """Values of the non-text scalars read so far, by (tag, text): each distinct `2.0` is
+        converted once. NaN is not kept (each stays its own object, as it was)."""
 
     def build(self, node: yaml.Node, depth: int = 0) -> Any:
         if self.exhausted:
@@ -148,12 +162,7 @@ class _Builder:
         if isinstance(node, yaml.MappingNode):
             return self._mapping(node, depth)
         if isinstance(node, yaml.SequenceNode):
-            if node.tag != _SEQ_TAG:
-                return self._wrong_tag(node, "a sequence", "!!seq")
-            result = SourceList(self.build(child, depth + 1) for child in node.value)
-            result.loc = _mark(self.file, node)
-            result.item_loc = [_mark(self.file, child) for child in node.value]
-            return result
+            return self._sequence(node, depth)
         return self._scalar(node)
 
     def _wrong_tag(self, node: yaml.Node, kind: str, allowed: str) -> None:
@@ -166,66 +175,136 @@ class _Builder:
         )
 
     def _scalar(self, node: yaml.ScalarNode) -> Any:
-        if node.tag not in _SCALAR_TAGS:
-            allowed = "!!str, !!int, !!float, !!bool or !!null" if node.tag in (_SEQ_TAG, _MAP_TAG) else ""
+        tag = node.tag
+        if tag == _STR_TAG:
+            return node.value
+        if tag not in _SCALAR_TAGS:
+            allowed = "!!str, !!int, !!float, !!bool or !!null" if tag in (_SEQ_TAG, _MAP_TAG) else ""
             return self._wrong_tag(node, "a scalar", allowed)
+        known = (tag, node.value)
+        if known in self.scalars:
+            return self.scalars[known]
         try:
-            return self.reader.yaml_constructors[node.tag](self.reader, node)
+            value = self.reader.yaml_constructors[tag](self.reader, node)
         except (ValueError, KeyError, TypeError, OverflowError, yaml.YAMLError) as exc:
             detail = "more than 4300 digits" if "digits" in str(exc) else "not of that type"
             self.failed = True
             self.problems.add(
                 _mark(self.file, node),
-                f"{shorten(repr(node.value))} cannot be read as {_tag_name(node.tag)} ({detail})",
+                f"{shorten(repr(node.value))} cannot be read as {_tag_name(tag)} ({detail})",
                 "quote the value if it is meant as text, or write a valid value for the tag",
             )
             return None
+        if value == value:  # not NaN
+            self.scalars[known] = value
+        return value
+
+    def _sequence(self, node: yaml.SequenceNode, depth: int) -> Any:
+        if node.tag != _SEQ_TAG:
+            return self._wrong_tag(node, "a sequence", "!!seq")
+        file, child_depth = self.file, depth + 1
+        result = SourceList()
+        result.loc = _mark(file, node)
+        result.item_loc = item_loc = []
+        for child in node.value:
+            if self.exhausted:
+                return None  # the document is not used, and nothing more is reported
+            if child.tag == _STR_TAG and type(child) is yaml.ScalarNode and self.values < MAX_VALUES \
+                    and child_depth <= MAX_DEPTH:
+                self.values += 1
+                result.append(child.value)
+            else:
+                value = self.build(child, child_depth)
+                result.append(value)
+                if type(value) in _COLLECTIONS:
+                    item_loc.append(value.loc)
+                    continue
+            mark = child.start_mark
+            item_loc.append(Location(file, mark.line + 1, mark.column + 1))
+        return result
 
     def _mapping(self, node: yaml.MappingNode, depth: int) -> Any:
         if node.tag != _MAP_TAG:
             return self._wrong_tag(node, "a mapping", "!!map")
+        for key_node, _ in node.value:
+            if key_node.tag in _FLATTEN_TAGS:
+                if not self._flatten(node):
+                    return None
+                break
+        file, child_depth = self.file, depth + 1
+        result = SourceMap()
+        result.loc = _mark(file, node)
+        result.key_loc, result.value_loc = key_loc, value_loc = {}, {}
+        for key_node, value_node in node.value:
+            if self.exhausted:
+                return None
+            if key_node.tag == _STR_TAG and type(key_node) is yaml.ScalarNode and self.values < MAX_VALUES \
+                    and child_depth <= MAX_DEPTH:
+                self.values += 1
+                key = key_node.value
+            else:
+                key = self._key(key_node, child_depth)
+                if key is _NO_KEY:
+                    continue
+            if key in result:
+                self.problems.add(
+                    _mark(file, key_node),
+                    f"duplicate key '{shorten(str(key))}' (first at line {key_loc[key].line})",
+                    "each key may appear once in a mapping",
+                )
+                continue
+            mark = key_node.start_mark
+            key_loc[key] = Location(file, mark.line + 1, mark.column + 1)
+            if value_node.tag == _STR_TAG and type(value_node) is yaml.ScalarNode \
+                    and self.values < MAX_VALUES and child_depth <= MAX_DEPTH:
+                self.values += 1
+                result[key] = value_node.value
+            else:
+                result[key] = value = self.build(value_node, child_depth)
+                if type(value) in _COLLECTIONS:
+                    value_loc[key] = value.loc
+                    continue
+            mark = value_node.start_mark
+            value_loc[key] = Location(file, mark.line + 1, mark.column + 1)
+        return result
+
+    def _flatten(self, node: yaml.MappingNode) -> bool:
+        """Apply the merge keys (`<<: *base`) of `node`; False when a merge is invalid (reported)."""
         try:
-            self.reader.flatten_mapping(node)  # merge keys (<<: *base)
+            self.reader.flatten_mapping(node)
         except yaml.MarkedYAMLError as exc:
             mark = exc.problem_mark or exc.context_mark
             self.failed = True
             self.problems.add(Location(self.file, mark.line + 1, mark.column + 1),
                               f"YAML merge: {exc.problem or exc.context}", "merge (<<) only mappings")
-            return None
-        result = SourceMap()
-        result.loc = _mark(self.file, node)
-        result.key_loc, result.value_loc = {}, {}
-        for key_node, value_node in node.value:
-            if self.exhausted:
-                return None
-            if not isinstance(key_node, yaml.ScalarNode):
-                self.problems.add(_mark(self.file, key_node), "a mapping key must be a plain name, not a "
-                                  f"{'mapping' if isinstance(key_node, yaml.MappingNode) else 'sequence'}",
-                                  "use a plain word as key")
-                continue
-            failed, self.failed = self.failed, False
-            key = self.build(key_node, depth + 1)
-            key_failed, self.failed = self.failed, self.failed or failed
-            if self.exhausted or key_failed:
-                continue
-            if isinstance(key, bool):
-                key = key_node.value  # YAML 1.1 reads `on:`/`yes:` keys as booleans; keys are names here
-            if not isinstance(key, str | int | float) or key is None:
-                self.problems.add(_mark(self.file, key_node),
-                                  f"mapping key {shorten(repr(key))} is not a plain name",
-                                  "use a plain word as key")
-                continue
-            if key in result:
-                self.problems.add(
-                    _mark(self.file, key_node),
-                    f"duplicate key '{shorten(str(key))}' (first at line {result.key_loc[key].line})",
-                    "each key may appear once in a mapping",
-                )
-                continue
-            result[key] = self.build(value_node, depth + 1)
-            result.key_loc[key] = _mark(self.file, key_node)
-            result.value_loc[key] = _mark(self.file, value_node)
-        return result
+            return False
+        return True
+
+    def _key(self, key_node: yaml.Node, depth: int) -> Any:
+        """A mapping key other than plain text, or `_NO_KEY` when it cannot be used (reported, or
+        the budget ran out)."""
+        if not isinstance(key_node, yaml.ScalarNode):
+            self.problems.add(_mark(self.file, key_node), "a mapping key must be a plain name, not a "
+                              f"{'mapping' if isinstance(key_node, yaml.MappingNode) else 'sequence'}",
+                              "use a plain word as key")
+            return _NO_KEY
+        failed, self.failed = self.failed, False
+        key = self.build(key_node, depth)
+        key_failed, self.failed = self.failed, self.failed or failed
+        if self.exhausted or key_failed:
+            return _NO_KEY
+        if isinstance(key, bool):
+            key = key_node.value  # YAML 1.1 reads `on:`/`yes:` keys as booleans; keys are names here
+        if not isinstance(key, str | int | float) or key is None:
+            self.problems.add(_mark(self.file, key_node),
+                              f"mapping key {shorten(repr(key))} is not a plain name",
+                              "use a plain word as key")
+            return _NO_KEY
+        return key
+
+
+_NO_KEY = object()
+"""`_Builder._key`'s answer for a key that is skipped."""
 
 
 def _character_index(text: str, position: int) -> int:

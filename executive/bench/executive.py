@@ -156,7 +156,11 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--ticks", type=int, default=0, help="ticks per repeat (default: ~20000 node-ticks)")
     parser.add_argument("--repeats", type=int, default=15, help="repeats; the best is reported")
+    parser.add_argument("--loading-only", action="store_true", help="measure only the tree loading")
     args = parser.parse_args(argv)
+    if args.loading_only:
+        _print_loading()
+        return 0
     print(
         "executive tick overhead per node: YAML-built (runner tick + trace) vs hand-built py_trees, "
         "same shape"
@@ -175,7 +179,11 @@ def main(argv: list[str] | None = None) -> int:
         "constant: succeed/fail leaves vs py_trees Success/Failure"
     )
     print("target: ratio <= 1.2x")
+    _print_loading()
+    return 0
+
+
+def _print_loading() -> None:
     nodes, ms = loading_ms_per_node(LOADING_NODES)
     print(f"tree loading (load_tree: YAML with marks, parsing, validation), {nodes} nodes: {ms:.3f} ms "
           f"per node (target <= {LOADING_TARGET_MS:.1f} ms)")
-    return 0
