@@ -84,7 +84,7 @@ def report_unknown_keys(
 
 _STANDARD = "tag:yaml.org,2002:"
 _SCALAR_TAGS = {_STANDARD + name for name in ("str", "int", "float", "bool", "null")}
-_SEQ_TAG, _MAP_TAG = _STANDARD + "seq", _STANDARD + "map"
+_SEQ_TAG, _MAP_TAG, _STR_TAG = _STANDARD + "seq", _STANDARD + "map", _STANDARD + "str"
 
 
 _BASE_LOADER = getattr(yaml, "CSafeLoader", None) or yaml.SafeLoader
@@ -95,6 +95,29 @@ depth of flow nesting), else PyYAML's own."""
 class _Reader(_BASE_LOADER):
     """PyYAML's safe parser and composer with the resolvers of `load_yaml_text` (the constructing is
     `_Builder`'s)."""
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self.plain_tags: dict[str, str] = {}
+        """Tag of each plain scalar text resolved so far: most texts recur (keys, names, numbers)."""
+
+    def resolve(self, kind: type, value: str | None, implicit: Any) -> str:
+        """PyYAML's `resolve`, the tag of each plain text computed once; with no path resolvers
+        (this reader has none) a collection's tag is the default, as is a quoted scalar's."""
+        if kind is yaml.ScalarNode:
+            if not implicit[0]:
+                return _STR_TAG
+            tag = self.plain_tags.get(value)
+            if tag is None:
+                tag = self.plain_tags[value] = super().resolve(kind, value, implicit)
+            return tag
+        return _MAP_TAG if kind is yaml.MappingNode else _SEQ_TAG
+
+    def descend_resolver(self, current_node: Any, current_index: Any) -> None:
+        """Nothing to track: this reader has no path resolvers."""
+
+    def ascend_resolver(self) -> None:
+        """Nothing to track: this reader has no path resolvers."""
 
 
 _Reader.yaml_implicit_resolvers = {
@@ -118,7 +141,6 @@ def _tag_name(tag: str) -> str:
     return "!!" + tag[len(_STANDARD):] if tag.startswith(_STANDARD) else tag
 
 
-_STR_TAG = _STANDARD + "str"
 _FLATTEN_TAGS = (_STANDARD + "merge", _STANDARD + "value")
 """Key tags that `flatten_mapping` acts on (merge keys `<<`, `!!value` keys); other mappings skip it."""
 _COLLECTIONS = (SourceMap, SourceList)
