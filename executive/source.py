@@ -92,18 +92,37 @@ _BASE_LOADER = getattr(yaml, "CSafeLoader", None) or yaml.SafeLoader
 depth of flow nesting), else PyYAML's own."""
 
 
-class _Reader(_BASE_LOADER):
-    """PyYAML's safe parser and composer with the resolvers of `load_yaml_text` (the constructing is
-    `_Builder`'s)."""
+_EXPONENT_FLOAT = re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$")
+"""YAML 1.2 exponents: 1e6, 1.5E-3 (YAML 1.1 reads them as text)."""
+
+
+def _implicit_resolvers() -> dict[str | None, list[tuple[str, re.Pattern]]]:
+    """PyYAML's safe implicit resolvers without timestamps (dates read as text) and `=` values, plus
+    YAML 1.2 exponent floats."""
+    left_out = (_STANDARD + "timestamp", _STANDARD + "value")
+    resolvers = {
+        first: [(tag, regexp) for tag, regexp in found if tag not in left_out]
+        for first, found in yaml.SafeLoader.yaml_implicit_resolvers.items()
+    }
+    for first in "-+0123456789.":
+        resolvers.setdefault(first, []).append((_STANDARD + "float", _EXPONENT_FLOAT))
+    return resolvers
+
+
+class _Resolving:
+    """How this module's readers tag nodes: PyYAML's `resolve` with `_implicit_resolvers`, the tag of
+    each plain text computed once per document (keys, names and numbers recur); with no path
+    resolvers (these readers have none) a collection's tag is the default, as is a quoted scalar's."""
+
+    yaml_implicit_resolvers = _implicit_resolvers()
+    yaml_path_resolvers: dict = {}
 
     def __init__(self, stream: str) -> None:
         super().__init__(stream)
         self.plain_tags: dict[str, str] = {}
-        """Tag of each plain scalar text resolved so far: most texts recur (keys, names, numbers)."""
+        """Tag of each plain scalar text resolved so far."""
 
     def resolve(self, kind: type, value: str | None, implicit: Any) -> str:
-        """PyYAML's `resolve`, the tag of each plain text computed once; with no path resolvers
-        (this reader has none) a collection's tag is the default, as is a quoted scalar's."""
         if kind is yaml.ScalarNode:
             if not implicit[0]:
                 return _STR_TAG
@@ -114,22 +133,15 @@ class _Reader(_BASE_LOADER):
         return _MAP_TAG if kind is yaml.MappingNode else _SEQ_TAG
 
     def descend_resolver(self, current_node: Any, current_index: Any) -> None:
-        """Nothing to track: this reader has no path resolvers."""
+        """Nothing to track without path resolvers."""
 
     def ascend_resolver(self) -> None:
-        """Nothing to track: this reader has no path resolvers."""
+        """Nothing to track without path resolvers."""
 
 
-_Reader.yaml_implicit_resolvers = {
-    first: [(tag, regexp) for tag, regexp in resolvers
-            if tag not in (_STANDARD + "timestamp", _STANDARD + "value")]
-    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
-}
-_Reader.add_implicit_resolver(  # YAML 1.2 exponents: 1e6, 1.5E-3 (YAML 1.1 reads them as text)
-    _STANDARD + "float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
-    list("-+0123456789."),
-)
+class _Reader(_Resolving, _BASE_LOADER):
+    """PyYAML's safe parser and composer with the resolving of `_Resolving` (the constructing is
+    `_Builder`'s)."""
 
 
 def _mark(file: str, node: yaml.Node) -> Location:
