@@ -32,7 +32,7 @@ def parse_condition(
     """Parse `{KIND: BODY}` (or a bare KIND for kinds without required parameters); None on problems."""
     parser = parser or ParamParser(problems)
     loc = location_of(data, loc)
-    kinds = condition_types()
+    kinds = parser.condition_kinds()
     if isinstance(data, str):
         cls = kinds.get(data)
         if cls is None:

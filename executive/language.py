@@ -38,6 +38,7 @@ __all__ = [
 
 
 _NAME_PATTERN = r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$"
+_NAME = re.compile(_NAME_PATTERN)
 
 
 @dataclass
@@ -89,9 +90,12 @@ class NodeSpec:
     """Of a node that could not be parsed at all: every text in its YAML (a key it may write)."""
 
     def walk(self):
-        yield self
-        for child in self.children:
-            yield from child.walk()
+        """This node and every node below it, parents before their children, in order."""
+        stack = [self]
+        while stack:
+            node = stack.pop()
+            yield node
+            stack.extend(reversed(node.children))
 
 
 IncludeResolver = Callable[[str, Location, str], "NodeSpec | None"]
@@ -199,7 +203,7 @@ class TreeParser:
 
     def _name(self, body: dict, loc: Location, default: str) -> str:
         name = body.get("name", default)
-        if not isinstance(name, str) or not re.match(_NAME_PATTERN, name):
+        if not isinstance(name, str) or not _NAME.match(name):
             self.problems.add(
                 _where(body, "name", loc),
                 f"node name must be a word (letters, digits, _ - .), got {_show(name)}",
@@ -368,7 +372,7 @@ class TreeParser:
         names = []
         for name, sub in value.items():
             sub_loc = value.where(name) if isinstance(value, SourceMap) else where
-            if not isinstance(name, str) or not re.match(_NAME_PATTERN, name):
+            if not isinstance(name, str) or not _NAME.match(name):
                 self.problems.add(sub_loc, f"strategy name must be a word, got {_show(name)}")
                 continue
             child = self.child(sub, sub_loc, default_name=name)
@@ -419,7 +423,7 @@ class TreeParser:
         """A state and whether it is valid; an invalid one keeps its valid transitions (to check them)."""
         state = StateSpec(name, loc)
         ok = True
-        if not re.match(_NAME_PATTERN, name):
+        if not _NAME.match(name):
             self.problems.add(loc, f"state name must be a word, got {_show(name)}")
             ok = False
         if not isinstance(body, dict):

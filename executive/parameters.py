@@ -124,6 +124,24 @@ class ParamParser:
         self.stored_models = stored_models
         """The store's model names ("cutting/saw_position", ...); None: model names are not checked."""
         self.structure = structure
+        self._condition_kinds: dict[str, Any] | None = None
+        self._allowed_keys: dict[tuple[int, tuple[str, ...]], tuple[Sequence[Param], frozenset[str]]] = {}
+
+    def _allowed(self, params: Sequence[Param], extra: Sequence[str]) -> frozenset[str]:
+        """The names of `params` and `extra`, computed once per declaration."""
+        key = (id(params), tuple(extra))
+        found = self._allowed_keys.get(key)
+        if found is None or found[0] is not params:
+            found = self._allowed_keys[key] = (params, frozenset([*(p.name for p in params), *extra]))
+        return found[1]
+
+    def condition_kinds(self) -> dict[str, Any]:
+        """The registered condition kinds (`condition_types`), looked up once per parser."""
+        if self._condition_kinds is None:
+            from skills.conditions.base import condition_types
+
+            self._condition_kinds = condition_types()
+        return self._condition_kinds
 
     def fields(
         self,
@@ -138,8 +156,9 @@ class ParamParser:
         """The values of `body` by parameter name, defaults filled in; None if any had a problem.
 
         extra: keys the caller handles itself (e.g. `name`)."""
-        ok = report_unknown_keys(
-            body, [*(p.name for p in params), *extra], body_loc, self.problems, **owner.unknown()
+        allowed = self._allowed(params, extra)
+        ok = all(key in allowed for key in body) or report_unknown_keys(
+            body, allowed, body_loc, self.problems, **owner.unknown()
         )
         values: dict[str, Any] = {}
         for param in params:
@@ -171,12 +190,12 @@ class ParamParser:
 
     def value(self, owner: Owner, param: Param, value: Any, where: Location, collected: Collected) -> Any:
         """One value checked against its declaration; INVALID (reported) if it does not fit."""
-        what = owner.what(param)
         kind = param.type
         if kind in STRUCTURES:
             return self.structure(owner, param, value, where, collected)
         if kind in ("condition", "conditions"):
             return self._conditions(owner, param, value, where, collected)
+        what = owner.what(param)
         if param.ref:
             key = None
             if isinstance(value, dict) and set(value) == {"ref"}:

@@ -40,11 +40,12 @@ REQUIRED: Any = _Required()
 
 KEY_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_]+)*$"
 """A blackboard key: names separated by dots ("target", "target.cut_point")."""
+_KEY = re.compile(KEY_PATTERN)
 
 
 def is_key(value: Any) -> bool:
     """True if `value` is a blackboard key name."""
-    return isinstance(value, str) and re.match(KEY_PATTERN, value) is not None
+    return isinstance(value, str) and _KEY.match(value) is not None
 
 
 def is_number(value: Any) -> bool:
