@@ -588,14 +588,18 @@ def _check_numbers(doc: TreeDoc, problems: Problems, sources: dict[str, Location
     from executive.blackboard import Blackboard
 
     known = Blackboard({**doc.blackboard, "params": doc.params})
+    numbers: dict[str, bool | None] = {}
+    """Per key read as a number: None if its value is not known before the run, else whether it is one."""
     uses: dict[str, list[Location]] = {}
     bounded: dict[tuple[str, Any], list[Location]] = {}
     checked: dict[tuple[str, str], list[Location]] = {}
     for node in doc.root.walk():
         for key, loc, *declared in node.number_reads:
-            if not known.exists(key):
+            if key not in numbers:
+                numbers[key] = _is_number(known.get(key)) if known.exists(key) else None
+            if numbers[key] is None:
                 continue
-            if not _is_number(known.get(key)):
+            if not numbers[key]:
                 uses.setdefault(key, []).append(loc)
             elif declared and declared[0] is not None:
                 bounded.setdefault((key, declared[0]), []).append(loc)
@@ -727,7 +731,8 @@ def _check_keys(doc: TreeDoc, problems: Problems) -> None:
     written = set(doc.inputs) | set(doc.blackboard) | {"params"}
     unparsed = _unparsed_texts(doc)
     for node in doc.root.walk():
-        written.update(key.split(".")[0] for key in node.writes)
+        if node.writes:
+            written.update(key.split(".")[0] for key in node.writes)
     records = _record_fields(doc)
     for node in doc.root.walk():
         for key, loc in node.reads:

@@ -237,18 +237,19 @@ class _Builder:
         if node.tag != _SEQ_TAG:
             return self._wrong_tag(node, "a sequence", "!!seq")
         file, child_depth = self.file, depth + 1
+        shallow = child_depth <= MAX_DEPTH
         result = SourceList()
         result.loc = _mark(file, node)
         result.item_loc = item_loc = []
         for child in node.value:
-            if self.exhausted:
-                return None  # the document is not used, and nothing more is reported
-            if child.tag == _STR_TAG and type(child) is yaml.ScalarNode and self.values < MAX_VALUES \
-                    and child_depth <= MAX_DEPTH:
+            if shallow and child.tag == _STR_TAG and type(child) is yaml.ScalarNode \
+                    and self.values < MAX_VALUES:
                 self.values += 1
                 result.append(child.value)
             else:
                 value = self.build(child, child_depth)
+                if self.exhausted:
+                    return None  # the document is not used, and nothing more is reported
                 result.append(value)
                 if type(value) in _COLLECTIONS:
                     item_loc.append(value.loc)
@@ -266,18 +267,19 @@ class _Builder:
                     return None
                 break
         file, child_depth = self.file, depth + 1
+        shallow = child_depth <= MAX_DEPTH
         result = SourceMap()
         result.loc = _mark(file, node)
         result.key_loc, result.value_loc = key_loc, value_loc = {}, {}
         for key_node, value_node in node.value:
-            if self.exhausted:
-                return None
-            if key_node.tag == _STR_TAG and type(key_node) is yaml.ScalarNode and self.values < MAX_VALUES \
-                    and child_depth <= MAX_DEPTH:
+            if shallow and key_node.tag == _STR_TAG and type(key_node) is yaml.ScalarNode \
+                    and self.values < MAX_VALUES:
                 self.values += 1
                 key = key_node.value
             else:
                 key = self._key(key_node, child_depth)
+                if self.exhausted:
+                    return None  # the document is not used, and nothing more is reported
                 if key is _NO_KEY:
                     continue
             if key in result:
@@ -289,12 +291,14 @@ class _Builder:
                 continue
             mark = key_node.start_mark
             key_loc[key] = Location(file, mark.line + 1, mark.column + 1)
-            if value_node.tag == _STR_TAG and type(value_node) is yaml.ScalarNode \
-                    and self.values < MAX_VALUES and child_depth <= MAX_DEPTH:
+            if shallow and value_node.tag == _STR_TAG and type(value_node) is yaml.ScalarNode \
+                    and self.values < MAX_VALUES:
                 self.values += 1
                 result[key] = value_node.value
             else:
                 result[key] = value = self.build(value_node, child_depth)
+                if self.exhausted:
+                    return None
                 if type(value) in _COLLECTIONS:
                     value_loc[key] = value.loc
                     continue
