@@ -39,6 +39,7 @@ MAX_NAME_BYTES = 255
 class SourceMap(dict):
     """A YAML mapping with locations: `loc`, `key_loc[key]`, `value_loc[key]`."""
 
+    __slots__ = ("loc", "key_loc", "value_loc")
     loc: Location
     key_loc: dict[Any, Location]
     value_loc: dict[Any, Location]
@@ -54,6 +55,7 @@ class SourceMap(dict):
 class SourceList(list):
     """A YAML sequence with locations: `loc`, `item_loc[i]`."""
 
+    __slots__ = ("loc", "item_loc")
     loc: Location
     item_loc: list[Location]
 
