@@ -10,7 +10,8 @@ from __future__ import annotations
 from typing import Any
 
 from executive.errors import Location, Problems, did_you_mean
-from executive.parameters import Collected, Owner, ParamParser, show
+from executive.parameters import Collected, ParamParser, show
+from executive.parameters import owner as owner_of
 from executive.source import SourceMap, location_of
 from skills.conditions.base import Condition, ConditionError, condition_types, register_condition
 
@@ -62,7 +63,7 @@ def parse_condition(
     fields = _fields(cls, body, body_loc, problems)
     if fields is None:
         return None
-    owner = Owner("condition", cls.kind, cls.syntax)
+    owner = owner_of("condition", cls.kind, cls.syntax)
     collected = Collected()
     values = parser.fields(owner, cls.params, fields, body_loc, key_loc, collected)
     if values is None or not parser.report(owner, cls.check(values), fields, body_loc):

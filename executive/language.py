@@ -22,6 +22,7 @@ from executive.errors import Location, Problems, did_you_mean
 from executive.node_types import NODE_TYPES, NodeType
 from executive.parameters import INVALID as _INVALID
 from executive.parameters import Collected, Owner, ParamParser
+from executive.parameters import owner as owner_of
 from executive.parameters import show as _show
 from executive.source import SourceMap, location_of, report_unknown_keys
 from skills.base import Skill, registered_skills
@@ -227,7 +228,7 @@ class TreeParser:
             return self._include(fields, spec, body_loc)
         if node_type.name == "use":
             return self._use(fields, spec, body_loc)
-        values = self.params.fields(Owner("node", node_type.name), node_type.fields, fields, body_loc,
+        values = self.params.fields(owner_of("node", node_type.name), node_type.fields, fields, body_loc,
                                     type_loc, spec, extra=("name",))
         ok = values is not None
         spec.values.update(values or {})
@@ -541,8 +542,8 @@ class TreeParser:
             skill.name, self._name(body, body_loc, default_name or skill.name), type_loc, skill=skill
         )
         spec.explicit_name = "name" in body
-        values = self.params.fields(Owner("skill", skill.name), skill.params, body, body_loc, type_loc, spec,
-                                    extra=("name",))
+        values = self.params.fields(owner_of("skill", skill.name), skill.params, body, body_loc, type_loc,
+                                    spec, extra=("name",))
         names = {p.name for p in skill.params}
         spec.param_locs = {name: _where(body, name, body_loc) for name in body if name in names}
         spec.values.update(values or {})

@@ -12,6 +12,7 @@ The tree language's structures (child nodes, decision trees, strategies, FSM sta
 
 from __future__ import annotations
 
+import functools
 import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -25,7 +26,7 @@ from executive.source import SourceMap, report_unknown_keys
 from skills.params import PARAM_TYPES, Param, ParamProblem, Ref, is_key
 from skills.params import is_number as _is_number
 
-__all__ = ["INVALID", "Collected", "Owner", "ParamParser", "is_number", "show"]
+__all__ = ["INVALID", "Collected", "Owner", "ParamParser", "is_number", "owner", "show"]
 
 STRUCTURES = ("node", "nodes", "decision", "strategies", "states")
 """Types the tree parser handles (they hold nodes)."""
@@ -103,6 +104,12 @@ class Owner:
         return {"what": "parameter", "context": f" in condition '{self.name}'"}
 
 
+@functools.cache
+def owner(kind: str, name: str, syntax: str = "") -> Owner:
+    """The `Owner` of these names, made once (it is immutable): a tree has thousands of fields."""
+    return Owner(kind, name, syntax)
+
+
 Structure = Callable[[Owner, Param, Any, Location, Collected], Any]
 """Parses a structural value (child nodes, decision, strategies, states); INVALID on problems."""
 
@@ -124,6 +131,9 @@ class ParamParser:
         self.stored_models = stored_models
         """The store's model names ("cutting/saw_position", ...); None: model names are not checked."""
         self.structure = structure
+        from executive.conditions import parse_condition  # imports this module
+
+        self._parse_condition = parse_condition
         self._condition_kinds: dict[str, Any] | None = None
         self._allowed_keys: dict[tuple[int, tuple[str, ...]], tuple[Sequence[Param], frozenset[str]]] = {}
 
@@ -239,8 +249,7 @@ class ParamParser:
     def _conditions(
         self, owner: Owner, param: Param, value: Any, where: Location, collected: Collected
     ) -> Any:
-        from executive.conditions import parse_condition
-
+        parse_condition = self._parse_condition
         if param.type == "condition":
             condition = parse_condition(value, where, self.problems, self)
             if condition is None:
