@@ -10,10 +10,11 @@ from __future__ import annotations
 from typing import Any
 
 from executive.errors import Location, Problems, did_you_mean
-from executive.parameters import Collected, ParamParser, show
+from executive.parameters import STRUCTURES, Collected, ParamParser, show, value_location
 from executive.parameters import owner as owner_of
 from executive.source import SourceMap, location_of
 from skills.conditions.base import Condition, ConditionError, condition_types, register_condition
+from skills.params import Ref
 
 __all__ = [
     "Condition",
@@ -63,6 +64,10 @@ def parse_condition(
     fields = _fields(cls, body, body_loc, problems)
     if fields is None:
         return None
+    content = _content(cls, fields)
+    template = parser.condition_templates.get(content) if content is not None else None
+    if template is not None:
+        return template.instance(loc, fields, body_loc)
     owner = owner_of("condition", cls.kind, cls.syntax)
     collected = Collected()
     values = parser.fields(owner, cls.params, fields, body_loc, key_loc, collected)
@@ -73,7 +78,78 @@ def parse_condition(
     condition.read_keys = collected.reads
     condition.number_keys = collected.number_reads
     condition.checked_keys = collected.checked_reads
+    if content is not None:
+        template = _Template.of(cls, values, collected, fields, body_loc)
+        if template is not None:
+            parser.condition_templates[content] = template
     return condition
+
+
+_SCALARS = (str, int, float, bool, type(None))
+_UNTEMPLATED = frozenset(("condition", "conditions", "model", *STRUCTURES))
+"""Parameter types whose parse holds other conditions or nodes, or reads files: not reused."""
+_BODY = object()
+"""`_Template`'s place for a location that is the body's own (a default read)."""
+
+
+def _content(cls: type[Condition], fields: dict) -> tuple | None:
+    """What the parse of a condition depends on besides locations, when it may be reused: a body of
+    plain scalars (each with its type, and a float's text so that -0.0 is not 0.0) of a kind whose
+    parameters hold no conditions and name no files; else None."""
+    if any(p.type in _UNTEMPLATED for p in cls.params):
+        return None
+    items = []
+    for key, value in fields.items():
+        kind = type(value)
+        if kind not in _SCALARS:
+            return None
+        items.append((key, kind, value, repr(value)) if kind is float else (key, kind, value))
+    return cls, type(fields), tuple(items)
+
+
+class _Template:
+    """A parsed condition to make again for the same content written elsewhere: its values and the
+    keys it reads, each with the place in the body its location came from (a field or the body)."""
+
+    def __init__(self, cls: type[Condition], values: dict[str, Any], reads: list, number_reads: list,
+                 checked_reads: list) -> None:
+        self.cls, self.values = cls, values
+        self.reads, self.number_reads, self.checked_reads = reads, number_reads, checked_reads
+
+    @classmethod
+    def of(cls, kind: type[Condition], values: dict[str, Any], collected: Collected, fields: dict,
+           body_loc: Location) -> _Template | None:
+        """The template of a condition parsed from `fields`, or None when one of its values may be
+        changed in place or one of its read locations is not a field's or the body's."""
+        defaults = {p.name: p.default for p in kind.params}
+        for name, value in values.items():
+            if type(value) not in _SCALARS and type(value) is not Ref and value is not defaults[name]:
+                return None
+        places = {id(value_location(fields, name, body_loc)): name for name in reversed(list(fields))}
+        places.setdefault(id(body_loc), _BODY)
+        lists = []
+        for found in (collected.reads, collected.number_reads, collected.checked_reads):
+            entries = []
+            for key, loc, *rest in found:
+                place = places.get(id(loc))
+                if place is None:
+                    return None
+                entries.append((key, place, *rest))
+            lists.append(entries)
+        return cls(kind, values, *lists)
+
+    def instance(self, loc: Location, fields: dict, body_loc: Location) -> Condition:
+        """The condition as `parse_condition` makes it from `fields` at `loc`."""
+        def where(place: Any) -> Location:
+            return body_loc if place is _BODY else value_location(fields, place, body_loc)
+
+        condition = self.cls(**{name: Ref(value.key) if type(value) is Ref else value
+                                for name, value in self.values.items()})
+        condition.loc = loc
+        condition.read_keys = [(key, where(place), *rest) for key, place, *rest in self.reads]
+        condition.number_keys = [(key, where(place), *rest) for key, place, *rest in self.number_reads]
+        condition.checked_keys = [(key, where(place), *rest) for key, place, *rest in self.checked_reads]
+        return condition
 
 
 def _fields(cls: type[Condition], body: Any, loc: Location, problems: Problems) -> dict | None:

@@ -26,7 +26,8 @@ from executive.source import SourceMap, report_unknown_keys
 from skills.params import PARAM_TYPES, Param, ParamProblem, Ref, is_key
 from skills.params import is_number as _is_number
 
-__all__ = ["INVALID", "Collected", "Owner", "ParamParser", "is_number", "owner", "show"]
+__all__ = ["INVALID", "STRUCTURES", "Collected", "Owner", "ParamParser", "is_number", "owner", "show",
+           "value_location"]
 
 STRUCTURES = ("node", "nodes", "decision", "strategies", "states")
 """Types the tree parser handles (they hold nodes)."""
@@ -114,7 +115,8 @@ Structure = Callable[[Owner, Param, Any, Location, Collected], Any]
 """Parses a structural value (child nodes, decision, strategies, states); INVALID on problems."""
 
 
-def _where(mapping: Any, key: str, default: Location) -> Location:
+def value_location(mapping: Any, key: str, default: Location) -> Location:
+    """Where the value at `key` of `mapping` is written (`default` for a plain dict or a missing key)."""
     return mapping.where(key) if isinstance(mapping, SourceMap) and key in mapping else default
 
 
@@ -135,6 +137,9 @@ class ParamParser:
 
         self._parse_condition = parse_condition
         self._condition_kinds: dict[str, Any] | None = None
+        self.condition_templates: dict[tuple, Any] = {}
+        """Parsed conditions by content, reused where the same condition is written again
+        (`executive.conditions`)."""
         self._allowed_keys: dict[tuple[int, tuple[str, ...]], tuple[Sequence[Param], frozenset[str]]] = {}
 
     def _allowed(self, params: Sequence[Param], extra: Sequence[str]) -> frozenset[str]:
@@ -185,7 +190,8 @@ class ParamParser:
                 if param.type == "read" and param.default is not None:
                     collected.reads.append((param.default, body_loc))
                 continue
-            value = self.value(owner, param, body[param.name], _where(body, param.name, body_loc), collected)
+            where = value_location(body, param.name, body_loc)
+            value = self.value(owner, param, body[param.name], where, collected)
             if value is INVALID:
                 ok = False
             else:
@@ -195,7 +201,7 @@ class ParamParser:
     def report(self, owner: Owner, found: list[ParamProblem], body: Any, loc: Location) -> bool:
         """Add a declaration's own check results at their parameters' places; True if there were none."""
         for problem in found:
-            self.problems.add(_where(body, problem.param, loc), problem.message, problem.hint)
+            self.problems.add(value_location(body, problem.param, loc), problem.message, problem.hint)
         return not found
 
     def value(self, owner: Owner, param: Param, value: Any, where: Location, collected: Collected) -> Any:

@@ -147,3 +147,66 @@ def test_a_negative_threshold_from_the_blackboard_is_an_error_not_an_abort():
     ctx = _ctx(params={"force_limit_N": -80.0})
     with pytest.raises(ConditionError, match="must be >= 0"):
         condition.holds(ctx)
+
+
+def _condition_state(condition) -> dict:
+    """Everything a parsed condition holds; Refs by key and state objects (a detector) by their
+    contents, as each parse makes its own."""
+    def plain(value):
+        if isinstance(value, Ref):
+            return Ref, value.key
+        return (type(value), _condition_state(value)) if hasattr(value, "__dict__") else value
+    return {name: plain(value) for name, value in vars(condition).items()}
+
+
+@pytest.mark.parametrize("text", [
+    "{compare: {key: x, op: '>', value: 2.0}}",
+    "{compare: {key: x, op: '<', value: limit}}",
+    "{force_above: 60}",
+    "{force_above: {threshold_N: params.limit_N, axis: z}}",
+    "{exists: target.cut_point}",
+    "{equals: {key: t.class, value: carrot}}",
+    "{cut_through: {target: target}}",
+    "{pass_stalled: frame}",
+    "{left_workspace: box}",
+])
+def test_a_condition_written_again_is_parsed_as_if_it_were_the_first(text, tmp_path):
+    """The same condition at several places (one parser reuses its parse): each is its own object,
+    located at its own place, with its reads there, as a parse of it alone gives."""
+    from executive.parameters import ParamParser
+    from executive.source import load_yaml_text
+
+    lines = [f"- {text}", "-   " + text, f"- - {text}", f"- {text}"]
+    data = load_yaml_text("\n".join(lines) + "\n", "t.yaml", Problems())
+    items = [data[0], data[1], data[2][0], data[3]]
+    parser = ParamParser(problems := Problems())
+    shared = [parse_condition(item, HERE, problems, parser) for item in items]
+    alone = [parse_condition(item, HERE, Problems(), ParamParser(Problems())) for item in items]
+    assert problems.items == []
+    assert len(parser.condition_templates) == 1  # the later three were made from the first's parse
+    assert len({id(c) for c in shared}) == len(shared)
+    for one, other in zip(shared, alone, strict=True):
+        assert _condition_state(one) == _condition_state(other)
+    assert [c.loc.col for c in shared] == [3, 5, 5, 3]
+    assert len({str(loc) for c in shared for _, loc in c.read_keys}) == len(shared) * len(shared[0].read_keys)
+
+
+def test_conditions_that_differ_only_in_a_zero_sign_or_a_type_are_not_confused():
+    from executive.parameters import ParamParser
+
+    parser = ParamParser(Problems())
+    made = [parse_condition({"compare": {"key": "x", "op": ">", "value": v}}, HERE, parser.problems, parser)
+            for v in (0.0, -0.0, 0, 1, 1.0, True)]
+    assert [c.describe() for c in made[:2]] == ["x > 0", "x > -0"]
+    assert [type(c.value) for c in made[:5]] == [float] * 5
+    assert parser.problems.items[0].message.startswith("parameter 'value' of condition 'compare' must be a")
+
+
+def test_stateful_conditions_written_twice_keep_separate_state():
+    from executive.parameters import ParamParser
+
+    parser = ParamParser(Problems())
+    first, second = (parse_condition({"cut_through": {"target": "t"}}, HERE, parser.problems, parser)
+                     for _ in range(2))
+    assert first is not second and first.keeps_state
+    assert first.detector is not second.detector
