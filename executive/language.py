@@ -22,6 +22,7 @@ from executive.errors import Location, Problems, did_you_mean
 from executive.node_types import NODE_TYPES, NodeType
 from executive.parameters import INVALID as _INVALID
 from executive.parameters import Collected, Owner, ParamParser
+from executive.parameters import owner as owner_of
 from executive.parameters import show as _show
 from executive.source import SourceMap, location_of, report_unknown_keys
 from skills.base import Skill, registered_skills
@@ -38,6 +39,7 @@ __all__ = [
 
 
 _NAME_PATTERN = r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$"
+_NAME = re.compile(_NAME_PATTERN)
 
 
 @dataclass
@@ -89,9 +91,12 @@ class NodeSpec:
     """Of a node that could not be parsed at all: every text in its YAML (a key it may write)."""
 
     def walk(self):
-        yield self
-        for child in self.children:
-            yield from child.walk()
+        """This node and every node below it, parents before their children, in order."""
+        stack = [self]
+        while stack:
+            node = stack.pop()
+            yield node
+            stack.extend(reversed(node.children))
 
 
 IncludeResolver = Callable[[str, Location, str], "NodeSpec | None"]
@@ -199,7 +204,7 @@ class TreeParser:
 
     def _name(self, body: dict, loc: Location, default: str) -> str:
         name = body.get("name", default)
-        if not isinstance(name, str) or not re.match(_NAME_PATTERN, name):
+        if not isinstance(name, str) or not _NAME.match(name):
             self.problems.add(
                 _where(body, "name", loc),
                 f"node name must be a word (letters, digits, _ - .), got {_show(name)}",
@@ -223,7 +228,7 @@ class TreeParser:
             return self._include(fields, spec, body_loc)
         if node_type.name == "use":
             return self._use(fields, spec, body_loc)
-        values = self.params.fields(Owner("node", node_type.name), node_type.fields, fields, body_loc,
+        values = self.params.fields(owner_of("node", node_type.name), node_type.fields, fields, body_loc,
                                     type_loc, spec, extra=("name",))
         ok = values is not None
         spec.values.update(values or {})
@@ -368,7 +373,7 @@ class TreeParser:
         names = []
         for name, sub in value.items():
             sub_loc = value.where(name) if isinstance(value, SourceMap) else where
-            if not isinstance(name, str) or not re.match(_NAME_PATTERN, name):
+            if not isinstance(name, str) or not _NAME.match(name):
                 self.problems.add(sub_loc, f"strategy name must be a word, got {_show(name)}")
                 continue
             child = self.child(sub, sub_loc, default_name=name)
@@ -419,7 +424,7 @@ class TreeParser:
         """A state and whether it is valid; an invalid one keeps its valid transitions (to check them)."""
         state = StateSpec(name, loc)
         ok = True
-        if not re.match(_NAME_PATTERN, name):
+        if not _NAME.match(name):
             self.problems.add(loc, f"state name must be a word, got {_show(name)}")
             ok = False
         if not isinstance(body, dict):
@@ -537,8 +542,8 @@ class TreeParser:
             skill.name, self._name(body, body_loc, default_name or skill.name), type_loc, skill=skill
         )
         spec.explicit_name = "name" in body
-        values = self.params.fields(Owner("skill", skill.name), skill.params, body, body_loc, type_loc, spec,
-                                    extra=("name",))
+        values = self.params.fields(owner_of("skill", skill.name), skill.params, body, body_loc, type_loc,
+                                    spec, extra=("name",))
         names = {p.name for p in skill.params}
         spec.param_locs = {name: _where(body, name, body_loc) for name in body if name in names}
         spec.values.update(values or {})

@@ -12,6 +12,7 @@ The tree language's structures (child nodes, decision trees, strategies, FSM sta
 
 from __future__ import annotations
 
+import functools
 import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -25,7 +26,8 @@ from executive.source import SourceMap, report_unknown_keys
 from skills.params import PARAM_TYPES, Param, ParamProblem, Ref, is_key
 from skills.params import is_number as _is_number
 
-__all__ = ["INVALID", "Collected", "Owner", "ParamParser", "is_number", "show"]
+__all__ = ["INVALID", "STRUCTURES", "Collected", "Owner", "ParamParser", "is_number", "owner", "show",
+           "value_location"]
 
 STRUCTURES = ("node", "nodes", "decision", "strategies", "states")
 """Types the tree parser handles (they hold nodes)."""
@@ -103,11 +105,18 @@ class Owner:
         return {"what": "parameter", "context": f" in condition '{self.name}'"}
 
 
+@functools.cache
+def owner(kind: str, name: str, syntax: str = "") -> Owner:
+    """The `Owner` of these names, made once (it is immutable): a tree has thousands of fields."""
+    return Owner(kind, name, syntax)
+
+
 Structure = Callable[[Owner, Param, Any, Location, Collected], Any]
 """Parses a structural value (child nodes, decision, strategies, states); INVALID on problems."""
 
 
-def _where(mapping: Any, key: str, default: Location) -> Location:
+def value_location(mapping: Any, key: str, default: Location) -> Location:
+    """Where the value at `key` of `mapping` is written (`default` for a plain dict or a missing key)."""
     return mapping.where(key) if isinstance(mapping, SourceMap) and key in mapping else default
 
 
@@ -124,6 +133,30 @@ class ParamParser:
         self.stored_models = stored_models
         """The store's model names ("cutting/saw_position", ...); None: model names are not checked."""
         self.structure = structure
+        from executive.conditions import parse_condition  # imports this module
+
+        self._parse_condition = parse_condition
+        self._condition_kinds: dict[str, Any] | None = None
+        self.condition_templates: dict[tuple, Any] = {}
+        """Parsed conditions by content, reused where the same condition is written again
+        (`executive.conditions`)."""
+        self._allowed_keys: dict[tuple[int, tuple[str, ...]], tuple[Sequence[Param], frozenset[str]]] = {}
+
+    def _allowed(self, params: Sequence[Param], extra: Sequence[str]) -> frozenset[str]:
+        """The names of `params` and `extra`, computed once per declaration."""
+        key = (id(params), tuple(extra))
+        found = self._allowed_keys.get(key)
+        if found is None or found[0] is not params:
+            found = self._allowed_keys[key] = (params, frozenset([*(p.name for p in params), *extra]))
+        return found[1]
+
+    def condition_kinds(self) -> dict[str, Any]:
+        """The registered condition kinds (`condition_types`), looked up once per parser."""
+        if self._condition_kinds is None:
+            from skills.conditions.base import condition_types
+
+            self._condition_kinds = condition_types()
+        return self._condition_kinds
 
     def fields(
         self,
@@ -138,8 +171,9 @@ class ParamParser:
         """The values of `body` by parameter name, defaults filled in; None if any had a problem.
 
         extra: keys the caller handles itself (e.g. `name`)."""
-        ok = report_unknown_keys(
-            body, [*(p.name for p in params), *extra], body_loc, self.problems, **owner.unknown()
+        allowed = self._allowed(params, extra)
+        ok = all(key in allowed for key in body) or report_unknown_keys(
+            body, allowed, body_loc, self.problems, **owner.unknown()
         )
         values: dict[str, Any] = {}
         for param in params:
@@ -156,7 +190,8 @@ class ParamParser:
                 if param.type == "read" and param.default is not None:
                     collected.reads.append((param.default, body_loc))
                 continue
-            value = self.value(owner, param, body[param.name], _where(body, param.name, body_loc), collected)
+            where = value_location(body, param.name, body_loc)
+            value = self.value(owner, param, body[param.name], where, collected)
             if value is INVALID:
                 ok = False
             else:
@@ -166,17 +201,17 @@ class ParamParser:
     def report(self, owner: Owner, found: list[ParamProblem], body: Any, loc: Location) -> bool:
         """Add a declaration's own check results at their parameters' places; True if there were none."""
         for problem in found:
-            self.problems.add(_where(body, problem.param, loc), problem.message, problem.hint)
+            self.problems.add(value_location(body, problem.param, loc), problem.message, problem.hint)
         return not found
 
     def value(self, owner: Owner, param: Param, value: Any, where: Location, collected: Collected) -> Any:
         """One value checked against its declaration; INVALID (reported) if it does not fit."""
-        what = owner.what(param)
         kind = param.type
         if kind in STRUCTURES:
             return self.structure(owner, param, value, where, collected)
         if kind in ("condition", "conditions"):
             return self._conditions(owner, param, value, where, collected)
+        what = owner.what(param)
         if param.ref:
             key = None
             if isinstance(value, dict) and set(value) == {"ref"}:
@@ -220,8 +255,7 @@ class ParamParser:
     def _conditions(
         self, owner: Owner, param: Param, value: Any, where: Location, collected: Collected
     ) -> Any:
-        from executive.conditions import parse_condition
-
+        parse_condition = self._parse_condition
         if param.type == "condition":
             condition = parse_condition(value, where, self.problems, self)
             if condition is None:
