@@ -33,6 +33,14 @@ class EuclideanSpace:
         """Coordinates of Log_X(Y); X (..., m) broadcasts against Y."""
         return Y - X
 
+    def log_normal(self, X, Y):
+        """Log_X(Y) in the form `mean` reuses (here the coordinates themselves)."""
+        return Y - X
+
+    def coords(self, logs):
+        """Coordinates of `log_normal`'s result."""
+        return logs
+
     def exp_coords(self, X, u):
         return X + u
 
@@ -46,7 +54,7 @@ class EuclideanSpace:
     def transport_covariances(self, R, S):
         return np.broadcast_to(S, S.shape if R is None else R.shape[:2] + S.shape[-2:])
 
-    def mean(self, Y, weights, init=None):
+    def mean(self, Y, weights, init=None, init_logs=None):
         w = weights / weights.sum()
         return w @ Y
 
@@ -83,6 +91,14 @@ class SPDSpace:
     def log_coords(self, X, Y):
         return spd.log_coords(X, Y)
 
+    def log_normal(self, X, Y):
+        """Log_X(Y) as the symmetric matrices log(X^-1/2 Y X^-1/2) (see `spd.log_normal`)."""
+        return spd.log_normal(X, Y)
+
+    def coords(self, logs):
+        """Normal coordinates (Mandel vectors) of `log_normal`'s matrices."""
+        return spd.mandel(logs)
+
     def exp_coords(self, X, u):
         return spd.exp_coords(X, u)
 
@@ -111,8 +127,9 @@ class SPDSpace:
         T = np.swapaxes(T, -1, -2)
         return T @ S @ np.swapaxes(T, -1, -2)
 
-    def mean(self, Y, weights, init=None):
-        return spd.karcher_mean(Y, weights, tol=1e-9, max_iter=50, init=init)
+    def mean(self, Y, weights, init=None, init_logs=None):
+        """Weighted Karcher mean; init_logs = log_normal(init, Y) if the caller has them."""
+        return spd.karcher_mean(Y, weights, tol=1e-9, max_iter=50, init=init, init_logs=init_logs)
 
     def to_coords_world(self, Y):
         return spd.mandel(spd.logm(Y))

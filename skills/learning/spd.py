@@ -114,10 +114,16 @@ def exp_map(X, V) -> np.ndarray:
     return symmetrise(Xs @ expm(Xis @ V @ Xis) @ Xs)
 
 
+def log_normal(X, Y) -> np.ndarray:
+    """Log_X(Y) in normal form: the symmetric matrices log(X^-1/2 Y X^-1/2) (`log_coords` is their
+    Mandel vector; `karcher_mean` takes them to start from X without recomputing them)."""
+    _, Xis = sqrt_pair(X)
+    return logm(Xis @ Y @ Xis)
+
+
 def log_coords(X, Y) -> np.ndarray:
     """Normal coordinates of Log_X(Y): mandel(log(X^-1/2 Y X^-1/2))."""
-    _, Xis = sqrt_pair(X)
-    return mandel(logm(Xis @ Y @ Xis))
+    return mandel(log_normal(X, Y))
 
 
 def exp_coords(X, u) -> np.ndarray:
@@ -196,9 +202,12 @@ def bound_condition(S, max_condition: float) -> np.ndarray:
     return symmetrise((V * w[..., None, :]) @ np.swapaxes(V, -1, -2))
 
 
-def karcher_mean(S, weights=None, *, tol: float = 1e-10, max_iter: int = 100, init=None) -> np.ndarray:
+def karcher_mean(S, weights=None, *, tol: float = 1e-10, max_iter: int = 100, init=None,
+                 init_logs=None) -> np.ndarray:
     """Weighted Fréchet (Karcher) mean of SPD matrices S (N, n, n) by Riemannian gradient steps
-    (from `init`, or from the log-Euclidean mean).
+    (from `init`, or from the log-Euclidean mean). `init_logs`, if given, must be
+    `log_normal(init, S)`: the first step then uses them instead of computing them again (EM has
+    them from its previous step; the result is the same to the bit).
 
     The full step is the usual fixed-point iteration, which converges for matrices close together;
     for widely spread ones (e.g. extrapolated predictions) it can overshoot and cycle. A step after
@@ -213,10 +222,12 @@ def karcher_mean(S, weights=None, *, tol: float = 1e-10, max_iter: int = 100, in
         raise ValueError(f"weights must be {S.shape[0]} non-negative numbers with a positive sum")
     w = w / w.sum()
     M = expm(np.einsum("n,nij->ij", w, logm(S))) if init is None else np.asarray(init, float)
+    logs = None if init is None else init_logs
     nu, accepted = 1.0, None
     for _ in range(max_iter):
         Ms, Mis = sqrt_pair(M)
-        step = np.einsum("n,nij->ij", w, logm(Mis @ S @ Mis))
+        step = np.einsum("n,nij->ij", w, logm(Mis @ S @ Mis) if logs is None else logs)
+        logs = None
         size = np.linalg.norm(step)
         if accepted is not None and not size < accepted[2]:  # overshoot: half the step, from before it
             M, Ms, size, step = accepted

@@ -13,7 +13,7 @@ vanishes. (Paper 000 prints Log_t(mu_I), i.e. the sign of (mu_I - t); conditioni
 
 from __future__ import annotations
 
-from dataclasses import asdict
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
@@ -78,19 +78,20 @@ class ManifoldGMM:
         resp = initial_responsibilities(features, params)
         shared = [range(d_in, features.shape[1])] if isinstance(space, SPDSpace) else []  # tangent coords
         reg = regularisation(features, params, shared)
-        model = cls(space, *_m_step(space, T, Y, resp, reg, d_in))
+        step = _m_step(space, T, Y, resp, reg, d_in)
+        model = cls(space, *step.parameters)
         model.em_params = params
         model.training_data_hash = data_hash(T, Y)
         prev = -np.inf
         for it in range(1, params.max_iter + 1):
-            log_resp, ll = model._e_step(T, Y)
+            log_resp, ll = model._e_step(T, Y, step.residuals)
             model.n_iter_, model.log_likelihood_ = it, ll
             converged = params.stops(ll, prev)
             if converged and params.stopping == "gain":
                 break
             prev = ll
-            model.priors, model.mu_in, model.mu_out, model.covariances = _m_step(
-                space, T, Y, np.exp(log_resp), reg, d_in, model.mu_out)
+            step = _m_step(space, T, Y, np.exp(log_resp), reg, d_in, step)
+            model.priors, model.mu_in, model.mu_out, model.covariances = step.parameters
             if converged:
                 break
         return model
@@ -101,16 +102,18 @@ class ManifoldGMM:
             np.hstack([T - self.mu_in[k], self.space.log_coords(self.mu_out[k], Y)])
             for k in range(self.n_components)])
 
-    def component_log_densities(self, T, Y) -> np.ndarray:
-        U = self.tangent_residuals(T, Y)
+    def component_log_densities(self, T, Y, residuals=None) -> np.ndarray:
+        """(N, K) log densities; `residuals`, if given, must be `tangent_residuals(T, Y)` (EM's
+        M-step has them for the new parameters)."""
+        U = self.tangent_residuals(T, Y) if residuals is None else residuals
         L, L_inv = lower_factor_inverse(self.covariances)
         Z = U @ np.swapaxes(L_inv, -1, -2)
         d = U.shape[-1]
         log_det = np.log(np.diagonal(L, axis1=1, axis2=2)).sum(1)
         return (-0.5 * ((Z * Z).sum(-1) + d * LOG_2PI) - log_det[:, None]).T
 
-    def _e_step(self, T, Y):
-        weighted = self.component_log_densities(T, Y) + np.log(np.maximum(self.priors, 1e-300))
+    def _e_step(self, T, Y, residuals=None):
+        weighted = self.component_log_densities(T, Y, residuals) + np.log(np.maximum(self.priors, 1e-300))
         norm = logsumexp_rows(weighted)
         return weighted - norm, float(norm.mean())
 
@@ -167,20 +170,39 @@ def _map_output_block(covs, mu_out, d_in, space, inverse: bool) -> np.ndarray:
     return 0.5 * (out + np.swapaxes(out, 1, 2))
 
 
-def _m_step(space, T, Y, resp, reg, d_in, previous_means=None):
+@dataclass(frozen=True)
+class MStep:
+    """One M-step's parameters (priors, mu_in, mu_out, covariances), and what it computed on the way
+    that the next E-step and M-step need again: `logs` (K, N, ...), Log_{M_k}(y) in the space's
+    `log_normal` form, and `residuals` (K, N, d_in + m), the `tangent_residuals` at the new
+    parameters (EM reuses them instead of recomputing the same logarithms)."""
+
+    parameters: tuple
+    logs: np.ndarray
+    residuals: np.ndarray
+
+
+def _m_step(space, T, Y, resp, reg, d_in, previous: MStep | None = None) -> MStep:
+    """Parameters from the responsibilities; each output mean starts from the previous one."""
     Nk = resp.sum(0) + 10 * np.finfo(float).eps
     K = resp.shape[1]
     mu_in = (resp.T @ T) / Nk[:, None]
-    mu_out = np.stack([
-        space.mean(Y, resp[:, k] + 1e-300, None if previous_means is None else previous_means[k])
-        for k in range(K)])
+    if previous is None:
+        mu_out = np.stack([space.mean(Y, resp[:, k] + 1e-300) for k in range(K)])
+    else:
+        means = previous.parameters[2]
+        mu_out = np.stack([space.mean(Y, resp[:, k] + 1e-300, means[k], previous.logs[k])
+                           for k in range(K)])
     d = d_in + space.coord_dim
     covs = np.empty((K, d, d))
+    logs = np.stack([space.log_normal(mu_out[k], Y) for k in range(K)])
+    residuals = np.empty((K, T.shape[0], d))
     for k in range(K):
-        U = np.hstack([T - mu_in[k], space.log_coords(mu_out[k], Y)])
+        U = np.hstack([T - mu_in[k], space.coords(logs[k])])
+        residuals[k] = U
         S = (resp[:, k, None] * U).T @ U / Nk[k]
         covs[k] = 0.5 * (S + S.T) + np.diag(reg)
-    return Nk / Nk.sum(), mu_in, mu_out, covs
+    return MStep((Nk / Nk.sum(), mu_in, mu_out, covs), logs, residuals)
 
 
 ESTIMATE_MAX_CONDITION = 1e12

@@ -81,11 +81,12 @@ class TPSPDGMM:
         # per frame, on its own [t, tangent coordinates] (the coordinates share a unit)
         tangent = [range(1, 1 + space.coord_dim)]
         regs = [regularisation(np.hstack([T, u]), params, tangent) for u in coords]
-        models = [ManifoldGMM(space, *_m_step(space, T, Y, resp, reg, 1))
-                  for Y, reg in zip(local, regs, strict=True)]
+        steps = [_m_step(space, T, Y, resp, reg, 1) for Y, reg in zip(local, regs, strict=True)]
+        models = [ManifoldGMM(space, *s.parameters) for s in steps]
         prev = -np.inf
         for _ in range(params.max_iter):
-            log_p = sum(m.component_log_densities(T, Y) for m, Y in zip(models, local, strict=True))
+            log_p = sum(m.component_log_densities(T, Y, s.residuals)
+                        for m, Y, s in zip(models, local, steps, strict=True))
             weighted = log_p + np.log(np.maximum(models[0].priors, 1e-300))
             norm = logsumexp_rows(weighted)
             ll = float(norm.mean())
@@ -94,8 +95,9 @@ class TPSPDGMM:
                 break
             prev = ll
             resp = np.exp(weighted - norm)
-            models = [ManifoldGMM(space, *_m_step(space, T, Y, resp, reg, 1, m.mu_out))
-                      for m, Y, reg in zip(models, local, regs, strict=True)]
+            steps = [_m_step(space, T, Y, resp, reg, 1, s)
+                     for s, Y, reg in zip(steps, local, regs, strict=True)]
+            models = [ManifoldGMM(space, *s.parameters) for s in steps]
             if converged:
                 break
         digest = data_hash(T, Ks, np.asarray(rotations, float))

@@ -81,3 +81,15 @@ def test_coords_transport_is_isometry_and_matches_ambient_transport():
 def test_non_spd_input_is_refused():
     with pytest.raises(ValueError, match="not positive definite"):
         spd.logm(np.diag([1.0, -1.0]))
+
+
+def test_karcher_mean_from_given_logarithms_is_the_same_to_the_bit():
+    """EM passes the logarithms it already has at the starting point; the mean must not change."""
+    rng = np.random.default_rng(7)
+    S = _random_spd(rng, count=50)
+    weights = rng.random(50)
+    start = _random_spd(rng)
+    plain = spd.karcher_mean(S, weights, tol=1e-9, init=start)
+    reused = spd.karcher_mean(S, weights, tol=1e-9, init=start, init_logs=spd.log_normal(start, S))
+    assert plain.tobytes() == reused.tobytes()
+    np.testing.assert_array_equal(spd.mandel(spd.log_normal(start, S)), spd.log_coords(start, S))

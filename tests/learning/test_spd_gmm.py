@@ -172,3 +172,19 @@ def test_frechet_fallback_matches_pyriemann_and_bounds_the_condition():
             assert spd.distance(X, mean_riemann(Y, sample_weight=h, tol=1e-12, maxiter=200)) < 1e-6
         else:  # predictions of condition 1e12-1e16, each bounded to 1e6 before averaging
             assert w[-1] / w[0] < 1e7
+
+
+def test_m_step_residuals_are_the_tangent_residuals_of_its_parameters(fitted):
+    """EM's E-step reuses the residuals its M-step computed; they must be what it would recompute."""
+    from skills.learning.gmm import regularisation
+    from skills.learning.spd_gmm import _m_step
+
+    model, t, K = fitted
+    T = t[:, None]
+    resp = np.exp(model._e_step(T, K)[0])
+    reg = regularisation(np.hstack([T, model.space.to_coords_world(K)]), model.em_params)
+    step = _m_step(model.space, T, K, resp, reg, 1, _m_step(model.space, T, K, resp, reg, 1))
+    again = ManifoldGMM(model.space, *step.parameters)
+    assert again.tangent_residuals(T, K).tobytes() == step.residuals.tobytes()
+    assert (again.component_log_densities(T, K, step.residuals).tobytes()
+            == again.component_log_densities(T, K).tobytes())
