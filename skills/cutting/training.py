@@ -89,27 +89,49 @@ class FitQuality:
     stiffness_rel_error: float
 
 
+@dataclass(frozen=True)
+class FoldErrors:
+    """Errors on one held-out demonstration (one leave-one-out fold)."""
+
+    position_rms_m: float
+    end_point_error_m: float
+    stiffness_distance: float
+    stiffness_rel_error: float
+
+
 def _end_point_error_m(demo: Demonstration, x_hat: np.ndarray) -> float:
     """Distance between the lowest reproduced point and the lowest demonstrated point."""
     return float(np.linalg.norm(x_hat[np.argmin(x_hat[:, 2])] - demo.x[np.argmin(demo.x[:, 2])]))
 
 
+def fold_errors(demos: list[Demonstration], i: int, n_position: int = POSITION_COMPONENTS,
+                n_stiffness: int = STIFFNESS_COMPONENTS) -> FoldErrors:
+    """Fit on all demonstrations but `demos[i]` and reproduce that one from its own frames.
+
+    The folds are independent of each other, so they can run in any order or process."""
+    held, rest = demos[i], demos[:i] + demos[i + 1:]
+    x_hat = fit_position(rest, n_position).predict(held.t, position_frames(held))
+    step = max(1, held.t.size // 100)  # SPD-GMR on 100 samples is enough for the statistics
+    t_s, K_s = held.t[::step], held.K[::step]
+    K_hat = fit_stiffness(rest, n_stiffness).predict(t_s, stiffness_rotations(held))
+    rel = np.linalg.norm(K_hat - K_s, axis=(1, 2)) / np.linalg.norm(K_s, axis=(1, 2))
+    return FoldErrors(float(np.sqrt(np.mean(np.sum((x_hat - held.x) ** 2, axis=1)))),
+                      _end_point_error_m(held, x_hat), float(np.mean(spd.distance(K_s, K_hat))),
+                      float(np.mean(rel)))
+
+
+def fit_quality(folds: list[FoldErrors]) -> FitQuality:
+    """A group's leave-one-out quality from its folds (in demonstration order)."""
+    pos_rms = [f.position_rms_m for f in folds]
+    return FitQuality(1e3 * float(np.mean(pos_rms)), 1e3 * float(np.max(pos_rms)),
+                      1e3 * float(np.mean([f.end_point_error_m for f in folds])),
+                      float(np.mean([f.stiffness_distance for f in folds])),
+                      float(np.mean([f.stiffness_rel_error for f in folds])))
+
+
 def leave_one_out(demos: list[Demonstration], n_position: int = POSITION_COMPONENTS,
                   n_stiffness: int = STIFFNESS_COMPONENTS) -> FitQuality:
-    pos_rms, ends, dists, rels = [], [], [], []
-    for i, held in enumerate(demos):
-        rest = demos[:i] + demos[i + 1:]
-        x_hat = fit_position(rest, n_position).predict(held.t, position_frames(held))
-        pos_rms.append(float(np.sqrt(np.mean(np.sum((x_hat - held.x) ** 2, axis=1)))))
-        ends.append(_end_point_error_m(held, x_hat))
-        step = max(1, held.t.size // 100)  # SPD-GMR on 100 samples is enough for the statistics
-        t_s, K_s = held.t[::step], held.K[::step]
-        K_hat = fit_stiffness(rest, n_stiffness).predict(t_s, stiffness_rotations(held))
-        dists.append(float(np.mean(spd.distance(K_s, K_hat))))
-        rel = np.linalg.norm(K_hat - K_s, axis=(1, 2)) / np.linalg.norm(K_s, axis=(1, 2))
-        rels.append(float(np.mean(rel)))
-    return FitQuality(1e3 * float(np.mean(pos_rms)), 1e3 * float(np.max(pos_rms)), 1e3 * float(np.mean(ends)),
-                      float(np.mean(dists)), float(np.mean(rels)))
+    return fit_quality([fold_errors(demos, i, n_position, n_stiffness) for i in range(len(demos))])
 
 
 MODEL_PARTS = ("position", "stiffness")
@@ -121,11 +143,20 @@ def model_names(name: str) -> tuple[str, str]:
     return f"{name}_{MODEL_PARTS[0]}", f"{name}_{MODEL_PARTS[1]}"
 
 
+def fit_group(demos: list[Demonstration]) -> tuple[TPGMM, TPSPDGMM]:
+    """A group's two models, fitted on all its demonstrations: (position, stiffness)."""
+    return fit_position(demos), fit_stiffness(demos)
+
+
+def save_group(models: tuple[TPGMM, TPSPDGMM], name: str, out_dir: Path) -> list[Path]:
+    """Write a group's models as `<name>_position.npz` and `<name>_stiffness.npz`."""
+    return [save_model(m, Path(out_dir) / f"{stem}.npz")
+            for m, stem in zip(models, model_names(name), strict=True)]
+
+
 def train_group(demos: list[Demonstration], name: str, out_dir: Path) -> list[Path]:
     """Fit on all demonstrations of a group and write `<name>_position.npz`, `<name>_stiffness.npz`."""
-    pos_name, stiff_name = model_names(name)
-    return [save_model(fit_position(demos), Path(out_dir) / f"{pos_name}.npz"),
-            save_model(fit_stiffness(demos), Path(out_dir) / f"{stiff_name}.npz")]
+    return save_group(fit_group(demos), name, out_dir)
 
 
 def groups(vegetables: list[str] | None = None) -> dict[str, list[tuple[str, str]]]:
