@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from skills.learning import spd_kernels
 from skills.learning.small_eigh import eigh, eigvalsh
 
 SQRT2 = float(np.sqrt(2.0))
@@ -114,11 +115,18 @@ def exp_map(X, V) -> np.ndarray:
     return symmetrise(Xs @ expm(Xis @ V @ Xis) @ Xs)
 
 
+def whitened_logm(A, Y) -> np.ndarray:
+    """logm(A Y A) for symmetric A: one compiled loop for one 3x3 A and a stack Y (the same bits,
+    see `skills.learning.spd_kernels`), numpy otherwise."""
+    out = spd_kernels.whitened_logm(A, Y)
+    return logm(A @ Y @ A) if out is None else out
+
+
 def log_normal(X, Y) -> np.ndarray:
     """Log_X(Y) in normal form: the symmetric matrices log(X^-1/2 Y X^-1/2) (`log_coords` is their
     Mandel vector; `karcher_mean` takes them to start from X without recomputing them)."""
     _, Xis = sqrt_pair(X)
-    return logm(Xis @ Y @ Xis)
+    return whitened_logm(Xis, Y)
 
 
 def log_coords(X, Y) -> np.ndarray:
@@ -226,7 +234,7 @@ def karcher_mean(S, weights=None, *, tol: float = 1e-10, max_iter: int = 100, in
     nu, accepted = 1.0, None
     for _ in range(max_iter):
         Ms, Mis = sqrt_pair(M)
-        step = np.einsum("n,nij->ij", w, logm(Mis @ S @ Mis) if logs is None else logs)
+        step = np.einsum("n,nij->ij", w, whitened_logm(Mis, S) if logs is None else logs)
         logs = None
         size = np.linalg.norm(step)
         if accepted is not None and not size < accepted[2]:  # overshoot: half the step, from before it

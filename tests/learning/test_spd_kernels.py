@@ -1,0 +1,38 @@
+"""The compiled whitened logarithm against the numpy expression it replaces, bit for bit."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from skills.learning import spd, spd_kernels
+
+pytestmark = pytest.mark.skipif(not spd_kernels.COMPILED, reason="numba is not installed")
+
+
+def _spd_stack(rng, count, scale):
+    A = rng.normal(size=(count, 3, 3))
+    return scale * (A @ np.swapaxes(A, 1, 2) + 0.05 * np.eye(3))
+
+
+@pytest.mark.parametrize("scale", [1e-3, 1.0, 3e3])
+def test_whitened_logm_is_numpy_logm_of_the_product_to_the_bit(scale):
+    rng = np.random.default_rng(int(scale * 1e3))
+    Y = _spd_stack(rng, 300, scale)
+    _, A = spd.sqrt_pair(Y[:5].mean(0))  # a whitening matrix, as the Karcher mean uses
+    ours = spd_kernels.whitened_logm(A, Y)
+    assert ours is not None
+    assert ours.tobytes() == spd.logm(A @ Y @ A).tobytes()
+
+
+def test_whitened_logm_leaves_what_it_cannot_do_to_numpy():
+    rng = np.random.default_rng(3)
+    Y = _spd_stack(rng, 4, 1.0)
+    assert spd_kernels.whitened_logm(np.eye(2), Y[:, :2, :2]) is None  # not 3x3
+    Y[2] = -Y[2]
+    assert spd_kernels.whitened_logm(np.eye(3), Y) is None  # not positive definite
+    with pytest.raises(ValueError, match="not positive definite"):
+        spd.whitened_logm(np.eye(3), Y)
+    Y[2, 0, 0] = np.nan  # non-finite: NaN results, as numpy gives them
+    assert np.isnan(spd_kernels.whitened_logm(np.eye(3), Y)[2]).all()
+    assert np.isnan(spd.logm(Y[2:3])).all()
