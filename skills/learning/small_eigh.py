@@ -25,11 +25,11 @@ MAX_COMPILED_DIM = 6
 """Largest matrix size sent to the compiled loop (beyond it LAPACK is as fast)."""
 
 
-def _jacobi_eigh(A, w, V):
+def _jacobi_eigh_into(A, w, V, S):
     """w (n) ascending and V (n, n) of the symmetric A (n, n) (lower triangle read), by cyclic
-    Jacobi rotations; a NaN or inf anywhere gives NaN eigenvalues (as `numpy.linalg.eigh`)."""
+    Jacobi rotations, with S (n, n) as scratch; a NaN or inf anywhere gives NaN eigenvalues (as
+    `numpy.linalg.eigh`)."""
     n = A.shape[0]
-    S = np.empty((n, n))
     scale = 0.0
     for i in range(n):
         for j in range(n):
@@ -85,6 +85,16 @@ def _jacobi_eigh(A, w, V):
             break
 
 
+jacobi_eigh_into = njit(cache=True, nogil=True)(_jacobi_eigh_into) if COMPILED else _jacobi_eigh_into
+"""`jacobi_eigh_into(A, w, V, S)`: `jacobi_eigh` with the scratch matrix S given (loops over many
+matrices allocate it once)."""
+
+
+def _jacobi_eigh(A, w, V):
+    """w (n) ascending and V (n, n) of the symmetric A (n, n) (lower triangle read)."""
+    jacobi_eigh_into(A, w, V, np.empty(A.shape))
+
+
 jacobi_eigh = njit(cache=True, nogil=True)(_jacobi_eigh) if COMPILED else _jacobi_eigh
 """One symmetric matrix: `jacobi_eigh(A, w, V)` fills w (ascending) and V in place (compiled where
 numba is installed; the controller's kernels use it too)."""
@@ -92,8 +102,9 @@ numba is installed; the controller's kernels use it too)."""
 
 def _jacobi_stack(A, w, V):
     """w (N, n) ascending and V (N, n, n) of the symmetric A (N, n, n), one matrix at a time."""
+    S = np.empty(A.shape[1:])
     for b in range(A.shape[0]):
-        jacobi_eigh(A[b], w[b], V[b])
+        jacobi_eigh_into(A[b], w[b], V[b], S)
 
 
 _jacobi_compiled = njit(cache=True, nogil=True)(_jacobi_stack) if COMPILED else None

@@ -15,6 +15,8 @@ so Gaussians on the manifold are ordinary Gaussians on u (Eq. 9).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from skills.learning import spd_kernels
@@ -23,10 +25,15 @@ from skills.learning.small_eigh import eigh, eigvalsh
 SQRT2 = float(np.sqrt(2.0))
 
 
+@functools.lru_cache(maxsize=16)
 def mandel_indices(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Row and column index of each Mandel component (diagonal first, then upper triangle)."""
+    """Row and column index of each Mandel component (diagonal first, then upper triangle); read-only
+    arrays, made once per n (every Mandel conversion uses them)."""
     iu, ju = np.triu_indices(n, k=1)
-    return np.concatenate([np.arange(n), iu]), np.concatenate([np.arange(n), ju])
+    rows, cols = np.concatenate([np.arange(n), iu]), np.concatenate([np.arange(n), ju])
+    rows.setflags(write=False)
+    cols.setflags(write=False)
+    return rows, cols
 
 
 def mandel_dim(n: int) -> int:
@@ -191,10 +198,15 @@ def coords_transport(X, Y) -> np.ndarray:
 
 
 def rotation_coords_map(R) -> np.ndarray:
-    """Linear map of normal coordinates under K -> R K R^T: u -> mandel(R U R^T) (orthogonal)."""
+    """Linear map of normal coordinates under K -> R K R^T: u -> mandel(R U R^T) (orthogonal);
+    batched over leading axes of R."""
+    R = np.asarray(R, float)
     n = R.shape[-1]
     basis = unmandel(np.eye(mandel_dim(n)))
-    return mandel(R @ basis @ R.T).T
+    if R.ndim == 2:
+        return mandel(R @ basis @ R.T).T
+    images = R[..., None, :, :] @ basis @ np.swapaxes(R, -1, -2)[..., None, :, :]
+    return np.swapaxes(mandel(images), -1, -2)
 
 
 def bound_condition(S, max_condition: float) -> np.ndarray:
@@ -248,3 +260,51 @@ def karcher_mean(S, weights=None, *, tol: float = 1e-10, max_iter: int = 100, in
         if size < tol:
             break
     return M
+
+
+def karcher_means(S, *, tol: float = 1e-10, max_iter: int = 100) -> np.ndarray:
+    """Unweighted Karcher means of B sets of F SPD matrices, S (B, F, n, n) -> (B, n, n): for each
+    set exactly what `karcher_mean(S[b], tol=tol, max_iter=max_iter)` computes (the same steps,
+    each set stopping on its own), with the matrix work done for all sets at once."""
+    S = np.asarray(S, float)
+    B, F = S.shape[:2]
+    w = np.full(F, 1.0 / F)
+    w = w / w.sum()
+    logs = logm(S)
+    M = expm(np.stack([np.einsum("n,nij->ij", w, logs[b]) for b in range(B)]))
+    out = np.empty_like(M)
+    nu, accepted = np.ones(B), [None] * B
+    active = np.arange(B)
+    for _ in range(max_iter):
+        if active.size == 0:
+            break
+        Ms, Mis = sqrt_pair(M[active])
+        logs = logm(Mis[:, None] @ S[active] @ Mis[:, None])
+        base, steps, keep, finished = [], [], [], []
+        for a, b in enumerate(active):
+            step = np.einsum("n,nij->ij", w, logs[a])
+            size = np.linalg.norm(step)
+            if accepted[b] is not None and not size < accepted[b][2]:  # overshoot: as karcher_mean
+                M_b, Ms_b, size, step = accepted[b]
+                nu[b] *= 0.5
+                if nu[b] < 1e-6:
+                    out[b] = M_b
+                    finished.append(b)
+                    continue
+            else:
+                M_b, Ms_b = M[b].copy(), Ms[a]
+                accepted[b] = (M_b, Ms_b, size, step)
+            base.append(Ms_b)
+            steps.append(nu[b] * step)
+            keep.append((b, size < tol))
+        if base:
+            Ms_b = np.stack(base)
+            moved = symmetrise(Ms_b @ expm(np.stack(steps)) @ Ms_b)
+            for (b, _), M_b in zip(keep, moved, strict=True):
+                M[b] = M_b
+        stopped = {b for b, done in keep if done}
+        for b in stopped:
+            out[b] = M[b]
+        active = np.array([b for b, _ in keep if b not in stopped], dtype=int)
+    out[active] = M[active]
+    return out

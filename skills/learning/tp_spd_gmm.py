@@ -29,14 +29,31 @@ def rotate_stiffness(K, R):
 def spd_product_of_gaussians(means, covariances, *, tol=1e-10, max_iter=50):
     """Product of Gaussians on the SPD manifold: the point X with sum_j Lambda_j Log_X(K_j) = 0, where
     Lambda_j are the precisions transported from K_j to X. Returns X and the fused covariance at X."""
-    X = spd.karcher_mean(means)
+    X, cov = spd_products_of_gaussians(np.asarray(means, float)[None], np.asarray(covariances, float)[None],
+                                       tol=tol, max_iter=max_iter)
+    return X[0], cov[0]
+
+
+def spd_products_of_gaussians(means, covariances, *, tol=1e-10, max_iter=50):
+    """`spd_product_of_gaussians` at B points at once: means (B, F, n, n), covariances (B, F, m, m)
+    -> X (B, n, n), covariances (B, m, m). Each point iterates from the Karcher mean of its factors
+    until its own update is below tol, exactly as it would alone; the matrix work of all points still
+    iterating is done together."""
+    means = np.asarray(means, float)
+    covariances = np.asarray(covariances, float)
+    B, F = means.shape[:2]
+    X = spd.karcher_means(means)
+    cov = np.empty((B, covariances.shape[-1], covariances.shape[-1]))
+    active = np.arange(B)
     for _ in range(max_iter):
-        u = np.stack([spd.log_coords(X, K) for K in means])
-        T = np.stack([spd.coords_transport(K, X) for K in means])
-        covs = T @ covariances @ np.swapaxes(T, 1, 2)
-        step, cov = product_of_gaussians(u, covs)
-        X = spd.exp_coords(X, step)
-        if np.abs(step).max() < tol:
+        Xa, Ka = X[active], means[active]
+        u = np.stack([spd.log_coords(Xa, Ka[:, j]) for j in range(F)])
+        T = np.stack([spd.coords_transport(Ka[:, j], Xa) for j in range(F)])
+        covs = T @ np.swapaxes(covariances[active], 0, 1) @ np.swapaxes(T, -1, -2)
+        step, cov[active] = product_of_gaussians(u, covs)
+        X[active] = spd.exp_coords(Xa, step)
+        active = active[~(np.abs(step).max(-1) < tol)]
+        if active.size == 0:
             break
     return X, cov
 
@@ -117,8 +134,7 @@ class TPSPDGMM:
             A = rotation_coords_map(R)
             means.append(spd.symmetrise(R @ K_local @ R.T))
             covs.append(A @ S_local @ A.T)
-        means, covs = np.stack(means, 1), np.stack(covs, 1)
-        return np.stack([spd_product_of_gaussians(m, c)[0] for m, c in zip(means, covs, strict=True)])
+        return spd_products_of_gaussians(np.stack(means, 1), np.stack(covs, 1))[0]
 
     def to_arrays(self):
         header, arrays = {"n_frames": self.n_frames}, {}

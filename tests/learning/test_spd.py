@@ -93,3 +93,13 @@ def test_karcher_mean_from_given_logarithms_is_the_same_to_the_bit():
     reused = spd.karcher_mean(S, weights, tol=1e-9, init=start, init_logs=spd.log_normal(start, S))
     assert plain.tobytes() == reused.tobytes()
     np.testing.assert_array_equal(spd.mandel(spd.log_normal(start, S)), spd.log_coords(start, S))
+
+
+@pytest.mark.parametrize("scale", [0.3, 2.5])
+def test_karcher_means_of_many_sets_are_each_sets_karcher_mean_to_the_bit(scale):
+    """The batched means take each set's own steps (2.5: widely spread sets, halved steps)."""
+    rng = np.random.default_rng(11)
+    S = spd.expm(spd.symmetrise(rng.normal(scale=scale, size=(20, 3, 3, 3))))
+    batched = spd.karcher_means(S)
+    for b in range(len(S)):
+        assert batched[b].tobytes() == spd.karcher_mean(S[b]).tobytes()

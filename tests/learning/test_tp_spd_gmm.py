@@ -11,6 +11,7 @@ from skills.learning.tp_spd_gmm import (
     rotate_stiffness,
     rotation_coords_map,
     spd_product_of_gaussians,
+    spd_products_of_gaussians,
 )
 
 
@@ -59,3 +60,15 @@ def test_tp_spd_gmr_generalises_to_a_new_frame_rotation(tmp_path):
     np.testing.assert_allclose(loaded.predict(t[:5], [R_new, np.eye(3)]), K_hat[:5], atol=1e-9)
     with pytest.raises(ValueError, match="expected 2 frame rotations"):
         model.predict(t, [R_new])
+
+
+def test_spd_products_at_many_points_are_each_points_product_to_the_bit():
+    rng = np.random.default_rng(4)
+    A = rng.normal(size=(30, 2, 3, 3))
+    means = A @ np.swapaxes(A, -1, -2) + 0.2 * np.eye(3)
+    C = rng.normal(size=(30, 2, 6, 6))
+    covs = C @ np.swapaxes(C, -1, -2) + 0.1 * np.eye(6)
+    X, cov = spd_products_of_gaussians(means, covs)
+    for b in range(len(means)):
+        X_b, cov_b = spd_product_of_gaussians(means[b], covs[b])
+        assert X[b].tobytes() == X_b.tobytes() and cov[b].tobytes() == cov_b.tobytes()
