@@ -149,3 +149,44 @@ def test_cut_through_and_torque_conditions_validate_their_bodies(tmp_path):
     assert "unknown parameter 'tolerance_mm' in condition 'cut_through'" in text
     assert ("parameter 'threshold_Nm' of condition 'torque_above' = -1 N m is below the minimum 0.01 N m"
             in text)
+
+
+def _model_file(path):
+    with np.load(path) as f:
+        return {k: f[k] for k in f.files if k != "header"}
+
+
+def _em_defaults(header):
+    """The header with every EM block's `stopping` filled in: the committed files predate that
+    field (EMParams.stopping, default "gain", the rule they were trained with)."""
+    for part in (header.get("parameters", {}), *header.get("parameters", {}).values()):
+        if isinstance(part, dict) and isinstance(part.get("em"), dict):
+            part["em"].setdefault("stopping", "gain")
+    return header
+
+
+def test_train_writes_the_committed_models_the_same_for_any_number_of_workers(tmp_path):
+    from skills.learning.io import read_header
+    from skills.model_store import model_store
+
+    committed = model_store().folders["cutting"]
+    one, two = tmp_path / "one", tmp_path / "two"
+    assert main(["train", "cutting", "--vegetables", "carrot", "--no-eval", "--workers", "1",
+                 "--out", str(one)]) == 0
+    assert main(["train", "cutting", "--vegetables", "carrot,eggplant", "--no-eval", "--workers", "2",
+                 "--out", str(two)]) == 0
+    for name in ("carrot_saw_position", "carrot_saw_stiffness"):  # forked workers: the same bits
+        assert (one / f"{name}.npz").read_bytes() == (two / f"{name}.npz").read_bytes()
+    for name in ("carrot_saw", "eggplant_saw"):
+        for part in ("position", "stiffness"):
+            ours, theirs = two / f"{name}_{part}.npz", committed / f"{name}_{part}.npz"
+            assert _em_defaults(read_header(ours)) == _em_defaults(read_header(theirs))
+            new, old = _model_file(ours), _model_file(theirs)
+            assert new.keys() == old.keys()
+            for key, value in new.items():
+                if part == "position":
+                    assert value.tobytes() == old[key].tobytes(), key
+                else:
+                    # the committed stiffness models predate the compiled Jacobi eigensolver, which
+                    # moved them by rounding (at most 3e-14 of each array's largest entry)
+                    assert np.abs(value - old[key]).max() <= 1e-12 * np.abs(old[key]).max(), key
