@@ -25,11 +25,11 @@ MAX_COMPILED_DIM = 6
 """Largest matrix size sent to the compiled loop (beyond it LAPACK is as fast)."""
 
 
-def _jacobi_eigh_into(A, w, V, S):
+def _jacobi_sized(A, w, V, S, n):
     """w (n) ascending and V (n, n) of the symmetric A (n, n) (lower triangle read), by cyclic
     Jacobi rotations, with S (n, n) as scratch; a NaN or inf anywhere gives NaN eigenvalues (as
-    `numpy.linalg.eigh`)."""
-    n = A.shape[0]
+    `numpy.linalg.eigh`). Compiled, it is inlined into its callers, so a constant n (3) unrolls
+    the loops; the arithmetic is the same for any n."""
     scale = 0.0
     for i in range(n):
         for j in range(n):
@@ -85,9 +85,23 @@ def _jacobi_eigh_into(A, w, V, S):
             break
 
 
+_sized = njit(inline="always", nogil=True)(_jacobi_sized) if COMPILED else _jacobi_sized
+
+
+def _jacobi_eigh_into(A, w, V, S):
+    _sized(A, w, V, S, A.shape[0])
+
+
+def _jacobi_eigh3_into(A, w, V, S):
+    _sized(A, w, V, S, 3)
+
+
 jacobi_eigh_into = njit(cache=True, nogil=True)(_jacobi_eigh_into) if COMPILED else _jacobi_eigh_into
 """`jacobi_eigh_into(A, w, V, S)`: `jacobi_eigh` with the scratch matrix S given (loops over many
 matrices allocate it once)."""
+jacobi_eigh3_into = njit(cache=True, nogil=True)(_jacobi_eigh3_into) if COMPILED else _jacobi_eigh3_into
+"""`jacobi_eigh_into` for 3x3 matrices only, with the loops unrolled (about 1.5x faster; the same
+results to the bit)."""
 
 
 def _jacobi_eigh(A, w, V):
@@ -103,8 +117,12 @@ numba is installed; the controller's kernels use it too)."""
 def _jacobi_stack(A, w, V):
     """w (N, n) ascending and V (N, n, n) of the symmetric A (N, n, n), one matrix at a time."""
     S = np.empty(A.shape[1:])
-    for b in range(A.shape[0]):
-        jacobi_eigh_into(A[b], w[b], V[b], S)
+    if A.shape[1] == 3:
+        for b in range(A.shape[0]):
+            jacobi_eigh3_into(A[b], w[b], V[b], S)
+    else:
+        for b in range(A.shape[0]):
+            jacobi_eigh_into(A[b], w[b], V[b], S)
 
 
 _jacobi_compiled = njit(cache=True, nogil=True)(_jacobi_stack) if COMPILED else None

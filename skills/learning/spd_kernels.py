@@ -9,7 +9,7 @@ does them per matrix, keeping each matrix in cache.
 The loop computes exactly what the numpy expressions compute, in the same order: numpy multiplies
 3x3 matrices with OpenBLAS's FMA kernels (each entry a fused multiply-add chain over k = 0, 1, 2),
 which `_fma` reproduces; the eigendecomposition is the same compiled Jacobi routine
-(`small_eigh.jacobi_eigh_into`); numpy's and the compiled log agree bit for bit. The results are therefore
+(`small_eigh.jacobi_eigh3_into`); numpy's and the compiled log agree bit for bit. The results are therefore
 the same to the bit, which tests check against the numpy expressions. Without numba the numpy
 expressions run (`COMPILED` is False).
 """
@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from skills.learning.small_eigh import COMPILED as _HAVE_NUMBA
-from skills.learning.small_eigh import jacobi_eigh_into
+from skills.learning.small_eigh import jacobi_eigh3_into
 
 COMPILED = _HAVE_NUMBA
 """True when `whitened_logm` runs as one compiled loop."""
@@ -62,7 +62,7 @@ if COMPILED:
             for i in range(3):
                 for j in range(3):
                     S[i, j] = 0.5 * (C[i, j] + C[j, i])
-            jacobi_eigh_into(S, w, V, scratch)
+            jacobi_eigh3_into(S, w, V, scratch)
             for k in range(3):
                 if w[k] <= 0.0:
                     return False

@@ -29,3 +29,18 @@ def test_shapes_degenerate_and_non_finite():
     w, _ = small_eigh.eigh(A.reshape(1, 2, 3, 3))
     assert w.shape == (1, 2, 3)
     assert np.array_equal(w[0, 0], [1.0, 2.0, 3.0]) and np.isnan(w[0, 1]).all()
+
+
+def test_unrolled_3x3_routine_gives_the_generic_routine_s_bits():
+    if not small_eigh.COMPILED:
+        pytest.skip("numba is not installed")
+    rng = np.random.default_rng(9)
+    A = rng.normal(size=(300, 3, 3))
+    A = A @ np.swapaxes(A, -1, -2) + 1e-2 * np.eye(3)
+    for name in ("jacobi_eigh_into", "jacobi_eigh3_into"):
+        w, V, S = np.empty((300, 3)), np.empty((300, 3, 3)), np.empty((3, 3))
+        for b in range(300):
+            getattr(small_eigh, name)(A[b], w[b], V[b], S)
+        if name == "jacobi_eigh_into":
+            expected = w.tobytes() + V.tobytes()
+    assert w.tobytes() + V.tobytes() == expected
