@@ -103,7 +103,11 @@ def expm(S):
 
 
 def sqrt_pair(X) -> tuple[np.ndarray, np.ndarray]:
-    """(X^1/2, X^-1/2) from one eigendecomposition."""
+    """(X^1/2, X^-1/2) from one eigendecomposition (one compiled call for one 3x3 X, the same bits)."""
+    if np.shape(X) == (3, 3):
+        pair = spd_kernels.sqrt_pair3(np.asarray(X))
+        if pair is not None:
+            return pair
     w, V = eigh(symmetrise(X))
     s = np.sqrt(_positive(w))
     Vt = np.swapaxes(V, -1, -2)
@@ -256,7 +260,9 @@ def karcher_mean(S, weights=None, *, tol: float = 1e-10, max_iter: int = 100, in
                 return M
         else:
             accepted = (M, Ms, size, step)
-        M = symmetrise(Ms @ expm(nu * step) @ Ms)
+        M = spd_kernels.exp_congruence3(Ms, step, nu)
+        if M is None:
+            M = symmetrise(Ms @ expm(nu * step) @ Ms)
         if size < tol:
             break
     return M

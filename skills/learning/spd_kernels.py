@@ -79,6 +79,94 @@ if COMPILED:
         return True
 
 
+    @njit(cache=True, nogil=True)
+    def _mul3(A, B, out):
+        """out = A @ B for 3x3 matrices, as numpy (OpenBLAS) computes it."""
+        for i in range(3):
+            for j in range(3):
+                out[i, j] = _fma(A[i, 2], B[2, j], _fma(A[i, 1], B[1, j], A[i, 0] * B[0, j]))
+
+    @njit(cache=True, nogil=True)
+    def _rebuild3(V, f, out, work):
+        """out = symmetrise((V * f) @ V^T), as `spd.eig_apply` forms it."""
+        for i in range(3):
+            for k in range(3):
+                work[i, k] = V[i, k] * f[k]
+        for i in range(3):
+            for j in range(3):
+                out[i, j] = _fma(work[i, 2], V[j, 2], _fma(work[i, 1], V[j, 1], work[i, 0] * V[j, 0]))
+        for i in range(3):
+            for j in range(i):
+                out[i, j] = out[j, i] = 0.5 * (out[i, j] + out[j, i])
+
+    @njit(cache=True, nogil=True)
+    def _symmetric_eigh3(X, w, V):
+        """eigh(symmetrise(X)) for one 3x3 X."""
+        S = np.empty((3, 3))
+        for i in range(3):
+            for j in range(3):
+                S[i, j] = 0.5 * (X[i, j] + X[j, i])
+        jacobi_eigh3_into(S, w, V, np.empty((3, 3)))
+
+    @njit(cache=True, nogil=True)
+    def _sqrt_pair3(X, root, inv_root):
+        """`spd.sqrt_pair` of one 3x3 X; False if an eigenvalue is <= 0."""
+        w, V, work = np.empty(3), np.empty((3, 3)), np.empty((3, 3))
+        _symmetric_eigh3(X, w, V)
+        for k in range(3):
+            if not w[k] > 0.0:
+                return False
+        s = np.sqrt(w)
+        _rebuild3(V, s, root, work)
+        for i in range(3):
+            for k in range(3):
+                work[i, k] = V[i, k] / s[k]
+        for i in range(3):
+            for j in range(3):
+                inv_root[i, j] = _fma(work[i, 2], V[j, 2], _fma(work[i, 1], V[j, 1], work[i, 0] * V[j, 0]))
+        for i in range(3):
+            for j in range(i):
+                inv_root[i, j] = inv_root[j, i] = 0.5 * (inv_root[i, j] + inv_root[j, i])
+        return True
+
+    @njit(cache=True, nogil=True)
+    def _exp_congruence3(G, U, nu, out):
+        """out = symmetrise(G @ expm(nu U) @ G) for 3x3 G, U, as numpy computes it."""
+        w, V, work = np.empty(3), np.empty((3, 3)), np.empty((3, 3))
+        E, T = np.empty((3, 3)), np.empty((3, 3))
+        for i in range(3):
+            for j in range(3):
+                T[i, j] = nu * U[i, j]
+        _symmetric_eigh3(T, w, V)
+        _rebuild3(V, np.exp(w), E, work)
+        _mul3(G, E, T)
+        _mul3(T, G, work)
+        for i in range(3):
+            for j in range(3):
+                out[i, j] = 0.5 * (work[i, j] + work[j, i])
+
+
+def sqrt_pair3(X: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """(X^1/2, X^-1/2) of one 3x3 X exactly as `spd.sqrt_pair` computes them; None where the compiled
+    routine does not apply or X is not positive definite (numpy then reports it)."""
+    if not COMPILED or X.shape != (3, 3):
+        return None
+    root, inv_root = np.empty((3, 3)), np.empty((3, 3))
+    ok = _sqrt_pair3(np.ascontiguousarray(X, dtype=float), root, inv_root)
+    return (root, inv_root) if ok else None
+
+
+def exp_congruence3(G: np.ndarray, U: np.ndarray, nu: float) -> np.ndarray | None:
+    """symmetrise(G @ expm(nu * U) @ G) for 3x3 G and U (the Karcher step Exp from G^2), exactly as
+    numpy computes it; None where the compiled routine does not apply."""
+    if not COMPILED or G.shape != (3, 3) or U.shape != (3, 3):
+        return None
+    out = np.empty((3, 3))
+    G, U = np.ascontiguousarray(G, dtype=float), np.ascontiguousarray(U, dtype=float)
+    _exp_congruence3(G, U, float(nu), out)
+    return out
+
+
 def whitened_logm(A: np.ndarray, Y: np.ndarray) -> np.ndarray | None:
     """log(A Y_n A) for one symmetric A (3, 3) and a stack Y (N, 3, 3), exactly as
     `spd.logm(A @ Y @ A)` computes it; None where the compiled loop does not apply (no numba, other

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from skills.learning import spd, spd_kernels
+from skills.learning.small_eigh import eigh
 
 pytestmark = pytest.mark.skipif(not spd_kernels.COMPILED, reason="numba is not installed")
 
@@ -36,3 +37,20 @@ def test_whitened_logm_leaves_what_it_cannot_do_to_numpy():
     Y[2, 0, 0] = np.nan  # non-finite: NaN results, as numpy gives them
     assert np.isnan(spd_kernels.whitened_logm(np.eye(3), Y)[2]).all()
     assert np.isnan(spd.logm(Y[2:3])).all()
+
+
+def test_single_matrix_routines_are_numpy_s_expressions_to_the_bit():
+    rng = np.random.default_rng(8)
+    for X in _spd_stack(rng, 50, 10.0):
+        w, V = eigh(spd.symmetrise(X))  # the numpy expressions of spd.sqrt_pair, written out
+        s = np.sqrt(w)
+        Vt = np.swapaxes(V, -1, -2)
+        root, inv_root = spd_kernels.sqrt_pair3(X)
+        assert root.tobytes() == spd.symmetrise((V * s) @ Vt).tobytes()
+        assert inv_root.tobytes() == spd.symmetrise((V / s) @ Vt).tobytes()
+        U = spd.symmetrise(rng.normal(size=(3, 3)))
+        expected = spd.symmetrise(root @ spd.expm(0.5 * U) @ root)
+        assert spd_kernels.exp_congruence3(root, U, 0.5).tobytes() == expected.tobytes()
+    assert spd_kernels.sqrt_pair3(-np.eye(3)) is None
+    with pytest.raises(ValueError, match="not positive definite"):
+        spd.sqrt_pair(-np.eye(3))
