@@ -15,17 +15,25 @@ so Gaussians on the manifold are ordinary Gaussians on u (Eq. 9).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
+from skills.learning import spd_kernels
 from skills.learning.small_eigh import eigh, eigvalsh
 
 SQRT2 = float(np.sqrt(2.0))
 
 
+@functools.lru_cache(maxsize=16)
 def mandel_indices(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Row and column index of each Mandel component (diagonal first, then upper triangle)."""
+    """Row and column index of each Mandel component (diagonal first, then upper triangle); read-only
+    arrays, made once per n (every Mandel conversion uses them)."""
     iu, ju = np.triu_indices(n, k=1)
-    return np.concatenate([np.arange(n), iu]), np.concatenate([np.arange(n), ju])
+    rows, cols = np.concatenate([np.arange(n), iu]), np.concatenate([np.arange(n), ju])
+    rows.setflags(write=False)
+    cols.setflags(write=False)
+    return rows, cols
 
 
 def mandel_dim(n: int) -> int:
@@ -95,7 +103,11 @@ def expm(S):
 
 
 def sqrt_pair(X) -> tuple[np.ndarray, np.ndarray]:
-    """(X^1/2, X^-1/2) from one eigendecomposition."""
+    """(X^1/2, X^-1/2) from one eigendecomposition (one compiled call for one 3x3 X, the same bits)."""
+    if np.shape(X) == (3, 3):
+        pair = spd_kernels.sqrt_pair3(np.asarray(X))
+        if pair is not None:
+            return pair
     w, V = eigh(symmetrise(X))
     s = np.sqrt(_positive(w))
     Vt = np.swapaxes(V, -1, -2)
@@ -114,10 +126,23 @@ def exp_map(X, V) -> np.ndarray:
     return symmetrise(Xs @ expm(Xis @ V @ Xis) @ Xs)
 
 
+def whitened_logm(A, Y) -> np.ndarray:
+    """logm(A Y A) for symmetric A: one compiled loop for one 3x3 A and a stack Y (the same bits,
+    see `skills.learning.spd_kernels`), numpy otherwise."""
+    out = spd_kernels.whitened_logm(A, Y)
+    return logm(A @ Y @ A) if out is None else out
+
+
+def log_normal(X, Y) -> np.ndarray:
+    """Log_X(Y) in normal form: the symmetric matrices log(X^-1/2 Y X^-1/2) (`log_coords` is their
+    Mandel vector; `karcher_mean` takes them to start from X without recomputing them)."""
+    _, Xis = sqrt_pair(X)
+    return whitened_logm(Xis, Y)
+
+
 def log_coords(X, Y) -> np.ndarray:
     """Normal coordinates of Log_X(Y): mandel(log(X^-1/2 Y X^-1/2))."""
-    _, Xis = sqrt_pair(X)
-    return mandel(logm(Xis @ Y @ Xis))
+    return mandel(log_normal(X, Y))
 
 
 def exp_coords(X, u) -> np.ndarray:
@@ -177,10 +202,15 @@ def coords_transport(X, Y) -> np.ndarray:
 
 
 def rotation_coords_map(R) -> np.ndarray:
-    """Linear map of normal coordinates under K -> R K R^T: u -> mandel(R U R^T) (orthogonal)."""
+    """Linear map of normal coordinates under K -> R K R^T: u -> mandel(R U R^T) (orthogonal);
+    batched over leading axes of R."""
+    R = np.asarray(R, float)
     n = R.shape[-1]
     basis = unmandel(np.eye(mandel_dim(n)))
-    return mandel(R @ basis @ R.T).T
+    if R.ndim == 2:
+        return mandel(R @ basis @ R.T).T
+    images = R[..., None, :, :] @ basis @ np.swapaxes(R, -1, -2)[..., None, :, :]
+    return np.swapaxes(mandel(images), -1, -2)
 
 
 def bound_condition(S, max_condition: float) -> np.ndarray:
@@ -196,9 +226,12 @@ def bound_condition(S, max_condition: float) -> np.ndarray:
     return symmetrise((V * w[..., None, :]) @ np.swapaxes(V, -1, -2))
 
 
-def karcher_mean(S, weights=None, *, tol: float = 1e-10, max_iter: int = 100, init=None) -> np.ndarray:
+def karcher_mean(S, weights=None, *, tol: float = 1e-10, max_iter: int = 100, init=None,
+                 init_logs=None) -> np.ndarray:
     """Weighted Fréchet (Karcher) mean of SPD matrices S (N, n, n) by Riemannian gradient steps
-    (from `init`, or from the log-Euclidean mean).
+    (from `init`, or from the log-Euclidean mean). `init_logs`, if given, must be
+    `log_normal(init, S)`: the first step then uses them instead of computing them again (EM has
+    them from its previous step; the result is the same to the bit).
 
     The full step is the usual fixed-point iteration, which converges for matrices close together;
     for widely spread ones (e.g. extrapolated predictions) it can overshoot and cycle. A step after
@@ -213,10 +246,12 @@ def karcher_mean(S, weights=None, *, tol: float = 1e-10, max_iter: int = 100, in
         raise ValueError(f"weights must be {S.shape[0]} non-negative numbers with a positive sum")
     w = w / w.sum()
     M = expm(np.einsum("n,nij->ij", w, logm(S))) if init is None else np.asarray(init, float)
+    logs = None if init is None else init_logs
     nu, accepted = 1.0, None
     for _ in range(max_iter):
         Ms, Mis = sqrt_pair(M)
-        step = np.einsum("n,nij->ij", w, logm(Mis @ S @ Mis))
+        step = np.einsum("n,nij->ij", w, whitened_logm(Mis, S) if logs is None else logs)
+        logs = None
         size = np.linalg.norm(step)
         if accepted is not None and not size < accepted[2]:  # overshoot: half the step, from before it
             M, Ms, size, step = accepted
@@ -225,7 +260,57 @@ def karcher_mean(S, weights=None, *, tol: float = 1e-10, max_iter: int = 100, in
                 return M
         else:
             accepted = (M, Ms, size, step)
-        M = symmetrise(Ms @ expm(nu * step) @ Ms)
+        M = spd_kernels.exp_congruence3(Ms, step, nu)
+        if M is None:
+            M = symmetrise(Ms @ expm(nu * step) @ Ms)
         if size < tol:
             break
     return M
+
+
+def karcher_means(S, *, tol: float = 1e-10, max_iter: int = 100) -> np.ndarray:
+    """Unweighted Karcher means of B sets of F SPD matrices, S (B, F, n, n) -> (B, n, n): for each
+    set exactly what `karcher_mean(S[b], tol=tol, max_iter=max_iter)` computes (the same steps,
+    each set stopping on its own), with the matrix work done for all sets at once."""
+    S = np.asarray(S, float)
+    B, F = S.shape[:2]
+    w = np.full(F, 1.0 / F)
+    w = w / w.sum()
+    logs = logm(S)
+    M = expm(np.stack([np.einsum("n,nij->ij", w, logs[b]) for b in range(B)]))
+    out = np.empty_like(M)
+    nu, accepted = np.ones(B), [None] * B
+    active = np.arange(B)
+    for _ in range(max_iter):
+        if active.size == 0:
+            break
+        Ms, Mis = sqrt_pair(M[active])
+        logs = logm(Mis[:, None] @ S[active] @ Mis[:, None])
+        base, steps, keep, finished = [], [], [], []
+        for a, b in enumerate(active):
+            step = np.einsum("n,nij->ij", w, logs[a])
+            size = np.linalg.norm(step)
+            if accepted[b] is not None and not size < accepted[b][2]:  # overshoot: as karcher_mean
+                M_b, Ms_b, size, step = accepted[b]
+                nu[b] *= 0.5
+                if nu[b] < 1e-6:
+                    out[b] = M_b
+                    finished.append(b)
+                    continue
+            else:
+                M_b, Ms_b = M[b].copy(), Ms[a]
+                accepted[b] = (M_b, Ms_b, size, step)
+            base.append(Ms_b)
+            steps.append(nu[b] * step)
+            keep.append((b, size < tol))
+        if base:
+            Ms_b = np.stack(base)
+            moved = symmetrise(Ms_b @ expm(np.stack(steps)) @ Ms_b)
+            for (b, _), M_b in zip(keep, moved, strict=True):
+                M[b] = M_b
+        stopped = {b for b, done in keep if done}
+        for b in stopped:
+            out[b] = M[b]
+        active = np.array([b for b, _ in keep if b not in stopped], dtype=int)
+    out[active] = M[active]
+    return out

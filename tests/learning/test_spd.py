@@ -81,3 +81,25 @@ def test_coords_transport_is_isometry_and_matches_ambient_transport():
 def test_non_spd_input_is_refused():
     with pytest.raises(ValueError, match="not positive definite"):
         spd.logm(np.diag([1.0, -1.0]))
+
+
+def test_karcher_mean_from_given_logarithms_is_the_same_to_the_bit():
+    """EM passes the logarithms it already has at the starting point; the mean must not change."""
+    rng = np.random.default_rng(7)
+    S = _random_spd(rng, count=50)
+    weights = rng.random(50)
+    start = _random_spd(rng)
+    plain = spd.karcher_mean(S, weights, tol=1e-9, init=start)
+    reused = spd.karcher_mean(S, weights, tol=1e-9, init=start, init_logs=spd.log_normal(start, S))
+    assert plain.tobytes() == reused.tobytes()
+    np.testing.assert_array_equal(spd.mandel(spd.log_normal(start, S)), spd.log_coords(start, S))
+
+
+@pytest.mark.parametrize("scale", [0.3, 2.5])
+def test_karcher_means_of_many_sets_are_each_sets_karcher_mean_to_the_bit(scale):
+    """The batched means take each set's own steps (2.5: widely spread sets, halved steps)."""
+    rng = np.random.default_rng(11)
+    S = spd.expm(spd.symmetrise(rng.normal(scale=scale, size=(20, 3, 3, 3))))
+    batched = spd.karcher_means(S)
+    for b in range(len(S)):
+        assert batched[b].tobytes() == spd.karcher_mean(S[b]).tobytes()
