@@ -184,9 +184,7 @@ def test_train_writes_the_committed_models_the_same_for_any_number_of_workers(tm
             new, old = _model_file(ours), _model_file(theirs)
             assert new.keys() == old.keys()
             for key, value in new.items():
-                if part == "position":
-                    assert value.tobytes() == old[key].tobytes(), key
-                else:
-                    # the committed stiffness models predate the compiled Jacobi eigensolver, which
-                    # moved them by rounding (at most 3e-14 of each array's largest entry)
-                    assert np.abs(value - old[key]).max() <= 1e-12 * np.abs(old[key]).max(), key
+                # equal to rounding: the fits' small products go through numpy's BLAS, whose kernel
+                # depends on the CPU (on the machine that trained them: position bit for bit,
+                # stiffness within 3e-14 of each array's largest entry)
+                assert np.abs(value - old[key]).max() <= 1e-12 * np.abs(old[key]).max(), key
