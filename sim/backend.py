@@ -188,8 +188,11 @@ class MujocoRobotBackend(RobotBackend):
         """One control period: controller, step hooks, physics, recording."""
         m, d = self.model, self.data
         t = d.time
-        q = self._read_q()
-        dq = self._read_dq()
+        if self._contiguous:  # the encoders (as `_read_q` / `_read_dq`, inlined: once per period)
+            q = d.qpos[self._q0:self._q0 + 7].copy()
+            dq = d.qvel[self._v0:self._v0 + 7].copy()
+        else:
+            q, dq = self._read_q(), self._read_dq()
         tau = self._controller.compute(t, q, dq)
         self._apply(tau)
         for hook in self.step_hooks:
