@@ -298,17 +298,19 @@ class CuttingModel:
         shape = self.material.shape
         num = self.numerics
         half_len = 0.5 * self.blade.edge_length_m
+        px, py, pz = p.tolist()  # Python floats: the same arithmetic as numpy's scalars, cheaper
+        ex, ey, ez = e.tolist()
         # Fast exit: the whole blade is above the object.
-        if p[2] - half_len * abs(e[2]) > shape.height_m:
+        if pz - half_len * abs(ez) > shape.height_m:
             return _zero_step()
-        if abs(e[1]) < MIN_EDGE_ACROSS:
+        if abs(ey) < MIN_EDGE_ACROSS:
             # The edge runs along the object's axis: a lengthwise cut, which this model does not cover.
             if self._edge_in_bounds(p, e, half_len):
                 self.misaligned_steps += 1
             return _zero_step()
 
-        s_mid = min(max(-p[1] / e[1], -half_len), half_len)
-        x_mid = p[0] + s_mid * e[0]
+        s_mid = min(max(-py / ey, -half_len), half_len)
+        x_mid = px + s_mid * ex
         cut = self._find_cut(x_mid)
         new_cut = cut is None
         if new_cut:
@@ -330,23 +332,25 @@ class CuttingModel:
             for i, j in ((1, 7), (3, 19), (5, 20)):  # the slice parts of force y, torques x and z
                 out[i] -= (1.0 - keep) * out[j]
             out[7] *= keep
-        energy = float(out[14])
+        o = out.tolist()
+        energy = o[14]
         self.fracture_energy_J += energy
-        self.torn_energy_J += float(out[18])
-        xi_site = min(abs(v[1]) / max(-v[2], num.feed_speed_min_m_s), self._xi_max)
+        self.torn_energy_J += o[18]
+        _, vy, vz = v.tolist()
+        xi_site = min(abs(vy) / max(-vz, num.feed_speed_min_m_s), self._xi_max)
         return CuttingStep(
             force_N=out[0:3].copy(),
             torque_Nm=out[3:6].copy(),
-            push_N=float(out[6]),
-            slice_N=abs(float(out[7])),
-            friction_N=math.hypot(out[8], out[9]),
-            lateral_N=abs(float(out[10])),
-            engaged_length_m=float(out[11]),
-            fracturing_length_m=float(out[12]),
+            push_N=o[6],
+            slice_N=abs(o[7]),
+            friction_N=math.hypot(o[8], o[9]),
+            lateral_N=abs(o[10]),
+            engaged_length_m=o[11],
+            fracturing_length_m=o[12],
             slice_ratio=float(xi_site),
-            embedded_area_m2=float(out[13]),
+            embedded_area_m2=o[13],
             fracture_energy_J=energy,
-            torn_energy_J=float(out[18]),
-            friction_power_W=float(out[15]),
+            torn_energy_J=o[18],
+            friction_power_W=o[15],
             in_contact=True,
         )

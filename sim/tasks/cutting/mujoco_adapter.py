@@ -78,6 +78,7 @@ class CuttingHook:
         self._dt = float(m.opt.timestep)
         self._R = np.asarray(self.object_rotation, dtype=float)
         self._p = np.asarray(self.object_position_m, dtype=float)
+        self._p_list = self._p.tolist()
         shape = self.cutting.material.shape
         self._reach_m = (
             0.5 * np.hypot(self.cutting.blade.edge_length_m, self.cutting.blade.height_m)
@@ -87,8 +88,9 @@ class CuttingHook:
 
     def __call__(self, m: mujoco.MjModel, d: mujoco.MjData) -> None:
         # Far from the object (judged on last step's kinematics): no wrench, no kinematics update.
-        gap = d.site_xpos[self._site] - self._p
-        if gap[0] * gap[0] + gap[1] * gap[1] + gap[2] * gap[2] > self._reach_m * self._reach_m:
+        sx, sy, sz = d.site_xpos[self._site].tolist()
+        gx, gy, gz = sx - self._p_list[0], sy - self._p_list[1], sz - self._p_list[2]
+        if gx * gx + gy * gy + gz * gz > self._reach_m * self._reach_m:
             if self._applied.any():
                 d.xfrc_applied[self._body] -= self._applied
                 self._applied[:] = 0.0
@@ -113,7 +115,9 @@ class CuttingHook:
                                self._applied, d.xfrc_applied[self._body])
         if step.in_contact:
             self.force_max_N = max(self.force_max_N, force_N)
-        if self.cut_through_time_s is None and self.cutting.cut_through:
+        # the front moves only in a step that fractures (fracturing length > 0): only then can the
+        # cut have gone through
+        if self.cut_through_time_s is None and step.fracturing_length_m > 0.0 and self.cutting.cut_through:
             self.cut_through_time_s = float(d.time)
 
     @property
