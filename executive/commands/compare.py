@@ -9,6 +9,7 @@ import sys
 from executive.commands import options
 from executive.commands.validate import print_problems
 from executive.errors import ValidationError
+from skills.workers import workers_option
 
 
 def _names(text: str) -> list[str]:
@@ -16,16 +17,6 @@ def _names(text: str) -> list[str]:
     if any(not n for n in names):
         raise argparse.ArgumentTypeError(f"empty name in '{text}' (hint: a comma-separated list like a,b,c)")
     return names
-
-
-def _workers(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"--workers must be a whole number of at least 1, got '{text}'")
-    return value
 
 
 def add_parser(subparsers) -> None:
@@ -69,7 +60,7 @@ def add_parser(subparsers) -> None:
                    "to its fixed end, and all modes of one object and seed are measured over one "
                    "common window (to a fixed hold after the latest goal among them), with the "
                    "phases before and after the goal and the sensitivity to the window")
-    p.add_argument("--workers", type=_workers, default=None, metavar="N",
+    p.add_argument("--workers", type=workers_option, default=None, metavar="N",
                    help="worker processes running the runs (default: one per core; 1: in this process); "
                    "the results do not depend on it")
     p.add_argument("--ray", nargs="?", const="local", default=None, metavar="ADDRESS",

@@ -87,11 +87,11 @@ if COMPILED:
                 out[i, j] = _fma(A[i, 2], B[2, j], _fma(A[i, 1], B[1, j], A[i, 0] * B[0, j]))
 
     @njit(cache=True, nogil=True)
-    def _rebuild3(V, f, out, work):
-        """out = symmetrise((V * f) @ V^T), as `spd.eig_apply` forms it."""
+    def _rebuild3(V, f, out, work, divide=False):
+        """out = symmetrise((V * f) @ V^T), as `spd.eig_apply` forms it (V / f with `divide`)."""
         for i in range(3):
             for k in range(3):
-                work[i, k] = V[i, k] * f[k]
+                work[i, k] = V[i, k] / f[k] if divide else V[i, k] * f[k]
         for i in range(3):
             for j in range(3):
                 out[i, j] = _fma(work[i, 2], V[j, 2], _fma(work[i, 1], V[j, 1], work[i, 0] * V[j, 0]))
@@ -118,15 +118,7 @@ if COMPILED:
                 return False
         s = np.sqrt(w)
         _rebuild3(V, s, root, work)
-        for i in range(3):
-            for k in range(3):
-                work[i, k] = V[i, k] / s[k]
-        for i in range(3):
-            for j in range(3):
-                inv_root[i, j] = _fma(work[i, 2], V[j, 2], _fma(work[i, 1], V[j, 1], work[i, 0] * V[j, 0]))
-        for i in range(3):
-            for j in range(i):
-                inv_root[i, j] = inv_root[j, i] = 0.5 * (inv_root[i, j] + inv_root[j, i])
+        _rebuild3(V, s, inv_root, work, True)
         return True
 
     @njit(cache=True, nogil=True)
