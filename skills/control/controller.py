@@ -93,16 +93,14 @@ def _bounded_stiffness(K: np.ndarray) -> np.ndarray:
 
 def bounded_feedforward(F: np.ndarray) -> np.ndarray:
     """The feed-forward wrench with its force and its torque each saturated at the robot's bound
-    (|F| <= 150 N, |T| <= 20 N m for the Panda; direction kept); `F` itself when within them."""
-    force, torque = float(np.linalg.norm(F[:3])), float(np.linalg.norm(F[3:]))
-    if force <= LIMITS.feedforward_force_max_N and torque <= LIMITS.feedforward_torque_max_Nm:
-        return F
-    out = F.copy()
-    if force > LIMITS.feedforward_force_max_N:
-        out[:3] *= LIMITS.feedforward_force_max_N / force
-    if torque > LIMITS.feedforward_torque_max_Nm:
-        out[3:] *= LIMITS.feedforward_torque_max_Nm / torque
-    return out
+    (|F| <= 150 N, |T| <= 20 N m for the Panda; direction kept); `F` itself when within them.
+    ValueError if it is not finite. Compiled (`kernels.bound_feedforward`)."""
+    F = np.asarray(F, dtype=float)
+    out = np.empty(6)
+    if not bound_feedforward(np.ascontiguousarray(F).reshape(6), LIMITS.feedforward_force_max_N,
+                             LIMITS.feedforward_torque_max_Nm, out):
+        raise ValueError("reference velocity and feed-forward wrench must be finite")
+    return F if same_values(out, F) else out
 
 
 class ImpedanceController:
@@ -146,10 +144,7 @@ class ImpedanceController:
         if status:
             raise ValueError(_REFERENCE_ERRORS[status](ref))
         K = bounded_stiffness(self.source.stiffness(ref))
-        F = np.empty(6)
-        if not bound_feedforward(_array(ref.feedforward_wrench, 6), LIMITS.feedforward_force_max_N,
-                                 LIMITS.feedforward_torque_max_Nm, F):
-            raise ValueError("reference velocity and feed-forward wrench must be finite")
+        F = bounded_feedforward(ref.feedforward_wrench)
         t = self.t_s + self.dt_s  # references are set between steps: they hold from the next step on
         zeta = float(ref.damping_ratio) if self.config.damping_ratio is None else self.config.damping_ratio
         if not LIMITS.damping_ratio_min <= zeta <= LIMITS.damping_ratio_max:
