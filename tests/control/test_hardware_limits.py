@@ -127,3 +127,33 @@ def test_a_feedforward_wrench_beyond_the_robots_bound_is_saturated():
     assert bounded_feedforward(within) is within
     np.testing.assert_allclose(bounded_feedforward(np.array([0.0, 300.0, 400.0, 0.0, 0.0, 40.0])),
                                [0.0, 90.0, 120.0, 0.0, 0.0, 20.0])
+
+
+@pytest.mark.parametrize("bad", [
+    {"position_m": np.array([0.4, np.nan, 0.3])},
+    {"orientation_wxyz": np.zeros(4)},
+    {"linear_velocity_m_s": np.array([0.0, np.inf, 0.0])},
+    {"feedforward_wrench": np.array([0.0, 0.0, np.nan, 0.0, 0.0, 0.0])},
+    {"stiffness_translational_N_m": -np.eye(3)},
+])
+def test_a_rejected_reference_changes_nothing(arm, bad):
+    from skills.control.reference import ImpedanceReference
+
+    controller = ImpedanceController(arm, ControllerConfig.from_mapping({"mode": "cartesian"}))
+    q = 0.5 * (arm.q_min + arm.q_max)
+    controller.reset(0.0, q, np.zeros(7))
+    good = {"position_m": controller.dyn.position + 0.01, "orientation_wxyz": np.array([0.0, 1.0, 0.0, 0.0]),
+            "linear_velocity_m_s": np.array([0.02, 0.0, 0.0])}
+    controller.set_reference(ImpedanceReference(**good))
+    sm = controller.smoother
+    before = (sm._target.copy(), sm.K_ref.copy(), sm.F_ref.copy(), controller._last_ref_v.copy(),
+              controller._last_ref_t, controller.reference)
+    with pytest.raises(ValueError):
+        controller.set_reference(ImpedanceReference(**{**good, **bad}))
+    after = (sm._target, sm.K_ref, sm.F_ref, controller._last_ref_v, controller._last_ref_t,
+             controller.reference)
+    for was, now in zip(before, after, strict=True):
+        if isinstance(was, np.ndarray):
+            np.testing.assert_array_equal(now, was)
+        else:
+            assert now is was or now == was
