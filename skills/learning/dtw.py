@@ -200,6 +200,20 @@ def align_to_reference(reference, demos, radius: int | None = None) -> np.ndarra
     return out
 
 
+def _step_back(i, j, diag, up, left):
+    """One step of a warping path back from (i, j), i, j > 0, given the accumulated costs at
+    (i-1, j-1), (i-1, j) and (i, j-1): ties prefer the diagonal, then (i-1, j), then (i, j-1)."""
+    if diag <= up and diag <= left:
+        return i - 1, j - 1
+    if up <= left:
+        return i - 1, j
+    return i, j - 1
+
+
+if COMPILED:  # before the loops below compile: they call it
+    _step_back = njit(cache=True)(_step_back)
+
+
 def _dtw_pairs_loops(A, Bs, lo, hi, Dp, path_i, path_j, return_path):
     """The DTW recurrence and backtracking of every pair (A[p], Bs[p]) (compiled by numba).
 
@@ -241,14 +255,8 @@ def _dtw_pairs_loops(A, Bs, lo, hi, Dp, path_i, path_j, return_path):
                 j -= 1
             elif j == 0:
                 i -= 1
-            else:  # ties prefer diagonal, then (i-1, j), then (i, j-1)
-                diag, up, left = Dp[i, j], Dp[i, j + 1], Dp[i + 1, j]
-                if diag <= up and diag <= left:
-                    i, j = i - 1, j - 1
-                elif up <= left:
-                    i -= 1
-                else:
-                    j -= 1
+            else:  # Dp is padded by one row and column
+                i, j = _step_back(i, j, Dp[i, j], Dp[i, j + 1], Dp[i + 1, j])
             k -= 1
             path_i[p, k], path_j[p, k] = i, j
         first[p] = k
@@ -267,13 +275,7 @@ def _backtrack_loops(D: np.ndarray) -> np.ndarray:
         elif j == 0:
             i -= 1
         else:
-            diag, up, left = D[i - 1, j - 1], D[i - 1, j], D[i, j - 1]
-            if diag <= up and diag <= left:
-                i, j = i - 1, j - 1
-            elif up <= left:
-                i -= 1
-            else:
-                j -= 1
+            i, j = _step_back(i, j, D[i - 1, j - 1], D[i - 1, j], D[i, j - 1])
         k += 1
         path[k, 0], path[k, 1] = i, j
     return path[k::-1].copy()
