@@ -90,6 +90,8 @@ class ReferenceStiffness(StiffnessSource):
     def __init__(self, config: Settings) -> None:
         super().__init__(config)
         self._last: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._level: tuple[np.ndarray, float] | None = None
+        """The last stiffness whose level (largest translational eigenvalue) was computed, and it."""
 
     def stiffness(self, ref: ImpedanceReference) -> np.ndarray:
         K_t = np.asarray(ref.stiffness_translational_N_m, dtype=float)
@@ -108,7 +110,10 @@ class ReferenceStiffness(StiffnessSource):
         peak = float(ref.stiffness_peak_N_m)
         if not (np.isfinite(peak) and peak > 0):
             raise ValueError(f"reference stiffness_peak_N_m must be positive, got {ref.stiffness_peak_N_m}")
-        return min(1.0, float(_eigenvalues(K[:3, :3])[-1]) / peak)
+        level = self._level
+        if level is None or level[0] is not K:  # the same stiffness array as last time: its level
+            level = self._level = (K, float(_eigenvalues(K[:3, :3])[-1]))
+        return min(1.0, level[1] / peak)
 
 
 @dataclass(frozen=True)
