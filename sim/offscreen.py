@@ -32,6 +32,20 @@ def _shared_context():
     return context
 
 
+def _frame_sized_context(model: mujoco.MjModel, width: int, height: int) -> mujoco.MjrContext:
+    """The model's rendering context with an offscreen buffer of the frame's size, not the model's
+    (larger) `offwidth` x `offheight`, and the smallest font (no text is drawn): under a software
+    OpenGL it is made in a sixth of the time, and the frames, drawn in the same rectangle, are the
+    same."""
+    size = model.vis.global_
+    saved = size.offwidth, size.offheight
+    size.offwidth, size.offheight = width, height
+    try:
+        return mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_50.value)
+    finally:
+        size.offwidth, size.offheight = saved
+
+
 class OffscreenRenderer:
     """Frames of `model`'s cameras at width x height pixels (see module doc)."""
 
@@ -49,8 +63,7 @@ class OffscreenRenderer:
         self._gl = _shared_context()
         if self._gl is not None:
             self._gl.make_current()
-        self._context: mujoco.MjrContext | None = mujoco.MjrContext(
-            model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
+        self._context: mujoco.MjrContext | None = _frame_sized_context(model, width, height)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._context)
         self._context.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
 

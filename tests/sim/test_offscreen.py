@@ -30,8 +30,11 @@ def test_frames_equal_mujoco_renderer(cutting_scene):
         depth = reference.render().copy()
     finally:
         reference.close()
+    declared = scene.model.vis.global_.offwidth, scene.model.vis.global_.offheight
     for _ in range(2):  # a second renderer on the same shared context draws the same frames
         ours = OffscreenRenderer(scene.model, preset.height_px, preset.width_px)
+        # its buffer has the frame's size; the model keeps its declared offscreen size
+        assert (scene.model.vis.global_.offwidth, scene.model.vis.global_.offheight) == declared
         try:
             np.testing.assert_array_equal(ours.rgb(data, preset.name), rgb)
             np.testing.assert_array_equal(ours.depth(data, preset.name), depth)
