@@ -300,3 +300,33 @@ def test_slice_force_is_applied_implicitly_against_the_blade_mass():
         assert damped.push_N == pytest.approx(full.push_N, rel=1e-12)
         if v_slice > 0.1:
             assert damped.slice_N == pytest.approx(full.slice_N, rel=0.05)
+
+
+def test_step_outputs_equal_their_definitions_under_random_motion():
+    """The compiled step's derived outputs: `cut_through` is set exactly in the steps that fracture
+    with every strip of the cut then through, and `slice_ratio` is xi at the edge site,
+    min(|v_y| / max(-v_z, v_min), xi_max); `advance_wrench` returns the step's wrench."""
+    rng = np.random.default_rng(11)
+    model = CuttingModel(material("cucumber"))
+    sec = model.material.shape.section(0.0)
+    p = np.array([0.0, 0.0, sec.z_top_m + 0.002])
+    through_steps = fracturing_steps = 0
+    for i in range(6000):
+        v = rng.normal(0.0, [0.001, 0.01, 0.02])
+        v[1] += 0.05 * math.cos(2.0 * math.pi * i * DT)  # sawing to and fro
+        v[2] -= 0.01
+        step = model.step(p, R_ACROSS, v, np.zeros(3), DT, edge_mass_kg=1.5)
+        out = model._out
+        if step.in_contact:
+            feed_min, xi_max = model.numerics.feed_speed_min_m_s, model.numerics.slice_ratio_max
+            assert step.slice_ratio == min(abs(v[1]) / max(-v[2], feed_min), xi_max)
+            np.testing.assert_array_equal(np.concatenate([step.force_N, step.torque_Nm]), out[:6])
+        if step.fracturing_length_m > 0.0:
+            fracturing_steps += 1
+            through = all(c.cut_through for c in model.cuts)
+            assert (out[22] > 0.0) == through
+            through_steps += through
+        p = p + v * DT
+        p[2] = max(p[2], 0.0)
+    assert fracturing_steps > 100 and through_steps >= 1
+    assert model.cut_through

@@ -22,16 +22,18 @@ def test_edge_in_object():
         R_tcp, R = _rotation(), _rotation()
         jacp, jacr = RNG.normal(size=(3, nv)), RNG.normal(size=(3, nv))
         p, v, w, E, jt_u = np.empty(3), np.empty(3), np.empty(3), np.empty((3, 3)), np.empty((1, nv))
-        check = edge_in_object(site_pos, R_tcp.reshape(9), jacp, jacr, qvel, R, origin, p, E, v, w, jt_u)
+        e = np.empty(3)
+        check = edge_in_object(site_pos, R_tcp.reshape(9), jacp, jacr, qvel, R, origin, p, E, v, w, jt_u, e)
         E_ref = R.T @ R_tcp @ EDGE_FROM_TCP
         for got, expected in ((p, R.T @ (site_pos - origin)), (E, E_ref), (v, R.T @ jacp @ qvel),
-                              (w, R.T @ jacr @ qvel), (jt_u[0], jacp.T @ (R @ E_ref[:, 0]))):
+                              (w, R.T @ jacr @ qvel), (jt_u[0], jacp.T @ (R @ E_ref[:, 0])),
+                              (e, E_ref[:, 0])):
             assert np.abs(got - expected).max() <= 1e-12 * max(1.0, np.abs(expected).max())
         expected = p @ p + v @ v + w @ w + E[:, 0] @ E[:, 0]
         assert abs(check - expected) <= 1e-12 * expected
     p[:] = 0.0
     site_pos[0] = np.nan
-    check = edge_in_object(site_pos, R_tcp.reshape(9), jacp, jacr, qvel, R, origin, p, E, v, w, jt_u)
+    check = edge_in_object(site_pos, R_tcp.reshape(9), jacp, jacr, qvel, R, origin, p, E, v, w, jt_u, e)
     assert not np.isfinite(check)
 
 
@@ -41,7 +43,7 @@ def test_apply_wrench():
         site, com, applied = RNG.normal(size=3), RNG.normal(size=3), RNG.normal(size=6)
         xfrc = RNG.normal(size=6)
         before_xfrc, before_applied = xfrc.copy(), applied.copy()
-        norm = apply_wrench(R, f, t, site, com, applied, xfrc)
+        norm = apply_wrench(R, np.concatenate([f, t]), site, com, applied, xfrc)
         force = R @ f
         wrench = np.concatenate([force, R @ t + np.cross(site - com, force)])
         assert np.abs(applied - wrench).max() <= 1e-12 * np.abs(wrench).max()

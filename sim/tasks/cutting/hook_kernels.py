@@ -19,12 +19,12 @@ except ImportError:  # pragma: no cover - only where numba has no wheel
 
 
 @njit(cache=True, nogil=True)
-def edge_in_object(site_pos, site_mat, jacp, jacr, qvel, R, origin, p, E, v, w, jt_u):
+def edge_in_object(site_pos, site_mat, jacp, jacr, qvel, R, origin, p, E, v, w, jt_u, e):
     """Edge site in the object frame (R, origin: the object's pose in the world), in place:
 
         p = R^T (x_site - origin),  E = R^T R_tcp diag(1, -1, -1)  (the TCP's z points from the
         spine towards the edge, the model's edge-site z towards the spine),  v = R^T J_p dq,  w = R^T J_r dq,
-        jt_u = J_p^T (R E[:, 0])  (for the apparent mass along the edge).
+        jt_u = J_p^T (R E[:, 0])  (for the apparent mass along the edge),  e = E[:, 0] (the edge direction).
 
     Returns p.p + v.v + w.w + E[:, 0].E[:, 0] (finite iff all of them are)."""
     nv = qvel.shape[0]
@@ -51,6 +51,7 @@ def edge_in_object(site_pos, site_mat, jacp, jacr, qvel, R, origin, p, E, v, w, 
             E[i, c] = s if c == 0 else -s
     for i in range(3):
         check += E[i, 0] * E[i, 0]
+        e[i] = E[i, 0]
     u = [0.0] * 3
     for i in range(3):
         s = 0.0
@@ -63,17 +64,18 @@ def edge_in_object(site_pos, site_mat, jacp, jacr, qvel, R, origin, p, E, v, w, 
 
 
 @njit(cache=True, nogil=True)
-def apply_wrench(R, force_obj, torque_obj, site_pos, com, applied, xfrc):
-    """The model's wrench (object frame, torque about the edge site) as a world wrench at the tool's
-    centre of mass: force = R f, torque = R t + (x_site - com) x force; `xfrc` (the tool body's row
-    of xfrc_applied) gets the change from `applied`, which then holds the new wrench. Returns |force|."""
+def apply_wrench(R, wrench_obj, site_pos, com, applied, xfrc):
+    """The model's wrench (object frame: force f, then torque t about the edge site) as a world wrench
+    at the tool's centre of mass: force = R f, torque = R t + (x_site - com) x force; `xfrc` (the
+    tool body's row of xfrc_applied) gets the change from `applied`, which then holds the new wrench.
+    Returns |force|."""
     f = [0.0] * 3
     t = [0.0] * 3
     for i in range(3):
         sf, st = 0.0, 0.0
         for k in range(3):
-            sf += R[i, k] * force_obj[k]
-            st += R[i, k] * torque_obj[k]
+            sf += R[i, k] * wrench_obj[k]
+            st += R[i, k] * wrench_obj[3 + k]
         f[i], t[i] = sf, st
     rx, ry, rz = site_pos[0] - com[0], site_pos[1] - com[1], site_pos[2] - com[2]
     t[0] += ry * f[2] - rz * f[1]

@@ -34,7 +34,7 @@ import numpy as np
 
 from sim.tasks.cutting.materials import Material
 from sim.tasks.cutting.shapes import Section
-from sim.tasks.cutting.strips import PARAMS, cut_strips, empty_out
+from sim.tasks.cutting.strips import cut_step, empty_out
 
 
 @dataclass(frozen=True)
@@ -224,13 +224,14 @@ class CuttingModel:
 
     def __post_init__(self) -> None:
         self._params = model_params(self.material, self.blade, self.numerics)
-        self._xi_max = float(self._params[PARAMS.index("xi_max")])  # numerical cap, or the tissue's if lower
+        self._in_contact = False
 
     def reset(self) -> None:
         self.cuts.clear()
         self.fracture_energy_J = 0.0
         self.torn_energy_J = 0.0
         self.misaligned_steps = 0
+        self._in_contact = False
 
     @property
     def cut_through(self) -> bool:
@@ -295,19 +296,27 @@ class CuttingModel:
                 edge_mass_kg: float = math.inf) -> CuttingStep:
         """`step` on checked inputs: p, e (the edge direction, R[:, 0]), v, w_ang contiguous float
         3-vectors, all finite, dt_s > 0 (the simulator's hook checks them in its compiled kernel)."""
+        self.advance_wrench(p, e, v, w_ang, dt_s, edge_mass_kg)
+        return self.last_step()
+
+    def advance_wrench(self, p: np.ndarray, e: np.ndarray, v: np.ndarray, w_ang: np.ndarray, dt_s: float,
+                       edge_mass_kg: float = math.inf) -> np.ndarray | None:
+        """`advance` without building its `CuttingStep`, for the per-step hook: the model's output
+        array (`sim.tasks.cutting.strips.OUT`; the wrench is its first six entries) when the blade is
+        in contact, None when it is not. `last_step` builds the step from it."""
+        self._in_contact = False
         shape = self.material.shape
-        num = self.numerics
         half_len = 0.5 * self.blade.edge_length_m
         px, py, pz = p.tolist()  # Python floats: the same arithmetic as numpy's scalars, cheaper
         ex, ey, ez = e.tolist()
         # Fast exit: the whole blade is above the object.
         if pz - half_len * abs(ez) > shape.height_m:
-            return _zero_step()
+            return None
         if abs(ey) < MIN_EDGE_ACROSS:
             # The edge runs along the object's axis: a lengthwise cut, which this model does not cover.
             if self._edge_in_bounds(p, e, half_len):
                 self.misaligned_steps += 1
-            return _zero_step()
+            return None
 
         s_mid = min(max(-py / ey, -half_len), half_len)
         x_mid = px + s_mid * ex
@@ -316,40 +325,39 @@ class CuttingModel:
         if new_cut:
             section = shape.section(x_mid)
             if section is None:
-                return _zero_step()
-            cut = Cut.through(x_mid, section, num.n_cells)
+                return None
+            cut = Cut.through(x_mid, section, self.numerics.n_cells)
 
         out = self._out
-        cut_strips(cut.strips, cut.geometry, p, e, v, w_ang, self._params, out)
+        cut_step(cut.strips, cut.geometry, p, e, v, w_ang, self._params, dt_s, edge_mass_kg, out)
         if new_cut:
             if out[17] == 0.0:  # not touching uncut tissue: no new cut
-                return _zero_step()
+                return None
             self.cuts.append(cut)
         if out[16] == 0.0:
+            return None
+        self.fracture_energy_J += float(out[14])
+        self.torn_energy_J += float(out[18])
+        self._in_contact = True
+        return out
+
+    def last_step(self) -> CuttingStep:
+        """The last `advance_wrench`'s result as a `CuttingStep`."""
+        if not self._in_contact:
             return _zero_step()
-        if out[21] > 0.0 and edge_mass_kg < math.inf:
-            keep = 1.0 / (1.0 + out[21] * dt_s / edge_mass_kg)
-            for i, j in ((1, 7), (3, 19), (5, 20)):  # the slice parts of force y, torques x and z
-                out[i] -= (1.0 - keep) * out[j]
-            out[7] *= keep
-        o = out.tolist()
-        energy = o[14]
-        self.fracture_energy_J += energy
-        self.torn_energy_J += o[18]
-        _, vy, vz = v.tolist()
-        xi_site = min(abs(vy) / max(-vz, num.feed_speed_min_m_s), self._xi_max)
+        o = self._out.tolist()
         return CuttingStep(
-            force_N=out[0:3].copy(),
-            torque_Nm=out[3:6].copy(),
+            force_N=self._out[0:3].copy(),
+            torque_Nm=self._out[3:6].copy(),
             push_N=o[6],
             slice_N=abs(o[7]),
             friction_N=math.hypot(o[8], o[9]),
             lateral_N=abs(o[10]),
             engaged_length_m=o[11],
             fracturing_length_m=o[12],
-            slice_ratio=float(xi_site),
+            slice_ratio=o[23],
             embedded_area_m2=o[13],
-            fracture_energy_J=energy,
+            fracture_energy_J=o[14],
             torn_energy_J=o[18],
             friction_power_W=o[15],
             in_contact=True,

@@ -60,25 +60,33 @@ class CuttingHook:
     object_position_m: np.ndarray
     tool_body: str = "tool"
     tcp_site: str = "tcp"
-    last: CuttingStep | None = None
     force_max_N: float = 0.0
     cut_through_time_s: float | None = None
     _applied: np.ndarray = field(default_factory=lambda: np.zeros(6))
 
     def __post_init__(self) -> None:
-        m = self.model
+        m, d = self.model, self.data
         self._body = m.body(self.tool_body).id
         self._site = m.site(self.tcp_site).id
         self._jacp = np.zeros((3, m.nv))
         self._jacr = np.zeros((3, m.nv))
         self._minv_jt_u = np.zeros((1, m.nv))
         self._jt_u = np.zeros((1, m.nv))
+        self._minv_jt_u_row, self._jt_u_row = self._minv_jt_u[0], self._jt_u[0]
         self._p_obj, self._v_obj, self._w_obj = np.zeros(3), np.zeros(3), np.zeros(3)
         self._E_obj = np.zeros((3, 3))
+        self._e_obj = np.zeros(3)
+        self._no_wrench = np.zeros(6)
+        self._stepped = False  # a wrench may be applied (reset far from the object)
+        self._stepped_once = False
         self._dt = float(m.opt.timestep)
         self._R = np.asarray(self.object_rotation, dtype=float)
         self._p = np.asarray(self.object_position_m, dtype=float)
         self._p_list = self._p.tolist()
+        # views of the data's fixed buffers, read every step (an attribute read makes a new array)
+        self._site_pos, self._site_mat = d.site_xpos[self._site], d.site_xmat[self._site]
+        self._qvel, self._com = d.qvel, d.xipos[self._body]
+        self._xfrc = d.xfrc_applied[self._body]
         shape = self.cutting.material.shape
         self._reach_m = (
             0.5 * np.hypot(self.cutting.blade.edge_length_m, self.cutting.blade.height_m)
@@ -87,38 +95,43 @@ class CuttingHook:
         )
 
     def __call__(self, m: mujoco.MjModel, d: mujoco.MjData) -> None:
+        """One physics step of the hook's own model and data (those it was made for)."""
         # Far from the object (judged on last step's kinematics): no wrench, no kinematics update.
-        sx, sy, sz = d.site_xpos[self._site].tolist()
+        sx, sy, sz = self._site_pos.tolist()
         gx, gy, gz = sx - self._p_list[0], sy - self._p_list[1], sz - self._p_list[2]
         if gx * gx + gy * gy + gz * gz > self._reach_m * self._reach_m:
-            if self._applied.any():
-                d.xfrc_applied[self._body] -= self._applied
+            if self._stepped:
+                self._xfrc -= self._applied
                 self._applied[:] = 0.0
+                self._stepped = False
             return
         mujoco.mj_kinematics(m, d)  # poses of the current state, as mj_step will use them
         mujoco.mj_comPos(m, d)
         mujoco.mj_jacSite(m, d, self._jacp, self._jacr, self._site)
-        site_pos = d.site_xpos[self._site]
         p, E, v, w, jt_u = self._p_obj, self._E_obj, self._v_obj, self._w_obj, self._jt_u
-        finite = edge_in_object(site_pos, d.site_xmat[self._site], self._jacp, self._jacr, d.qvel, self._R,
-                                self._p, p, E, v, w, jt_u)
+        finite = edge_in_object(self._site_pos, self._site_mat, self._jacp, self._jacr, self._qvel, self._R,
+                                self._p, p, E, v, w, jt_u, self._e_obj)
         if not math.isfinite(finite):
             raise ValueError("CuttingModel.step: blade pose/velocity contains NaN or inf")
         # the knife's apparent mass along its edge, 1 / (u^T J M^-1 J^T u), with the mass matrix
         # factor of the last step (the slice force is applied implicitly against it)
         mujoco.mj_solveM(m, d, self._minv_jt_u, jt_u)
-        inverse_mass = float(jt_u[0] @ self._minv_jt_u[0])
+        inverse_mass = float(self._jt_u_row @ self._minv_jt_u_row)
         edge_mass_kg = 1.0 / inverse_mass if inverse_mass > 0.0 else math.inf
-        step = self.cutting.advance(p, np.ascontiguousarray(E[:, 0]), v, w, self._dt, edge_mass_kg)
-        self.last = step
-        force_N = apply_wrench(self._R, step.force_N, step.torque_Nm, site_pos, d.xipos[self._body],
-                               self._applied, d.xfrc_applied[self._body])
-        if step.in_contact:
+        out = self.cutting.advance_wrench(p, self._e_obj, v, w, self._dt, edge_mass_kg)
+        self._stepped = self._stepped_once = True
+        force_N = apply_wrench(self._R, self._no_wrench if out is None else out, self._site_pos, self._com,
+                               self._applied, self._xfrc)
+        if out is not None:
             self.force_max_N = max(self.force_max_N, force_N)
-        # the front moves only in a step that fractures (fracturing length > 0): only then can the
-        # cut have gone through
-        if self.cut_through_time_s is None and step.fracturing_length_m > 0.0 and self.cutting.cut_through:
-            self.cut_through_time_s = float(d.time)
+            # the front moves only in a step that fractures, and only then can the cut have gone through
+            if self.cut_through_time_s is None and out[22] > 0.0:
+                self.cut_through_time_s = float(d.time)
+
+    @property
+    def last(self) -> CuttingStep | None:
+        """The cutting model's last step near the object (None before the first)."""
+        return self.cutting.last_step() if self._stepped_once else None
 
     @property
     def force_world_N(self) -> np.ndarray:

@@ -29,9 +29,9 @@ OUT = (
     "force_x", "force_y", "force_z", "torque_x", "torque_y", "torque_z", "push", "slice_y",
     "friction_y", "friction_z", "lateral_x", "engaged_m", "fracturing_m", "area_m2", "energy_J",
     "friction_power_W", "inside", "engaged", "torn_energy_J",
-    "slice_torque_x", "slice_torque_z", "slice_damping",
+    "slice_torque_x", "slice_torque_z", "slice_damping", "cut_through", "slice_ratio",
 )
-"""Meaning of the entries of the output array of `cut_strips`."""
+"""Meaning of the entries of the output array of `cut_strips` (the last two: `cut_step`'s)."""
 N_OUT = len(OUT)
 
 
@@ -146,6 +146,32 @@ def cut_strips(strips, geometry, p, e, v, w, params, out):
         out[3] += ry * (fz + fz_f) - rz * fy - rz_face * fy_f
         out[4] += rz * f_lat - rx * (fz + fz_f)
         out[5] += rx * (fy + fy_f) - ry * f_lat
+    return out
+
+
+@njit(cache=True)
+def cut_step(strips, geometry, p, e, v, w, params, dt_s, edge_mass_kg, out):
+    """`cut_strips`, then what the model's step makes of its sums, in `out`:
+    - the slice force applied linearly implicitly against the blade's apparent mass along the edge
+      (`sim.tasks.cutting.model.CuttingModel.step`; none for an infinite mass);
+    - cut_through: 1.0 when the front advanced this step and every strip is now cut through
+      (it can only go through in a step that fractures);
+    - slice_ratio: xi at the edge site (the cut's own strips use their local one)."""
+    cut_strips(strips, geometry, p, e, v, w, params, out)
+    if out[21] > 0.0 and edge_mass_kg < math.inf:
+        keep = 1.0 / (1.0 + out[21] * dt_s / edge_mass_kg)
+        out[1] -= (1.0 - keep) * out[7]  # the slice parts of force y, torques x and z
+        out[3] -= (1.0 - keep) * out[19]
+        out[5] -= (1.0 - keep) * out[20]
+        out[7] *= keep
+    if out[12] > 0.0:
+        through = 1.0
+        for i in range(strips.shape[1]):
+            if not strips[3, i] <= strips[1, i] + 1e-9:
+                through = 0.0
+                break
+        out[22] = through
+    out[23] = min(abs(v[1]) / max(-v[2], params[11]), params[12])
     return out
 
 
