@@ -29,7 +29,10 @@ import numpy as np
 from sim.tasks.cutting.hook_kernels import apply_wrench, edge_in_object
 from sim.tasks.cutting.materials import Material, material
 from sim.tasks.cutting.model import Blade, CuttingModel, CuttingNumerics, CuttingStep
+from sim.tasks.cutting.strips import OUT
 from skills.control.robot import Tool, get_tool
+
+_CUT_THROUGH = OUT.index("cut_through")
 
 
 def blade_of(tool: Tool) -> Blade:
@@ -77,7 +80,7 @@ class CuttingHook:
         self._E_obj = np.zeros((3, 3))
         self._e_obj = np.zeros(3)
         self._no_wrench = np.zeros(6)
-        self._stepped = False  # a wrench may be applied (reset far from the object)
+        self._applying = False  # a wrench may be applied (cleared far from the object)
         self._stepped_once = False
         self._dt = float(m.opt.timestep)
         self._R = np.asarray(self.object_rotation, dtype=float)
@@ -100,10 +103,10 @@ class CuttingHook:
         sx, sy, sz = self._site_pos.tolist()
         gx, gy, gz = sx - self._p_list[0], sy - self._p_list[1], sz - self._p_list[2]
         if gx * gx + gy * gy + gz * gz > self._reach_m * self._reach_m:
-            if self._stepped:
+            if self._applying:
                 self._xfrc -= self._applied
                 self._applied[:] = 0.0
-                self._stepped = False
+                self._applying = False
             return
         mujoco.mj_kinematics(m, d)  # poses of the current state, as mj_step will use them
         mujoco.mj_comPos(m, d)
@@ -119,13 +122,13 @@ class CuttingHook:
         inverse_mass = float(self._jt_u_row @ self._minv_jt_u_row)
         edge_mass_kg = 1.0 / inverse_mass if inverse_mass > 0.0 else math.inf
         out = self.cutting.advance_wrench(p, self._e_obj, v, w, self._dt, edge_mass_kg)
-        self._stepped = self._stepped_once = True
+        self._applying = self._stepped_once = True
         force_N = apply_wrench(self._R, self._no_wrench if out is None else out, self._site_pos, self._com,
                                self._applied, self._xfrc)
         if out is not None:
             self.force_max_N = max(self.force_max_N, force_N)
             # the front moves only in a step that fractures, and only then can the cut have gone through
-            if self.cut_through_time_s is None and out[22] > 0.0:
+            if self.cut_through_time_s is None and out[_CUT_THROUGH] > 0.0:
                 self.cut_through_time_s = float(d.time)
 
     @property
