@@ -146,6 +146,16 @@ class MujocoRobotBackend(RobotBackend):
         self._has_tool_geoms = bool(self._is_tool_geom.any())
         self._contact_force = np.zeros(6)
         self._tool_weight_N = tool.mass_kg * np.array(model.opt.gravity)
+        # views of the data's fixed buffers read at every step or state (an attribute read of MjData
+        # makes a new array each time)
+        tool_com = data.subtree_com if self._tool_has_bodies else data.xipos
+        self._wrist = (data.site_xmat[self._ft_site], data.sensordata[self._force_adr:self._force_adr + 3],
+                       data.sensordata[self._torque_adr:self._torque_adr + 3], data.site_xpos[self._ft_site],
+                       tool_com[self._tool_body], data.site_xpos[self._tcp_site])
+        if self._contiguous:
+            self._q_view = data.qpos[self._q0:self._q0 + 7]
+            self._dq_view = data.qvel[self._v0:self._v0 + 7]
+        self._ctrl = data.ctrl
         self.record_enabled = record
         self._law = controller.law
         self._law_channels = dict(type(controller.law).channels)
@@ -189,8 +199,8 @@ class MujocoRobotBackend(RobotBackend):
         m, d = self.model, self.data
         t = d.time
         if self._contiguous:  # the encoders (as `_read_q` / `_read_dq`, inlined: once per period)
-            q = d.qpos[self._q0:self._q0 + 7].copy()
-            dq = d.qvel[self._v0:self._v0 + 7].copy()
+            q = self._q_view.copy()
+            dq = self._dq_view.copy()
         else:
             q, dq = self._read_q(), self._read_dq()
         tau = self._controller.compute(t, q, dq)
@@ -226,7 +236,7 @@ class MujocoRobotBackend(RobotBackend):
         )
         for array in (state.q, state.dq, state.tau_commanded_Nm, state.tool_position_m,
                       state.tool_orientation_wxyz, state.tool_twist, state.wrench_external):
-            array.flags.writeable = False  # shared by every reader of this instant
+            array.setflags(write=False)  # shared by every reader of this instant
         self._state, self._state_step = state, self.steps
         return state
 
@@ -266,13 +276,10 @@ class MujocoRobotBackend(RobotBackend):
         moved to the TCP. Inertial forces of the tool are not removed (as on a real sensor without
         an acceleration model); Gaussian noise is added.
         """
-        d = self.data
-        com = d.subtree_com[self._tool_body] if self._tool_has_bodies else d.xipos[self._tool_body]
         noise = self.rng.normal(0.0, 1.0, 6) * self._noise_std
         wrench = np.empty(6)
-        _external_wrench(d.site_xmat[self._ft_site], d.sensordata[self._force_adr:self._force_adr + 3],
-                         d.sensordata[self._torque_adr:self._torque_adr + 3], d.site_xpos[self._ft_site], com,
-                         d.site_xpos[self._tcp_site], self._tool_weight_N, noise, wrench)
+        R_site, force, torque, site, com, tcp = self._wrist
+        _external_wrench(R_site, force, torque, site, com, tcp, self._tool_weight_N, noise, wrench)
         return wrench
 
     def force_on_tool_truth(self) -> np.ndarray:
@@ -306,19 +313,19 @@ class MujocoRobotBackend(RobotBackend):
     # ------------------------------------------------------------------ internals
     def _read_q(self) -> np.ndarray:
         if self._contiguous:
-            return self.data.qpos[self._q0:self._q0 + 7].copy()
+            return self._q_view.copy()
         return self.data.qpos[self._qadr].copy()
 
     def _read_dq(self) -> np.ndarray:
         if self._contiguous:
-            return self.data.qvel[self._v0:self._v0 + 7].copy()
+            return self._dq_view.copy()
         return self.data.qvel[self._dofadr].copy()
 
     def _apply(self, tau: np.ndarray) -> None:
         if self._actuators_in_order:
-            self.data.ctrl[:] = tau
+            self._ctrl[:] = tau
         else:
-            self.data.ctrl[self._actuators] = tau
+            self._ctrl[self._actuators] = tau
 
     def _record(self, t: float, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> None:
         i = self._rec.next_index()
