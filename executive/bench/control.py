@@ -18,11 +18,12 @@ minimal law. Targets on a 2-core machine: controller median <= 40 us and p99 <= 
 it by <= 1.5x, a condition costs <= 10 us per tick.
 A mode whose law needs a desired force (qp) gets one in every reference (5 N along z, with a 5 N
 external push on the tool so that the force is reachable), and the law's own optimisation (the
-stiffness QP) is timed on its own too: target p99 <= 100 us. The QP is timed three ways: on the
-bench's own circle, on independent random step data (`--qp-random`, no warm start to speak of), and,
-with `--qp-tree TREE [--qp-object NAME]`, over every control step of a real run of that tree under
-its law (the instances a task actually produces); `--repeat N` repeats the QP measurements and
-reports each repetition, so the spread on a shared machine shows.
+stiffness QP, solved inside the law's compiled step) is timed on its own too, each step's problem
+solved again on a solver of its own (`qp_replay`): target p99 <= 100 us. The QP is timed three
+ways: on the bench's own circle, on independent random step data (`--qp-random`, no warm start to
+speak of), and, with `--qp-tree TREE [--qp-object NAME]`, over every control step of a real run of
+that tree under its law (the instances a task actually produces); `--repeat N` repeats the QP
+measurements and reports each repetition, so the spread on a shared machine shows.
 
 Like a robot's 1 kHz control loop, the bench runs under the real-time scheduler (SCHED_FIFO,
 priority 10) when the process may use it, so the numbers measure the loop and not the time other
@@ -118,17 +119,26 @@ class MinimalOsc:
         return J.T.dot(Lam.dot(self.k_p * e + self.k_d * (v_d - J.dot(dq)) - drift)) + nle
 
 
-def time_qp_solves(solver, times: list[float]) -> None:
-    """Wrap the stiffness QP's `solve` so that every call appends its wall time (s) to `times`."""
-    solve = solver.solve
+def qp_replay(law, times: list[float]):
+    """A function to call after each step of `law` (a law with a stiffness QP, `qp_problem`): it
+    solves the QP that step solved again, on a solver of its own (same parameters, the same sequence
+    of problems, so the same warm starts), appends the wall time (s) to `times` and returns it (0
+    where the step held position)."""
+    from skills.control.qp_stiffness import StiffnessQp
 
-    def timed_solve(problem):
+    solver = StiffnessQp(law.qp_params)
+
+    def after_step() -> float:
+        problem = law.qp_problem()
+        if problem is None:
+            return 0.0
         t0 = time.perf_counter()
-        solution = solve(problem)
-        times.append(time.perf_counter() - t0)
-        return solution
+        solver.solve(problem)
+        elapsed = time.perf_counter() - t0
+        times.append(elapsed)
+        return elapsed
 
-    solver.solve = timed_solve
+    return after_step
 
 
 def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
@@ -148,11 +158,9 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
             d.xfrc_applied[body][2] = 5.0
 
         robot.step_hooks.append(push)
-    solver = getattr(ctrl.law, "qp", None)
-    if solver is not None:
-        time_qp_solves(solver, qp_times)
+    replay = qp_replay(ctrl.law, qp_times) if hasattr(ctrl.law, "qp_problem") else None
     centre, quat = state.tool_position_m + np.array([0.1, 0.0, -0.05]), state.tool_orientation_wxyz
-    wall, cpu, step_times, osc_times = [], [], [], []
+    wall, cpu, step_times, osc_times, aside = [], [], [], [], []
     compute, step = ctrl.compute, robot.step
     osc, sm = MinimalOsc(ctrl.arm), ctrl.smoother
 
@@ -161,6 +169,7 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
         t0 = time.perf_counter()
         osc(q, dq, p_d, R_d, v_d)
         osc_times.append(time.perf_counter() - t0)
+        aside.append(osc_times[-1])
 
     def timed(t_s, q, dq):
         first = len(wall) % 2  # the reference law runs before and after ours on alternate steps
@@ -173,14 +182,16 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
         cpu.append((c1 - c0) * 1e-9)
         if not first:
             timed_osc(q, dq)
+        if replay is not None:
+            aside.append(replay())
         return tau
 
     def timed_step():
-        n_osc = len(osc_times)
+        n_aside = len(aside)
         t0 = time.perf_counter()
         step()
         elapsed = time.perf_counter() - t0
-        step_times.append(elapsed - sum(osc_times[n_osc:]))  # without the reference law's time
+        step_times.append(elapsed - sum(aside[n_aside:]))  # without the reference law's and the replay's time
 
     ctrl.compute = timed
     robot.step = timed_step  # advance() calls it once per control period
@@ -248,12 +259,19 @@ def qp_tree_run(tree: str, object_name: str | None, mode: str | None) -> tuple[f
         controller["mode"] = mode
     session = open_session(doc.scene, controller=controller, object_name=doc.scene_object,
                            object_values=doc.blackboard, record=False)
-    solver = getattr(session.robot.controller.law, "qp", None)
-    if solver is None:
+    ctrl = session.robot.controller
+    if not hasattr(ctrl.law, "qp_problem"):
         session.close()
         raise SystemExit(f"error: mode {controller.get('mode')} of {tree} has no stiffness QP to time")
     times: list[float] = []
-    time_qp_solves(solver, times)
+    replay, compute = qp_replay(ctrl.law, times), ctrl.compute
+
+    def replayed(t_s, q, dq):
+        tau = compute(t_s, q, dq)
+        replay()
+        return tau
+
+    ctrl.compute = replayed
     report = execute(doc, robot=session.robot, mode=controller.get("mode"))
     session.close()
     median, p99 = _stats_us(times[100:])

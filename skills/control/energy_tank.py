@@ -22,6 +22,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+try:
+    from numba import njit
+except ImportError:  # pragma: no cover - only where numba has no wheel
+    njit = None
+
 FLOOR_BAND_J = 1e-6
 """Energy above epsilon that still counts as the tank being at its floor (its constraint binding)."""
 
@@ -40,33 +45,84 @@ class TankParams:
                              f"{self.epsilon_J}, {self.initial_J}, {self.max_J}")
 
 
-def _dot(a: np.ndarray, b: np.ndarray) -> float:
-    """a . b of two 3-vectors on Python floats (numpy's dot costs more than the arithmetic here)."""
-    a0, a1, a2 = a.tolist()
-    b0, b1, b2 = b.tolist()
-    return a0 * b0 + a1 * b1 + a2 * b2
+# The tank's numbers in one array (so that compiled code books a step in place): its energy T (J),
+# the energy drawn so far, the most it fell below epsilon, and the time it held the stiffness back.
+ENERGY, DRAWN, OVERDRAWN, HELD = range(4)
+
+
+def _next_energy(T, max_J, dt_s, k, k_prev, d, e, v):
+    """T after one period with stiffness k (was k_prev) and damping d at error e, error rate v."""
+    sigma = 1.0 if T < max_J else 0.0
+    dissipated = dt_s * sigma * (d[0] * (v[0] * v[0]) + d[1] * (v[1] * v[1]) + d[2] * (v[2] * v[2]))
+    drawn = 0.5 * ((k[0] - k_prev[0]) * (e[0] * e[0]) + (k[1] - k_prev[1]) * (e[1] * e[1])
+                   + (k[2] - k_prev[2]) * (e[2] * e[2]))
+    T_next = T + dissipated - drawn
+    return T_next if T_next < max_J else max_J
+
+
+def _book(values, epsilon_J, max_J, dt_s, k, k_prev, d, e, v):
+    """Book one period (see `_next_energy`) in `values`; returns the new energy."""
+    drawn = 0.5 * ((k[0] - k_prev[0]) * (e[0] * e[0]) + (k[1] - k_prev[1]) * (e[1] * e[1])
+                   + (k[2] - k_prev[2]) * (e[2] * e[2]))
+    values[DRAWN] += drawn if drawn > 0.0 else 0.0
+    T = next_energy(values[ENERGY], max_J, dt_s, k, k_prev, d, e, v)
+    values[ENERGY] = T
+    lack = epsilon_J - T
+    if lack > values[OVERDRAWN]:
+        values[OVERDRAWN] = lack
+    return T
+
+
+if njit is not None:
+    # numba's cache of the law's step (`qp_kernels.impedance_step_w`), which calls these, is keyed
+    # on qp_kernels.py: after changing them here, touch that file so that it is compiled anew
+    next_energy = njit(cache=True)(_next_energy)
+    book = njit(cache=True)(_book)
+else:  # pragma: no cover
+    next_energy, book = _next_energy, _book
 
 
 class EnergyTank:
-    """Tank energy T (J) and state x_t = sqrt(2 T); `budget` and `update` per control period."""
+    """Tank energy T (J) and state x_t = sqrt(2 T); `next_energy` and `update` per control period.
+
+    The numbers live in `values` (indices `ENERGY`, `DRAWN`, `OVERDRAWN`, `HELD`), which the
+    compiled step of the `qp` law books in place; the properties read and write them."""
 
     def __init__(self, params: TankParams, dt_s: float) -> None:
         self.params = params
         self.dt_s = dt_s
-        self.energy_J = params.initial_J
-        self.drawn_J = 0.0
-        """Energy the stiffness increases drew so far (what a variable stiffness without a tank injects)."""
-        self.overdrawn_J = 0.0
-        self.held_s = 0.0
-        """The most the energy fell below epsilon so far: what the stiffness variations injected beyond
-        what the tank held (0 while the floor holds; the ablation's figure with the tank disabled)."""
-        self.held_s = 0.0
-        """Time in which the tank held the stiffness back (booked by the law that applies the floor)."""
+        self.values = np.zeros(4)
+        self.values[ENERGY] = params.initial_J
 
     def reset(self) -> None:
-        self.energy_J = self.params.initial_J
-        self.drawn_J = 0.0
-        self.overdrawn_J = 0.0
+        """Energy back to its start value, drawn and overdrawn energy to 0 (the held time stays)."""
+        self.values[ENERGY] = self.params.initial_J
+        self.values[DRAWN] = 0.0
+        self.values[OVERDRAWN] = 0.0
+
+    @property
+    def energy_J(self) -> float:
+        return float(self.values[ENERGY])
+
+    @property
+    def drawn_J(self) -> float:
+        """Energy the stiffness increases drew so far (what a variable stiffness without a tank injects)."""
+        return float(self.values[DRAWN])
+
+    @property
+    def overdrawn_J(self) -> float:
+        """The most the energy fell below epsilon so far: what the stiffness variations injected beyond
+        what the tank held (0 while the floor holds; the ablation's figure with the tank disabled)."""
+        return float(self.values[OVERDRAWN])
+
+    @property
+    def held_s(self) -> float:
+        """Time in which the tank held the stiffness back (booked by the law that applies the floor)."""
+        return float(self.values[HELD])
+
+    @held_s.setter
+    def held_s(self, value: float) -> None:
+        self.values[HELD] = value
 
     @property
     def state(self) -> float:
@@ -82,13 +138,9 @@ class EnergyTank:
     def next_energy(self, k: np.ndarray, k_prev: np.ndarray, d: np.ndarray, e: np.ndarray,
                     v: np.ndarray) -> float:
         """T after one period with stiffness k (was k_prev) and damping d at error e, error rate v."""
-        dissipated = self.dt_s * self.sigma * _dot(d, v * v)
-        drawn = 0.5 * _dot(k - k_prev, e * e)
-        return min(self.params.max_J, self.energy_J + dissipated - drawn)
+        return float(next_energy(self.energy_J, self.params.max_J, self.dt_s, k, k_prev, d, e, v))
 
     def update(self, k: np.ndarray, k_prev: np.ndarray, d: np.ndarray, e: np.ndarray, v: np.ndarray) -> float:
         """Book one period (see `next_energy`); returns the new energy."""
-        self.drawn_J += max(0.0, 0.5 * _dot(k - k_prev, e * e))
-        self.energy_J = T = self.next_energy(k, k_prev, d, e, v)
-        self.overdrawn_J = max(self.overdrawn_J, self.params.epsilon_J - T)
-        return T
+        p = self.params
+        return float(book(self.values, p.epsilon_J, p.max_J, self.dt_s, k, k_prev, d, e, v))

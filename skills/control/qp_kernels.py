@@ -6,6 +6,11 @@ compiled and with that API at hand.
 
 Variables z = (k / S_k, d / S_d); rows of the constraint matrix: force (3), tank (1), the damping
 bound's tangents (3); simple bounds on z first (DAQP's convention).
+
+The `qp` law's choice of impedance around the QP (`skills.control.laws.qp`) is here too:
+`hold_impedance` (the reference's stiffness without a desired force), `book_impedance` (the
+tank's hold-back and bookkeeping), and `impedance_step_w`, the law's whole step between its pose
+error and its torques (errors, QP or hold, tank, the 6x6 gains' diagonals) in one compiled call.
 """
 
 from __future__ import annotations
@@ -13,6 +18,8 @@ from __future__ import annotations
 import math
 
 from skills.control import daqp_c
+from skills.control import energy_tank as tank_kernels
+from skills.control.energy_tank import ENERGY, FLOOR_BAND_J, HELD
 
 try:
     from numba import njit
@@ -264,7 +271,7 @@ def _newton(z, lam, H_diag, H_off, g, rows, lo, hi, k_j, curvature, c, S_k, S_d,
 _LAYOUT = (("H_diag", 6), ("H_off", 3), ("g", 6), ("g_j", 6), ("H", 36), ("rows", 42), ("lo", 13),
            ("hi", 13), ("c", 3), ("w_ref", 3), ("k_prev", 3), ("k_j", 3), ("curvature", 3), ("z", 6),
            ("lam", 13), ("z_kkt", 6), ("lam_kkt", 13), ("K", 361), ("r", 19), ("xi_min", 3),
-           ("xi_max", 3), ("k", 3), ("d", 3), ("xi", 3), ("F", 3), ("scalars", 8), ("daqp_x", 6),
+           ("xi_max", 3), ("k", 3), ("d", 3), ("xi", 3), ("F", 3), ("scalars", 10), ("daqp_x", 6),
            ("daqp_lam", 13))
 OFFSET = {}
 _at = 0
@@ -274,7 +281,8 @@ for _name, _size in _LAYOUT:
 WORKSPACE_SIZE = _at
 (_H_DIAG, _H_OFF, _G, _G_J, _H, _ROWS, _LO, _HI, _C, _W_REF, _K_PREV, _K_J, _CURV, _Z, _LAM, _Z_KKT, _LAM_KKT,
  _KM, _R, _XI_MIN, _XI_MAX, _KO, _DO, _XIO, _FO, _SC, _DX, _DLAM) = (OFFSET[n] for n, _ in _LAYOUT)
-SCALARS = ("k_min", "k_max", "Q", "R", "Rd", "step_tol", "tol_primal", "tol_dual")
+SCALARS = ("k_min", "k_max", "Q", "R", "Rd", "step_tol", "tol_primal", "tol_dual", "cut_tolerance",
+           "max_iterations")
 """Solver constants in the workspace's `scalars` slice, in this order."""
 
 
@@ -404,6 +412,125 @@ def _solve_w(W, e, v, F_d, m, k_prev_raw, F_min, F_max, use_force, headroom, use
     state[STATE_DROPPED] = dropped
 
 
+def _hold_impedance(K_ref, k_min, k_max, zeta, root_m, k, d, xi_cap):
+    """Position holding: k the reference's translational stiffness diagonal within [k_min, k_max],
+    d = 2 zeta sqrt(k m) with the reference's damping ratio zeta (also the xi cap, into `xi_cap`)."""
+    for i in range(3):
+        k[i] = min(max(K_ref[i, i], k_min), k_max)
+        xi_cap[i] = zeta
+        d[i] = 2.0 * zeta * math.sqrt(k[i]) * root_m[i]
+
+
+def _within_tank(k, d, k_prev, e, v, root_m, xi_cap, T, epsilon_J, max_J, dt_s, k_try, d_try):
+    """Scale the stiffness change back until the tank pays for it (k_prev at worst), in k and d;
+    d within the damping-ratio cap of the new k."""
+    for attempt in range(2):
+        alpha = 0.0
+        if attempt == 0:
+            drawn = 0.5 * ((k[0] - k_prev[0]) * (e[0] * e[0]) + (k[1] - k_prev[1]) * (e[1] * e[1])
+                           + (k[2] - k_prev[2]) * (e[2] * e[2]))
+            spare = tank_kernels.next_energy(T, max_J, dt_s, k_prev, k_prev, d, e, v) - epsilon_J
+            alpha = spare / drawn if drawn > 0.0 else 0.0
+            alpha = alpha * (1.0 - 1e-9)
+            alpha = 0.0 if 0.0 > alpha else alpha
+            alpha = 1.0 if 1.0 < alpha else alpha
+        for i in range(3):
+            k_try[i] = k_prev[i] + alpha * (k[i] - k_prev[i])
+            d_try[i] = minimum(d[i], 2.0 * xi_cap[i] * math.sqrt(k_try[i]) * root_m[i])
+        if tank_kernels.next_energy(T, max_J, dt_s, k_try, k_prev, d_try, e, v) >= epsilon_J:
+            for i in range(3):
+                k[i], d[i] = k_try[i], d_try[i]
+            return
+    for i in range(3):
+        k[i], d[i] = k_prev[i], minimum(d[i], 2.0 * xi_cap[i] * math.sqrt(k_prev[i]) * root_m[i])
+
+
+def _minimum(a, b):
+    """numpy's minimum of two floats (the first if equal, NaN if the first is NaN)."""
+    return a if a <= b or a != a else b
+
+
+def _book_impedance(k, d, k_prev, e, v, root_m, xi_cap, tank, epsilon_J, max_J, dt_s, enabled, k_try, d_try,
+                    xi, F):
+    """After k, d were chosen (QP or hold): with the tank enabled, scale the change back where the
+    tank cannot pay for it (`_within_tank`) and book the time it held the stiffness back (also
+    while at its floor, the QP's tank row binding); book the period in `tank`; xi and F = e k + v d."""
+    held = enabled and tank_kernels.next_energy(tank[ENERGY], max_J, dt_s, k, k_prev, d, e, v) < epsilon_J
+    if held:
+        within_tank(k, d, k_prev, e, v, root_m, xi_cap, tank[ENERGY], epsilon_J, max_J, dt_s, k_try, d_try)
+    tank_kernels.book(tank, epsilon_J, max_J, dt_s, k, k_prev, d, e, v)
+    if enabled and (held or tank[ENERGY] <= epsilon_J + FLOOR_BAND_J):
+        tank[HELD] += dt_s
+    for i in range(3):
+        xi[i] = d[i] / (2.0 * math.sqrt(k[i]) * root_m[i])
+        F[i] = e[i] * k[i] + v[i] * d[i]
+
+
+# The `qp` law's step buffer (`impedance_step_w`): named slices at fixed offsets, as the QP's.
+_STEP_LAYOUT = (("e", 3), ("v", 3), ("mass", 3), ("root_m", 3), ("k_prev", 3), ("k", 3), ("d", 3), ("xi", 3),
+                ("F", 3), ("xi_cap", 3), ("k_try", 3), ("d_try", 3), ("counts", 2), ("tank_terms", 2),
+                ("settings", 5))
+STEP_OFFSET = {}
+_at = 0
+for _name, _size in _STEP_LAYOUT:
+    STEP_OFFSET[_name] = _at
+    _at += _size
+STEP_SIZE = _at
+(_S_E, _S_V, _S_MASS, _S_ROOT, _S_KP, _S_K, _S_D, _S_XI, _S_F, _S_CAP, _S_KT, _S_DT, _S_COUNTS, _S_TANK,
+ _S_SET) = (STEP_OFFSET[n] for n, _ in _STEP_LAYOUT)
+STEP_SETTINGS = ("unit_mass", "tank_enabled", "epsilon_J", "max_J", "dt_s")
+"""The law's constants in the step buffer's `settings` slice, in this order (flags as 0 / 1); `counts`
+holds the step's QP solves and dropped force bounds, `tank_terms` the QP's tank headroom and sigma."""
+
+
+def step_views(L):
+    """Named numpy views of a step buffer."""
+    return {name: L[STEP_OFFSET[name]:STEP_OFFSET[name] + size] for name, size in _STEP_LAYOUT}
+
+
+def _impedance_step_w(L, e6, Jv, desired, Lam, K_ref, F_d, F_min, F_max, has_force, use_force, zeta, tank, K6,
+                      D6, W, handles, problem_words, workspace_words, result_ints, settings_words, state):
+    """The `qp` law's step between its pose error e6 = (p_d - p, ...) and its torques, on its step
+    buffer L: x_err = -e6[:3], x_err_dot = Jv - v_d (Jv = J_v dq), the apparent masses (Lambda's
+    translational diagonal, or 1 kg); with a desired force F_d the stiffness QP (`_solve_w`, from
+    k_prev = the previous k, with the tank's headroom and credit), else position holding
+    (`_hold_impedance`); the tank (`_book_impedance`); k, d into the diagonals of K6, D6. Returns
+    False (nothing chosen) when DAQP could not be set up (`state[STATE_SETUP_FLAG]`)."""
+    S, Q = L[_S_SET:_S_SET + 5], W[_SC:_SC + 10]
+    unit_mass, enabled, epsilon_J, max_J, dt_s = S[0] != 0.0, S[1] != 0.0, S[2], S[3], S[4]
+    e, v, mass, root_m = L[_S_E:_S_E + 3], L[_S_V:_S_V + 3], L[_S_MASS:_S_MASS + 3], L[_S_ROOT:_S_ROOT + 3]
+    k_prev, k, d, xi_cap = L[_S_KP:_S_KP + 3], L[_S_K:_S_K + 3], L[_S_D:_S_D + 3], L[_S_CAP:_S_CAP + 3]
+    for i in range(3):
+        e[i] = -e6[i]
+        v[i] = Jv[i] - desired[7 + i]
+        mass[i] = 1.0 if unit_mass else Lam[i, i]
+        root_m[i] = math.sqrt(mass[i])
+        k_prev[i] = k[i]
+    if has_force:
+        T = tank[ENERGY]
+        headroom = T - epsilon_J
+        headroom = 0.0 if 0.0 > headroom else headroom
+        sigma = 1.0 if T < max_J else 0.0
+        credit = dt_s * sigma
+        L[_S_TANK], L[_S_TANK + 1] = headroom, sigma
+        solve_w(W, e, v, F_d, mass, k_prev, F_min, F_max, use_force, headroom if enabled else 0.0, enabled,
+                credit, Q[8], int(Q[9]), Q[6], handles, problem_words, workspace_words, result_ints,
+                settings_words, state)
+        if state[STATE_SET_UP] == 0:
+            return False
+        for i in range(3):
+            k[i], d[i], xi_cap[i] = W[_KO + i], W[_DO + i], W[_XI_MAX + i]
+        L[_S_COUNTS], L[_S_COUNTS + 1] = state[STATE_SOLVES], state[STATE_DROPPED]
+    else:
+        hold_impedance(K_ref, Q[0], Q[1], zeta, root_m, k, d, xi_cap)
+        L[_S_COUNTS], L[_S_COUNTS + 1] = 0.0, 0.0
+    book_impedance(k, d, k_prev, e, v, root_m, xi_cap, tank, epsilon_J, max_J, dt_s, enabled,
+                   L[_S_KT:_S_KT + 3], L[_S_DT:_S_DT + 3], L[_S_XI:_S_XI + 3], L[_S_F:_S_F + 3])
+    for i in range(3):
+        K6[i, i], D6[i, i] = k[i], d[i]
+    return True
+
+
 COMPILED = njit is not None
 """True when the kernels run compiled (numba)."""
 if COMPILED:
@@ -418,7 +545,15 @@ if COMPILED:
     newton_w = njit(cache=True)(_newton_w)
     solve_w = njit(cache=True)(_solve_w) if daqp_c.AVAILABLE else None
     """One step through DAQP's C API (None: that API is not at hand, `daqp_c.UNAVAILABLE_REASON`)."""
+    hold_impedance = njit(cache=True)(_hold_impedance)
+    within_tank = njit(cache=True)(_within_tank)
+    minimum = njit(cache=True)(_minimum)
+    book_impedance = njit(cache=True)(_book_impedance)
+    impedance_step_w = njit(cache=True)(_impedance_step_w) if daqp_c.AVAILABLE else None
+    """The `qp` law's step with the QP through DAQP's C API (None where `solve_w` is)."""
 else:  # pragma: no cover
     setup, iteration, assess, finish, kkt_step = _setup, _iteration, _assess, _finish, _kkt_step
     newton, prepare, prepare_w, newton_w = _newton, _prepare, _prepare_w, _newton_w
-    solve_w = None  # DAQP's C functions are called from compiled code only
+    hold_impedance, within_tank, minimum = _hold_impedance, _within_tank, _minimum
+    book_impedance = _book_impedance
+    solve_w = impedance_step_w = None  # DAQP's C functions are called from compiled code only

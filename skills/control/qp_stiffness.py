@@ -164,7 +164,8 @@ class StiffnessQp:
         self._w = w = kernels.views(self._W)
         w["xi_min"][:], w["xi_max"][:] = self.xi_min, self.xi_max
         w["scalars"][:] = (p.k_min_N_m, p.k_max_N_m, p.weight_force, p.weight_stiffness, p.weight_damping,
-                           _STEP_TOLERANCE, _PRIMAL_TOLERANCE, _DUAL_TOLERANCE)
+                           _STEP_TOLERANCE, _PRIMAL_TOLERANCE, _DUAL_TOLERANCE, p.cut_tolerance,
+                           _MAX_ITERATIONS)
         if kernels.solve_w is not None:
             self.backend = "daqp C API"
             self._daqp = _DaqpWorkspace(self._W)
@@ -176,6 +177,16 @@ class StiffnessQp:
     def reset(self) -> None:
         self._daqp.reset()
         self._w["curvature"][:] = 0.0
+
+    def c_api(self) -> tuple | None:
+        """What a compiled caller of `qp_kernels.solve_w` passes for this solver: (workspace buffer,
+        handles, problem, workspace, result and settings words, state); None with DAQP's Python
+        interface. Ask again after `reset` (DAQP's settings move); after such a call, `check_set_up`."""
+        return self._daqp.c_api() if isinstance(self._daqp, _DaqpWorkspace) else None
+
+    def check_set_up(self) -> None:
+        """Raise where the last compiled call could not set DAQP up (the workspace is then fresh)."""
+        self._daqp.check_set_up()
 
     def solve(self, prob: QpProblem) -> QpSolution:
         w = self._w
@@ -234,6 +245,17 @@ class _DaqpWorkspace:
         self._settings_words = daqp_c.struct_words(daqp_c.settings_of(self._work), np.float64)
         self._state[:] = 0
 
+    def c_api(self) -> tuple:
+        return (self._W, self._handles, self._problem_words, self._workspace_words, self._result_ints,
+                self._settings_words, self._state)
+
+    def check_set_up(self) -> None:
+        state = self._state
+        if state[kernels.STATE_SET_UP] == 0:
+            flag = int(state[kernels.STATE_SETUP_FLAG])
+            self.reset()  # a failed setup freed DAQP's settings
+            raise RuntimeError(f"DAQP could not set up the stiffness QP (exit flag {flag})")
+
     def solve(self, qp: StiffnessQp, e, v, F_d, m, k_prev, F_min, F_max, use_force, headroom, use_tank,
               credit) -> tuple[int, int, int, int]:
         state = self._state
@@ -241,10 +263,7 @@ class _DaqpWorkspace:
                         qp.params.cut_tolerance, _MAX_ITERATIONS, _PRIMAL_TOLERANCE, self._handles,
                         self._problem_words, self._workspace_words, self._result_ints, self._settings_words,
                         state)
-        if state[kernels.STATE_SET_UP] == 0:
-            flag = int(state[kernels.STATE_SETUP_FLAG])
-            self.reset()  # a failed setup freed DAQP's settings
-            raise RuntimeError(f"DAQP could not set up the stiffness QP (exit flag {flag})")
+        self.check_set_up()
         return (int(state[kernels.STATE_SOLVES]), int(state[kernels.STATE_DROPPED]),
                 int(state[kernels.STATE_STATUS]), int(state[kernels.STATE_KKT_STEPS]))
 

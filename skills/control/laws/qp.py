@@ -28,10 +28,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from skills.control import qp_kernels
 from skills.control.damping import CriticalDamping
-from skills.control.energy_tank import FLOOR_BAND_J, EnergyTank, TankParams
+from skills.control.energy_tank import EnergyTank, TankParams
 from skills.control.kernels import cartesian_step, pose_error
 from skills.control.laws.base import ControlLaw, LawContext
+from skills.control.qp_kernels import impedance_step_w
 from skills.control.qp_stiffness import QpParams, QpProblem, StiffnessQp
 from skills.control.settings import Settings, flag, number
 
@@ -88,12 +90,23 @@ class QpImpedance(ControlLaw):
         self._damping3 = CriticalDamping(3, floor_rad_s=1.0)
         self._D_rot: np.ndarray | None = None
         self._phase = 0
-        self.k = np.full(3, config.k_min_N_m)
-        self.d = np.zeros(3)
-        self.xi = np.zeros(3)
-        self.F_model = np.zeros(3)
-        self.solves = 0
-        self.dropped = 0
+        self._step = np.zeros(qp_kernels.STEP_SIZE)
+        """The compiled step's buffer (`qp_kernels.impedance_step_w`); k, d, xi, F_model and counts
+        are views of it, written in place (the Python-interface path rebinds them instead)."""
+        views = qp_kernels.step_views(self._step)
+        views["settings"][:] = (config.unit_mass, config.tank_enabled, config.tank_epsilon_J,
+                                config.tank_max_J, context.dt_s)
+        self.k, self.d, self.xi, self.F_model = views["k"], views["d"], views["xi"], views["F"]
+        self.k[:] = config.k_min_N_m
+        self.counts = views["counts"]
+        """(QP solves, force bounds dropped) of the step."""
+        self._tank_terms = views["tank_terms"]
+        self._e, self._v, self._mass, self._k_prev = views["e"], views["v"], views["mass"], views["k_prev"]
+        self._qp_args = self.qp.c_api()
+        self._zero3 = np.zeros(3)
+        self._no_min = np.full(3, -qp_kernels.INF)
+        self._no_max = np.full(3, qp_kernels.INF)
+        self._problem: QpProblem | None = None
         self._started = False
         self._K6 = np.zeros((6, 6))
         self._D6 = np.zeros((6, 6))
@@ -106,6 +119,7 @@ class QpImpedance(ControlLaw):
         self._K_source = None
         self._phase = 0
         self.qp.reset()
+        self._qp_args = self.qp.c_api()
         self.tank.reset()
         self._started = False
 
@@ -121,8 +135,20 @@ class QpImpedance(ControlLaw):
         rows["tank_drawn_J"][i] = self.tank.drawn_J
         rows["tank_overdrawn_J"][i] = self.tank.overdrawn_J
         rows["tank_held_s"][i] = self.tank.held_s
-        rows["qp_solves"][i] = self.solves
-        rows["qp_force_bounds_dropped"][i] = self.dropped
+        rows["qp_solves"][i], rows["qp_force_bounds_dropped"][i] = self.counts
+
+    def qp_problem(self) -> QpProblem | None:
+        """The stiffness QP the last step solved (None: it held position), e.g. to time it on its own."""
+        if self._qp_args is None:
+            return self._problem
+        if self.counts[0] == 0:
+            return None
+        t = self.context.targets
+        headroom, sigma = self._tank_terms.tolist()
+        return QpProblem(e=self._e.copy(), v=self._v.copy(), F_d=t.desired_force_N, F_min=t.force_min_N,
+                         F_max=t.force_max_N, mass_kg=self._mass.copy(), k_prev=self._k_prev.copy(),
+                         tank_headroom_J=headroom if self.config.tank_enabled else None, dt_s=self.tank.dt_s,
+                         sigma=sigma)
 
     def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         ctx = self.context
@@ -142,17 +168,35 @@ class QpImpedance(ControlLaw):
             D6[3:, 3:] = self._D_rot
         e6 = self._e6
         pose_error(dyn.homogeneous, sm.desired, e6)  # (p_d - p, log(R_d R^T))
-        x_err = -e6[:3]
-        x_err_dot = dyn.J[:3].dot(dq) - sm.desired[7:10]
-        mass = np.ones(3) if self.config.unit_mass else np.array([Lam[0, 0], Lam[1, 1], Lam[2, 2]])
+        Jv = dyn.J[:3].dot(dq)  # numpy's product, as the Python path's error rate
         if not self._started:
-            self.k = np.clip(np.diag(sm.K[:3, :3]), self.qp_params.k_min_N_m, self.qp_params.k_max_N_m)
+            self.k[:] = np.clip(np.diag(sm.K[:3, :3]), self.qp_params.k_min_N_m, self.qp_params.k_max_N_m)
             self._started = True
-        self._choose_impedance(x_err, x_err_dot, mass, self.k, targets)
+        if self._qp_args is not None:  # errors, QP or hold, tank and the gains' diagonals in one call
+            F_d, F_min, F_max = targets.desired_force_N, targets.force_min_N, targets.force_max_N
+            has_force, use_force = F_d is not None, F_min is not None or F_max is not None
+            if F_d is None:
+                F_d = self._zero3
+            if F_min is None:
+                F_min = self._no_min
+            if F_max is None:
+                F_max = self._no_max
+            if not impedance_step_w(self._step, e6, Jv, sm.desired, Lam, sm.K, F_d, F_min, F_max, has_force,
+                                    use_force, float(targets.damping_ratio), self.tank.values, K6, D6,
+                                    *self._qp_args):
+                try:
+                    self.qp.check_set_up()
+                finally:
+                    self._qp_args = self.qp.c_api()
+        else:  # DAQP through its Python interface
+            x_err = -e6[:3]
+            x_err_dot = Jv - sm.desired[7:10]
+            mass = np.ones(3) if self.config.unit_mass else np.array([Lam[0, 0], Lam[1, 1], Lam[2, 2]])
+            self._choose_impedance(x_err, x_err_dot, mass, self.k, targets)
+            K6[0, 0], K6[1, 1], K6[2, 2] = self.k.tolist()
+            D6[0, 0], D6[1, 1], D6[2, 2] = self.d.tolist()
         # the Cartesian law's step with K = diag(k), D = diag(d) on the translation: its wrench
         # is -(K x_err + D x_err_dot); the rotational impedance and everything else as there
-        K6[0, 0], K6[1, 1], K6[2, 2] = self.k.tolist()
-        D6[0, 0], D6[1, 1], D6[2, 2] = self.d.tolist()
         tau = np.empty(q.shape[0])
         cartesian_step(dyn.M, dyn.nle, dyn.J, dyn.drift, dyn.homogeneous, q, dq, sm.desired, sm.a_ff, K6,
                        sm.F, sm.F_active, D6, dyn.MinvJt, Lam, targets.posture_q, self._posture_gain,
@@ -161,52 +205,30 @@ class QpImpedance(ControlLaw):
 
     def _choose_impedance(self, e: np.ndarray, v: np.ndarray, mass: np.ndarray, k_prev: np.ndarray,
                           targets) -> None:
-        """k, d for this step (QP with a desired force, the reference's stiffness without), tank booked."""
+        """k, d for this step (QP with a desired force, the reference's stiffness without), tank booked:
+        what `qp_kernels.impedance_step_w` does, with the QP solved through `StiffnessQp.solve`."""
         p, tank = self.qp_params, self.tank
         enabled = self.config.tank_enabled
         root_m = np.sqrt(mass)
-        xi_cap = self.xi_max
         if targets.desired_force_N is not None:
             headroom = tank.energy_J - tank.params.epsilon_J if enabled else None
-            sol = self.qp.solve(QpProblem(e=e, v=v, F_d=targets.desired_force_N, F_min=targets.force_min_N,
-                                          F_max=targets.force_max_N, mass_kg=mass, k_prev=k_prev,
-                                          tank_headroom_J=None if headroom is None else max(headroom, 0.0),
-                                          dt_s=tank.dt_s, sigma=tank.sigma))
-            k, d = sol.k, sol.d
-            self.solves, self.dropped = sol.solves, sol.force_bounds_dropped
+            self._problem = QpProblem(e=e, v=v, F_d=targets.desired_force_N, F_min=targets.force_min_N,
+                                      F_max=targets.force_max_N, mass_kg=mass, k_prev=k_prev,
+                                      tank_headroom_J=None if headroom is None else max(headroom, 0.0),
+                                      dt_s=tank.dt_s, sigma=tank.sigma)
+            sol = self.qp.solve(self._problem)
+            k, d, xi_cap = sol.k, sol.d, self.xi_max
+            self.counts = (sol.solves, sol.force_bounds_dropped)
         else:
-            # position holding: the reference's stiffness and damping ratio (critical by default), never
-            # the QP's low-damping bound xi_max,z = 0.1 with nothing to track
-            k = np.clip(np.diag(self.context.reference.K[:3, :3]), p.k_min_N_m, p.k_max_N_m)
-            xi_cap = np.full(3, targets.damping_ratio)
-            d = 2.0 * xi_cap * np.sqrt(k) * root_m
-            self.solves, self.dropped = 0, 0
-        eps = tank.params.epsilon_J
-        held = enabled and tank.next_energy(k, k_prev, d, e, v) < eps
-        if held:
-            k, d = self._within_tank(k, k_prev, d, e, v, root_m, xi_cap)
-        tank.update(k, k_prev, d, e, v)
-        if enabled and (held or tank.energy_J <= eps + FLOOR_BAND_J):
-            tank.held_s += tank.dt_s  # scaled back here, or the QP's tank row binding
-        self.k, self.d = k, d
-        self.xi = d / (2.0 * np.sqrt(k) * root_m)
-        self.F_model = e * k + v * d
-
-    def _within_tank(self, k, k_prev, d, e, v, root_m, xi_cap):
-        """Scale the stiffness change back until the tank pays for it (k_prev at worst)."""
-        tank = self.tank
-        eps = tank.params.epsilon_J
-        for alpha in (None, 0.0):
-            if alpha is None:
-                drawn = 0.5 * float(np.dot(k - k_prev, e * e))
-                spare = tank.next_energy(k_prev, k_prev, d, e, v) - eps
-                alpha = spare / drawn if drawn > 0.0 else 0.0
-                alpha = min(max(alpha * (1.0 - 1e-9), 0.0), 1.0)
-            k_try = k_prev + alpha * (k - k_prev)
-            d_try = np.minimum(d, 2.0 * xi_cap * np.sqrt(k_try) * root_m)
-            if tank.next_energy(k_try, k_prev, d_try, e, v) >= eps:
-                return k_try, d_try
-        return k_prev, np.minimum(d, 2.0 * xi_cap * np.sqrt(k_prev) * root_m)
+            self._problem = None
+            k, d, xi_cap = np.empty(3), np.empty(3), np.empty(3)
+            qp_kernels.hold_impedance(self.context.reference.K, p.k_min_N_m, p.k_max_N_m,
+                                      float(targets.damping_ratio), root_m, k, d, xi_cap)
+            self.counts = (0, 0)
+        xi, F = np.empty(3), np.empty(3)
+        qp_kernels.book_impedance(k, d, k_prev, e, v, root_m, xi_cap, tank.values, tank.params.epsilon_J,
+                                  tank.params.max_J, tank.dt_s, enabled, np.empty(3), np.empty(3), xi, F)
+        self.k, self.d, self.xi, self.F_model = k, d, xi, F
 
 
 class QpImpedanceWithoutTank(QpImpedance):
