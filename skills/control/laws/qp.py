@@ -88,7 +88,8 @@ class QpImpedance(ControlLaw):
         self._posture_gain = (w_n * w_n) * np.ones(arm.model.nv)
         self._null_damping = 2.0 * w_n
         self._damping3 = CriticalDamping(3, floor_rad_s=1.0)
-        self._D_rot: np.ndarray | None = None
+        self._damped = False
+        """Whether the rotational damping was designed since the last reset."""
         self._phase = 0
         self._step = np.zeros(qp_kernels.STEP_SIZE)
         """The compiled step's buffer (`qp_kernels.impedance_step_w`); k, d, xi, F_model and counts
@@ -111,11 +112,12 @@ class QpImpedance(ControlLaw):
         self._K6 = np.zeros((6, 6))
         self._D6 = np.zeros((6, 6))
         """The step's 6x6 stiffness and damping: diag(k), diag(d) and the rotational blocks."""
+        self._K_rot, self._D_rot = self._K6[3:, 3:], self._D6[3:, 3:]
         self._e6 = np.zeros(6)
         self._K_source: np.ndarray | None = None
 
     def reset(self, q: np.ndarray) -> None:
-        self._D_rot = None
+        self._damped = False
         self._K_source = None
         self._phase = 0
         self.qp.reset()
@@ -154,7 +156,7 @@ class QpImpedance(ControlLaw):
         ctx = self.context
         dyn, sm, targets = ctx.dynamics, ctx.reference, ctx.targets
         self._phase ^= 1
-        first = self._D_rot is None
+        first = not self._damped
         dyn.update_terms(q, dq)
         if first or self._phase == 1:
             dyn.update_task_inertia()
@@ -162,10 +164,10 @@ class QpImpedance(ControlLaw):
         K6, D6 = self._K6, self._D6
         if sm.K is not self._K_source:  # the smoother gives a new array when its stiffness changes
             self._K_source = sm.K
-            K6[3:, 3:] = sm.K[3:, 3:]
+            self._K_rot[:] = sm.K[3:, 3:]
         if first or self._phase == 0:
-            self._D_rot = self._damping3(K6[3:, 3:], Lam[3:, 3:], targets.damping_ratio)
-            D6[3:, 3:] = self._D_rot
+            self._damping3(self._K_rot, Lam[3:, 3:], targets.damping_ratio, out=self._D_rot)
+            self._damped = True
         e6 = self._e6
         pose_error(dyn.homogeneous, sm.desired, e6)  # (p_d - p, log(R_d R^T))
         Jv = dyn.J[:3].dot(dq)  # numpy's product, as the Python path's error rate
