@@ -488,10 +488,10 @@ def step_views(L):
     return {name: L[STEP_OFFSET[name]:STEP_OFFSET[name] + size] for name, size in _STEP_LAYOUT}
 
 
-def _impedance_step_w(L, e6, Jv, desired, Lam, K_ref, F_d, F_min, F_max, has_force, use_force, zeta, tank, K6,
+def _impedance_step_w(L, H, Jv, desired, Lam, K_ref, F_d, F_min, F_max, has_force, use_force, zeta, tank, K6,
                       D6, W, handles, problem_words, workspace_words, result_ints, settings_words, state):
-    """The `qp` law's step between its pose error e6 = (p_d - p, ...) and its torques, on its step
-    buffer L: x_err = -e6[:3], x_err_dot = Jv - v_d (Jv = J_v dq), the apparent masses (Lambda's
+    """The `qp` law's step up to its torques, on its step buffer L: x_err = -(p_d - p) (p from the
+    pose H, p_d = desired[:3]), x_err_dot = Jv - v_d (Jv = J_v dq), the apparent masses (Lambda's
     translational diagonal, or 1 kg); with a desired force F_d the stiffness QP (`_solve_w`, from
     k_prev = the previous k, with the tank's headroom and credit), else position holding
     (`_hold_impedance`); the tank (`_book_impedance`); k, d into the diagonals of K6, D6. Returns
@@ -501,7 +501,7 @@ def _impedance_step_w(L, e6, Jv, desired, Lam, K_ref, F_d, F_min, F_max, has_for
     e, v, mass, root_m = L[_S_E:_S_E + 3], L[_S_V:_S_V + 3], L[_S_MASS:_S_MASS + 3], L[_S_ROOT:_S_ROOT + 3]
     k_prev, k, d, xi_cap = L[_S_KP:_S_KP + 3], L[_S_K:_S_K + 3], L[_S_D:_S_D + 3], L[_S_CAP:_S_CAP + 3]
     for i in range(3):
-        e[i] = -e6[i]
+        e[i] = -(desired[i] - H[i, 3])
         v[i] = Jv[i] - desired[7 + i]
         mass[i] = 1.0 if unit_mass else Lam[i, i]
         root_m[i] = math.sqrt(mass[i])

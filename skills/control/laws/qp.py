@@ -31,7 +31,7 @@ import numpy as np
 from skills.control import qp_kernels
 from skills.control.damping import CriticalDamping
 from skills.control.energy_tank import EnergyTank, TankParams
-from skills.control.kernels import cartesian_step, pose_error
+from skills.control.kernels import cartesian_step
 from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.qp_kernels import impedance_step_w
 from skills.control.qp_stiffness import QpParams, QpProblem, StiffnessQp
@@ -113,7 +113,6 @@ class QpImpedance(ControlLaw):
         self._D6 = np.zeros((6, 6))
         """The step's 6x6 stiffness and damping: diag(k), diag(d) and the rotational blocks."""
         self._K_rot, self._D_rot = self._K6[3:, 3:], self._D6[3:, 3:]
-        self._e6 = np.zeros(6)
         self._K_source: np.ndarray | None = None
 
     def reset(self, q: np.ndarray) -> None:
@@ -168,35 +167,27 @@ class QpImpedance(ControlLaw):
         if first or self._phase == 0:
             self._damping3(self._K_rot, Lam[3:, 3:], targets.damping_ratio, out=self._D_rot)
             self._damped = True
-        e6 = self._e6
-        pose_error(dyn.homogeneous, sm.desired, e6)  # (p_d - p, log(R_d R^T))
         Jv = dyn.J[:3].dot(dq)  # numpy's product, as the Python path's error rate
         if not self._started:
             self.k[:] = np.clip(np.diag(sm.K[:3, :3]), self.qp_params.k_min_N_m, self.qp_params.k_max_N_m)
             self._started = True
-        if self._qp_args is not None:  # errors, QP or hold, tank and the gains' diagonals in one call
-            F_d, F_min, F_max = targets.desired_force_N, targets.force_min_N, targets.force_max_N
-            has_force, use_force = F_d is not None, F_min is not None or F_max is not None
-            if F_d is None:
-                F_d = self._zero3
-            if F_min is None:
-                F_min = self._no_min
-            if F_max is None:
-                F_max = self._no_max
-            if not impedance_step_w(self._step, e6, Jv, sm.desired, Lam, sm.K, F_d, F_min, F_max, has_force,
-                                    use_force, float(targets.damping_ratio), self.tank.values, K6, D6,
-                                    *self._qp_args):
-                try:
-                    self.qp.check_set_up()
-                finally:
-                    self._qp_args = self.qp.c_api()
-        else:  # DAQP through its Python interface
-            x_err = -e6[:3]
+        if self._qp_args is None:  # DAQP through its Python interface
+            x_err = -(sm.desired[:3] - dyn.homogeneous[:3, 3])
             x_err_dot = Jv - sm.desired[7:10]
             mass = np.ones(3) if self.config.unit_mass else np.array([Lam[0, 0], Lam[1, 1], Lam[2, 2]])
             self._choose_impedance(x_err, x_err_dot, mass, self.k, targets)
             K6[0, 0], K6[1, 1], K6[2, 2] = self.k.tolist()
             D6[0, 0], D6[1, 1], D6[2, 2] = self.d.tolist()
+        else:  # errors, QP or hold, tank and the gains' diagonals in one compiled call
+            F_d, F_min, F_max = targets.desired_force_N, targets.force_min_N, targets.force_max_N
+            has_force, use_force = F_d is not None, F_min is not None or F_max is not None
+            F_d = self._zero3 if F_d is None else F_d
+            F_min = self._no_min if F_min is None else F_min
+            F_max = self._no_max if F_max is None else F_max
+            zeta = float(targets.damping_ratio)
+            if not impedance_step_w(self._step, dyn.homogeneous, Jv, sm.desired, Lam, sm.K, F_d, F_min, F_max,
+                                    has_force, use_force, zeta, self.tank.values, K6, D6, *self._qp_args):
+                self._set_up_failed()
         # the Cartesian law's step with K = diag(k), D = diag(d) on the translation: its wrench
         # is -(K x_err + D x_err_dot); the rotational impedance and everything else as there
         tau = np.empty(q.shape[0])
@@ -204,6 +195,13 @@ class QpImpedance(ControlLaw):
                        sm.F, sm.F_active, D6, dyn.MinvJt, Lam, targets.posture_q, self._posture_gain,
                        self._null_damping, tau)
         return tau
+
+    def _set_up_failed(self) -> None:
+        """Raise DAQP's set-up failure; its fresh workspace's arguments are then at hand for a next step."""
+        try:
+            self.qp.check_set_up()
+        finally:
+            self._qp_args = self.qp.c_api()
 
     def _choose_impedance(self, e: np.ndarray, v: np.ndarray, mass: np.ndarray, k_prev: np.ndarray,
                           targets) -> None:
