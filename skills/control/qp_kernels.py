@@ -241,31 +241,6 @@ def _kkt_step(H, g, rows, lo, hi, lam_prev, z, lam, K, r, tol_primal, tol_dual):
     return True
 
 
-def _newton(z, lam, H_diag, H_off, g, rows, lo, hi, k_j, curvature, c, S_k, S_d, k_min, k_max, tol, step_tol,
-            tol_primal, tol_dual, H, g_j, z_kkt, lam_kkt, K, r, iterations_left, m, xi_min, xi_max, e, v,
-            k, d, xi, F):
-    """After a DAQP solve (z, lam): assess, and while not converged take the next Newton iteration on
-    the same active set (`_kkt_step`). Returns (state, iterations): state 1 converged, -1 iterations
-    used up (both: k, d, xi, F from z as `_finish`), 0 the next iteration's QP (in H, g_j, rows, hi)
-    needs DAQP. Calls the module-level (compiled) kernels."""
-    done = 0
-    while True:
-        if assess(z, lam, k_j, curvature, c, S_k, S_d, k_min, k_max, tol, step_tol):
-            finish(z, m, xi_min, xi_max, S_k, S_d, k_min, k_max, e, v, k, d, xi, F)
-            return 1, done
-        if done >= iterations_left:
-            finish(z, m, xi_min, xi_max, S_k, S_d, k_min, k_max, e, v, k, d, xi, F)
-            return -1, done
-        iteration(H_diag, H_off, g, rows, hi, k_j, curvature, c, S_k, S_d, H, g_j)
-        if not kkt_step(H, g_j, rows, lo, hi, lam, z_kkt, lam_kkt, K, r, tol_primal, tol_dual):
-            return 0, done
-        for a in range(z.shape[0]):
-            z[a] = z_kkt[a]
-        for a in range(lam.shape[0]):
-            lam[a] = lam_kkt[a]
-        done += 1
-
-
 # One workspace buffer for a solver (numba's call overhead grows with the number of array
 # arguments, and at this size it would dominate): named slices at fixed offsets.
 _LAYOUT = (("H_diag", 6), ("H_off", 3), ("g", 6), ("g_j", 6), ("H", 36), ("rows", 42), ("lo", 13),
@@ -312,21 +287,42 @@ def _prepare_w(W, e, v, F_d, m, k_prev_raw, F_min, F_max, use_force, headroom, u
 
 
 def _newton_w(W, z, lam, m, e, v, S_d, tol, iterations_left):
-    """`_newton` on a workspace buffer (z, lam: DAQP's solution, copied in); the result k, d, xi, F
-    is in the workspace."""
+    """After a DAQP solve (z, lam: its solution, copied into the workspace): assess, and while not
+    converged take the next Newton iteration on the same active set (`_kkt_step`). Returns (state,
+    iterations): state 1 converged, -1 iterations used up (both: k, d, xi, F from z as `_finish`,
+    in the workspace), 0 the next iteration's QP (in H, g_j, rows, hi) needs DAQP. One function
+    rather than a loop called with the workspace's slices (numba's cost per array argument)."""
     S = W[_SC:_SC + 8]
+    k_min, S_k, step_tol, tol_primal, tol_dual = S[0], S[1], S[5], S[6], S[7]
     Z, L = W[_Z:_Z + 6], W[_LAM:_LAM + 13]
     for a in range(6):
         Z[a] = z[a]
     for a in range(13):
         L[a] = lam[a]
-    return newton(Z, L, W[_H_DIAG:_H_DIAG + 6], W[_H_OFF:_H_OFF + 3], W[_G:_G + 6],
-                  W[_ROWS:_ROWS + 42].reshape(7, 6), W[_LO:_LO + 13], W[_HI:_HI + 13], W[_K_J:_K_J + 3],
-                  W[_CURV:_CURV + 3], W[_C:_C + 3], S[1], S_d, S[0], S[1], tol, S[5], S[6], S[7],
-                  W[_H:_H + 36].reshape(6, 6), W[_G_J:_G_J + 6], W[_Z_KKT:_Z_KKT + 6],
-                  W[_LAM_KKT:_LAM_KKT + 13], W[_KM:_KM + 361].reshape(19, 19), W[_R:_R + 19],
-                  iterations_left, m, W[_XI_MIN:_XI_MIN + 3], W[_XI_MAX:_XI_MAX + 3], e, v, W[_KO:_KO + 3],
-                  W[_DO:_DO + 3], W[_XIO:_XIO + 3], W[_FO:_FO + 3])
+    H_diag, H_off, g = W[_H_DIAG:_H_DIAG + 6], W[_H_OFF:_H_OFF + 3], W[_G:_G + 6]
+    rows, lo, hi = W[_ROWS:_ROWS + 42].reshape(7, 6), W[_LO:_LO + 13], W[_HI:_HI + 13]
+    k_j, curvature, c = W[_K_J:_K_J + 3], W[_CURV:_CURV + 3], W[_C:_C + 3]
+    H, g_j = W[_H:_H + 36].reshape(6, 6), W[_G_J:_G_J + 6]
+    z_kkt, lam_kkt = W[_Z_KKT:_Z_KKT + 6], W[_LAM_KKT:_LAM_KKT + 13]
+    K, r = W[_KM:_KM + 361].reshape(19, 19), W[_R:_R + 19]
+    xi_min, xi_max = W[_XI_MIN:_XI_MIN + 3], W[_XI_MAX:_XI_MAX + 3]
+    k, d, xi, F = W[_KO:_KO + 3], W[_DO:_DO + 3], W[_XIO:_XIO + 3], W[_FO:_FO + 3]
+    done = 0
+    while True:
+        if assess(Z, L, k_j, curvature, c, S_k, S_d, k_min, S_k, tol, step_tol):
+            finish(Z, m, xi_min, xi_max, S_k, S_d, k_min, S_k, e, v, k, d, xi, F)
+            return 1, done
+        if done >= iterations_left:
+            finish(Z, m, xi_min, xi_max, S_k, S_d, k_min, S_k, e, v, k, d, xi, F)
+            return -1, done
+        iteration(H_diag, H_off, g, rows, hi, k_j, curvature, c, S_k, S_d, H, g_j)
+        if not kkt_step(H, g_j, rows, lo, hi, L, z_kkt, lam_kkt, K, r, tol_primal, tol_dual):
+            return 0, done
+        for a in range(6):
+            Z[a] = z_kkt[a]
+        for a in range(13):
+            L[a] = lam_kkt[a]
+        done += 1
 
 
 # `solve_w`'s handles (addresses of DAQP's structs and buffers, as integers) and its status words
@@ -344,7 +340,7 @@ def _solve_w(W, e, v, F_d, m, k_prev_raw, F_min, F_max, use_force, headroom, use
     """One step of the stiffness QP on a workspace buffer, DAQP called through its C API
     (`skills.control.daqp_c`): `_prepare`, then DAQP solves (warm-started from the previous solve's
     working set, cold after a failure; the force bounds dropped if they conflict with the tank) and
-    `_newton` iterations, until converged; the result k, d, xi, F is in the workspace. The first call
+    `_newton_w` iterations, until converged; the result k, d, xi, F is in the workspace. The first call
     on a fresh workspace sets DAQP up (`state[STATE_SET_UP]` 0); if that fails, returns with
     `state[STATE_SETUP_FLAG]` < 0 and nothing solved."""
     S = W[_SC:_SC + 8]
@@ -534,26 +530,27 @@ def _impedance_step_w(L, H, Jv, desired, Lam, K_ref, F_d, F_min, F_max, has_forc
 COMPILED = njit is not None
 """True when the kernels run compiled (numba)."""
 if COMPILED:
-    setup = njit(cache=True)(_setup)
-    iteration = njit(cache=True)(_iteration)
-    assess = njit(cache=True)(_assess)
-    finish = njit(cache=True)(_finish)
+    # the small kernels are inlined into their callers (each array argument of a compiled call
+    # costs reference counting, which within one function numba prunes)
+    setup = njit(cache=True, inline="always")(_setup)
+    iteration = njit(cache=True, inline="always")(_iteration)
+    assess = njit(cache=True, inline="always")(_assess)
+    finish = njit(cache=True, inline="always")(_finish)
     kkt_step = njit(cache=True)(_kkt_step)
-    newton = njit(cache=True)(_newton)
-    prepare = njit(cache=True)(_prepare)
-    prepare_w = njit(cache=True)(_prepare_w)
+    prepare = njit(cache=True, inline="always")(_prepare)
+    prepare_w = njit(cache=True, inline="always")(_prepare_w)
     newton_w = njit(cache=True)(_newton_w)
     solve_w = njit(cache=True)(_solve_w) if daqp_c.AVAILABLE else None
     """One step through DAQP's C API (None: that API is not at hand, `daqp_c.UNAVAILABLE_REASON`)."""
-    hold_impedance = njit(cache=True)(_hold_impedance)
+    hold_impedance = njit(cache=True, inline="always")(_hold_impedance)
     within_tank = njit(cache=True)(_within_tank)
-    minimum = njit(cache=True)(_minimum)
-    book_impedance = njit(cache=True)(_book_impedance)
+    minimum = njit(cache=True, inline="always")(_minimum)
+    book_impedance = njit(cache=True, inline="always")(_book_impedance)
     impedance_step_w = njit(cache=True)(_impedance_step_w) if daqp_c.AVAILABLE else None
     """The `qp` law's step with the QP through DAQP's C API (None where `solve_w` is)."""
 else:  # pragma: no cover
     setup, iteration, assess, finish, kkt_step = _setup, _iteration, _assess, _finish, _kkt_step
-    newton, prepare, prepare_w, newton_w = _newton, _prepare, _prepare_w, _newton_w
+    prepare, prepare_w, newton_w = _prepare, _prepare_w, _newton_w
     hold_impedance, within_tank, minimum = _hold_impedance, _within_tank, _minimum
     book_impedance = _book_impedance
     solve_w = impedance_step_w = None  # DAQP's C functions are called from compiled code only
