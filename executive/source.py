@@ -391,6 +391,171 @@ def _too_deep(text: str) -> int | None:
     return None
 
 
+_RESOLVERS = _Resolving.yaml_implicit_resolvers
+_ANY_START = _RESOLVERS.get(None, [])
+_CONSTRUCT = yaml.constructor.SafeConstructor.yaml_constructors
+_CONSTRUCTOR = yaml.constructor.SafeConstructor()
+_VALUE_TAGS = _SCALAR_TAGS - {_STR_TAG}
+
+
+def _plain_tag(text: str) -> str:
+    """The tag of plain scalar `text`: the first of `_implicit_resolvers` that matches, else `!!str`
+    (PyYAML's `BaseResolver.resolve` for an untagged plain scalar, without path resolvers)."""
+    for tag, regexp in _RESOLVERS.get(text[0] if text else "", []) + _ANY_START:
+        if regexp.match(text):
+            return tag
+    return _STR_TAG
+
+
+class _Unusual(Exception):
+    """The text holds something the event reading leaves to the general one (an anchor, an alias, a
+    tag, a merge key, a key that is not a scalar, a value that cannot be read, a duplicate key, a
+    limit reached, a syntax error): every problem is reported by the general reading."""
+
+
+def _read_events(text: str, file: str) -> Any:
+    """The located value of a YAML text without anything `_Unusual`, read from libyaml's event stream:
+    no node graph and no resolver calls back into Python, each plain text resolved and converted once
+    per document, exactly as `_Reader` and `_Builder` read it; raises `_Unusual` for anything else."""
+    parser = yaml.cyaml.CParser(text)
+    try:
+        next_event = parser.get_event
+        where = Location
+        values = 1  # the document's value
+        plain: dict[str, Any] = {}
+        """Value of each plain text read so far (its text for `!!str`)."""
+
+        def plain_value(text: str) -> Any:
+            tag = _plain_tag(text)
+            if tag == _STR_TAG:
+                value = text
+            elif tag in _VALUE_TAGS:
+                try:
+                    value = _CONSTRUCT[tag](_CONSTRUCTOR, yaml.ScalarNode(tag, text))
+                except Exception:  # reported by the general reading
+                    raise _Unusual from None
+            else:
+                raise _Unusual
+            plain[text] = value
+            return value
+
+        def collection(event: Any, depth: int) -> Any:
+            kind = type(event)
+            if kind is _MAPPING_START:
+                return mapping(event, depth)
+            if kind is _SEQUENCE_START:
+                return sequence(event, depth)
+            raise _Unusual  # an alias
+
+        def mapping(start: Any, depth: int) -> SourceMap:
+            nonlocal values
+            if start.anchor is not None or start.tag is not None:
+                raise _Unusual
+            result = SourceMap()
+            mark = start.start_mark
+            result.loc = where(file, mark.line + 1, mark.column + 1)
+            result.key_loc, result.value_loc = key_loc, value_loc = {}, {}
+            depth += 1
+            while True:
+                event = next_event()
+                if type(event) is not _SCALAR:
+                    if type(event) is _MAPPING_END:
+                        return result
+                    raise _Unusual  # a key that is a collection, or an alias
+                if depth > MAX_DEPTH or event.anchor is not None or event.tag is not None:
+                    raise _Unusual
+                key = event.value
+                if event.implicit[0]:
+                    known = plain.get(key, _NO_KEY)
+                    value = plain_value(key) if known is _NO_KEY else known
+                    if value.__class__ is not bool:  # YAML 1.1 booleans (`on:`) stay names
+                        if value is None:
+                            raise _Unusual
+                        key = value
+                if key in result:
+                    raise _Unusual
+                mark = event.start_mark
+                key_loc[key] = where(file, mark.line + 1, mark.column + 1)
+                event = next_event()
+                if type(event) is _SCALAR:
+                    if event.anchor is not None or event.tag is not None:
+                        raise _Unusual
+                    value = event.value
+                    if event.implicit[0]:
+                        known = plain.get(value, _NO_KEY)
+                        value = plain_value(value) if known is _NO_KEY else known
+                    result[key] = value
+                    mark = event.start_mark
+                    value_loc[key] = where(file, mark.line + 1, mark.column + 1)
+                else:
+                    result[key] = value = collection(event, depth)
+                    value_loc[key] = value.loc
+                values += 2
+                if values > MAX_VALUES:
+                    raise _Unusual
+
+        def sequence(start: Any, depth: int) -> SourceList:
+            nonlocal values
+            if start.anchor is not None or start.tag is not None:
+                raise _Unusual
+            result = SourceList()
+            mark = start.start_mark
+            result.loc = where(file, mark.line + 1, mark.column + 1)
+            result.item_loc = item_loc = []
+            depth += 1
+            while True:
+                event = next_event()
+                if type(event) is _SCALAR:
+                    if depth > MAX_DEPTH or event.anchor is not None or event.tag is not None:
+                        raise _Unusual
+                    value = event.value
+                    if event.implicit[0]:
+                        known = plain.get(value, _NO_KEY)
+                        value = plain_value(value) if known is _NO_KEY else known
+                    result.append(value)
+                    mark = event.start_mark
+                    item_loc.append(where(file, mark.line + 1, mark.column + 1))
+                elif type(event) is _SEQUENCE_END:
+                    return result
+                else:
+                    if depth > MAX_DEPTH:
+                        raise _Unusual
+                    result.append(value := collection(event, depth))
+                    item_loc.append(value.loc)
+                values += 1
+                if values > MAX_VALUES:
+                    raise _Unusual
+
+        try:
+            next_event()  # the stream's start
+            event = next_event()
+            if type(event) is _STREAM_END:
+                return None
+            event = next_event()  # the document's start has been read: its value
+            if type(event) is _SCALAR:
+                if event.anchor is not None or event.tag is not None:
+                    raise _Unusual
+                result = event.value
+                if event.implicit[0]:
+                    result = plain_value(result)
+            else:
+                result = collection(event, 0)
+            if type(next_event()) is not _DOCUMENT_END or type(next_event()) is not _STREAM_END:
+                raise _Unusual  # more than one document
+        except _Unusual:
+            raise
+        except Exception:  # a syntax error or a character YAML does not allow
+            raise _Unusual from None
+        return result
+    finally:
+        parser.dispose()
+
+
+_SCALAR, _MAPPING_START, _MAPPING_END = yaml.ScalarEvent, yaml.MappingStartEvent, yaml.MappingEndEvent
+_SEQUENCE_START, _SEQUENCE_END = yaml.SequenceStartEvent, yaml.SequenceEndEvent
+_DOCUMENT_END, _STREAM_END = yaml.DocumentEndEvent, yaml.StreamEndEvent
+
+
 def load_yaml_text(text: str, file: str, problems: Problems) -> Any:
     """Parse YAML text within the module's limits; every problem is reported with its location
     (the result is None when the text could not be read)."""
@@ -400,6 +565,11 @@ def load_yaml_text(text: str, file: str, problems: Problems) -> Any:
         problems.add(Location(file, line, col), f"YAML nested more than {MAX_DEPTH} levels deep",
                      "flatten the structure or split the tree into included files")
         return None
+    if _BASE_LOADER is not yaml.SafeLoader:
+        try:
+            return _read_events(text, file)
+        except _Unusual:
+            pass  # read again below, reporting every problem
     reader = None
     try:
         try:

@@ -197,3 +197,62 @@ def test_the_pure_python_parser_reads_every_tree_as_libyaml(path, monkeypatch):
     fast = _read(load_yaml_text, text)
     _use_pure_python(monkeypatch)
     assert _read(load_yaml_text, text) == fast
+
+
+def _events(text: str) -> Any:
+    """The event reading of `text` (`source._read_events`), or `_Unusual` when it leaves the text to
+    the general reading."""
+    try:
+        return source._read_events(text, "t.yaml")
+    except source._Unusual:
+        return source._Unusual
+
+
+@pytest.mark.parametrize("path", [p for p in TREE_FILES if "broken" not in str(p)] + ["bench"],
+                         ids=lambda p: p if isinstance(p, str) else str(p.relative_to(ROOT)))
+def test_the_event_reading_reads_every_tree_as_the_reference(path):
+    """The fast reading is the one used on the trees (none of them needs the general reading)."""
+    text = _bench_text("condition") if path == "bench" else path.read_text(encoding="utf-8")
+    problems = Problems()
+    reference = reference_load_yaml_text(text, "t.yaml", problems)
+    value = _events(text)
+    assert value is not source._Unusual
+    assert problems.items == []
+    assert dump(value) == dump(reference)
+
+
+def test_the_event_reading_leaves_every_problem_to_the_general_reading():
+    """On every hostile text, tree and fuzzer mutation, the event reading either gives the reference's
+    value (where the reference reports nothing) or leaves the text to the general reading; it never
+    gives a value where the reference reports a problem (a flow nesting too deep is found before)."""
+    texts = [*HOSTILE.values(), *(p.read_text(encoding="utf-8") for p in TREE_FILES),
+             *(text for _, text, _ in cases(150, seed=7))]
+    read = left = 0
+    for text in texts:
+        problems = Problems()
+        reference = reference_load_yaml_text(text, "t.yaml", problems)
+        value = _events(text)
+        if value is source._Unusual:
+            left += 1
+            continue
+        read += 1
+        assert [str(p) for p in problems.items] == [] or source._too_deep(text) is not None, text
+        assert dump(value) == dump(reference), text
+    assert read > 50 and left > 50  # both readings were exercised
+
+
+@pytest.mark.parametrize("text", [
+    "a: &x 1\n", "a: *x\n", "a: !!str 1\n", "a: ! 1\n", "<<: {a: 1}\n", "a: 1\na: 2\n", "1: a\n1.0: b\n",
+    "~: 1\n", "? [a]\n: 1\n", "a: 1\n---\nb: 2\n", "a: [1\n", "a: b\x07\n", "a: !!int 1\n", "- <<\n",
+    "a: 1" + "0" * 5000 + "\n", "".join("- " * 201) + "x\n", "[" + "a, " * 50_000 + "]\n",
+])
+def test_the_event_reading_leaves_the_unusual_to_the_general_reading(text):
+    assert _events(text) is source._Unusual
+
+
+def test_the_event_reading_keeps_yaml_1_2_numbers_and_names():
+    value = _events("on: [yes, 1e6, 0x1F, .nan, 2001-12-14, =, '1', null, '']\n1: x\n2.5: y\n")
+    assert list(value) == ["on", 1, 2.5]
+    items = value["on"]
+    assert items[:3] == [True, 1e6, 31] and math.isnan(items[3])
+    assert items[4:] == ["2001-12-14", "=", "1", None, ""]
