@@ -31,9 +31,6 @@ def shorten(text: str, limit: int = 80) -> str:
     return f"{text[:head]}...[{len(text) - head - tail} characters]...{text[-tail:]}"
 
 
-_set_attribute = object.__setattr__
-
-
 @dataclass(frozen=True)
 class Location:
     """A position in a source file; line and column are 1-based. `via`: the subtree uses (outermost
@@ -45,9 +42,14 @@ class Location:
     via: tuple[Use, ...] = field(default=(), compare=False, repr=False)
 
     def __init__(self, file: str, line: int = 1, col: int = 1, via: tuple[Use, ...] = ()) -> None:
-        # One assignment of the instance's attributes instead of a frozen dataclass's four
-        # `object.__setattr__` calls: a tree file makes tens of thousands of locations.
-        _set_attribute(self, "__dict__", {"file": file, "line": line, "col": col, "via": via})
+        # The attributes written into the instance's dict, past the frozen dataclass's
+        # `__setattr__` (four `object.__setattr__` calls): a tree file makes tens of thousands of
+        # locations.
+        attributes = self.__dict__
+        attributes["file"] = file
+        attributes["line"] = line
+        attributes["col"] = col
+        attributes["via"] = via
 
     def __str__(self) -> str:
         return f"{self.file}:{self.line}:{self.col}"

@@ -362,13 +362,42 @@ def _position(text: str, index: int) -> tuple[int, int]:
 
 _FLOW_SPECIAL = re.compile(r"[\[\]{}'\"#\n]")
 """The characters `_too_deep` acts on: brackets, quotes, comment starts and line ends."""
+_QUOTED_OR_COMMENT = re.compile(
+    r"""'(?<![^ \t\n\[{,:-]')[^'\n]*['\n]?|"(?<![^ \t\n\[{,:-]")[^"]*"?|#(?<![^ \t\n]#)[^\n]*""")
+"""What `_flow_depth_scan` skips: a quote after a space, a line start, a bracket, `,`, `:` or `-` (or
+at the text's start) up to its end (a single quote also ends at the line's end), and a comment (`#`
+after a space or a line start) up to the line's end."""
+_NOT_BRACKETS = re.compile(r"[^\[\]{}]+")
+_AS_PARENTHESES = str.maketrans("[{]}", "(())")
 
 
 def _too_deep(text: str) -> int | None:
     """The index where flow brackets ([ {) nest deeper than MAX_DEPTH, outside quotes and comments,
-    or None; checked before parsing, which would recurse that deep."""
+    or None; checked before parsing, which would recurse that deep. The character scan
+    (`_flow_depth_scan`) runs only where a bound of the depth computed with string operations
+    exceeds the limit."""
     if text.count("[") + text.count("{") <= MAX_DEPTH:  # cannot nest deeper: skip the scan
         return None
+    bound = _flow_depth_bound(text)
+    return None if bound <= MAX_DEPTH else _flow_depth_scan(text)
+
+
+def _flow_depth_bound(text: str) -> int:
+    """An upper bound of the depth `_flow_depth_scan` finds (MAX_DEPTH + 1 where it is larger): the
+    brackets outside quotes and comments, each innermost pair `()` removed per round; the depth is at
+    most the rounds plus the openers left (each unmatched opener encloses everything after it)."""
+    brackets = _NOT_BRACKETS.sub("", _QUOTED_OR_COMMENT.sub("", text)).translate(_AS_PARENTHESES)
+    rounds = 0
+    while rounds <= MAX_DEPTH:
+        fewer = brackets.replace("()", "")
+        if len(fewer) == len(brackets):
+            return rounds + brackets.count("(")
+        brackets, rounds = fewer, rounds + 1
+    return rounds
+
+
+def _flow_depth_scan(text: str) -> int | None:
+    """`_too_deep` character by character: the index where the flow depth first exceeds MAX_DEPTH."""
     depth, quote, comment = 0, "", False
     for match in _FLOW_SPECIAL.finditer(text):  # the other characters change no state
         index = match.start()

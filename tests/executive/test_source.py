@@ -256,3 +256,24 @@ def test_the_event_reading_keeps_yaml_1_2_numbers_and_names():
     items = value["on"]
     assert items[:3] == [True, 1e6, 31] and math.isnan(items[3])
     assert items[4:] == ["2001-12-14", "=", "1", None, ""]
+
+
+def test_the_depth_bound_skips_the_scan_only_where_the_scan_finds_nothing():
+    """`_too_deep` (a bound, then the character scan where the bound exceeds the limit) gives the
+    scan's answer on texts of brackets, quotes, comments and line ends, deep and shallow."""
+    import random
+
+    rng = random.Random(12)
+    found = 0
+    texts = [_bench_text("condition"), *HOSTILE.values()]
+    for _ in range(4000):
+        text = "".join(rng.choice("[]{}'\"#\n \t,:-ab") for _ in range(rng.choice([5, 50, 400, 2000])))
+        opening = rng.choice(["", "[" * rng.randint(150, 260), "{" * rng.randint(150, 260)])
+        texts.append(opening + text if rng.random() < 0.5 else text + opening)
+    for text in texts:
+        expected = source._flow_depth_scan(text)
+        if text.count("[") + text.count("{") <= source.MAX_DEPTH:
+            assert expected is None
+        assert source._too_deep(text) == expected, text
+        found += expected is not None
+    assert 200 < found < len(texts) - 200
