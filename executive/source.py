@@ -450,6 +450,8 @@ def _read_events(text: str, file: str) -> Any:
     try:
         next_event = parser.get_event
         where = Location
+        tagged = "&" in text or "!" in text
+        """Anchors (`&`) or tags (`!`) may occur: every event is checked for them."""
         values = 1  # the document's value
         plain: dict[str, Any] = {}
         """Value of each plain text read so far (its text for `!!str`)."""
@@ -468,17 +470,9 @@ def _read_events(text: str, file: str) -> Any:
             plain[text] = value
             return value
 
-        def collection(event: Any, depth: int) -> Any:
-            kind = type(event)
-            if kind is _MAPPING_START:
-                return mapping(event, depth)
-            if kind is _SEQUENCE_START:
-                return sequence(event, depth)
-            raise _Unusual  # an alias
-
         def mapping(start: Any, depth: int) -> SourceMap:
             nonlocal values
-            if start.anchor is not None or start.tag is not None:
+            if tagged and (start.anchor is not None or start.tag is not None):
                 raise _Unusual
             result = SourceMap()
             mark = start.start_mark
@@ -487,16 +481,22 @@ def _read_events(text: str, file: str) -> Any:
             depth += 1
             while True:
                 event = next_event()
-                if type(event) is not _SCALAR:
-                    if type(event) is _MAPPING_END:
+                kind = event.__class__
+                if kind is not _SCALAR:
+                    if kind is _MAPPING_END:
+                        values += 2 * len(result)
+                        if values > MAX_VALUES:
+                            raise _Unusual
                         return result
                     raise _Unusual  # a key that is a collection, or an alias
-                if depth > MAX_DEPTH or event.anchor is not None or event.tag is not None:
+                if depth > MAX_DEPTH or tagged and (event.anchor is not None or event.tag is not None):
                     raise _Unusual
                 key = event.value
                 if event.implicit[0]:
-                    known = plain.get(key, _NO_KEY)
-                    value = plain_value(key) if known is _NO_KEY else known
+                    try:
+                        value = plain[key]
+                    except KeyError:
+                        value = plain_value(key)
                     if value.__class__ is not bool:  # YAML 1.1 booleans (`on:`) stay names
                         if value is None:
                             raise _Unusual
@@ -506,26 +506,31 @@ def _read_events(text: str, file: str) -> Any:
                 mark = event.start_mark
                 key_loc[key] = where(file, mark.line + 1, mark.column + 1)
                 event = next_event()
-                if type(event) is _SCALAR:
-                    if event.anchor is not None or event.tag is not None:
+                kind = event.__class__
+                if kind is _SCALAR:
+                    if tagged and (event.anchor is not None or event.tag is not None):
                         raise _Unusual
                     value = event.value
                     if event.implicit[0]:
-                        known = plain.get(value, _NO_KEY)
-                        value = plain_value(value) if known is _NO_KEY else known
+                        try:
+                            value = plain[value]
+                        except KeyError:
+                            value = plain_value(value)
                     result[key] = value
                     mark = event.start_mark
                     value_loc[key] = where(file, mark.line + 1, mark.column + 1)
+                    continue
+                if kind is _MAPPING_START:
+                    result[key] = value = mapping(event, depth)
+                elif kind is _SEQUENCE_START:
+                    result[key] = value = sequence(event, depth)
                 else:
-                    result[key] = value = collection(event, depth)
-                    value_loc[key] = value.loc
-                values += 2
-                if values > MAX_VALUES:
-                    raise _Unusual
+                    raise _Unusual  # an alias
+                value_loc[key] = value.loc
 
         def sequence(start: Any, depth: int) -> SourceList:
             nonlocal values
-            if start.anchor is not None or start.tag is not None:
+            if tagged and (start.anchor is not None or start.tag is not None):
                 raise _Unusual
             result = SourceList()
             mark = start.start_mark
@@ -534,42 +539,50 @@ def _read_events(text: str, file: str) -> Any:
             depth += 1
             while True:
                 event = next_event()
-                if type(event) is _SCALAR:
-                    if depth > MAX_DEPTH or event.anchor is not None or event.tag is not None:
+                kind = event.__class__
+                if kind is _SCALAR:
+                    if depth > MAX_DEPTH or tagged and (event.anchor is not None or event.tag is not None):
                         raise _Unusual
                     value = event.value
                     if event.implicit[0]:
-                        known = plain.get(value, _NO_KEY)
-                        value = plain_value(value) if known is _NO_KEY else known
+                        try:
+                            value = plain[value]
+                        except KeyError:
+                            value = plain_value(value)
                     result.append(value)
                     mark = event.start_mark
                     item_loc.append(where(file, mark.line + 1, mark.column + 1))
-                elif type(event) is _SEQUENCE_END:
-                    return result
-                else:
-                    if depth > MAX_DEPTH:
+                    continue
+                if kind is _SEQUENCE_END:
+                    values += len(result)
+                    if values > MAX_VALUES:
                         raise _Unusual
-                    result.append(value := collection(event, depth))
-                    item_loc.append(value.loc)
-                values += 1
-                if values > MAX_VALUES:
+                    return result
+                if depth > MAX_DEPTH:
                     raise _Unusual
+                if kind is _MAPPING_START:
+                    result.append(value := mapping(event, depth))
+                elif kind is _SEQUENCE_START:
+                    result.append(value := sequence(event, depth))
+                else:
+                    raise _Unusual  # an alias
+                item_loc.append(value.loc)
 
         try:
             next_event()  # the stream's start
-            event = next_event()
-            if type(event) is _STREAM_END:
+            if next_event().__class__ is _STREAM_END:
                 return None
-            event = next_event()  # the document's start has been read: its value
-            if type(event) is _SCALAR:
-                if event.anchor is not None or event.tag is not None:
-                    raise _Unusual
-                result = event.value
-                if event.implicit[0]:
-                    result = plain_value(result)
+            event = next_event()  # the document's start was read: its value
+            kind = event.__class__
+            if kind is _MAPPING_START:
+                result = mapping(event, 0)
+            elif kind is _SEQUENCE_START:
+                result = sequence(event, 0)
+            elif kind is _SCALAR and not (tagged and (event.anchor is not None or event.tag is not None)):
+                result = plain_value(event.value) if event.implicit[0] else event.value
             else:
-                result = collection(event, 0)
-            if type(next_event()) is not _DOCUMENT_END or type(next_event()) is not _STREAM_END:
+                raise _Unusual  # an alias
+            if next_event().__class__ is not _DOCUMENT_END or next_event().__class__ is not _STREAM_END:
                 raise _Unusual  # more than one document
         except _Unusual:
             raise
