@@ -37,30 +37,92 @@ MAX_NAME_BYTES = 255
 
 
 class SourceMap(dict):
-    """A YAML mapping with locations: `loc`, `key_loc[key]`, `value_loc[key]`."""
+    """A YAML mapping with locations: `loc`, `key_loc[key]`, `value_loc[key]`.
 
-    __slots__ = ("loc", "key_loc", "value_loc")
+    Read from a file, the locations of keys and of values that are not collections are kept as
+    (line, column) and made `Location`s when first asked for (`where`, `where_key`, or the tables
+    `key_loc` / `value_loc`, which are then made whole): a tree reads a few of them, a file has tens
+    of thousands. Each is made once, so asking twice gives the same object."""
+
+    __slots__ = ("loc", "_key_loc", "_value_loc", "_positions")
     loc: Location
-    key_loc: dict[Any, Location]
-    value_loc: dict[Any, Location]
+
+    @property
+    def key_loc(self) -> dict[Any, Location]:
+        if self._positions:
+            self._locate_all()
+        return self._key_loc
+
+    @key_loc.setter
+    def key_loc(self, table: dict[Any, Location]) -> None:
+        if getattr(self, "_positions", False):
+            self._locate_all()
+        self._key_loc, self._positions = table, False
+
+    @property
+    def value_loc(self) -> dict[Any, Location]:
+        if self._positions:
+            self._locate_all()
+        return self._value_loc
+
+    @value_loc.setter
+    def value_loc(self, table: dict[Any, Location]) -> None:
+        if getattr(self, "_positions", False):
+            self._locate_all()
+        self._value_loc, self._positions = table, False
 
     def where(self, key: Any) -> Location:
         """Location of the value at `key` (or of the mapping itself if absent)."""
-        return self.value_loc.get(key, self.loc)
+        at = self._value_loc.get(key, self.loc)
+        if at.__class__ is tuple:
+            at = self._value_loc[key] = Location(self.loc.file, *at)
+        return at
 
     def where_key(self, key: Any) -> Location:
-        return self.key_loc.get(key, self.loc)
+        at = self._key_loc.get(key, self.loc)
+        if at.__class__ is tuple:
+            at = self._key_loc[key] = Location(self.loc.file, *at)
+        return at
+
+    def _locate_all(self) -> None:
+        """Every (line, column) of the tables made a `Location`."""
+        file = self.loc.file
+        for table in (self._key_loc, self._value_loc):
+            for key, at in table.items():
+                if at.__class__ is tuple:
+                    table[key] = Location(file, *at)
+        self._positions = False
 
 
 class SourceList(list):
-    """A YAML sequence with locations: `loc`, `item_loc[i]`."""
+    """A YAML sequence with locations: `loc`, `item_loc[i]` (kept as (line, column) until asked for,
+    as in `SourceMap`)."""
 
-    __slots__ = ("loc", "item_loc")
+    __slots__ = ("loc", "_item_loc", "_positions")
     loc: Location
-    item_loc: list[Location]
+
+    @property
+    def item_loc(self) -> list[Location]:
+        if self._positions:
+            file, table = self.loc.file, self._item_loc
+            for index, at in enumerate(table):
+                if at.__class__ is tuple:
+                    table[index] = Location(file, *at)
+            self._positions = False
+        return self._item_loc
+
+    @item_loc.setter
+    def item_loc(self, table: list[Location]) -> None:
+        self._item_loc, self._positions = table, False
 
     def where(self, index: int) -> Location:
-        return self.item_loc[index] if 0 <= index < len(self.item_loc) else self.loc
+        table = self._item_loc
+        if not 0 <= index < len(table):
+            return self.loc
+        at = table[index]
+        if at.__class__ is tuple:
+            at = table[index] = Location(self.loc.file, *at)
+        return at
 
 
 def location_of(value: Any, default: Location) -> Location:
@@ -445,7 +507,8 @@ class _Unusual(Exception):
 def _read_events(text: str, file: str) -> Any:
     """The located value of a YAML text without anything `_Unusual`, read from libyaml's event stream:
     no node graph and no resolver calls back into Python, each plain text resolved and converted once
-    per document, exactly as `_Reader` and `_Builder` read it; raises `_Unusual` for anything else."""
+    per document, the locations of keys, texts and numbers kept as (line, column) until asked for
+    (`SourceMap`), exactly as `_Reader` and `_Builder` read it; raises `_Unusual` for anything else."""
     parser = yaml.cyaml.CParser(text)
     try:
         next_event = parser.get_event
@@ -477,7 +540,8 @@ def _read_events(text: str, file: str) -> Any:
             result = SourceMap()
             mark = start.start_mark
             result.loc = where(file, mark.line + 1, mark.column + 1)
-            result.key_loc, result.value_loc = key_loc, value_loc = {}, {}
+            result._key_loc, result._value_loc = key_loc, value_loc = {}, {}
+            result._positions = True
             depth += 1
             while True:
                 event = next_event()
@@ -504,7 +568,7 @@ def _read_events(text: str, file: str) -> Any:
                 if key in result:
                     raise _Unusual
                 mark = event.start_mark
-                key_loc[key] = where(file, mark.line + 1, mark.column + 1)
+                key_loc[key] = (mark.line + 1, mark.column + 1)
                 event = next_event()
                 kind = event.__class__
                 if kind is _SCALAR:
@@ -518,7 +582,7 @@ def _read_events(text: str, file: str) -> Any:
                             value = plain_value(value)
                     result[key] = value
                     mark = event.start_mark
-                    value_loc[key] = where(file, mark.line + 1, mark.column + 1)
+                    value_loc[key] = (mark.line + 1, mark.column + 1)
                     continue
                 if kind is _MAPPING_START:
                     result[key] = value = mapping(event, depth)
@@ -535,7 +599,8 @@ def _read_events(text: str, file: str) -> Any:
             result = SourceList()
             mark = start.start_mark
             result.loc = where(file, mark.line + 1, mark.column + 1)
-            result.item_loc = item_loc = []
+            result._item_loc = item_loc = []
+            result._positions = True
             depth += 1
             while True:
                 event = next_event()
@@ -551,7 +616,7 @@ def _read_events(text: str, file: str) -> Any:
                             value = plain_value(value)
                     result.append(value)
                     mark = event.start_mark
-                    item_loc.append(where(file, mark.line + 1, mark.column + 1))
+                    item_loc.append((mark.line + 1, mark.column + 1))
                     continue
                 if kind is _SEQUENCE_END:
                     values += len(result)
