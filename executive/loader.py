@@ -374,9 +374,10 @@ def _load_tree(path: str, object_name: str | None) -> TreeDoc:
         _merge_object(doc, object_name, data, problems, loader.sources)
         _check_object_kind(doc, object_name, problems)
     _assign_paths(root, root.name)
-    _check_keys(doc, problems)
-    _check_numbers(doc, problems, loader.sources)
-    _check_skill_values(doc, problems)
+    nodes = doc.nodes()  # one walk of the tree for all the checks
+    _check_keys(doc, nodes, problems)
+    _check_numbers(doc, nodes, problems, loader.sources)
+    _check_skill_values(doc, nodes, problems)
     doc.mode_location = loader.mode_location
     if "mode" in doc.controller and not problems:
         for problem in mode_problems(doc):
@@ -496,7 +497,7 @@ def _merge_object(
     for node in doc.root.walk():
         if node.type == "strategy_selector":
             selectors.setdefault(node.name, []).append(node)
-    unparsed = _unparsed_texts(doc)
+    unparsed = _unparsed_texts(doc.nodes())
     for selector_name, ranked in order.items():
         where = order.where(selector_name)
         if selector_name not in selectors and selector_name in unparsed:
@@ -569,9 +570,9 @@ def _check_object_kind(doc: TreeDoc, object_name: str, problems: Problems) -> No
         )
 
 
-def _unparsed_texts(doc: TreeDoc) -> set[str]:
+def _unparsed_texts(nodes: list[NodeSpec]) -> set[str]:
     """Every text in the YAML of the nodes that could not be parsed (keys they may write or names)."""
-    return {text for node in doc.root.walk() for text in node.unparsed_texts}
+    return {text for node in nodes for text in node.unparsed_texts}
 
 
 def _assign_paths(node: NodeSpec, path: str) -> None:
@@ -580,7 +581,8 @@ def _assign_paths(node: NodeSpec, path: str) -> None:
         _assign_paths(child, f"{path}/{child.name}")
 
 
-def _check_numbers(doc: TreeDoc, problems: Problems, sources: dict[str, Location]) -> None:
+def _check_numbers(doc: TreeDoc, nodes: list[NodeSpec], problems: Problems,
+                   sources: dict[str, Location]) -> None:
     """Keys that must hold numbers and whose value is known before the run (params, initial blackboard).
 
     A wrong value is reported where it was set (the tree's or object file's line), naming where it
@@ -593,7 +595,7 @@ def _check_numbers(doc: TreeDoc, problems: Problems, sources: dict[str, Location
     uses: dict[str, list[Location]] = {}
     bounded: dict[tuple[str, Any], list[Location]] = {}
     checked: dict[tuple[str, str], list[Location]] = {}
-    for node in doc.root.walk():
+    for node in nodes:
         for key, loc, *declared in node.number_reads:
             if key not in numbers:
                 numbers[key] = _is_number(known.get(key)) if known.exists(key) else None
@@ -665,14 +667,17 @@ def _places(locs: list[Location]) -> str:
     return "; ".join(parts)
 
 
-def _record_fields(doc: TreeDoc) -> dict[str, tuple[set[str], set[str]]]:
+def _record_fields(
+    doc: TreeDoc, nodes: list[NodeSpec], unparsed: set[str]
+) -> dict[str, tuple[set[str], set[str]]]:
     """Blackboard keys whose first-level fields are known before the run, with their fields and the
     types of the nodes that write them: every node writing the whole key declares its record's fields
     (`Skill.record_fields`), and the key is neither an input nor an initial value. Writes of a field
-    (`set: {key: target.note}`) add that field; other keys are not checked."""
+    (`set: {key: target.note}`) add that field; other keys are not checked. `nodes`: the tree's
+    nodes, `unparsed`: their `_unparsed_texts`."""
     records: dict[str, tuple[set[str], set[str]]] = {}
-    unknown = set(doc.inputs) | set(doc.blackboard) | _unparsed_texts(doc)
-    for node in doc.root.walk():
+    unknown = set(doc.inputs) | set(doc.blackboard) | unparsed
+    for node in nodes:
         for key in node.writes:
             head, _, rest = key.partition(".")
             fields, writers = records.setdefault(head, (set(), set()))
@@ -686,9 +691,9 @@ def _record_fields(doc: TreeDoc) -> dict[str, tuple[set[str], set[str]]]:
     return {head: record for head, record in records.items() if record[1] and head not in unknown}
 
 
-def _check_skill_values(doc: TreeDoc, problems: Problems) -> None:
+def _check_skill_values(doc: TreeDoc, nodes: list[NodeSpec], problems: Problems) -> None:
     """Each skill's own checks of its parameter values (`Skill.check`: files, known classes, ...)."""
-    for node in doc.root.walk():
+    for node in nodes:
         if node.skill is None or not node.valid:
             continue
         known = {k: v for k, v in node.values.items() if not isinstance(v, Ref)}
@@ -725,16 +730,16 @@ def located_in_file(file: str, key_path: tuple[Any, ...]) -> Location:
     return loc
 
 
-def _check_keys(doc: TreeDoc, problems: Problems) -> None:
+def _check_keys(doc: TreeDoc, nodes: list[NodeSpec], problems: Problems) -> None:
     """Every blackboard key read somewhere must be written by a node, set initially, or be an input;
     a field of a record whose fields are declared must be one of them."""
     written = set(doc.inputs) | set(doc.blackboard) | {"params"}
-    unparsed = _unparsed_texts(doc)
-    for node in doc.root.walk():
+    unparsed = _unparsed_texts(nodes)
+    for node in nodes:
         if node.writes:
             written.update(key.split(".")[0] for key in node.writes)
-    records = _record_fields(doc)
-    for node in doc.root.walk():
+    records = _record_fields(doc, nodes, unparsed)
+    for node in nodes:
         for key, loc in node.reads:
             head, _, rest = key.partition(".")
             if head in records and rest and rest.split(".")[0] not in records[head][0]:
