@@ -429,8 +429,9 @@ _QUOTED_OR_COMMENT = re.compile(
 """What `_flow_depth_scan` skips: a quote after a space, a line start, a bracket, `,`, `:` or `-` (or
 at the text's start) up to its end (a single quote also ends at the line's end), and a comment (`#`
 after a space or a line start) up to the line's end."""
-_NOT_BRACKETS = re.compile(r"[^\[\]{}]+")
-_AS_PARENTHESES = str.maketrans("[{]}", "(())")
+_AS_PARENTHESES = {code: None for code in range(128)} | str.maketrans("[{]}", "(())")
+"""Brackets as parentheses, every other ASCII character left out."""
+_NOT_PARENTHESES = re.compile(r"[^()]+")
 
 
 def _too_deep(text: str) -> int | None:
@@ -448,7 +449,8 @@ def _flow_depth_bound(text: str) -> int:
     """An upper bound of the depth `_flow_depth_scan` finds (MAX_DEPTH + 1 where it is larger): the
     brackets outside quotes and comments, each innermost pair `()` removed per round; the depth is at
     most the rounds plus the openers left (each unmatched opener encloses everything after it)."""
-    brackets = _NOT_BRACKETS.sub("", _QUOTED_OR_COMMENT.sub("", text)).translate(_AS_PARENTHESES)
+    brackets = _QUOTED_OR_COMMENT.sub("", text).translate(_AS_PARENTHESES)
+    brackets = _NOT_PARENTHESES.sub("", brackets)  # other characters than ASCII
     rounds = 0
     while rounds <= MAX_DEPTH:
         fewer = brackets.replace("()", "")

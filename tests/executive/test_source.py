@@ -267,7 +267,7 @@ def test_the_depth_bound_skips_the_scan_only_where_the_scan_finds_nothing():
     found = 0
     texts = [_bench_text("condition"), *HOSTILE.values()]
     for _ in range(4000):
-        text = "".join(rng.choice("[]{}'\"#\n \t,:-ab") for _ in range(rng.choice([5, 50, 400, 2000])))
+        text = "".join(rng.choice("[]{}'\"#\n \t,:-abé😀") for _ in range(rng.choice([5, 50, 400, 2000])))
         opening = rng.choice(["", "[" * rng.randint(150, 260), "{" * rng.randint(150, 260)])
         texts.append(opening + text if rng.random() < 0.5 else text + opening)
     for text in texts:
