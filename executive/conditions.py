@@ -92,11 +92,25 @@ _BODY = object()
 """`_Template`'s place for a location that is the body's own (a default read)."""
 
 
+_DECLARATIONS: dict[type[Condition], tuple[Any, Any, tuple[Any, bool]]] = {}
+
+
+def _declaration(cls: type[Condition]) -> tuple[Any, bool]:
+    """(the shorthand parameter or None, whether a parse may be reused) of condition kind `cls`,
+    computed once per kind (and again if its parameters are replaced)."""
+    found = _DECLARATIONS.get(cls)
+    if found is None or found[0] is not cls.params or found[1] is not cls.shorthand:
+        shorthand = next((p for p in cls.params if p.name == cls.shorthand), None)
+        templated = not any(p.type in _UNTEMPLATED for p in cls.params)
+        found = _DECLARATIONS[cls] = (cls.params, cls.shorthand, (shorthand, templated))
+    return found[2]
+
+
 def _content(cls: type[Condition], fields: dict) -> tuple | None:
     """What the parse of a condition depends on besides locations, when it may be reused: a body of
     plain scalars (each with its type, and a float's text so that -0.0 is not 0.0) of a kind whose
     parameters hold no conditions and name no files; else None."""
-    if any(p.type in _UNTEMPLATED for p in cls.params):
+    if not _declaration(cls)[1]:
         return None
     items = []
     for key, value in fields.items():
@@ -156,7 +170,7 @@ def _fields(cls: type[Condition], body: Any, loc: Location, problems: Problems) 
     """The body as a mapping of parameters: a shorthand body fills the shorthand parameter."""
     if body is None:
         return SourceMap()
-    shorthand = next((p for p in cls.params if p.name == cls.shorthand), None)
+    shorthand = _declaration(cls)[0]
     if shorthand is not None and (not isinstance(body, dict) or shorthand.type in _MAPPING_TYPES):
         return {shorthand.name: body}
     if isinstance(body, dict):

@@ -172,7 +172,7 @@ class ParamParser:
 
         extra: keys the caller handles itself (e.g. `name`)."""
         allowed = self._allowed(params, extra)
-        ok = all(key in allowed for key in body) or report_unknown_keys(
+        ok = allowed.issuperset(body) or report_unknown_keys(
             body, allowed, body_loc, self.problems, **owner.unknown()
         )
         values: dict[str, Any] = {}
