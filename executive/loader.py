@@ -318,13 +318,21 @@ def _setting_location(controller: SourceMap, path: tuple[str, ...], at_key: bool
 def _without_cycle_collection() -> Iterator[None]:
     """Python's cycle collector paused: loading makes tens of thousands of objects that all stay
     alive, and the collector would traverse them again and again (up to half of the loading time)
-    without finding garbage; whatever cycles loading leaves are collected once it runs again."""
+    without finding garbage; whatever cycles loading leaves are collected once it runs again.
+
+    At the end the objects made meanwhile join the collector's oldest generation directly
+    (`gc.freeze` then `gc.unfreeze`, which leaves nothing frozen), instead of being traversed by
+    the young generation's pass that the first allocation after `gc.enable` would start; done only
+    when nothing was frozen before, so that objects someone else froze stay frozen."""
     enabled = gc.isenabled()
     gc.disable()
     try:
         yield
     finally:
         if enabled:
+            if gc.get_freeze_count() == 0:
+                gc.freeze()
+                gc.unfreeze()
             gc.enable()
 
 

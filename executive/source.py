@@ -658,6 +658,7 @@ def _read_events(text: str, file: str) -> Any:
         return result
     finally:
         parser.dispose()
+        mapping = sequence = None  # they call each other: no reference cycle left for the collector
 
 
 _SCALAR, _MAPPING_START, _MAPPING_END = yaml.ScalarEvent, yaml.MappingStartEvent, yaml.MappingEndEvent
