@@ -43,15 +43,15 @@ def parse_condition(
         if not cls.bare:
             problems.add(loc, f"condition '{data}' needs a value", f"write it as {cls.syntax}")
             return None
-        body, key_loc, body_loc = None, loc, loc
+        kind, body, body_loc = data, None, loc
     elif isinstance(data, dict) and len(data) == 1:
         ((kind, body),) = data.items()
-        key_loc = data.where_key(kind) if isinstance(data, SourceMap) else loc
         body_loc = data.where(kind) if isinstance(data, SourceMap) else loc
         cls = kinds.get(kind)
         if cls is None:
             problems.add(
-                key_loc, f"unknown condition '{kind}'", did_you_mean(kind, kinds, "hybridtree nodes")
+                _key_location(data, kind, loc), f"unknown condition '{kind}'",
+                did_you_mean(kind, kinds, "hybridtree nodes"),
             )
             return None
     else:
@@ -70,7 +70,7 @@ def parse_condition(
         return template.instance(loc, fields, body_loc)
     owner = owner_of("condition", cls.kind, cls.syntax)
     collected = Collected()
-    values = parser.fields(owner, cls.params, fields, body_loc, key_loc, collected)
+    values = parser.fields(owner, cls.params, fields, body_loc, _key_location(data, kind, loc), collected)
     if values is None or not parser.report(owner, cls.check(values), fields, body_loc):
         return None
     condition = cls(**values)
@@ -83,6 +83,12 @@ def parse_condition(
         if template is not None:
             parser.condition_templates[content] = template
     return condition
+
+
+def _key_location(data: Any, kind: Any, loc: Location) -> Location:
+    """Where the condition's kind is written (asked for only where it is used: a reused parse does
+    not need it)."""
+    return data.where_key(kind) if isinstance(data, SourceMap) else loc
 
 
 _SCALARS = (str, int, float, bool, type(None))
