@@ -36,11 +36,18 @@ MAX_PATH_BYTES = 4096
 MAX_NAME_BYTES = 255
 
 
+try:
+    from yaml._yaml import Mark as _EVENT_MARK
+except ImportError:  # PyYAML without libyaml: no event reading (`_read_events`)
+    _EVENT_MARK = None
+"""The position of a libyaml event (0-based `line` and `column`)."""
+
+
 class SourceMap(dict):
     """A YAML mapping with locations: `loc`, `key_loc[key]`, `value_loc[key]`.
 
     Read from a file, the locations of keys and of values that are not collections are kept as
-    (line, column) and made `Location`s when first asked for (`where`, `where_key`, or the tables
+    libyaml's event positions and made `Location`s when first asked for (`where`, `where_key`, or the tables
     `key_loc` / `value_loc`, which are then made whole): a tree reads a few of them, a file has tens
     of thousands. Each is made once, so asking twice gives the same object."""
 
@@ -74,29 +81,29 @@ class SourceMap(dict):
     def where(self, key: Any) -> Location:
         """Location of the value at `key` (or of the mapping itself if absent)."""
         at = self._value_loc.get(key, self.loc)
-        if at.__class__ is tuple:
-            at = self._value_loc[key] = Location(self.loc.file, *at)
+        if at.__class__ is _EVENT_MARK:
+            at = self._value_loc[key] = Location(self.loc.file, at.line + 1, at.column + 1)
         return at
 
     def where_key(self, key: Any) -> Location:
         at = self._key_loc.get(key, self.loc)
-        if at.__class__ is tuple:
-            at = self._key_loc[key] = Location(self.loc.file, *at)
+        if at.__class__ is _EVENT_MARK:
+            at = self._key_loc[key] = Location(self.loc.file, at.line + 1, at.column + 1)
         return at
 
     def _locate_all(self) -> None:
-        """Every (line, column) of the tables made a `Location`."""
+        """Every event position of the tables made a `Location`."""
         file = self.loc.file
         for table in (self._key_loc, self._value_loc):
             for key, at in table.items():
-                if at.__class__ is tuple:
-                    table[key] = Location(file, *at)
+                if at.__class__ is _EVENT_MARK:
+                    table[key] = Location(file, at.line + 1, at.column + 1)
         self._positions = False
 
 
 class SourceList(list):
-    """A YAML sequence with locations: `loc`, `item_loc[i]` (kept as (line, column) until asked for,
-    as in `SourceMap`)."""
+    """A YAML sequence with locations: `loc`, `item_loc[i]` (kept as event positions until asked
+    for, as in `SourceMap`)."""
 
     __slots__ = ("loc", "_item_loc", "_positions")
     loc: Location
@@ -106,8 +113,8 @@ class SourceList(list):
         if self._positions:
             file, table = self.loc.file, self._item_loc
             for index, at in enumerate(table):
-                if at.__class__ is tuple:
-                    table[index] = Location(file, *at)
+                if at.__class__ is _EVENT_MARK:
+                    table[index] = Location(file, at.line + 1, at.column + 1)
             self._positions = False
         return self._item_loc
 
@@ -120,8 +127,8 @@ class SourceList(list):
         if not 0 <= index < len(table):
             return self.loc
         at = table[index]
-        if at.__class__ is tuple:
-            at = table[index] = Location(self.loc.file, *at)
+        if at.__class__ is _EVENT_MARK:
+            at = table[index] = Location(self.loc.file, at.line + 1, at.column + 1)
         return at
 
 
@@ -509,8 +516,9 @@ class _Unusual(Exception):
 def _read_events(text: str, file: str) -> Any:
     """The located value of a YAML text without anything `_Unusual`, read from libyaml's event stream:
     no node graph and no resolver calls back into Python, each plain text resolved and converted once
-    per document, the locations of keys, texts and numbers kept as (line, column) until asked for
-    (`SourceMap`), exactly as `_Reader` and `_Builder` read it; raises `_Unusual` for anything else."""
+    per document, the locations of keys, texts and numbers kept as the events' positions until
+    asked for (`SourceMap`), exactly as `_Reader` and `_Builder` read it; raises `_Unusual` for
+    anything else."""
     parser = yaml.cyaml.CParser(text)
     try:
         next_event = parser.get_event
@@ -569,8 +577,7 @@ def _read_events(text: str, file: str) -> Any:
                         key = value
                 if key in result:
                     raise _Unusual
-                mark = event.start_mark
-                key_loc[key] = (mark.line + 1, mark.column + 1)
+                key_loc[key] = event.start_mark
                 event = next_event()
                 kind = event.__class__
                 if kind is _SCALAR:
@@ -583,8 +590,7 @@ def _read_events(text: str, file: str) -> Any:
                         except KeyError:
                             value = plain_value(value)
                     result[key] = value
-                    mark = event.start_mark
-                    value_loc[key] = (mark.line + 1, mark.column + 1)
+                    value_loc[key] = event.start_mark
                     continue
                 if kind is _MAPPING_START:
                     result[key] = value = mapping(event, depth)
@@ -617,8 +623,7 @@ def _read_events(text: str, file: str) -> Any:
                         except KeyError:
                             value = plain_value(value)
                     result.append(value)
-                    mark = event.start_mark
-                    item_loc.append((mark.line + 1, mark.column + 1))
+                    item_loc.append(event.start_mark)
                     continue
                 if kind is _SEQUENCE_END:
                     values += len(result)
