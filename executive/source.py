@@ -12,6 +12,12 @@ or a path longer than 4096 bytes is refused; aliases may be used, but a document
 refused where the budget runs out; tags are limited to the standard ones (`!!str !!int !!float
 !!bool !!null` on scalars, `!!seq` on sequences, `!!map` on mappings) and must fit the value they
 tag (`!!bool maybe` is an error); dates and `=` read as text; `1e6` reads as a number (YAML 1.2).
+
+Two readings give the same values, locations and problems. With libyaml, a text without anchors,
+aliases, tags, merge keys, keys that are collections, duplicate keys, unreadable values or a limit
+reached is read straight from libyaml's event stream (`_read_events`); any other text, and every
+text with a problem, is read through PyYAML's node graph (`_Reader`, `_Builder`), which reports the
+problems. Without libyaml, PyYAML's pure-Python parser feeds the node graph.
 """
 
 from __future__ import annotations
