@@ -277,3 +277,37 @@ def test_the_depth_bound_skips_the_scan_only_where_the_scan_finds_nothing():
         assert source._too_deep(text) == expected, text
         found += expected is not None
     assert 200 < found < len(texts) - 200
+
+
+_WORDS = ["a", "yes", "No", "on", "~", "null", "1", "-2", "0x1F", "0o17", "1_000", "1:20", "1e6",
+          "1.5E-3", ".inf", "-.Inf", ".nan", "2001-12-14", "=", "<<", "true", "é", "x y", "3.0", "+1",
+          ".5", "1e", "0b101", "012"]
+
+
+def _random_value(rng: Any, depth: int) -> Any:
+    """A random YAML value: words that resolve to every scalar tag, numbers, nested collections."""
+    draw = rng.random()
+    if depth > 4 or draw < 0.5:
+        return rng.choice([*_WORDS, 12, -3.5, None, True])
+    if draw < 0.75:
+        return [_random_value(rng, depth + 1) for _ in range(rng.randint(0, 4))]
+    return {f"{rng.choice(_WORDS)}{rng.randint(0, 3)}" if rng.random() < 0.8 else rng.choice(_WORDS):
+            _random_value(rng, depth + 1) for _ in range(rng.randint(0, 4))}
+
+
+def test_random_documents_read_as_the_reference_reads_them():
+    """Random documents in block, flow and mixed style, with plain words written as they are, give
+    the reference's values, locations and problems; most are read from the event stream."""
+    import random
+
+    rng = random.Random(5)
+    read = 0
+    for _ in range(300):
+        text = yaml.dump(_random_value(rng, 0), default_flow_style=rng.choice([True, False, None]),
+                         allow_unicode=True, sort_keys=False)
+        words = "".join(f"k{j}: {rng.choice(_WORDS)}\n" for j in range(rng.randint(1, 6)))
+        text = words + "x:\n" + "".join(f"  {line}\n" for line in text.splitlines())
+        new, old = _both(text)
+        assert new == old, text
+        read += _events(text) is not source._Unusual
+    assert read > 200
