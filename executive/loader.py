@@ -320,19 +320,16 @@ def _without_cycle_collection() -> Iterator[None]:
     alive, and the collector would traverse them again and again (up to half of the loading time)
     without finding garbage; whatever cycles loading leaves are collected once it runs again.
 
-    At the end the objects made meanwhile join the collector's oldest generation directly
-    (`gc.freeze` then `gc.unfreeze`, which leaves nothing frozen), instead of being traversed by
-    the young generation's pass that the first allocation after `gc.enable` would start; done only
-    when nothing was frozen before, so that objects someone else froze stay frozen."""
+    That first pass after `gc.enable` (4-6 ms of a 2000-node load) is kept: moving the new objects
+    to the oldest generation without it (`gc.freeze` then `gc.unfreeze`) would leave the cycles
+    that loading makes (parsers referring to each other, `ast.literal_eval`'s closures) to a full
+    collection, which a loop of loads never starts, so they would pile up."""
     enabled = gc.isenabled()
     gc.disable()
     try:
         yield
     finally:
         if enabled:
-            if gc.get_freeze_count() == 0:
-                gc.freeze()
-                gc.unfreeze()
             gc.enable()
 
 
