@@ -43,15 +43,15 @@ def parse_condition(
         if not cls.bare:
             problems.add(loc, f"condition '{data}' needs a value", f"write it as {cls.syntax}")
             return None
-        body, key_loc, body_loc = None, loc, loc
+        kind, body, body_loc = data, None, loc
     elif isinstance(data, dict) and len(data) == 1:
         ((kind, body),) = data.items()
-        key_loc = data.where_key(kind) if isinstance(data, SourceMap) else loc
         body_loc = data.where(kind) if isinstance(data, SourceMap) else loc
         cls = kinds.get(kind)
         if cls is None:
             problems.add(
-                key_loc, f"unknown condition '{kind}'", did_you_mean(kind, kinds, "hybridtree nodes")
+                _key_location(data, kind, loc), f"unknown condition '{kind}'",
+                did_you_mean(kind, kinds, "hybridtree nodes"),
             )
             return None
     else:
@@ -70,7 +70,7 @@ def parse_condition(
         return template.instance(loc, fields, body_loc)
     owner = owner_of("condition", cls.kind, cls.syntax)
     collected = Collected()
-    values = parser.fields(owner, cls.params, fields, body_loc, key_loc, collected)
+    values = parser.fields(owner, cls.params, fields, body_loc, _key_location(data, kind, loc), collected)
     if values is None or not parser.report(owner, cls.check(values), fields, body_loc):
         return None
     condition = cls(**values)
@@ -85,6 +85,12 @@ def parse_condition(
     return condition
 
 
+def _key_location(data: Any, kind: Any, loc: Location) -> Location:
+    """Where the condition's kind is written (asked for only where it is used: a reused parse does
+    not need it)."""
+    return data.where_key(kind) if isinstance(data, SourceMap) else loc
+
+
 _SCALARS = (str, int, float, bool, type(None))
 _UNTEMPLATED = frozenset(("condition", "conditions", "model", *STRUCTURES))
 """Parameter types whose parse holds other conditions or nodes, or reads files: not reused."""
@@ -92,11 +98,25 @@ _BODY = object()
 """`_Template`'s place for a location that is the body's own (a default read)."""
 
 
+_DECLARATIONS: dict[type[Condition], tuple[Any, Any, tuple[Any, bool]]] = {}
+
+
+def _declaration(cls: type[Condition]) -> tuple[Any, bool]:
+    """(the shorthand parameter or None, whether a parse may be reused) of condition kind `cls`,
+    computed once per kind (and again if its parameters are replaced)."""
+    found = _DECLARATIONS.get(cls)
+    if found is None or found[0] is not cls.params or found[1] is not cls.shorthand:
+        shorthand = next((p for p in cls.params if p.name == cls.shorthand), None)
+        templated = not any(p.type in _UNTEMPLATED for p in cls.params)
+        found = _DECLARATIONS[cls] = (cls.params, cls.shorthand, (shorthand, templated))
+    return found[2]
+
+
 def _content(cls: type[Condition], fields: dict) -> tuple | None:
     """What the parse of a condition depends on besides locations, when it may be reused: a body of
     plain scalars (each with its type, and a float's text so that -0.0 is not 0.0) of a kind whose
     parameters hold no conditions and name no files; else None."""
-    if any(p.type in _UNTEMPLATED for p in cls.params):
+    if not _declaration(cls)[1]:
         return None
     items = []
     for key, value in fields.items():
@@ -156,7 +176,7 @@ def _fields(cls: type[Condition], body: Any, loc: Location, problems: Problems) 
     """The body as a mapping of parameters: a shorthand body fills the shorthand parameter."""
     if body is None:
         return SourceMap()
-    shorthand = next((p for p in cls.params if p.name == cls.shorthand), None)
+    shorthand = _declaration(cls)[0]
     if shorthand is not None and (not isinstance(body, dict) or shorthand.type in _MAPPING_TYPES):
         return {shorthand.name: body}
     if isinstance(body, dict):

@@ -12,6 +12,12 @@ or a path longer than 4096 bytes is refused; aliases may be used, but a document
 refused where the budget runs out; tags are limited to the standard ones (`!!str !!int !!float
 !!bool !!null` on scalars, `!!seq` on sequences, `!!map` on mappings) and must fit the value they
 tag (`!!bool maybe` is an error); dates and `=` read as text; `1e6` reads as a number (YAML 1.2).
+
+Two readings give the same values, locations and problems. With libyaml, a text without anchors,
+aliases, tags, merge keys, keys that are collections, duplicate keys, unreadable values or a limit
+reached is read straight from libyaml's event stream (`_read_events`); any other text, and every
+text with a problem, is read through PyYAML's node graph (`_Reader`, `_Builder`), which reports the
+problems. Without libyaml, PyYAML's pure-Python parser feeds the node graph.
 """
 
 from __future__ import annotations
@@ -36,31 +42,100 @@ MAX_PATH_BYTES = 4096
 MAX_NAME_BYTES = 255
 
 
-class SourceMap(dict):
-    """A YAML mapping with locations: `loc`, `key_loc[key]`, `value_loc[key]`."""
+try:
+    from yaml._yaml import Mark as _EVENT_MARK
+except ImportError:  # PyYAML without libyaml: no event reading (`_read_events`)
+    _EVENT_MARK = None
+"""The position of a libyaml event (0-based `line` and `column`)."""
 
-    __slots__ = ("loc", "key_loc", "value_loc")
+
+class SourceMap(dict):
+    """A YAML mapping with locations: `loc`, `key_loc[key]`, `value_loc[key]`.
+
+    Read from a file, the locations of keys and of values that are not collections are kept as
+    libyaml's event positions and made `Location`s when first asked for (`where`, `where_key`, or the tables
+    `key_loc` / `value_loc`, which are then made whole): a tree reads a few of them, a file has tens
+    of thousands. Each is made once, so asking twice gives the same object."""
+
+    __slots__ = ("loc", "_key_loc", "_value_loc", "_positions")
     loc: Location
-    key_loc: dict[Any, Location]
-    value_loc: dict[Any, Location]
+
+    @property
+    def key_loc(self) -> dict[Any, Location]:
+        if self._positions:
+            self._locate_all()
+        return self._key_loc
+
+    @key_loc.setter
+    def key_loc(self, table: dict[Any, Location]) -> None:
+        if getattr(self, "_positions", False):
+            self._locate_all()
+        self._key_loc, self._positions = table, False
+
+    @property
+    def value_loc(self) -> dict[Any, Location]:
+        if self._positions:
+            self._locate_all()
+        return self._value_loc
+
+    @value_loc.setter
+    def value_loc(self, table: dict[Any, Location]) -> None:
+        if getattr(self, "_positions", False):
+            self._locate_all()
+        self._value_loc, self._positions = table, False
 
     def where(self, key: Any) -> Location:
         """Location of the value at `key` (or of the mapping itself if absent)."""
-        return self.value_loc.get(key, self.loc)
+        at = self._value_loc.get(key, self.loc)
+        if at.__class__ is _EVENT_MARK:
+            at = self._value_loc[key] = Location(self.loc.file, at.line + 1, at.column + 1)
+        return at
 
     def where_key(self, key: Any) -> Location:
-        return self.key_loc.get(key, self.loc)
+        at = self._key_loc.get(key, self.loc)
+        if at.__class__ is _EVENT_MARK:
+            at = self._key_loc[key] = Location(self.loc.file, at.line + 1, at.column + 1)
+        return at
+
+    def _locate_all(self) -> None:
+        """Every event position of the tables made a `Location`."""
+        file = self.loc.file
+        for table in (self._key_loc, self._value_loc):
+            for key, at in table.items():
+                if at.__class__ is _EVENT_MARK:
+                    table[key] = Location(file, at.line + 1, at.column + 1)
+        self._positions = False
 
 
 class SourceList(list):
-    """A YAML sequence with locations: `loc`, `item_loc[i]`."""
+    """A YAML sequence with locations: `loc`, `item_loc[i]` (kept as event positions until asked
+    for, as in `SourceMap`)."""
 
-    __slots__ = ("loc", "item_loc")
+    __slots__ = ("loc", "_item_loc", "_positions")
     loc: Location
-    item_loc: list[Location]
+
+    @property
+    def item_loc(self) -> list[Location]:
+        if self._positions:
+            file, table = self.loc.file, self._item_loc
+            for index, at in enumerate(table):
+                if at.__class__ is _EVENT_MARK:
+                    table[index] = Location(file, at.line + 1, at.column + 1)
+            self._positions = False
+        return self._item_loc
+
+    @item_loc.setter
+    def item_loc(self, table: list[Location]) -> None:
+        self._item_loc, self._positions = table, False
 
     def where(self, index: int) -> Location:
-        return self.item_loc[index] if 0 <= index < len(self.item_loc) else self.loc
+        table = self._item_loc
+        if not 0 <= index < len(table):
+            return self.loc
+        at = table[index]
+        if at.__class__ is _EVENT_MARK:
+            at = table[index] = Location(self.loc.file, at.line + 1, at.column + 1)
+        return at
 
 
 def location_of(value: Any, default: Location) -> Location:
@@ -362,13 +437,44 @@ def _position(text: str, index: int) -> tuple[int, int]:
 
 _FLOW_SPECIAL = re.compile(r"[\[\]{}'\"#\n]")
 """The characters `_too_deep` acts on: brackets, quotes, comment starts and line ends."""
+_QUOTED_OR_COMMENT = re.compile(
+    r"""'(?<![^ \t\n\[{,:-]')[^'\n]*['\n]?|"(?<![^ \t\n\[{,:-]")[^"]*"?|#(?<![^ \t\n]#)[^\n]*""")
+"""What `_flow_depth_scan` skips: a quote after a space, a line start, a bracket, `,`, `:` or `-` (or
+at the text's start) up to its end (a single quote also ends at the line's end), and a comment (`#`
+after a space or a line start) up to the line's end."""
+_AS_PARENTHESES = {code: None for code in range(128)} | str.maketrans("[{]}", "(())")
+"""Brackets as parentheses, every other ASCII character left out."""
+_NOT_PARENTHESES = re.compile(r"[^()]+")
 
 
 def _too_deep(text: str) -> int | None:
     """The index where flow brackets ([ {) nest deeper than MAX_DEPTH, outside quotes and comments,
-    or None; checked before parsing, which would recurse that deep."""
+    or None; checked before parsing, which would recurse that deep. The character scan
+    (`_flow_depth_scan`) runs only where a bound of the depth computed with string operations
+    exceeds the limit."""
     if text.count("[") + text.count("{") <= MAX_DEPTH:  # cannot nest deeper: skip the scan
         return None
+    bound = _flow_depth_bound(text)
+    return None if bound <= MAX_DEPTH else _flow_depth_scan(text)
+
+
+def _flow_depth_bound(text: str) -> int:
+    """An upper bound of the depth `_flow_depth_scan` finds (MAX_DEPTH + 1 where it is larger): the
+    brackets outside quotes and comments, each innermost pair `()` removed per round; the depth is at
+    most the rounds plus the openers left (each unmatched opener encloses everything after it)."""
+    brackets = _QUOTED_OR_COMMENT.sub("", text).translate(_AS_PARENTHESES)
+    brackets = _NOT_PARENTHESES.sub("", brackets)  # other characters than ASCII
+    rounds = 0
+    while rounds <= MAX_DEPTH:
+        fewer = brackets.replace("()", "")
+        if len(fewer) == len(brackets):
+            return rounds + brackets.count("(")
+        brackets, rounds = fewer, rounds + 1
+    return rounds
+
+
+def _flow_depth_scan(text: str) -> int | None:
+    """`_too_deep` character by character: the index where the flow depth first exceeds MAX_DEPTH."""
     depth, quote, comment = 0, "", False
     for match in _FLOW_SPECIAL.finditer(text):  # the other characters change no state
         index = match.start()
@@ -391,6 +497,186 @@ def _too_deep(text: str) -> int | None:
     return None
 
 
+_RESOLVERS = _Resolving.yaml_implicit_resolvers
+_ANY_START = _RESOLVERS.get(None, [])
+_CONSTRUCT = yaml.constructor.SafeConstructor.yaml_constructors
+_CONSTRUCTOR = yaml.constructor.SafeConstructor()
+_VALUE_TAGS = _SCALAR_TAGS - {_STR_TAG}
+
+
+def _plain_tag(text: str) -> str:
+    """The tag of plain scalar `text`: the first of `_implicit_resolvers` that matches, else `!!str`
+    (PyYAML's `BaseResolver.resolve` for an untagged plain scalar, without path resolvers)."""
+    for tag, regexp in _RESOLVERS.get(text[0] if text else "", []) + _ANY_START:
+        if regexp.match(text):
+            return tag
+    return _STR_TAG
+
+
+class _Unusual(Exception):
+    """The text holds something the event reading leaves to the general one (an anchor, an alias, a
+    tag, a merge key, a key that is not a scalar, a value that cannot be read, a duplicate key, a
+    limit reached, a syntax error): every problem is reported by the general reading."""
+
+
+def _read_events(text: str, file: str) -> Any:
+    """The located value of a YAML text without anything `_Unusual`, read from libyaml's event stream:
+    no node graph and no resolver calls back into Python, each plain text resolved and converted once
+    per document, the locations of keys, texts and numbers kept as the events' positions until
+    asked for (`SourceMap`), exactly as `_Reader` and `_Builder` read it; raises `_Unusual` for
+    anything else."""
+    parser = yaml.cyaml.CParser(text)
+    try:
+        next_event = parser.get_event
+        where = Location
+        tagged = "&" in text or "!" in text
+        """Anchors (`&`) or tags (`!`) may occur: every event is checked for them."""
+        values = 1  # the document's value
+        plain: dict[str, Any] = {}
+        """Value of each plain text read so far (its text for `!!str`)."""
+
+        def plain_value(text: str) -> Any:
+            tag = _plain_tag(text)
+            if tag == _STR_TAG:
+                value = text
+            elif tag in _VALUE_TAGS:
+                try:
+                    value = _CONSTRUCT[tag](_CONSTRUCTOR, yaml.ScalarNode(tag, text))
+                except Exception:  # reported by the general reading
+                    raise _Unusual from None
+            else:
+                raise _Unusual
+            plain[text] = value
+            return value
+
+        def mapping(start: Any, depth: int) -> SourceMap:
+            nonlocal values
+            if tagged and (start.anchor is not None or start.tag is not None):
+                raise _Unusual
+            result = SourceMap()
+            mark = start.start_mark
+            result.loc = where(file, mark.line + 1, mark.column + 1)
+            result._key_loc, result._value_loc = key_loc, value_loc = {}, {}
+            result._positions = True
+            depth += 1
+            while True:
+                event = next_event()
+                kind = event.__class__
+                if kind is not _SCALAR:
+                    if kind is _MAPPING_END:
+                        values += 2 * len(result)
+                        if values > MAX_VALUES:
+                            raise _Unusual
+                        return result
+                    raise _Unusual  # a key that is a collection, or an alias
+                if depth > MAX_DEPTH or tagged and (event.anchor is not None or event.tag is not None):
+                    raise _Unusual
+                key = event.value
+                if event.implicit[0]:
+                    try:
+                        value = plain[key]
+                    except KeyError:
+                        value = plain_value(key)
+                    if value.__class__ is not bool:  # YAML 1.1 booleans (`on:`) stay names
+                        if value is None:
+                            raise _Unusual
+                        key = value
+                if key in result:
+                    raise _Unusual
+                key_loc[key] = event.start_mark
+                event = next_event()
+                kind = event.__class__
+                if kind is _SCALAR:
+                    if tagged and (event.anchor is not None or event.tag is not None):
+                        raise _Unusual
+                    value = event.value
+                    if event.implicit[0]:
+                        try:
+                            value = plain[value]
+                        except KeyError:
+                            value = plain_value(value)
+                    result[key] = value
+                    value_loc[key] = event.start_mark
+                    continue
+                if kind is _MAPPING_START:
+                    result[key] = value = mapping(event, depth)
+                elif kind is _SEQUENCE_START:
+                    result[key] = value = sequence(event, depth)
+                else:
+                    raise _Unusual  # an alias
+                value_loc[key] = value.loc
+
+        def sequence(start: Any, depth: int) -> SourceList:
+            nonlocal values
+            if tagged and (start.anchor is not None or start.tag is not None):
+                raise _Unusual
+            result = SourceList()
+            mark = start.start_mark
+            result.loc = where(file, mark.line + 1, mark.column + 1)
+            result._item_loc = item_loc = []
+            result._positions = True
+            depth += 1
+            while True:
+                event = next_event()
+                kind = event.__class__
+                if kind is _SCALAR:
+                    if depth > MAX_DEPTH or tagged and (event.anchor is not None or event.tag is not None):
+                        raise _Unusual
+                    value = event.value
+                    if event.implicit[0]:
+                        try:
+                            value = plain[value]
+                        except KeyError:
+                            value = plain_value(value)
+                    result.append(value)
+                    item_loc.append(event.start_mark)
+                    continue
+                if kind is _SEQUENCE_END:
+                    values += len(result)
+                    if values > MAX_VALUES:
+                        raise _Unusual
+                    return result
+                if depth > MAX_DEPTH:
+                    raise _Unusual
+                if kind is _MAPPING_START:
+                    result.append(value := mapping(event, depth))
+                elif kind is _SEQUENCE_START:
+                    result.append(value := sequence(event, depth))
+                else:
+                    raise _Unusual  # an alias
+                item_loc.append(value.loc)
+
+        try:
+            next_event()  # the stream's start
+            if next_event().__class__ is _STREAM_END:
+                return None
+            event = next_event()  # the document's start was read: its value
+            kind = event.__class__
+            if kind is _MAPPING_START:
+                result = mapping(event, 0)
+            elif kind is _SEQUENCE_START:
+                result = sequence(event, 0)
+            elif kind is _SCALAR and not (tagged and (event.anchor is not None or event.tag is not None)):
+                result = plain_value(event.value) if event.implicit[0] else event.value
+            else:
+                raise _Unusual  # an alias
+            if next_event().__class__ is not _DOCUMENT_END or next_event().__class__ is not _STREAM_END:
+                raise _Unusual  # more than one document
+        except _Unusual:
+            raise
+        except Exception:  # a syntax error or a character YAML does not allow
+            raise _Unusual from None
+        return result
+    finally:
+        parser.dispose()
+        mapping = sequence = None  # they call each other: no reference cycle left for the collector
+
+
+_SCALAR, _MAPPING_START, _MAPPING_END = yaml.ScalarEvent, yaml.MappingStartEvent, yaml.MappingEndEvent
+_SEQUENCE_START, _SEQUENCE_END = yaml.SequenceStartEvent, yaml.SequenceEndEvent
+_DOCUMENT_END, _STREAM_END = yaml.DocumentEndEvent, yaml.StreamEndEvent
+
+
 def load_yaml_text(text: str, file: str, problems: Problems) -> Any:
     """Parse YAML text within the module's limits; every problem is reported with its location
     (the result is None when the text could not be read)."""
@@ -400,6 +686,11 @@ def load_yaml_text(text: str, file: str, problems: Problems) -> Any:
         problems.add(Location(file, line, col), f"YAML nested more than {MAX_DEPTH} levels deep",
                      "flatten the structure or split the tree into included files")
         return None
+    if _BASE_LOADER is not yaml.SafeLoader:
+        try:
+            return _read_events(text, file)
+        except _Unusual:
+            pass  # read again below, reporting every problem
     reader = None
     try:
         try:
