@@ -15,7 +15,8 @@ and split into:
                          last tick and the metrics after the last one
 The baseline, measured in the same process on the same scene model, is the bare MuJoCo `mj_step`:
 its cost per simulated millisecond is the floor of any run (`full run / mj_step` says how far
-above the floor the run is). Alongside the wall-clock factor, the factor by process CPU time is
+above the floor the run is); it is timed before and again after each run ("after"), since the
+host's speed may change during a run. Alongside the wall-clock factor, the factor by process CPU time is
 printed (it excludes time the OS gives to other processes on a shared machine).
 Before the measured runs, one warm-up run of the first object pays the process's one-time costs
 (imports of the perception stack, compilation of the task model's numba kernels, the first
@@ -49,6 +50,8 @@ class WallSplit:
     status: str = ""
     reason: str = ""
     steps: int = 0
+    floor_after_us: float = 0.0
+    """The bare `mj_step` of the run's start state, timed again after the run (us)."""
 
 
 class _Timed:
@@ -114,16 +117,18 @@ def instrument(session: Any, split: WallSplit) -> dict[str, float]:
     return gaps
 
 
-def bare_step_us(session: Any, steps: int) -> float:
-    """Median wall time of a bare `mj_step` on a copy of the session's model and state, in us."""
+def bare_step_us(session: Any, steps: int, state: tuple | None = None) -> float:
+    """Median wall time of a bare `mj_step` on a copy of the session's model and state (or the given
+    (qpos, qvel, ctrl)), in us."""
     import mujoco
     import numpy as np
 
     model = session.model
     data = mujoco.MjData(model)
-    data.qpos[:] = session.data.qpos
-    data.qvel[:] = session.data.qvel
-    data.ctrl[:] = session.data.ctrl
+    qpos, qvel, ctrl = state or (session.data.qpos, session.data.qvel, session.data.ctrl)
+    data.qpos[:] = qpos
+    data.qvel[:] = qvel
+    data.ctrl[:] = ctrl
     samples = []
     for _ in range(steps):
         t0 = time.perf_counter()
@@ -145,12 +150,15 @@ def measure_run(doc: Any, mode: str | None, seed: int, max_time_s: float | None,
                            object_values=doc.blackboard)
     split = WallSplit()
     try:
-        floor_us = bare_step_us(session, 2000)
+        start = (session.data.qpos.copy(), session.data.qvel.copy(), session.data.ctrl.copy())
+        floor_us = bare_step_us(session, 2000, start)
         gaps = instrument(session, split)
         cpu0, wall0 = time.process_time(), time.perf_counter()
         report = execute(doc, robot=session.robot, camera=session.camera, mode=controller.get("mode"),
                          seed=seed, max_time_s=max_time_s, tick_hz=tick_hz, ground_truth=session.ground_truth)
         wall1, cpu1 = time.perf_counter(), time.process_time()
+        # the same floor again: the host's speed may have changed during the run
+        split.floor_after_us = bare_step_us(session, 2000, start)
     finally:
         session.close()
     split.wall_s, split.cpu_s = wall1 - wall0, cpu1 - cpu0
@@ -236,7 +244,7 @@ def main(argv: list[str], task: str) -> int:
     print(f"bench {task}: {tree.name}, mode {args.mode or 'from the tree'}, seed {args.seed}, tick rate "
           f"{tick}, no viewer, no output files")
     print(f"{'object':17s} {'status':8s} {'sim s':>7s} {'wall s':>7s} {'RTF wall':>9s} {'RTF CPU':>8s} "
-          f"{'us/step':>8s} {'mj_step us':>10s} {'x floor':>8s}")
+          f"{'us/step':>8s} {'mj_step us':>10s} {'x floor':>8s} {'after':>6s}")
     splits: list[tuple[str, WallSplit]] = []
     slowest = float("inf")
     names = objects or [None]
@@ -257,7 +265,8 @@ def main(argv: list[str], task: str) -> int:
             slowest = min(slowest, rtf_wall)
         splits.append((name, split))
         print(f"{name:17s} {split.status:8s} {split.sim_s:7.2f} {split.wall_s:7.2f} {rtf_wall:8.2f}x "
-              f"{rtf_cpu:7.2f}x {per_step_us:8.1f} {floor_us:10.1f} {per_step_us / floor_us:7.1f}x",
+              f"{rtf_cpu:7.2f}x {per_step_us:8.1f} {floor_us:10.1f} {per_step_us / floor_us:7.1f}x "
+              f"{split.floor_after_us:6.1f}",
               flush=True)
         if split.status != "SUCCESS" and split.reason:
             print(f"{'':17s} reason: {split.reason}")

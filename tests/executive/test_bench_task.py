@@ -25,7 +25,7 @@ def test_wall_split_adds_up_to_the_run_wall_time(tmp_path):
     tree.write_text(TREE)
     split, floor_us = measure_run(load_tree(str(tree)), None, 0, None)
     assert split.status == "SUCCESS" and split.sim_s == pytest.approx(0.3)
-    assert split.steps == 300 and floor_us > 0
+    assert split.steps == 300 and floor_us > 0 and split.floor_after_us > 0
     assert set(split.seconds) == set(CATEGORIES)
     assert all(v >= 0 for v in split.seconds.values())
     assert sum(split.seconds.values()) == pytest.approx(split.wall_s, rel=1e-6)
