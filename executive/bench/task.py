@@ -21,6 +21,8 @@ printed (it excludes time the OS gives to other processes on a shared machine).
 Before the measured runs, one warm-up run of the first object pays the process's one-time costs
 (imports of the perception stack, compilation of the task model's numba kernels, the first
 renderer set-up); its numbers are printed as "cold" (`--no-warmup` skips it).
+`--repeat N` measures each object N times and judges the target on each object's fastest run: time
+the host gives to others, or a host that slows for a while, only ever adds wall time.
 Target: real-time factor >= 2x on this machine.
 """
 
@@ -197,7 +199,7 @@ def default_objects(tree: Path) -> list[str]:
 
 
 def main(argv: list[str], task: str) -> int:
-    from executive.commands.options import tick_rate_hz
+    from executive.commands.options import positive_count, tick_rate_hz
     from skills.tasks import get_task
 
     default_tree = get_task(task).bench_tree
@@ -215,6 +217,9 @@ def main(argv: list[str], task: str) -> int:
                         help="tree tick rate (default: the tree's), e.g. 1000 to tick at the control rate")
     parser.add_argument("--target", type=float, default=RTF_TARGET,
                         help=f"real-time factor the slowest warm run must reach (default {RTF_TARGET:g})")
+    parser.add_argument("--repeat", type=positive_count, default=1,
+                        help="measured runs per object (default 1); with more, the target is judged on "
+                        "each object's fastest run (outside interference only adds time)")
     parser.add_argument("--no-warmup", action="store_true",
                         help="skip the warm-up run (then the first run includes one-time process costs)")
     args = parser.parse_args(argv)
@@ -246,10 +251,11 @@ def main(argv: list[str], task: str) -> int:
     print(f"{'object':17s} {'status':8s} {'sim s':>7s} {'wall s':>7s} {'RTF wall':>9s} {'RTF CPU':>8s} "
           f"{'us/step':>8s} {'mj_step us':>10s} {'x floor':>8s} {'after':>6s}")
     splits: list[tuple[str, WallSplit]] = []
-    slowest = float("inf")
+    best: dict[str, float] = {}
+    """Each object's fastest warm run (real-time factor by the wall clock)."""
     names = objects or [None]
     runs = [(names[0], True)] if not args.no_warmup else []
-    runs += [(name, False) for name in names]
+    runs += [(name, False) for _ in range(args.repeat) for name in names]
     from executive.progress import ItemProgress
 
     live = ItemProgress(len(runs), "runs")
@@ -262,7 +268,7 @@ def main(argv: list[str], task: str) -> int:
         rtf_cpu = split.sim_s / split.cpu_s if split.cpu_s > 0 else float("inf")
         per_step_us = split.wall_s / max(1, split.steps) * 1e6
         if not warmup:
-            slowest = min(slowest, rtf_wall)
+            best[name] = max(best.get(name, 0.0), rtf_wall)
         splits.append((name, split))
         print(f"{name:17s} {split.status:8s} {split.sim_s:7.2f} {split.wall_s:7.2f} {rtf_wall:8.2f}x "
               f"{rtf_cpu:7.2f}x {per_step_us:8.1f} {floor_us:10.1f} {per_step_us / floor_us:7.1f}x "
@@ -280,8 +286,13 @@ def main(argv: list[str], task: str) -> int:
                  for c in CATEGORIES]
         print(f"{name:17s} " + " ".join(f"{c:>22s}" for c in cells))
     print()
+    slowest = min(best.values(), default=float("inf"))
+    if args.repeat > 1:
+        print(f"fastest of {args.repeat} runs per object: "
+              + ", ".join(f"{name} {rtf:.2f}x" for name, rtf in best.items()))
+    which = "every object's fastest run" if args.repeat > 1 else "every run"
     verdict = "met" if slowest >= args.target else "MISSED"
-    print(f"target real-time factor >= {args.target:g}x (wall clock, every run): slowest {slowest:.2f}x  "
+    print(f"target real-time factor >= {args.target:g}x (wall clock, {which}): slowest {slowest:.2f}x  "
           f"{verdict}")
     print("(wall clock includes time the OS gives to other processes; the CPU column does not; "
           "the cold run is not counted in the target)")

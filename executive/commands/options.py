@@ -53,6 +53,16 @@ def seed(text: str) -> int:
     return value
 
 
+def positive_count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be 1 or more, got {text}")
+    return value
+
+
 def add_video_arguments(p, per_run: bool = False) -> None:
     """`--video FILE.mp4 [--video-fps N] [--video-size WxH]` (see `executive.video`); per_run: `--video`
     is a switch and every run of the command records RUN/video.mp4."""

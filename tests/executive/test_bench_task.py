@@ -66,3 +66,19 @@ def test_objects_none_runs_a_tree_with_objects_next_to_it_once(tmp_path, capsys)
     assert main(["bench", "cutting", "--tree", str(tree), "--objects", "none", "--no-warmup"]) == 0
     rows = [line.split()[0] for line in capsys.readouterr().out.splitlines() if " SUCCESS " in line]
     assert rows == ["hold_still"]
+
+
+def test_repeat_judges_each_objects_fastest_run(tmp_path, capsys):
+    tree = tmp_path / "hold_still.yaml"
+    tree.write_text(TREE)
+    assert main(["bench", "cutting", "--tree", str(tree), "--no-warmup", "--repeat", "2"]) == 0
+    out = capsys.readouterr().out
+    rows = [line.split() for line in out.splitlines() if line.startswith("hold_still ")]
+    rows = [row for row in rows if row[1] == "SUCCESS"]  # the runs, not their wall time split
+    assert len(rows) == 2
+    fastest = max(float(row[4].rstrip("x")) for row in rows)
+    assert f"fastest of 2 runs per object: hold_still {fastest:.2f}x" in out
+    assert f"(wall clock, every object's fastest run): slowest {fastest:.2f}x" in out
+    with pytest.raises(SystemExit):
+        main(["bench", "cutting", "--tree", str(tree), "--repeat", "0"])
+    assert "must be 1 or more" in capsys.readouterr().err
