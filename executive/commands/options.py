@@ -43,24 +43,22 @@ def tick_rate_problem(tick_hz: float, max_time_s: float) -> str | None:
     return None
 
 
-def seed(text: str) -> int:
+def _whole_number(text: str, minimum: int) -> int:
     try:
         value = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be 0 or more, got {text}")
+    if value < minimum:
+        raise argparse.ArgumentTypeError(f"must be {minimum} or more, got {text}")
     return value
+
+
+def seed(text: str) -> int:
+    return _whole_number(text, 0)
 
 
 def positive_count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be 1 or more, got {text}")
-    return value
+    return _whole_number(text, 1)
 
 
 def add_video_arguments(p, per_run: bool = False) -> None:

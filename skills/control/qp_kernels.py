@@ -248,12 +248,18 @@ _LAYOUT = (("H_diag", 6), ("H_off", 3), ("g", 6), ("g_j", 6), ("H", 36), ("rows"
            ("lam", 13), ("z_kkt", 6), ("lam_kkt", 13), ("K", 361), ("r", 19), ("xi_min", 3),
            ("xi_max", 3), ("k", 3), ("d", 3), ("xi", 3), ("F", 3), ("scalars", 10), ("daqp_x", 6),
            ("daqp_lam", 13))
-OFFSET = {}
-_at = 0
-for _name, _size in _LAYOUT:
-    OFFSET[_name] = _at
-    _at += _size
-WORKSPACE_SIZE = _at
+
+
+def _offsets(layout: tuple) -> tuple[dict[str, int], int]:
+    """Each named slice's offset in a buffer laid out as `layout` ((name, size), ...), and its size."""
+    offsets, at = {}, 0
+    for name, size in layout:
+        offsets[name] = at
+        at += size
+    return offsets, at
+
+
+OFFSET, WORKSPACE_SIZE = _offsets(_LAYOUT)
 (_H_DIAG, _H_OFF, _G, _G_J, _H, _ROWS, _LO, _HI, _C, _W_REF, _K_PREV, _K_J, _CURV, _Z, _LAM, _Z_KKT, _LAM_KKT,
  _KM, _R, _XI_MIN, _XI_MAX, _KO, _DO, _XIO, _FO, _SC, _DX, _DLAM) = (OFFSET[n] for n, _ in _LAYOUT)
 SCALARS = ("k_min", "k_max", "Q", "R", "Rd", "step_tol", "tol_primal", "tol_dual", "cut_tolerance",
@@ -466,12 +472,7 @@ def _book_impedance(k, d, k_prev, e, v, root_m, xi_cap, tank, epsilon_J, max_J, 
 _STEP_LAYOUT = (("e", 3), ("v", 3), ("mass", 3), ("root_m", 3), ("k_prev", 3), ("k", 3), ("d", 3), ("xi", 3),
                 ("F", 3), ("xi_cap", 3), ("k_try", 3), ("d_try", 3), ("counts", 2), ("tank_terms", 2),
                 ("settings", 5))
-STEP_OFFSET = {}
-_at = 0
-for _name, _size in _STEP_LAYOUT:
-    STEP_OFFSET[_name] = _at
-    _at += _size
-STEP_SIZE = _at
+STEP_OFFSET, STEP_SIZE = _offsets(_STEP_LAYOUT)
 (_S_E, _S_V, _S_MASS, _S_ROOT, _S_KP, _S_K, _S_D, _S_XI, _S_F, _S_CAP, _S_KT, _S_DT, _S_COUNTS, _S_TANK,
  _S_SET) = (STEP_OFFSET[n] for n, _ in _STEP_LAYOUT)
 STEP_SETTINGS = ("unit_mass", "tank_enabled", "epsilon_J", "max_J", "dt_s")
