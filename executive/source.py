@@ -49,6 +49,35 @@ except ImportError:  # PyYAML without libyaml: no event reading (`_read_events`)
 """The position of a libyaml event (0-based `line` and `column`)."""
 
 
+def _located(table: Any, key: Any, file: str) -> Location:
+    """`table[key]`, made a `Location` (and kept in the table) where it is still an event position."""
+    at = table[key]
+    if at.__class__ is _EVENT_MARK:
+        at = table[key] = Location(file, at.line + 1, at.column + 1)
+    return at
+
+
+class _LocationTable:
+    """A `SourceMap`'s `key_loc` or `value_loc`: read or replaced whole, every event position of the
+    map's tables is made a `Location` first."""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.slot = "_" + name
+
+    def __get__(self, mapping: SourceMap | None, owner: type | None = None) -> Any:
+        if mapping is None:
+            return self
+        if mapping._positions:
+            mapping._locate_all()
+        return getattr(mapping, self.slot)
+
+    def __set__(self, mapping: SourceMap, table: dict[Any, Location]) -> None:
+        if getattr(mapping, "_positions", False):
+            mapping._locate_all()
+        setattr(mapping, self.slot, table)
+        mapping._positions = False
+
+
 class SourceMap(dict):
     """A YAML mapping with locations: `loc`, `key_loc[key]`, `value_loc[key]`.
 
@@ -59,51 +88,22 @@ class SourceMap(dict):
 
     __slots__ = ("loc", "_key_loc", "_value_loc", "_positions")
     loc: Location
-
-    @property
-    def key_loc(self) -> dict[Any, Location]:
-        if self._positions:
-            self._locate_all()
-        return self._key_loc
-
-    @key_loc.setter
-    def key_loc(self, table: dict[Any, Location]) -> None:
-        if getattr(self, "_positions", False):
-            self._locate_all()
-        self._key_loc, self._positions = table, False
-
-    @property
-    def value_loc(self) -> dict[Any, Location]:
-        if self._positions:
-            self._locate_all()
-        return self._value_loc
-
-    @value_loc.setter
-    def value_loc(self, table: dict[Any, Location]) -> None:
-        if getattr(self, "_positions", False):
-            self._locate_all()
-        self._value_loc, self._positions = table, False
+    key_loc = _LocationTable()
+    value_loc = _LocationTable()
 
     def where(self, key: Any) -> Location:
         """Location of the value at `key` (or of the mapping itself if absent)."""
-        at = self._value_loc.get(key, self.loc)
-        if at.__class__ is _EVENT_MARK:
-            at = self._value_loc[key] = Location(self.loc.file, at.line + 1, at.column + 1)
-        return at
+        return _located(self._value_loc, key, self.loc.file) if key in self._value_loc else self.loc
 
     def where_key(self, key: Any) -> Location:
-        at = self._key_loc.get(key, self.loc)
-        if at.__class__ is _EVENT_MARK:
-            at = self._key_loc[key] = Location(self.loc.file, at.line + 1, at.column + 1)
-        return at
+        return _located(self._key_loc, key, self.loc.file) if key in self._key_loc else self.loc
 
     def _locate_all(self) -> None:
         """Every event position of the tables made a `Location`."""
         file = self.loc.file
         for table in (self._key_loc, self._value_loc):
-            for key, at in table.items():
-                if at.__class__ is _EVENT_MARK:
-                    table[key] = Location(file, at.line + 1, at.column + 1)
+            for key in table:
+                _located(table, key, file)
         self._positions = False
 
 
@@ -118,9 +118,8 @@ class SourceList(list):
     def item_loc(self) -> list[Location]:
         if self._positions:
             file, table = self.loc.file, self._item_loc
-            for index, at in enumerate(table):
-                if at.__class__ is _EVENT_MARK:
-                    table[index] = Location(file, at.line + 1, at.column + 1)
+            for index in range(len(table)):
+                _located(table, index, file)
             self._positions = False
         return self._item_loc
 
@@ -130,12 +129,7 @@ class SourceList(list):
 
     def where(self, index: int) -> Location:
         table = self._item_loc
-        if not 0 <= index < len(table):
-            return self.loc
-        at = table[index]
-        if at.__class__ is _EVENT_MARK:
-            at = table[index] = Location(self.loc.file, at.line + 1, at.column + 1)
-        return at
+        return _located(table, index, self.loc.file) if 0 <= index < len(table) else self.loc
 
 
 def location_of(value: Any, default: Location) -> Location:
