@@ -613,7 +613,7 @@ def _read_events(text: str, file: str) -> Any:
             while True:
                 event = next_event()
                 kind = event.__class__
-                if kind is _SCALAR:
+                if kind is _SCALAR:  # a value read as in `mapping`, inline: this runs once per value
                     if depth > MAX_DEPTH or tagged and (event.anchor is not None or event.tag is not None):
                         raise _Unusual
                     value = event.value
