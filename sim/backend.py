@@ -21,26 +21,43 @@ from skills.control.controller import ImpedanceController
 from skills.control.kernels import jit
 from skills.control.robot import ARM_JOINTS, Tool
 
+FIXED_CHANNELS = (("t", ()), ("q", (7,)), ("dq", (7,)), ("tau", (7,)), ("x", (3,)), ("x_d", (3,)),
+                  ("K", (3, 3)), ("K_applied", (3, 3)), ("F_contact", (3,)), ("F_d", (3,)))
+"""The channels every run records, side by side in this order in the recorder's fixed rows."""
+
+
+def _columns(channels: tuple[tuple[str, tuple[int, ...]], ...]) -> dict[str, slice]:
+    """The columns of each channel when the channels' rows are laid side by side."""
+    columns, start = {}, 0
+    for name, shape in channels:
+        width = int(np.prod(shape, dtype=int))
+        columns[name], start = slice(start, start + width), start + width
+    return columns
+
+
+COLUMNS = _columns(FIXED_CHANNELS)
+N_COLUMNS = COLUMNS["F_d"].stop
+_Q, _DQ, _TAU, _X, _X_D, _K, _K_APPLIED, _F_CONTACT, _F_D = (
+    COLUMNS[name].start for name in ("q", "dq", "tau", "x", "x_d", "K", "K_applied", "F_contact", "F_d"))
+
 
 @jit
-def _record_row(i, t, q, dq, tau, H, desired, K, K_applied, F_d, F_contact,
-                t_rows, q_rows, dq_rows, tau_rows, x_rows, x_d_rows, K_rows, K_applied_rows, F_d_rows,
-                F_contact_rows):
-    """Row i of the fixed channels in one call (x from the TCP pose H, x_d from the smoother's
-    `desired`, K the smoothed 6x6 stiffness's translational block)."""
-    t_rows[i] = t
-    for j in range(q.shape[0]):
-        q_rows[i, j] = q[j]
-        dq_rows[i, j] = dq[j]
-        tau_rows[i, j] = tau[j]
+def _record_row(row, t, q, dq, tau, H, desired, K, K_applied, F_d, F_contact):
+    """One row of the fixed channels in one call: x from the TCP pose H, x_d from the smoother's
+    `desired`, K the smoothed 6x6 stiffness's translational block."""
+    row[0] = t
+    for j in range(7):
+        row[_Q + j] = q[j]
+        row[_DQ + j] = dq[j]
+        row[_TAU + j] = tau[j]
     for r in range(3):
-        x_rows[i, r] = H[r, 3]
-        x_d_rows[i, r] = desired[r]
-        F_d_rows[i, r] = F_d[r]
-        F_contact_rows[i, r] = F_contact[r]
+        row[_X + r] = H[r, 3]
+        row[_X_D + r] = desired[r]
+        row[_F_CONTACT + r] = F_contact[r]
+        row[_F_D + r] = F_d[r]
         for c in range(3):
-            K_rows[i, r, c] = K[r, c]
-            K_applied_rows[i, r, c] = K_applied[r, c]
+            row[_K + 3 * r + c] = K[r, c]
+            row[_K_APPLIED + 3 * r + c] = K_applied[r, c]
 
 
 @jit
@@ -76,25 +93,27 @@ _NO_FORCE = np.full(3, np.nan)
 
 
 class _Recorder:
-    """Growable preallocated arrays, one row per control step."""
+    """Growable preallocated rows, one per control step: the fixed channels side by side in one array
+    (one compiled write per step), the law's channels each in an array of its own."""
 
-    def __init__(self, shapes: dict[str, tuple[int, ...]], capacity: int = 4096) -> None:
+    def __init__(self, channels: dict[str, tuple[int, ...]], capacity: int = 4096) -> None:
         self._n = 0
-        self._bufs = {k: np.zeros((capacity, *s)) for k, s in shapes.items()}
+        self.fixed = np.zeros((capacity, N_COLUMNS))
+        self.law = {k: np.zeros((capacity, *s)) for k, s in channels.items()}
 
     def next_index(self) -> int:
         """Index of the next row (grows the buffers when full)."""
-        if self._n == len(self._bufs["t"]):
-            self._bufs = {k: np.concatenate([b, np.zeros_like(b)]) for k, b in self._bufs.items()}
+        if self._n == len(self.fixed):
+            self.fixed = np.concatenate([self.fixed, np.zeros_like(self.fixed)])
+            self.law = {k: np.concatenate([b, np.zeros_like(b)]) for k, b in self.law.items()}
         self._n += 1
         return self._n - 1
 
-    @property
-    def buffers(self) -> dict[str, np.ndarray]:
-        return self._bufs
-
     def arrays(self) -> dict[str, np.ndarray]:
-        return {k: b[: self._n].copy() for k, b in self._bufs.items()}
+        n = self._n
+        fixed = {name: self.fixed[:n, COLUMNS[name]].reshape(n, *shape).copy()
+                 for name, shape in FIXED_CHANNELS}
+        return {**fixed, **{k: b[:n].copy() for k, b in self.law.items()}}
 
     def __len__(self) -> int:
         return self._n
@@ -127,8 +146,10 @@ class MujocoRobotBackend(RobotBackend):
         self._dofadr = np.array([model.jnt_dofadr[model.joint(j).id] for j in ARM_JOINTS])
         self._contiguous = bool(np.all(np.diff(self._qadr) == 1) and np.all(np.diff(self._dofadr) == 1))
         self._q0, self._v0 = int(self._qadr[0]), int(self._dofadr[0])
-        self._actuators = np.array([model.actuator(f"motor{i}").id for i in range(1, 8)])
-        self._actuators_in_order = bool(np.array_equal(self._actuators, np.arange(7))) and model.nu == 7
+        actuators = np.array([model.actuator(f"motor{i}").id for i in range(1, 8)])
+        in_order = bool(np.array_equal(actuators, np.arange(7))) and model.nu == 7
+        self._motors = slice(None) if in_order else actuators
+        """Index of the joint motors in `data.ctrl` (all of it when they are its only entries, in order)."""
         self._tool_body = model.body("tool").id
         self._ft_site = model.site("ft_sensor").id
         self._tcp_site = model.site("tcp").id
@@ -159,9 +180,7 @@ class MujocoRobotBackend(RobotBackend):
         self.record_enabled = record
         self._law = controller.law
         self._law_channels = dict(type(controller.law).channels)
-        self._rec = _Recorder({"t": (), "q": (7,), "dq": (7,), "tau": (7,), "x": (3,), "x_d": (3,),
-                               "K": (3, 3), "K_applied": (3, 3), "F_contact": (3,), "F_d": (3,),
-                               **self._law_channels})
+        self._rec = _Recorder(self._law_channels)
         self._F_d_recorded = False
         """Whether some reference gave a desired force (only then is `F_d` in the timeseries)."""
         self.steps = 0
@@ -169,7 +188,7 @@ class MujocoRobotBackend(RobotBackend):
         self._state_step = -1
         mujoco.mj_forward(model, data)
         controller.reset(self.now_s(), self._read_q(), self._read_dq())
-        self._apply(controller.tau)
+        self._ctrl[self._motors] = controller.tau
 
     # ------------------------------------------------------------------ RobotBackend
     @property
@@ -204,7 +223,7 @@ class MujocoRobotBackend(RobotBackend):
         else:
             q, dq = self._read_q(), self._read_dq()
         tau = self._controller.compute(t, q, dq)
-        self._apply(tau)
+        self._ctrl[self._motors] = tau
         for hook in self.step_hooks:
             hook(m, d)
         mujoco.mj_step(m, d)
@@ -321,24 +340,15 @@ class MujocoRobotBackend(RobotBackend):
             return self._dq_view.copy()
         return self.data.qvel[self._dofadr].copy()
 
-    def _apply(self, tau: np.ndarray) -> None:
-        if self._actuators_in_order:
-            self._ctrl[:] = tau
-        else:
-            self._ctrl[self._actuators] = tau
-
     def _record(self, t: float, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> None:
-        i = self._rec.next_index()
-        b = self._rec.buffers
-        c = self._controller
+        rec, c = self._rec, self._controller
+        i = rec.next_index()
         F_d = c.targets.desired_force_N
         if F_d is None:
             F_d = _NO_FORCE
         else:
             self._F_d_recorded = True
-        _record_row(i, t, q, dq, tau, c.dyn.homogeneous, c.smoother.desired, c.smoother.K,
-                    c.applied_stiffness_N_m, F_d, self.force_on_tool_truth(),
-                    b["t"], b["q"], b["dq"], b["tau"], b["x"], b["x_d"], b["K"], b["K_applied"], b["F_d"],
-                    b["F_contact"])
+        _record_row(rec.fixed[i], t, q, dq, tau, c.dyn.homogeneous, c.smoother.desired, c.smoother.K,
+                    self._law.applied_stiffness_N_m(), F_d, self.force_on_tool_truth())
         if self._law_channels:
-            self._law.record(b, i)
+            self._law.record(rec.law, i)
