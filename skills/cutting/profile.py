@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from skills.control.kernels import jit
 from skills.cutting.frames import task_frames
 from skills.learning.tp_spd_gmm import TPSPDGMM
 from skills.learning.tpgmm import TPGMM
@@ -67,13 +68,42 @@ class CuttingProfile:
         return float(np.linalg.eigvalsh(self.K)[:, -1].max())
 
     def at(self, t_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Position, velocity and stiffness at time t_s (linear interpolation; clamped to the grid)."""
-        t = self.t
-        s = min(max(t_s, float(t[0])), float(t[-1]))
-        i = min(int(np.searchsorted(t, s, side="right")) - 1, t.size - 2)
-        a = (s - t[i]) / (t[i + 1] - t[i])
-        K = (1.0 - a) * self.K[i] + a * self.K[i + 1]  # a convex combination of SPD matrices is SPD
-        return (1.0 - a) * self.x[i] + a * self.x[i + 1], (1.0 - a) * self.v[i] + a * self.v[i + 1], K
+        """Position, velocity and stiffness at time t_s (linear interpolation; clamped to the grid).
+        Compiled (`interpolate_at`): a skill asks for it at every tick."""
+        x, v, K = np.empty(3), np.empty(3), np.empty((3, 3))
+        interpolate_at(self.t, self.x, self.v, self.K, float(t_s), x, v, K)
+        return x, v, K
+
+
+@jit
+def interpolate_at(t, x, v, K, t_s, x_out, v_out, K_out):
+    """x, v, K of a profile on the grid t at t_s into the outputs: t_s clamped to the grid, then the
+    linear interpolation (1 - a) row_i + a row_i+1 on the grid interval holding it (the last one at
+    its end). A convex combination of SPD matrices is SPD."""
+    n = t.shape[0]
+    s = t_s
+    if t[0] > s:
+        s = t[0]
+    if t[n - 1] < s:
+        s = t[n - 1]
+    if s != s:  # NaN: the last interval, as a sorted search places NaN
+        i = n - 2
+    else:
+        lo, hi = 0, n  # the number of grid times <= s
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if t[mid] <= s:
+                lo = mid + 1
+            else:
+                hi = mid
+        i = min(lo - 1, n - 2)
+    a = (s - t[i]) / (t[i + 1] - t[i])
+    b = 1.0 - a
+    for r in range(3):
+        x_out[r] = b * x[i, r] + a * x[i + 1, r]
+        v_out[r] = b * v[i, r] + a * v[i + 1, r]
+        for c in range(3):
+            K_out[r, c] = b * K[i, r, c] + a * K[i + 1, r, c]
 
 
 def reproduce(model: CuttingModel, start_m: np.ndarray, end_m: np.ndarray, R_cut: np.ndarray,

@@ -7,7 +7,7 @@ from executive.cli import main
 from skills.cutting.cut_through import CutThroughDetector, CutThroughParams, board_height_m
 from skills.cutting.frames import TOOL_FROM_CUT, cut_rotation
 from skills.cutting.landing import LandingLimit, LandingParams
-from skills.cutting.profile import CuttingModel, reproduce
+from skills.cutting.profile import CuttingModel, CuttingProfile, reproduce
 from skills.cutting.training import groups
 from skills.learning.io import load_model
 
@@ -60,6 +60,28 @@ def test_reproduced_profile_ends_at_the_detected_point_and_is_spd():
     assert np.linalg.eigvalsh(prof.K).min() > 0
     x, v, K = prof.at(prof.duration_s + 1.0)  # clamped beyond the end
     assert np.allclose(x, prof.x[-1]) and np.allclose(K, prof.K[-1])
+
+
+def _interpolated_with_numpy(prof: CuttingProfile, t_s: float):
+    """The profile's interpolation written with numpy's search and array arithmetic (the reference)."""
+    t = prof.t
+    s = min(max(t_s, float(t[0])), float(t[-1]))
+    i = min(int(np.searchsorted(t, s, side="right")) - 1, t.size - 2)
+    a = (s - t[i]) / (t[i + 1] - t[i])
+    return tuple((1.0 - a) * rows[i] + a * rows[i + 1] for rows in (prof.x, prof.v, prof.K))
+
+
+def test_profile_interpolation_equals_numpys_bit_for_bit():
+    """The compiled `CuttingProfile.at` gives numpy's numbers exactly: inside intervals, on grid
+    points, clamped beyond either end, on grids of two points or uneven spacing."""
+    rng = np.random.default_rng(5)
+    for _ in range(60):
+        n = int(rng.integers(2, 120))
+        t = np.concatenate([[0.0], np.cumsum(rng.uniform(1e-4, 0.02, n - 1))])
+        prof = CuttingProfile(t, rng.normal(size=(n, 3)), rng.normal(size=(n, 3)), rng.normal(size=(n, 3, 3)))
+        for t_s in [*rng.uniform(-0.2, t[-1] + 0.2, 20), *t, -1.0, 1e9]:
+            for got, want in zip(prof.at(t_s), _interpolated_with_numpy(prof, t_s), strict=True):
+                assert got.shape == want.shape and got.tobytes() == want.tobytes(), t_s
 
 
 def test_stiffness_rotates_with_the_camera_frame():
