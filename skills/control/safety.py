@@ -154,7 +154,7 @@ class ReferenceSmoother:
         (6x6) and wrench F (6); the smoother keeps `target` (the caller passes a new array)."""
         self.t_ref = t_s
         self._target = target
-        self._moving = bool(target[7:19].any())
+        self._moving = any(target[7:19].tolist())  # any twist or acceleration (cheaper than ndarray.any)
         self.a_ff = target[13:19].copy()
         if not (same_values(K, self.K_ref) and same_values(F, self.F_ref)):
             self.K_ref = np.array(K, dtype=float)

@@ -108,7 +108,7 @@ class ReferenceStiffness(StiffnessSource):
         if ref.stiffness_peak_N_m is None:
             return None
         peak = float(ref.stiffness_peak_N_m)
-        if not (np.isfinite(peak) and peak > 0):
+        if not (math.isfinite(peak) and peak > 0):
             raise ValueError(f"reference stiffness_peak_N_m must be positive, got {ref.stiffness_peak_N_m}")
         level = self._level
         if level is None or level[0] is not K:  # the same stiffness array as last time: its level
