@@ -207,4 +207,4 @@ class ReferenceSmoother:
                 K, F = self.K_ref.copy(), self.F_ref.copy()
                 self._filtering = False
             self.K, self.F = K, F
-            self.F_active = self._filtering or bool(F.any())
+            self.F_active = self._filtering or any(F.tolist())
