@@ -46,19 +46,21 @@ class TraceRecorder:
 
     def __init__(self, built: BuiltTree) -> None:
         self.built = built
-        self._nodes = list(built.nodes.items())
-        self._last = {path: Status.INVALID for path, _ in self._nodes}
+        self._paths = list(built.nodes)
+        self._nodes = list(built.nodes.values())
+        self._last = [Status.INVALID] * len(self._nodes)
+        """Each node's status at the last entry (in the order of `_nodes`)."""
         self._strategy: str | None = None
         self.entries_written = 0
 
     def record(self, tick: int, t_s: float) -> dict[str, Any]:
         changed = {}
-        last = self._last
-        for path, node in self._nodes:
-            status = node.status
-            if last[path] is not status:
-                last[path] = status
-                changed[path] = status.name
+        statuses = [node.status for node in self._nodes]
+        if statuses != self._last:  # most ticks change no status: one list comparison tells
+            for path, status, before in zip(self._paths, statuses, self._last, strict=True):
+                if status is not before:
+                    changed[path] = status.name
+            self._last = statuses
         entry: dict[str, Any] = {"tick": tick, "t": round(t_s, 6), "status": changed}
         writes = self.built.blackboard.take_changes()
         if writes:

@@ -95,10 +95,14 @@ class Condition:
 
     def number(self, name: str, value: float | Ref, ctx: Any) -> float:
         """A number parameter's value, read from the blackboard if it is a reference; a value read
-        there is checked against the parameter's bounds, as the parser checks a number written inline."""
+        there is checked against the parameter's bounds, as the parser checks a number written inline
+        (once per value: a monitor reads the same blackboard number at every tick)."""
         if not isinstance(value, Ref):
             return value
         found = resolve(value, ctx.blackboard)
+        checked = self.__dict__.get("_checked_number")
+        if checked is not None and checked[0] == name and checked[1] is found:
+            return checked[2]
         if not _is_number(found):
             raise ConditionError(f"'{self.kind}' {name} {value.key!r} is {found!r}, not a number")
         param = next(p for p in self.params if p.name == name)
@@ -110,6 +114,8 @@ class Condition:
             raise ConditionError(
                 f"'{self.kind}' {name} {value.key!r} is {found!r}; it must be <= {param.max:g}"
             )
+        if type(found) in (int, float):  # immutable: the same object is the same checked number
+            self._checked_number = (name, found, float(found))
         return float(found)
 
 

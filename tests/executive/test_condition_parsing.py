@@ -166,6 +166,22 @@ def test_a_negative_threshold_from_the_blackboard_is_an_error_not_an_abort():
         condition.holds(ctx)
 
 
+def test_a_blackboard_threshold_is_checked_again_when_its_value_changes():
+    """A monitor reads its threshold at every tick; a value checked once is not checked again, but a
+    new value on the blackboard is."""
+    condition, problems = _parse({"force_above": "params.force_limit_N"})
+    assert problems == []
+    ctx = _ctx(params={"force_limit_N": 80.0})
+    assert condition.number("threshold_N", condition.threshold_N, ctx) == 80.0
+    assert condition.number("threshold_N", condition.threshold_N, ctx) == 80.0
+    ctx.blackboard.set("params", {"force_limit_N": -1.0})
+    with pytest.raises(ConditionError, match="must be >= 0"):
+        condition.holds(ctx)
+    ctx.blackboard.set("params", {"force_limit_N": "high"})
+    with pytest.raises(ConditionError, match="not a number"):
+        condition.holds(ctx)
+
+
 def _condition_state(condition) -> dict:
     """Everything a parsed condition holds; Refs by key and state objects (a detector) by their
     contents, as each parse makes its own."""
