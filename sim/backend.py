@@ -239,23 +239,21 @@ class MujocoRobotBackend(RobotBackend):
         d, c = self.data, self._controller
         q, dq = self._read_q(), self._read_dq()
         H, J = c.dyn.kinematics_at(q)
-        H = np.array(H)
-        p = H[:3, 3].copy()
-        quat = np.zeros(4)
+        quat = np.empty(4)
         mujoco.mju_mat2Quat(quat, H[:3, :3].flatten())
+        # one buffer for every vector of the instant, read-only: shared by every reader of it
+        values = np.concatenate((q, dq, c.tau, H[:3, 3], quat, J @ dq, self.wrench_estimate()))
+        values.setflags(write=False)
         state = RobotState(
             t_s=float(d.time),
-            q=q,
-            dq=dq,
-            tau_commanded_Nm=np.array(c.tau, dtype=float),
-            tool_position_m=p,
-            tool_orientation_wxyz=quat,
-            tool_twist=J @ dq,
-            wrench_external=self.wrench_estimate(),
+            q=values[0:7],
+            dq=values[7:14],
+            tau_commanded_Nm=values[14:21],
+            tool_position_m=values[21:24],
+            tool_orientation_wxyz=values[24:28],
+            tool_twist=values[28:34],
+            wrench_external=values[34:40],
         )
-        for array in (state.q, state.dq, state.tau_commanded_Nm, state.tool_position_m,
-                      state.tool_orientation_wxyz, state.tool_twist, state.wrench_external):
-            array.setflags(write=False)  # shared by every reader of this instant
         self._state, self._state_step = state, self.steps
         return state
 
