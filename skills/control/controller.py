@@ -19,6 +19,9 @@ feed-forward wrench.
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
+
 import numpy as np
 
 from skills.control.config import ControllerConfig
@@ -60,25 +63,31 @@ def _check_damping(D: np.ndarray) -> np.ndarray:
     return D
 
 
-_LAST_STIFFNESS: list = [None, None]
-"""The last stiffness checked and its bounded value (a skill's profile often holds one for many ticks)."""
+def _remembers_last(bound: Callable[[np.ndarray], np.ndarray]) -> Callable[[np.ndarray], np.ndarray]:
+    """`bound` (a float array -> the array itself when within bounds, else a bounded copy) computed
+    once per distinct value: skills resend the same stiffness and wrench at every tick. Errors are
+    raised, and remembered never."""
+    last: list = [None, None]  # the last value bounded, and its bounded value
+
+    @functools.wraps(bound)
+    def remembering(value: np.ndarray) -> np.ndarray:
+        value = np.asarray(value, dtype=float)
+        seen, bounded = last
+        if seen is not None and same_values(seen, value):
+            return value if bounded is seen else bounded.copy()
+        out = bound(value)
+        last[0] = seen = value.copy()
+        last[1] = seen if out is value else out.copy()  # the caller may write into `out`
+        return out
+
+    return remembering
 
 
+@_remembers_last
 def bounded_stiffness(K: np.ndarray) -> np.ndarray:
     """The 6x6 stiffness `K` with each block's eigenvalues saturated at the robot's bounds
     (`skills.control.limits`); `K` itself when it is within them. Non-finite, asymmetric or
     negative-definite stiffness is refused with a ValueError."""
-    K = np.asarray(K, dtype=float)
-    last, bounded = _LAST_STIFFNESS
-    if last is not None and same_values(last, K):
-        return K if bounded is last else bounded.copy()
-    out = _bounded_stiffness(K)
-    _LAST_STIFFNESS[0] = last = K.copy()
-    _LAST_STIFFNESS[1] = last if out is K else out
-    return out
-
-
-def _bounded_stiffness(K: np.ndarray) -> np.ndarray:
     if K.shape != (6, 6) or not np.isfinite(K).all():
         raise ValueError(f"reference stiffness must be a finite 6x6 matrix, got shape {K.shape}")
     out = np.empty((6, 6))
@@ -91,11 +100,11 @@ def _bounded_stiffness(K: np.ndarray) -> np.ndarray:
     return out if status == 1 else K
 
 
+@_remembers_last
 def bounded_feedforward(F: np.ndarray) -> np.ndarray:
     """The feed-forward wrench with its force and its torque each saturated at the robot's bound
     (|F| <= 150 N, |T| <= 20 N m for the Panda; direction kept); `F` itself when within them.
     ValueError if it is not finite. Compiled (`kernels.bound_feedforward`)."""
-    F = np.asarray(F, dtype=float)
     out = np.empty(6)
     if not bound_feedforward(np.ascontiguousarray(F).reshape(6), LIMITS.feedforward_force_max_N,
                              LIMITS.feedforward_torque_max_Nm, out):

@@ -129,6 +129,29 @@ def test_a_feedforward_wrench_beyond_the_robots_bound_is_saturated():
                                [0.0, 90.0, 120.0, 0.0, 0.0, 20.0])
 
 
+def test_a_bound_value_sent_again_is_bounded_alike():
+    """Skills resend the same stiffness and wrench every tick; the second time gives the same answer:
+    the new array itself within bounds, an equal bounded copy of its own beyond them."""
+    for bound, within, beyond in (
+        (bounded_stiffness, np.diag([2000.0, 3000.0, 4000.0, 50.0, 60.0, 70.0]),
+         np.diag([2000.0, 3e4, 1e7, 50.0, 60.0, 1e5])),
+        (bounded_feedforward, np.array([0.0, 0.0, 100.0, 0.0, 0.0, 5.0]),
+         np.array([0.0, 300.0, 400.0, 0.0, 0.0, 40.0])),
+    ):
+        for _ in range(2):
+            again = within.copy()
+            assert bound(again) is again
+        first = bound(beyond.copy())
+        expected = first.copy()
+        first[:] = 0.0  # a caller writing into its bounded array changes nothing for the next one
+        second = bound(beyond.copy())
+        assert second is not first and second.tobytes() == expected.tobytes()
+        with pytest.raises(ValueError):
+            bound(np.full_like(beyond, np.nan))
+        with pytest.raises(ValueError):  # an error is never remembered
+            bound(np.full_like(beyond, np.nan))
+
+
 @pytest.mark.parametrize("bad", [
     {"position_m": np.array([0.4, np.nan, 0.3])},
     {"orientation_wxyz": np.zeros(4)},
