@@ -90,6 +90,9 @@ class ReferenceStiffness(StiffnessSource):
     def __init__(self, config: Settings) -> None:
         super().__init__(config)
         self._last: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._last_rotational: tuple[np.ndarray, np.ndarray] | None = None
+        """The last rotational block checked, and its checked value (a cut's profile changes only the
+        translational block at every tick)."""
         self._level: tuple[np.ndarray, float] | None = None
         """The last stiffness whose level (largest translational eigenvalue) was computed, and it."""
 
@@ -99,8 +102,11 @@ class ReferenceStiffness(StiffnessSource):
         last = self._last
         if last is not None and same_values(K_t, last[0]) and same_values(K_r, last[1]):
             return last[2]  # skills resend the same stiffness every tick: checked once
-        K = block_stiffness(_check_spd("stiffness_translational_N_m", K_t),
-                            _check_spd("stiffness_rotational_Nm_rad", K_r))
+        translational = _check_spd("stiffness_translational_N_m", K_t)
+        rotational = self._last_rotational
+        if rotational is None or not same_values(K_r, rotational[0]):
+            rotational = self._last_rotational = (K_r.copy(), _check_spd("stiffness_rotational_Nm_rad", K_r))
+        K = block_stiffness(translational, rotational[1])
         self._last = (K_t.copy(), K_r.copy(), K)
         return K
 
