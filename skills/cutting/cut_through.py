@@ -32,7 +32,17 @@ class CutThroughDetector:
     def reset(self) -> None:
         self._since: float | None = None
         self.through = False
-        self.last = ""
+        self._last: tuple[float, float, float] | None = None
+
+    @property
+    def last(self) -> str:
+        """The last observation in words ("" before the first): height above the board, upward
+        force, vertical speed. Written when asked for, not at every tick."""
+        if self._last is None:
+            return ""
+        height, force_up_N, vertical_speed_m_s = self._last
+        return (f"blade {height * 1e3:.1f} mm above the board, upward force {force_up_N:.1f} N, "
+                f"vertical speed {vertical_speed_m_s * 1e3:.1f} mm/s")
 
     @property
     def onset_s(self) -> float | None:
@@ -46,8 +56,7 @@ class CutThroughDetector:
         height = tool_z_m - board_z_m
         on_board = height <= p.tolerance_m and force_up_N >= p.force_min_N \
             and abs(vertical_speed_m_s) <= p.speed_max_m_s
-        self.last = (f"blade {height * 1e3:.1f} mm above the board, upward force {force_up_N:.1f} N, "
-                     f"vertical speed {vertical_speed_m_s * 1e3:.1f} mm/s")
+        self._last = (height, force_up_N, vertical_speed_m_s)
         if not on_board:
             self._since = None
             return self.through
