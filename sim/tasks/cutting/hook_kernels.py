@@ -1,21 +1,101 @@
-"""The cutting hook's per-step frame arithmetic, compiled with numba where it is installed (the same
-code runs as plain Python otherwise): the knife's edge frame and velocity in the object frame, the
-edge direction's joint-space projection for the apparent mass, and the model's wrench moved to the
-tool's centre of mass in the world. At 3-vectors a numpy call costs more than its arithmetic.
+"""The cutting hook's per-step work in one compiled call (numba where it is installed; the same code
+runs as plain Python otherwise): the knife's pose and Jacobian at the current joint state, its edge
+frame and velocity in the object frame, its apparent mass along the edge, the cutting model's step
+and its wrench moved to the tool's centre of mass in the world. At 3-vectors a numpy call, and every
+call from Python into MuJoCo or numba, costs more than the arithmetic, so `hook_step` calls MuJoCo's
+C functions itself (`MujocoCalls`): the same functions on the same data as the Python bindings call.
 """
 
 from __future__ import annotations
 
+import ctypes
+import glob
 import math
+import os
+
+import mujoco
+import numpy as np
+
+from sim.tasks.cutting.strips import CONTACT, NEW_CUT, advance_cuts
 
 try:
-    from numba import njit
+    from llvmlite import ir
+    from numba import njit, types
+    from numba.extending import intrinsic
 except ImportError:  # pragma: no cover - only where numba has no wheel
+    intrinsic = None
 
     def njit(*args, **kwargs):
         if args and callable(args[0]):
             return args[0]
         return lambda f: f
+
+NONFINITE = -1
+"""`hook_step`'s result when the blade pose or velocity is not finite (else advance_cuts' result)."""
+
+
+def _library() -> ctypes.CDLL:
+    """MuJoCo's shared library, the one the Python bindings are linked with (next to them)."""
+    folder = os.path.dirname(mujoco.__file__)
+    for pattern in ("libmujoco.so*", "libmujoco*.dylib", "mujoco.dll"):
+        found = sorted(glob.glob(os.path.join(folder, pattern)))
+        if found:
+            return ctypes.CDLL(found[0])
+    raise ImportError(f"MuJoCo's shared library not found in {folder}; the cutting hook calls it directly")
+
+
+class MujocoCalls:
+    """Addresses for `hook_step`: model, data and the C functions it calls, as an int64 array
+    [mjModel*, mjData*, mj_kinematics, mj_comPos, mj_jacSite, mj_solveM, site id]."""
+
+    _functions: tuple[int, ...] | None = None
+
+    @classmethod
+    def of(cls, model: mujoco.MjModel, data: mujoco.MjData, site: int) -> np.ndarray:
+        if cls._functions is None:
+            lib = _library()
+            cls._functions = tuple(ctypes.cast(getattr(lib, name), ctypes.c_void_p).value
+                                   for name in ("mj_kinematics", "mj_comPos", "mj_jacSite", "mj_solveM"))
+        return np.array([model._address, data._address, *cls._functions, site], dtype=np.int64)
+
+
+if intrinsic is not None:
+
+    @intrinsic
+    def _call_md(typingctx, fn, m, d):
+        """void fn(const mjModel* m, mjData* d) at address fn."""
+
+        def codegen(context, builder, signature, args):
+            ptr = ir.IntType(8).as_pointer()
+            fnty = ir.FunctionType(ir.VoidType(), [ptr, ptr])
+            f = builder.inttoptr(args[0], fnty.as_pointer())
+            builder.call(f, [builder.inttoptr(a, ptr) for a in args[1:]])
+            return context.get_dummy_value()
+
+        return types.none(fn, m, d), codegen
+
+    @intrinsic
+    def _call_mdppi(typingctx, fn, m, d, a, b, n):
+        """void fn(const mjModel* m, mjData* d, mjtNum* a, mjtNum* b, int n) at address fn."""
+
+        def codegen(context, builder, signature, args):
+            ptr = ir.IntType(8).as_pointer()
+            fnty = ir.FunctionType(ir.VoidType(), [ptr, ptr, ptr, ptr, ir.IntType(32)])
+            f = builder.inttoptr(args[0], fnty.as_pointer())
+            pointers = [builder.inttoptr(x, ptr) for x in args[1:5]]
+            builder.call(f, [*pointers, builder.trunc(args[5], ir.IntType(32))])
+            return context.get_dummy_value()
+
+        return types.none(fn, m, d, a, b, n), codegen
+
+else:  # pragma: no cover - plain Python: the same C calls through ctypes
+
+    def _call_md(fn, m, d):
+        ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p)(int(fn))(int(m), int(d))
+
+    def _call_mdppi(fn, m, d, a, b, n):
+        signature = ctypes.CFUNCTYPE(None, *[ctypes.c_void_p] * 4, ctypes.c_int)
+        signature(int(fn))(int(m), int(d), int(a), int(b), int(n))
 
 
 @njit(cache=True, nogil=True)
@@ -86,3 +166,44 @@ def apply_wrench(R, wrench_obj, site_pos, com, applied, xfrc):
         xfrc[3 + i] += t[i] - applied[3 + i]
         applied[i], applied[3 + i] = f[i], t[i]
     return math.sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2])
+
+
+@njit(cache=True, nogil=True)
+def hook_step(mj, site_pos, site_mat, qvel, com, xfrc, R, origin, jac, frame, applied, no_wrench,
+              planes, geometry, n_cuts, bounds, params, dt_s, out, totals):
+    """One step of the cutting hook near the object, before mj_step; returns NONFINITE, or the result
+    of `advance_cuts` (on NEW_CUT the wrench is not applied yet: the caller makes the cut, then
+    calls `apply_wrench`).
+
+    mj: `MujocoCalls`; site_pos, site_mat, qvel, com, xfrc: the data's rows of the tcp site, the joint
+    velocities, the tool's centre of mass and its xfrc_applied row; R, origin: the object's pose;
+    jac (8 x nv): rows J_p, J_r (mj_jacSite), jt_u, M^-1 jt_u; frame (23): p, e, v, w, E (3 x 3),
+    the edge mass and |force| (written); applied, no_wrench: as `apply_wrench`, zeros;
+    planes ... totals: the cutting model's (`CuttingModel.compiled_state`).
+
+    The same operations as the Python composition: mj_kinematics, mj_comPos (poses and motion axes
+    of the current state, as mj_step will use them), mj_jacSite, `edge_in_object`, the apparent
+    mass 1 / (u^T J M^-1 J^T u) with the mass matrix factor of the last step (mj_solveM; the sum in
+    index order, as numpy's dot of short vectors), `advance_cuts`, `apply_wrench`.
+    """
+    m, d = mj[0], mj[1]
+    _call_md(mj[2], m, d)
+    _call_md(mj[3], m, d)
+    jacp, jacr, jt_u, minv_jt_u = jac[0:3], jac[3:6], jac[6:7], jac[7:8]
+    _call_mdppi(mj[4], m, d, jacp.ctypes.data, jacr.ctypes.data, mj[6])
+    p, e, v, w = frame[0:3], frame[3:6], frame[6:9], frame[9:12]
+    E = frame[12:21].reshape((3, 3))
+    finite = edge_in_object(site_pos, site_mat, jacp, jacr, qvel, R, origin, p, E, v, w, jt_u, e)
+    if not math.isfinite(finite):
+        return NONFINITE
+    _call_mdppi(mj[5], m, d, minv_jt_u.ctypes.data, jt_u.ctypes.data, 1)
+    inverse_mass = 0.0
+    for k in range(jac.shape[1]):
+        inverse_mass += jt_u[0, k] * minv_jt_u[0, k]
+    edge_mass_kg = 1.0 / inverse_mass if inverse_mass > 0.0 else math.inf
+    frame[21] = edge_mass_kg
+    status = advance_cuts(planes, geometry, n_cuts, bounds, params, p, e, v, w, dt_s, edge_mass_kg, out,
+                          totals)
+    if status != NEW_CUT:
+        frame[22] = apply_wrench(R, out if status == CONTACT else no_wrench, site_pos, com, applied, xfrc)
+    return status

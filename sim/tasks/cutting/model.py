@@ -15,8 +15,9 @@ A blade in an existing cut (above the front) feels only face friction and the cu
 restraint. When every strip's front has reached the bottom of the section the object is cut
 through; below that the blade meets the board, which is the rigid-body simulator's job.
 
-The loop over the strips (`sim.tasks.cutting.strips`) is compiled with numba: a step costs a few tens of
-microseconds, so the model can run at the physics rate.
+The step over the cut planes and their strips (`sim.tasks.cutting.strips`) is compiled with numba: a
+step costs a few microseconds, so the model can run at the physics rate. Only trying a new cut plane
+(the blade reaching uncut tissue away from every cut) is Python.
 
 Frames. Everything is expressed in the object frame (see `sim.tasks.cutting.shapes`): x along the
 object's long axis, z up, origin on the board. The blade's edge site frame has its origin at the
@@ -34,7 +35,7 @@ import numpy as np
 
 from sim.tasks.cutting.materials import Material
 from sim.tasks.cutting.shapes import Section
-from sim.tasks.cutting.strips import cut_step, empty_out
+from sim.tasks.cutting.strips import CONTACT, NEW_CUT, TOTALS, advance_cuts, cut_step, empty_out
 
 
 @dataclass(frozen=True)
@@ -212,26 +213,41 @@ class CuttingModel:
     blade: Blade = field(default_factory=Blade)
     numerics: CuttingNumerics = field(default_factory=CuttingNumerics)
     cuts: list[Cut] = field(default_factory=list)
-    fracture_energy_J: float = 0.0
-    """Total toughness x cut area created so far."""
-    torn_energy_J: float = 0.0
-    """Part of fracture_energy_J from final ligaments that tore when the edge reached the bottom."""
-    misaligned_steps: int = 0
-    """Steps with the blade in the object's bounds but its edge along the object's axis (within
-    ~78 degrees of it): lengthwise cuts are outside the model, so these steps apply no force."""
+    """The cut planes, oldest first (their strips are rows of the model's compiled state)."""
     _out: np.ndarray = field(default_factory=empty_out, repr=False)
     _params: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self._params = model_params(self.material, self.blade, self.numerics)
-        self._in_contact = False
+        shape = self.material.shape
+        self._bounds = np.array([shape.length_m, shape.max_half_width_m, shape.height_m, MIN_EDGE_ACROSS,
+                                 self.numerics.plane_tolerance_m])
+        self._totals = np.zeros(len(TOTALS))
+        self._planes = np.zeros((0, 4, self.numerics.n_cells))
+        self._geometry = np.zeros((0, 5))
+        self._n_planes = 0
+        self._store_cuts()
+
+    @property
+    def fracture_energy_J(self) -> float:
+        """Total toughness x cut area created so far."""
+        return float(self._totals[0])
+
+    @property
+    def torn_energy_J(self) -> float:
+        """Part of fracture_energy_J from final ligaments that tore when the edge reached the bottom."""
+        return float(self._totals[1])
+
+    @property
+    def misaligned_steps(self) -> int:
+        """Steps with the blade in the object's bounds but its edge along the object's axis (within
+        ~78 degrees of it): lengthwise cuts are outside the model, so these steps apply no force."""
+        return int(self._totals[2])
 
     def reset(self) -> None:
         self.cuts.clear()
-        self.fracture_energy_J = 0.0
-        self.torn_energy_J = 0.0
-        self.misaligned_steps = 0
-        self._in_contact = False
+        self._totals[:] = 0.0
+        self._store_cuts()
 
     @property
     def cut_through(self) -> bool:
@@ -245,21 +261,36 @@ class CuttingModel:
     def cut_fraction(self) -> float:
         return max((c.cut_fraction for c in self.cuts), default=0.0)
 
-    def _edge_in_bounds(self, p: np.ndarray, e: np.ndarray, half_len: float) -> bool:
-        shape = self.material.shape
-        for s in (-half_len, 0.0, half_len):
-            x, y, z = p + s * e
-            if abs(x) <= 0.5 * shape.length_m and abs(y) <= shape.max_half_width_m and z <= shape.height_m:
-                return True
-        return False
+    def _store_cuts(self, capacity: int = 4) -> None:
+        """Copy the cuts' strips and geometry into the compiled state's rows (at least `capacity`)
+        and make each cut's arrays views of its rows, so that the compiled step updates the cuts."""
+        n = len(self.cuts)
+        capacity = max(capacity, n)
+        planes = np.zeros((capacity, 4, self.numerics.n_cells))
+        geometry = np.zeros((capacity, 5))
+        for k, cut in enumerate(self.cuts):
+            planes[k], geometry[k] = cut.strips, cut.geometry
+            cut.strips, cut.geometry = planes[k], geometry[k]
+        self._planes, self._geometry, self._n_planes = planes, geometry, n
 
-    def _find_cut(self, x_m: float) -> Cut | None:
-        best, best_d = None, self.numerics.plane_tolerance_m
-        for c in self.cuts:
-            d = abs(c.x_m - x_m)
-            if d <= best_d:
-                best, best_d = c, d
-        return best
+    def _add_cut(self, cut: Cut) -> None:
+        self.cuts.append(cut)
+        if len(self.cuts) > self._planes.shape[0]:
+            self._store_cuts(2 * self._planes.shape[0])
+        else:
+            k = self._n_planes
+            self._planes[k], self._geometry[k] = cut.strips, cut.geometry
+            cut.strips, cut.geometry = self._planes[k], self._geometry[k]
+            self._n_planes = k + 1
+
+    def compiled_state(self) -> tuple:
+        """The model's arguments of `sim.tasks.cutting.strips.advance_cuts`: (planes, geometry,
+        n_cuts, bounds, params) before the blade motion, (out, totals) after it; for a simulator's
+        kernel that runs the step inside its own compiled call (then `advance_new_cut` on NEW_CUT)."""
+        if self._n_planes != len(self.cuts):  # the list was changed from outside (e.g. cleared)
+            self._store_cuts()
+        return (self._planes, self._geometry, self._n_planes, self._bounds, self._params, self._out,
+                self._totals)
 
     def step(
         self,
@@ -304,46 +335,37 @@ class CuttingModel:
         """`advance` without building its `CuttingStep`, for the per-step hook: the model's output
         array (`sim.tasks.cutting.strips.OUT`; the wrench is its first six entries) when the blade is
         in contact, None when it is not. `last_step` builds the step from it."""
-        self._in_contact = False
-        shape = self.material.shape
-        half_len = 0.5 * self.blade.edge_length_m
-        px, py, pz = p.tolist()  # Python floats: the same arithmetic as numpy's scalars, cheaper
-        ex, ey, ez = e.tolist()
-        # Fast exit: the whole blade is above the object.
-        if pz - half_len * abs(ez) > shape.height_m:
-            return None
-        if abs(ey) < MIN_EDGE_ACROSS:
-            # The edge runs along the object's axis: a lengthwise cut, which this model does not cover.
-            if self._edge_in_bounds(p, e, half_len):
-                self.misaligned_steps += 1
-            return None
+        planes, geometry, n_cuts, bounds, params, out, totals = self.compiled_state()
+        status = advance_cuts(planes, geometry, n_cuts, bounds, params, p, e, v, w_ang, dt_s, edge_mass_kg,
+                              out, totals)
+        if status == NEW_CUT:
+            return self.advance_new_cut(p, e, v, w_ang, dt_s, edge_mass_kg)
+        return out if status == CONTACT else None
 
-        s_mid = min(max(-py / ey, -half_len), half_len)
-        x_mid = px + s_mid * ex
-        cut = self._find_cut(x_mid)
-        new_cut = cut is None
-        if new_cut:
-            section = shape.section(x_mid)
-            if section is None:
-                return None
-            cut = Cut.through(x_mid, section, self.numerics.n_cells)
-
+    def advance_new_cut(self, p: np.ndarray, e: np.ndarray, v: np.ndarray, w_ang: np.ndarray, dt_s: float,
+                        edge_mass_kg: float) -> np.ndarray | None:
+        """The rest of `advance_wrench` after `advance_cuts` found no cut plane at the edge: a new
+        cut at x = totals[4] when the edge presses on uncut tissue there (as `advance_wrench`)."""
+        x_mid = float(self._totals[4])
+        section = self.material.shape.section(x_mid)
+        if section is None:
+            return None
+        cut = Cut.through(x_mid, section, self.numerics.n_cells)
         out = self._out
         cut_step(cut.strips, cut.geometry, p, e, v, w_ang, self._params, dt_s, edge_mass_kg, out)
-        if new_cut:
-            if out[17] == 0.0:  # not touching uncut tissue: no new cut
-                return None
-            self.cuts.append(cut)
+        if out[17] == 0.0:  # not touching uncut tissue: no new cut
+            return None
+        self._add_cut(cut)
         if out[16] == 0.0:
             return None
-        self.fracture_energy_J += float(out[14])
-        self.torn_energy_J += float(out[18])
-        self._in_contact = True
+        self._totals[0] += out[14]
+        self._totals[1] += out[18]
+        self._totals[3] = 1.0
         return out
 
     def last_step(self) -> CuttingStep:
         """The last `advance_wrench`'s result as a `CuttingStep`."""
-        if not self._in_contact:
+        if not self._totals[3]:
             return _zero_step()
         o = self._out.tolist()
         return CuttingStep(

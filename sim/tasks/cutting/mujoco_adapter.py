@@ -4,7 +4,8 @@ Each step, before `mj_step`, the hook reads the knife's edge frame (the tool's `
 the edge, x along the edge, z from the spine towards the edge) and its velocity from the current
 joint state, expresses them in the object frame, steps the `CuttingModel` and applies the resulting
 wrench to the tool body through `data.xfrc_applied` (force at the body's centre of mass, torque moved
-there from the edge). The frame arithmetic is compiled (`sim.tasks.cutting.hook_kernels`). The wrist
+there from the edge). All of it is one compiled call (`sim.tasks.cutting.hook_kernels.hook_step`);
+only a step that may start a new cut plane goes back to the model's Python. The wrist
 force/torque sensor then measures the cutting forces like any other load. The vegetable itself must
 not collide with the knife (the model supplies those forces); it may collide with everything else,
 and the board stops the blade once the cut is through.
@@ -19,17 +20,16 @@ only, never for skills or monitors).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import mujoco
 import numpy as np
 
-from sim.tasks.cutting.hook_kernels import apply_wrench, edge_in_object
+from sim.tasks.cutting.hook_kernels import NONFINITE, MujocoCalls, apply_wrench, hook_step
 from sim.tasks.cutting.materials import Material, material
 from sim.tasks.cutting.model import Blade, CuttingModel, CuttingNumerics, CuttingStep
-from sim.tasks.cutting.strips import OUT
+from sim.tasks.cutting.strips import CONTACT, NEW_CUT, NO_CONTACT, OUT
 from skills.control.robot import Tool, get_tool
 
 _CUT_THROUGH = OUT.index("cut_through")
@@ -71,14 +71,10 @@ class CuttingHook:
         m, d = self.model, self.data
         self._body = m.body(self.tool_body).id
         self._site = m.site(self.tcp_site).id
-        self._jacp = np.zeros((3, m.nv))
-        self._jacr = np.zeros((3, m.nv))
-        self._minv_jt_u = np.zeros((1, m.nv))
-        self._jt_u = np.zeros((1, m.nv))
-        self._minv_jt_u_row, self._jt_u_row = self._minv_jt_u[0], self._jt_u[0]
-        self._p_obj, self._v_obj, self._w_obj = np.zeros(3), np.zeros(3), np.zeros(3)
-        self._E_obj = np.zeros((3, 3))
-        self._e_obj = np.zeros(3)
+        self._mj = MujocoCalls.of(m, d, self._site)
+        self._jac = np.zeros((8, m.nv))  # J_p, J_r of the site, J_p^T u, M^-1 J_p^T u (`hook_step`)
+        self._frame = np.zeros(23)  # edge frame in the object frame, edge mass, |force| (`hook_step`)
+        self._p_obj, self._e_obj, self._v_obj, self._w_obj = (self._frame[i:i + 3] for i in range(0, 12, 3))
         self._no_wrench = np.zeros(6)
         self._applying = False  # a wrench may be applied (cleared far from the object)
         self._stepped_once = False
@@ -108,25 +104,22 @@ class CuttingHook:
                 self._applied[:] = 0.0
                 self._applying = False
             return
-        mujoco.mj_kinematics(m, d)  # poses of the current state, as mj_step will use them
-        mujoco.mj_comPos(m, d)
-        mujoco.mj_jacSite(m, d, self._jacp, self._jacr, self._site)
-        p, E, v, w, jt_u = self._p_obj, self._E_obj, self._v_obj, self._w_obj, self._jt_u
-        finite = edge_in_object(self._site_pos, self._site_mat, self._jacp, self._jacr, self._qvel, self._R,
-                                self._p, p, E, v, w, jt_u, self._e_obj)
-        if not math.isfinite(finite):
+        c = self.cutting
+        planes, geometry, n_cuts, bounds, params, out, totals = c.compiled_state()
+        status = hook_step(self._mj, self._site_pos, self._site_mat, self._qvel, self._com, self._xfrc,
+                           self._R, self._p, self._jac, self._frame, self._applied, self._no_wrench,
+                           planes, geometry, n_cuts, bounds, params, self._dt, out, totals)
+        if status == NONFINITE:
             raise ValueError("CuttingModel.step: blade pose/velocity contains NaN or inf")
-        # the knife's apparent mass along its edge, 1 / (u^T J M^-1 J^T u), with the mass matrix
-        # factor of the last step (the slice force is applied implicitly against it)
-        mujoco.mj_solveM(m, d, self._minv_jt_u, jt_u)
-        inverse_mass = float(self._jt_u_row @ self._minv_jt_u_row)
-        edge_mass_kg = 1.0 / inverse_mass if inverse_mass > 0.0 else math.inf
-        out = self.cutting.advance_wrench(p, self._e_obj, v, w, self._dt, edge_mass_kg)
         self._applying = self._stepped_once = True
-        force_N = apply_wrench(self._R, self._no_wrench if out is None else out, self._site_pos, self._com,
-                               self._applied, self._xfrc)
-        if out is not None:
-            self.force_max_N = max(self.force_max_N, force_N)
+        if status == NEW_CUT:
+            p, e, v, w, edge_mass_kg = self._p_obj, self._e_obj, self._v_obj, self._w_obj, self._frame[21]
+            wrench = c.advance_new_cut(p, e, v, w, self._dt, edge_mass_kg)
+            status = NO_CONTACT if wrench is None else CONTACT
+            self._frame[22] = apply_wrench(self._R, self._no_wrench if wrench is None else wrench,
+                                           self._site_pos, self._com, self._applied, self._xfrc)
+        if status == CONTACT:
+            self.force_max_N = max(self.force_max_N, float(self._frame[22]))
             # the front moves only in a step that fractures, and only then can the cut have gone through
             if self.cut_through_time_s is None and out[_CUT_THROUGH] > 0.0:
                 self.cut_through_time_s = float(d.time)

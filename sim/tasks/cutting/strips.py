@@ -177,3 +177,57 @@ def cut_step(strips, geometry, p, e, v, w, params, dt_s, edge_mass_kg, out):
 
 def empty_out() -> np.ndarray:
     return np.zeros(N_OUT)
+
+
+NO_CONTACT, CONTACT, NEW_CUT = 0, 1, 2
+"""Results of `advance_cuts`: the blade touches nothing; it touches a cut (its wrench is in `out`);
+no cut plane lies at the edge: the caller tries a new one at x = totals[4]."""
+BOUNDS = ("length", "max_half_width", "height", "min_edge_across", "plane_tolerance")
+"""Entries of the `bounds` array of `advance_cuts` (the object's extent and the cut lookup, fixed)."""
+TOTALS = ("fracture_energy_J", "torn_energy_J", "misaligned_steps", "in_contact", "x_new_cut")
+"""Entries of the `totals` array of `advance_cuts` (the model's running sums and last step's flags)."""
+
+
+@njit(cache=True, nogil=True)
+def advance_cuts(planes, geometry, n_cuts, bounds, params, p, e, v, w, dt_s, edge_mass_kg, out, totals):
+    """The model's step over its existing cut planes (`sim.tasks.cutting.model.CuttingModel.advance`):
+    the fast exits (blade above the object, edge along its axis), the lookup of the cut plane at the
+    edge's middle and `cut_step` on it, with the running sums in `totals`. Returns NO_CONTACT, CONTACT
+    or NEW_CUT (then no plane is within the tolerance of x = totals[4]; making one is the caller's).
+
+    planes, geometry: the first n_cuts rows hold each cut's strips and geometry (`cut_strips`).
+    """
+    totals[3] = 0.0
+    half_len = params[0]
+    px, py, pz = p[0], p[1], p[2]
+    ex, ey, ez = e[0], e[1], e[2]
+    if pz - half_len * abs(ez) > bounds[2]:  # the whole blade is above the object
+        return NO_CONTACT
+    if abs(ey) < bounds[3]:  # a lengthwise cut, outside the model: flagged when in the object's bounds
+        for s in (-half_len, 0.0, half_len):
+            x, y, z = px + s * ex, py + s * ey, pz + s * ez
+            if abs(x) <= 0.5 * bounds[0] and abs(y) <= bounds[1] and z <= bounds[2]:
+                totals[2] += 1.0
+                break
+        return NO_CONTACT
+    s_mid = -py / ey
+    if -half_len > s_mid:  # min(max(s_mid, -half_len), half_len), as Python's min and max pick
+        s_mid = -half_len
+    if half_len < s_mid:
+        s_mid = half_len
+    x_mid = px + s_mid * ex
+    best, best_d = -1, bounds[4]
+    for k in range(n_cuts):
+        d = abs(geometry[k, 1] - x_mid)
+        if d <= best_d:
+            best, best_d = k, d
+    if best < 0:
+        totals[4] = x_mid
+        return NEW_CUT
+    cut_step(planes[best], geometry[best], p, e, v, w, params, dt_s, edge_mass_kg, out)
+    if out[16] == 0.0:
+        return NO_CONTACT
+    totals[0] += out[14]
+    totals[1] += out[18]
+    totals[3] = 1.0
+    return CONTACT
