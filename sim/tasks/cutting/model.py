@@ -35,7 +35,7 @@ import numpy as np
 
 from sim.tasks.cutting.materials import Material
 from sim.tasks.cutting.shapes import Section
-from sim.tasks.cutting.strips import CONTACT, NEW_CUT, TOTALS, advance_cuts, cut_step, empty_out
+from sim.tasks.cutting.strips import CONTACT, NEW_CUT, TOTALS, advance_cuts, empty_out, try_new_cut
 
 
 @dataclass(frozen=True)
@@ -265,7 +265,7 @@ class CuttingModel:
         """Copy the cuts' strips and geometry into the compiled state's rows (at least `capacity`)
         and make each cut's arrays views of its rows, so that the compiled step updates the cuts."""
         n = len(self.cuts)
-        capacity = max(capacity, n)
+        capacity = max(capacity, n + 1)  # a spare row for a new cut's trial
         planes = np.zeros((capacity, 4, self.numerics.n_cells))
         geometry = np.zeros((capacity, 5))
         for k, cut in enumerate(self.cuts):
@@ -273,15 +273,16 @@ class CuttingModel:
             cut.strips, cut.geometry = planes[k], geometry[k]
         self._planes, self._geometry, self._n_planes = planes, geometry, n
 
-    def _add_cut(self, cut: Cut) -> None:
+    def _adopt_row(self, x_m: float, section: Section) -> None:
+        """Keep row n of the compiled state (filled by `try_new_cut`) as a new cut, with a spare row
+        after it for the next trial."""
+        k = self._n_planes
+        cut = Cut(x_m, section, float(self._geometry[k, 0]), self._planes[k])
+        cut.geometry = self._geometry[k]
         self.cuts.append(cut)
-        if len(self.cuts) > self._planes.shape[0]:
+        self._n_planes = k + 1
+        if self._n_planes == self._planes.shape[0]:
             self._store_cuts(2 * self._planes.shape[0])
-        else:
-            k = self._n_planes
-            self._planes[k], self._geometry[k] = cut.strips, cut.geometry
-            cut.strips, cut.geometry = self._planes[k], self._geometry[k]
-            self._n_planes = k + 1
 
     def compiled_state(self) -> tuple:
         """The model's arguments of `sim.tasks.cutting.strips.advance_cuts`: (planes, geometry,
@@ -350,18 +351,12 @@ class CuttingModel:
         section = self.material.shape.section(x_mid)
         if section is None:
             return None
-        cut = Cut.through(x_mid, section, self.numerics.n_cells)
-        out = self._out
-        cut_step(cut.strips, cut.geometry, p, e, v, w_ang, self._params, dt_s, edge_mass_kg, out)
-        if out[17] == 0.0:  # not touching uncut tissue: no new cut
-            return None
-        self._add_cut(cut)
-        if out[16] == 0.0:
-            return None
-        self._totals[0] += out[14]
-        self._totals[1] += out[18]
-        self._totals[3] = 1.0
-        return out
+        planes, geometry, n_cuts, _, params, out, totals = self.compiled_state()
+        if try_new_cut(planes, geometry, n_cuts, x_mid, section.half_width_m, section.half_height_m,
+                       section.z_center_m, self.numerics.n_cells, p, e, v, w_ang, params, dt_s, edge_mass_kg,
+                       out, totals):
+            self._adopt_row(x_mid, section)
+        return out if totals[3] else None
 
     def last_step(self) -> CuttingStep:
         """The last `advance_wrench`'s result as a `CuttingStep`."""

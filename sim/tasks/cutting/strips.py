@@ -231,3 +231,30 @@ def advance_cuts(planes, geometry, n_cuts, bounds, params, p, e, v, w, dt_s, edg
     totals[1] += out[18]
     totals[3] = 1.0
     return CONTACT
+
+
+@njit(cache=True, nogil=True)
+def try_new_cut(planes, geometry, n_cuts, x_m, half_width, half_height, z_center, n_cells, p, e, v, w, params,
+                dt_s, edge_mass_kg, out, totals):
+    """A new cut plane at x_m through the elliptic section (half_width, half_height, z_center), laid
+    out in row n_cuts of planes and geometry as `sim.tasks.cutting.model.Cut.through` lays out a cut,
+    then `cut_step` on it. Returns True when the edge presses on uncut tissue there: the caller keeps
+    the row as a cut (the step's sums are in totals, as `advance_cuts`); False leaves the row unused.
+    """
+    strips, geom = planes[n_cuts], geometry[n_cuts]
+    dy = 2.0 * half_width / n_cells
+    for i in range(n_cells):
+        y = -half_width + (i + 0.5) * dy
+        r = y / half_width
+        half = half_height * math.sqrt(max(1.0 - r * r, 0.0))
+        z_top = z_center + half
+        strips[0, i], strips[1, i], strips[2, i], strips[3, i] = y, z_center - half, z_top, z_top
+    geom[0], geom[1], geom[2], geom[3], geom[4] = dy, x_m, half_width, half_height, z_center
+    cut_step(strips, geom, p, e, v, w, params, dt_s, edge_mass_kg, out)
+    if out[17] == 0.0:  # not touching uncut tissue: no new cut
+        return False
+    if out[16] > 0.0:
+        totals[0] += out[14]
+        totals[1] += out[18]
+        totals[3] = 1.0
+    return True
