@@ -1,5 +1,7 @@
-"""Test double: the cutting model's step and the cutting hook as they were composed in Python before
-they were compiled into `advance_cuts` and `hook_step`, to check those bit for bit."""
+"""Test double: the cutting model's step and the cutting hook as they were composed in Python (and
+the hook's frame arithmetic as it was written) before they were compiled into `advance_cuts`,
+`try_new_cut` and `hook_step`, to check those bit for bit. Plain Python floats do the same IEEE
+arithmetic as the compiled code (numba without fast-math)."""
 
 from __future__ import annotations
 
@@ -8,9 +10,67 @@ import math
 import mujoco
 import numpy as np
 
-from sim.tasks.cutting.hook_kernels import apply_wrench, edge_in_object
 from sim.tasks.cutting.model import MIN_EDGE_ACROSS, Cut, CuttingModel
 from sim.tasks.cutting.strips import cut_step
+
+
+def previous_edge_in_object(site_pos, site_mat, jacp, jacr, qvel, R, origin, p, E, v, w, jt_u, e):
+    """`sim.tasks.cutting.hook_kernels.edge_in_object` as it was written (lists for the sums)."""
+    nv = qvel.shape[0]
+    vw = [0.0] * 6
+    for i in range(3):
+        sv, sw = 0.0, 0.0
+        for k in range(nv):
+            sv += jacp[i, k] * qvel[k]
+            sw += jacr[i, k] * qvel[k]
+        vw[i], vw[3 + i] = sv, sw
+    check = 0.0
+    for i in range(3):
+        sp, sv, sw = 0.0, 0.0, 0.0
+        for k in range(3):
+            sp += R[k, i] * (site_pos[k] - origin[k])
+            sv += R[k, i] * vw[k]
+            sw += R[k, i] * vw[3 + k]
+        p[i], v[i], w[i] = sp, sv, sw
+        check += sp * sp + sv * sv + sw * sw
+        for c in range(3):
+            s = 0.0
+            for k in range(3):
+                s += R[k, i] * site_mat[3 * k + c]
+            E[i, c] = s if c == 0 else -s
+    for i in range(3):
+        check += E[i, 0] * E[i, 0]
+        e[i] = E[i, 0]
+    u = [0.0] * 3
+    for i in range(3):
+        s = 0.0
+        for k in range(3):
+            s += R[i, k] * E[k, 0]
+        u[i] = s
+    for j in range(nv):
+        jt_u[0, j] = jacp[0, j] * u[0] + jacp[1, j] * u[1] + jacp[2, j] * u[2]
+    return check
+
+
+def previous_apply_wrench(R, wrench_obj, site_pos, com, applied, xfrc):
+    """`sim.tasks.cutting.hook_kernels.apply_wrench` as it was written (lists for the sums)."""
+    f = [0.0] * 3
+    t = [0.0] * 3
+    for i in range(3):
+        sf, st = 0.0, 0.0
+        for k in range(3):
+            sf += R[i, k] * wrench_obj[k]
+            st += R[i, k] * wrench_obj[3 + k]
+        f[i], t[i] = sf, st
+    rx, ry, rz = site_pos[0] - com[0], site_pos[1] - com[1], site_pos[2] - com[2]
+    t[0] += ry * f[2] - rz * f[1]
+    t[1] += rz * f[0] - rx * f[2]
+    t[2] += rx * f[1] - ry * f[0]
+    for i in range(3):
+        xfrc[i] += f[i] - applied[i]
+        xfrc[3 + i] += t[i] - applied[3 + i]
+        applied[i], applied[3 + i] = f[i], t[i]
+    return math.sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2])
 
 
 class ReferenceCuttingDouble:
@@ -85,13 +145,13 @@ def reference_hook_step(m, d, site, body, R, origin, model: ReferenceCuttingDoub
     mujoco.mj_kinematics(m, d)
     mujoco.mj_comPos(m, d)
     mujoco.mj_jacSite(m, d, jacp, jacr, site)
-    finite = edge_in_object(d.site_xpos[site], d.site_xmat[site], jacp, jacr, d.qvel, R, origin, p, E, v, w,
-                            jt_u, e)
+    finite = previous_edge_in_object(d.site_xpos[site], d.site_xmat[site], jacp, jacr, d.qvel, R, origin,
+                                     p, E, v, w, jt_u, e)
     assert math.isfinite(finite)
     mujoco.mj_solveM(m, d, minv_jt_u, jt_u)
     inverse_mass = float(jt_u[0] @ minv_jt_u[0])
     edge_mass_kg = 1.0 / inverse_mass if inverse_mass > 0.0 else math.inf
     out = model.advance_wrench(p, e, v, w, dt_s, edge_mass_kg)
-    force = apply_wrench(R, np.zeros(6) if out is None else out, d.site_xpos[site], d.xipos[body], applied,
-                         d.xfrc_applied[body])
+    force = previous_apply_wrench(R, np.zeros(6) if out is None else out, d.site_xpos[site], d.xipos[body],
+                                  applied, d.xfrc_applied[body])
     return out, force

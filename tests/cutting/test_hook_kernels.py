@@ -164,3 +164,30 @@ def test_hook_step_is_the_python_composition_bit_for_bit():
         q = q + dq * 1e-3
     assert contact > 200 and hook.cutting.fracture_energy_J == reference.fracture_energy_J > 0.0
     session.close()
+
+
+def test_frame_kernels_are_the_previous_ones_bit_for_bit():
+    """`edge_in_object` and `apply_wrench` (scalar sums, no lists) give exactly what they gave."""
+    from tests.cutting.cutting_reference_double import previous_apply_wrench, previous_edge_in_object
+
+    for _ in range(200):
+        nv = 7
+        scale = 10.0 ** RNG.uniform(-3, 2)
+        site_pos, origin, qvel = scale * RNG.normal(size=3), RNG.normal(size=3), RNG.normal(size=nv)
+        R_tcp, R = _rotation(), _rotation()
+        jacp, jacr = RNG.normal(size=(3, nv)), RNG.normal(size=(3, nv))
+        got = [np.empty(3), np.empty((3, 3)), np.empty(3), np.empty(3), np.empty((1, nv)), np.empty(3)]
+        expected = [np.empty_like(a) for a in got]
+        check = edge_in_object(site_pos, R_tcp.reshape(9), jacp, jacr, qvel, R, origin, *got)
+        mat = R_tcp.reshape(9)
+        check_ref = previous_edge_in_object(site_pos, mat, jacp, jacr, qvel, R, origin, *expected)
+        assert check == check_ref
+        for a, b in zip(got, expected, strict=True):
+            np.testing.assert_array_equal(a, b)
+        wrench, com = scale * RNG.normal(size=6), RNG.normal(size=3)
+        applied, xfrc = RNG.normal(size=6), RNG.normal(size=6)
+        applied_ref, xfrc_ref = applied.copy(), xfrc.copy()
+        assert apply_wrench(R, wrench, site_pos, com, applied, xfrc) == previous_apply_wrench(
+            R, wrench, site_pos, com, applied_ref, xfrc_ref)
+        np.testing.assert_array_equal(applied, applied_ref)
+        np.testing.assert_array_equal(xfrc, xfrc_ref)

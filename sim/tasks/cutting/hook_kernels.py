@@ -99,6 +99,27 @@ else:  # pragma: no cover - plain Python: the same C calls through ctypes
 
 
 @njit(cache=True, nogil=True)
+def _dot(a, b):
+    """sum_k a[k] b[k], in index order from 0.0."""
+    s = 0.0
+    for k in range(b.shape[0]):
+        s += a[k] * b[k]
+    return s
+
+
+@njit(cache=True, nogil=True)
+def _rotate(R, i, a0, a1, a2):
+    """(R a)_i, summed over k = 0, 1, 2 from 0.0."""
+    return 0.0 + R[i, 0] * a0 + R[i, 1] * a1 + R[i, 2] * a2
+
+
+@njit(cache=True, nogil=True)
+def _rotate_back(R, i, a0, a1, a2):
+    """(R^T a)_i, summed over k = 0, 1, 2 from 0.0."""
+    return 0.0 + R[0, i] * a0 + R[1, i] * a1 + R[2, i] * a2
+
+
+@njit(cache=True, nogil=True)
 def edge_in_object(site_pos, site_mat, jacp, jacr, qvel, R, origin, p, E, v, w, jt_u, e):
     """Edge site in the object frame (R, origin: the object's pose in the world), in place:
 
@@ -107,39 +128,25 @@ def edge_in_object(site_pos, site_mat, jacp, jacr, qvel, R, origin, p, E, v, w, 
         jt_u = J_p^T (R E[:, 0])  (for the apparent mass along the edge),  e = E[:, 0] (the edge direction).
 
     Returns p.p + v.v + w.w + E[:, 0].E[:, 0] (finite iff all of them are)."""
-    nv = qvel.shape[0]
-    vw = [0.0] * 6
-    for i in range(3):
-        sv, sw = 0.0, 0.0
-        for k in range(nv):
-            sv += jacp[i, k] * qvel[k]
-            sw += jacr[i, k] * qvel[k]
-        vw[i], vw[3 + i] = sv, sw
+    vx, vy, vz = _dot(jacp[0], qvel), _dot(jacp[1], qvel), _dot(jacp[2], qvel)
+    wx, wy, wz = _dot(jacr[0], qvel), _dot(jacr[1], qvel), _dot(jacr[2], qvel)
+    dx, dy, dz = site_pos[0] - origin[0], site_pos[1] - origin[1], site_pos[2] - origin[2]
     check = 0.0
     for i in range(3):
-        sp, sv, sw = 0.0, 0.0, 0.0
-        for k in range(3):
-            sp += R[k, i] * (site_pos[k] - origin[k])
-            sv += R[k, i] * vw[k]
-            sw += R[k, i] * vw[3 + k]
+        sp = _rotate_back(R, i, dx, dy, dz)
+        sv, sw = _rotate_back(R, i, vx, vy, vz), _rotate_back(R, i, wx, wy, wz)
         p[i], v[i], w[i] = sp, sv, sw
         check += sp * sp + sv * sv + sw * sw
         for c in range(3):
-            s = 0.0
-            for k in range(3):
-                s += R[k, i] * site_mat[3 * k + c]
+            s = _rotate_back(R, i, site_mat[c], site_mat[3 + c], site_mat[6 + c])
             E[i, c] = s if c == 0 else -s
     for i in range(3):
         check += E[i, 0] * E[i, 0]
         e[i] = E[i, 0]
-    u = [0.0] * 3
-    for i in range(3):
-        s = 0.0
-        for k in range(3):
-            s += R[i, k] * E[k, 0]
-        u[i] = s
-    for j in range(nv):
-        jt_u[0, j] = jacp[0, j] * u[0] + jacp[1, j] * u[1] + jacp[2, j] * u[2]
+    ex, ey, ez = e[0], e[1], e[2]
+    u0, u1, u2 = _rotate(R, 0, ex, ey, ez), _rotate(R, 1, ex, ey, ez), _rotate(R, 2, ex, ey, ez)
+    for j in range(qvel.shape[0]):
+        jt_u[0, j] = jacp[0, j] * u0 + jacp[1, j] * u1 + jacp[2, j] * u2
     return check
 
 
@@ -149,23 +156,19 @@ def apply_wrench(R, wrench_obj, site_pos, com, applied, xfrc):
     at the tool's centre of mass: force = R f, torque = R t + (x_site - com) x force; `xfrc` (the
     tool body's row of xfrc_applied) gets the change from `applied`, which then holds the new wrench.
     Returns |force|."""
-    f = [0.0] * 3
-    t = [0.0] * 3
-    for i in range(3):
-        sf, st = 0.0, 0.0
-        for k in range(3):
-            sf += R[i, k] * wrench_obj[k]
-            st += R[i, k] * wrench_obj[3 + k]
-        f[i], t[i] = sf, st
+    fx, fy, fz = wrench_obj[0], wrench_obj[1], wrench_obj[2]
+    tx, ty, tz = wrench_obj[3], wrench_obj[4], wrench_obj[5]
+    f0, f1, f2 = _rotate(R, 0, fx, fy, fz), _rotate(R, 1, fx, fy, fz), _rotate(R, 2, fx, fy, fz)
+    t0, t1, t2 = _rotate(R, 0, tx, ty, tz), _rotate(R, 1, tx, ty, tz), _rotate(R, 2, tx, ty, tz)
     rx, ry, rz = site_pos[0] - com[0], site_pos[1] - com[1], site_pos[2] - com[2]
-    t[0] += ry * f[2] - rz * f[1]
-    t[1] += rz * f[0] - rx * f[2]
-    t[2] += rx * f[1] - ry * f[0]
-    for i in range(3):
-        xfrc[i] += f[i] - applied[i]
-        xfrc[3 + i] += t[i] - applied[3 + i]
-        applied[i], applied[3 + i] = f[i], t[i]
-    return math.sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2])
+    t0 += ry * f2 - rz * f1
+    t1 += rz * f0 - rx * f2
+    t2 += rx * f1 - ry * f0
+    wrench = (f0, f1, f2, t0, t1, t2)
+    for i in range(6):
+        xfrc[i] += wrench[i] - applied[i]
+        applied[i] = wrench[i]
+    return math.sqrt(f0 * f0 + f1 * f1 + f2 * f2)
 
 
 @njit(cache=True, nogil=True)
