@@ -20,7 +20,7 @@ from sim.tasks.cutting.strips import CONTACT, NEW_CUT, advance_cuts
 
 try:
     from llvmlite import ir
-    from numba import njit, types
+    from numba import carray, njit, types
     from numba.extending import intrinsic
 except ImportError:  # pragma: no cover - only where numba has no wheel
     intrinsic = None
@@ -45,21 +45,48 @@ def _library() -> ctypes.CDLL:
 
 
 class MujocoCalls:
-    """Addresses for `hook_step`: model, data and the C functions it calls, as an int64 array
-    [mjModel*, mjData*, mj_kinematics, mj_comPos, mj_jacSite, mj_solveM, site id]."""
+    """What `hook_step` reads of MuJoCo, as an int64 array (`MJ`): the model and data, the C functions
+    it calls, the tcp site's id, and the addresses of the data's rows it reads or writes (MjData's
+    buffers are allocated once, so the addresses hold as long as the data lives)."""
 
     _functions: tuple[int, ...] | None = None
 
     @classmethod
-    def of(cls, model: mujoco.MjModel, data: mujoco.MjData, site: int) -> np.ndarray:
+    def of(cls, model: mujoco.MjModel, data: mujoco.MjData, site: int, body: int) -> np.ndarray:
         if cls._functions is None:
             lib = _library()
             cls._functions = tuple(ctypes.cast(getattr(lib, name), ctypes.c_void_p).value
                                    for name in ("mj_kinematics", "mj_comPos", "mj_jacSite", "mj_solveM"))
-        return np.array([model._address, data._address, *cls._functions, site], dtype=np.int64)
+        rows = (data.site_xpos[site], data.site_xmat[site], data.qvel, data.xipos[body],
+                data.xfrc_applied[body])
+        addresses = [model._address, data._address, *cls._functions, site, *(r.ctypes.data for r in rows)]
+        return np.array(addresses, dtype=np.int64)
+
+
+MJ = ("model", "data", "mj_kinematics", "mj_comPos", "mj_jacSite", "mj_solveM", "site",
+      "site_xpos", "site_xmat", "qvel", "xipos", "xfrc_applied")
+"""Entries of `MujocoCalls.of`'s array (the last five: addresses of the site's, the tool body's rows)."""
+_R, _ORIGIN, _P, _E, _V, _W, _EDGE_FRAME, _APPLIED, _ZEROS = 0, 9, 12, 15, 18, 21, 24, 33, 39
+_EDGE_MASS, _FORCE, _DT, WORK_SIZE = 45, 46, 47, 48
+WORK = {"R": slice(_R, _R + 9), "origin": slice(_ORIGIN, _ORIGIN + 3), "p": slice(_P, _P + 3),
+        "e": slice(_E, _E + 3), "v": slice(_V, _V + 3), "w": slice(_W, _W + 3),
+        "E": slice(_EDGE_FRAME, _EDGE_FRAME + 9), "applied": slice(_APPLIED, _APPLIED + 6),
+        "no_wrench": slice(_ZEROS, _ZEROS + 6), "edge_mass_kg": _EDGE_MASS, "force_N": _FORCE, "dt_s": _DT}
+"""Layout of the hook's work array (float64, WORK_SIZE): the object's pose (R row-major, origin),
+the edge frame in the object frame (p, e, v, w, E row-major), the wrench applied now, zeros, the edge
+mass and |force| of the step, the time step."""
 
 
 if intrinsic is not None:
+
+    @intrinsic
+    def _doubles_at(typingctx, address):
+        """The address as a float64 pointer (for numba.carray)."""
+
+        def codegen(context, builder, signature, args):
+            return builder.inttoptr(args[0], context.get_value_type(signature.return_type))
+
+        return types.CPointer(types.float64)(address), codegen
 
     @intrinsic
     def _call_md(typingctx, fn, m, d):
@@ -88,7 +115,15 @@ if intrinsic is not None:
 
         return types.none(fn, m, d, a, b, n), codegen
 
+    _carray = carray
+
 else:  # pragma: no cover - plain Python: the same C calls through ctypes
+
+    def _doubles_at(address):
+        return ctypes.cast(int(address), ctypes.POINTER(ctypes.c_double))
+
+    def _carray(pointer, shape):
+        return np.ctypeslib.as_array(pointer, shape)
 
     def _call_md(fn, m, d):
         ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p)(int(fn))(int(m), int(d))
@@ -172,17 +207,14 @@ def apply_wrench(R, wrench_obj, site_pos, com, applied, xfrc):
 
 
 @njit(cache=True, nogil=True)
-def hook_step(mj, site_pos, site_mat, qvel, com, xfrc, R, origin, jac, frame, applied, no_wrench,
-              planes, geometry, n_cuts, bounds, params, dt_s, out, totals):
+def hook_step(mj, work, jac, planes, geometry, n_cuts, bounds, params, out, totals):
     """One step of the cutting hook near the object, before mj_step; returns NONFINITE, or the result
-    of `advance_cuts` (on NEW_CUT the wrench is not applied yet: the caller makes the cut, then
+    of `advance_cuts` (on NEW_CUT the wrench is not applied yet: the caller tries the new cut, then
     calls `apply_wrench`).
 
-    mj: `MujocoCalls`; site_pos, site_mat, qvel, com, xfrc: the data's rows of the tcp site, the joint
-    velocities, the tool's centre of mass and its xfrc_applied row; R, origin: the object's pose;
-    jac (8 x nv): rows J_p, J_r (mj_jacSite), jt_u, M^-1 jt_u; frame (23): p, e, v, w, E (3 x 3),
-    the edge mass and |force| (written); applied, no_wrench: as `apply_wrench`, zeros;
-    planes ... totals: the cutting model's (`CuttingModel.compiled_state`).
+    mj: `MujocoCalls` (layout `MJ`); work: the hook's numbers (layout `WORK`); jac (8 x nv): rows J_p,
+    J_r (mj_jacSite), jt_u, M^-1 jt_u; planes ... totals: the cutting model's
+    (`sim.tasks.cutting.model.CuttingModel.compiled_state`).
 
     The same operations as the Python composition: mj_kinematics, mj_comPos (poses and motion axes
     of the current state, as mj_step will use them), mj_jacSite, `edge_in_object`, the apparent
@@ -190,23 +222,29 @@ def hook_step(mj, site_pos, site_mat, qvel, com, xfrc, R, origin, jac, frame, ap
     index order, as numpy's dot of short vectors), `advance_cuts`, `apply_wrench`.
     """
     m, d = mj[0], mj[1]
+    nv = jac.shape[1]
+    site_pos, site_mat = _carray(_doubles_at(mj[7]), (3,)), _carray(_doubles_at(mj[8]), (9,))
+    qvel, com = _carray(_doubles_at(mj[9]), (nv,)), _carray(_doubles_at(mj[10]), (3,))
+    xfrc = _carray(_doubles_at(mj[11]), (6,))
+    R, origin = work[_R:_R + 9].reshape((3, 3)), work[_ORIGIN:_ORIGIN + 3]
+    p, e, v, w = work[_P:_P + 3], work[_E:_E + 3], work[_V:_V + 3], work[_W:_W + 3]
+    E = work[_EDGE_FRAME:_EDGE_FRAME + 9].reshape((3, 3))
+    applied, no_wrench = work[_APPLIED:_APPLIED + 6], work[_ZEROS:_ZEROS + 6]
     _call_md(mj[2], m, d)
     _call_md(mj[3], m, d)
     jacp, jacr, jt_u, minv_jt_u = jac[0:3], jac[3:6], jac[6:7], jac[7:8]
     _call_mdppi(mj[4], m, d, jacp.ctypes.data, jacr.ctypes.data, mj[6])
-    p, e, v, w = frame[0:3], frame[3:6], frame[6:9], frame[9:12]
-    E = frame[12:21].reshape((3, 3))
     finite = edge_in_object(site_pos, site_mat, jacp, jacr, qvel, R, origin, p, E, v, w, jt_u, e)
     if not math.isfinite(finite):
         return NONFINITE
     _call_mdppi(mj[5], m, d, minv_jt_u.ctypes.data, jt_u.ctypes.data, 1)
     inverse_mass = 0.0
-    for k in range(jac.shape[1]):
+    for k in range(nv):
         inverse_mass += jt_u[0, k] * minv_jt_u[0, k]
     edge_mass_kg = 1.0 / inverse_mass if inverse_mass > 0.0 else math.inf
-    frame[21] = edge_mass_kg
-    status = advance_cuts(planes, geometry, n_cuts, bounds, params, p, e, v, w, dt_s, edge_mass_kg, out,
+    work[_EDGE_MASS] = edge_mass_kg
+    status = advance_cuts(planes, geometry, n_cuts, bounds, params, p, e, v, w, work[_DT], edge_mass_kg, out,
                           totals)
     if status != NEW_CUT:
-        frame[22] = apply_wrench(R, out if status == CONTACT else no_wrench, site_pos, com, applied, xfrc)
+        work[_FORCE] = apply_wrench(R, out if status == CONTACT else no_wrench, site_pos, com, applied, xfrc)
     return status

@@ -20,13 +20,13 @@ only, never for skills or monitors).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import mujoco
 import numpy as np
 
-from sim.tasks.cutting.hook_kernels import NONFINITE, MujocoCalls, apply_wrench, hook_step
+from sim.tasks.cutting.hook_kernels import NONFINITE, WORK, WORK_SIZE, MujocoCalls, apply_wrench, hook_step
 from sim.tasks.cutting.materials import Material, material
 from sim.tasks.cutting.model import Blade, CuttingModel, CuttingNumerics, CuttingStep
 from sim.tasks.cutting.strips import CONTACT, NEW_CUT, NO_CONTACT, OUT
@@ -65,26 +65,24 @@ class CuttingHook:
     tcp_site: str = "tcp"
     force_max_N: float = 0.0
     cut_through_time_s: float | None = None
-    _applied: np.ndarray = field(default_factory=lambda: np.zeros(6))
 
     def __post_init__(self) -> None:
         m, d = self.model, self.data
         self._body = m.body(self.tool_body).id
         self._site = m.site(self.tcp_site).id
-        self._mj = MujocoCalls.of(m, d, self._site)
+        self._mj = MujocoCalls.of(m, d, self._site, self._body)
         self._jac = np.zeros((8, m.nv))  # J_p, J_r of the site, J_p^T u, M^-1 J_p^T u (`hook_step`)
-        self._frame = np.zeros(23)  # edge frame in the object frame, edge mass, |force| (`hook_step`)
-        self._p_obj, self._e_obj, self._v_obj, self._w_obj = (self._frame[i:i + 3] for i in range(0, 12, 3))
-        self._no_wrench = np.zeros(6)
+        self._work = work = np.zeros(WORK_SIZE)  # the hook's numbers (`hook_kernels.WORK`)
+        self._R, self._p = work[WORK["R"]].reshape(3, 3), work[WORK["origin"]]
+        self._R[:], self._p[:] = self.object_rotation, self.object_position_m
+        self._p_obj, self._e_obj, self._v_obj, self._w_obj = (work[WORK[k]] for k in "pevw")
+        self._applied, self._no_wrench = work[WORK["applied"]], work[WORK["no_wrench"]]
+        work[WORK["dt_s"]] = self._dt = float(m.opt.timestep)
         self._applying = False  # a wrench may be applied (cleared far from the object)
         self._stepped_once = False
-        self._dt = float(m.opt.timestep)
-        self._R = np.asarray(self.object_rotation, dtype=float)
-        self._p = np.asarray(self.object_position_m, dtype=float)
         self._p_list = self._p.tolist()
         # views of the data's fixed buffers, read every step (an attribute read makes a new array)
-        self._site_pos, self._site_mat = d.site_xpos[self._site], d.site_xmat[self._site]
-        self._qvel, self._com = d.qvel, d.xipos[self._body]
+        self._site_pos, self._com = d.site_xpos[self._site], d.xipos[self._body]
         self._xfrc = d.xfrc_applied[self._body]
         shape = self.cutting.material.shape
         self._reach_m = (
@@ -106,20 +104,21 @@ class CuttingHook:
             return
         c = self.cutting
         planes, geometry, n_cuts, bounds, params, out, totals = c.compiled_state()
-        status = hook_step(self._mj, self._site_pos, self._site_mat, self._qvel, self._com, self._xfrc,
-                           self._R, self._p, self._jac, self._frame, self._applied, self._no_wrench,
-                           planes, geometry, n_cuts, bounds, params, self._dt, out, totals)
+        status = hook_step(self._mj, self._work, self._jac, planes, geometry, n_cuts, bounds, params, out,
+                           totals)
         if status == NONFINITE:
             raise ValueError("CuttingModel.step: blade pose/velocity contains NaN or inf")
         self._applying = self._stepped_once = True
         if status == NEW_CUT:
-            p, e, v, w, edge_mass_kg = self._p_obj, self._e_obj, self._v_obj, self._w_obj, self._frame[21]
+            p, e, v, w = self._p_obj, self._e_obj, self._v_obj, self._w_obj
+            edge_mass_kg = self._work[WORK["edge_mass_kg"]]
             wrench = c.advance_new_cut(p, e, v, w, self._dt, edge_mass_kg)
             status = NO_CONTACT if wrench is None else CONTACT
-            self._frame[22] = apply_wrench(self._R, self._no_wrench if wrench is None else wrench,
-                                           self._site_pos, self._com, self._applied, self._xfrc)
+            force_N = apply_wrench(self._R, self._no_wrench if wrench is None else wrench, self._site_pos,
+                                   self._com, self._applied, self._xfrc)
+            self._work[WORK["force_N"]] = force_N
         if status == CONTACT:
-            self.force_max_N = max(self.force_max_N, float(self._frame[22]))
+            self.force_max_N = max(self.force_max_N, float(self._work[WORK["force_N"]]))
             # the front moves only in a step that fractures, and only then can the cut have gone through
             if self.cut_through_time_s is None and out[_CUT_THROUGH] > 0.0:
                 self.cut_through_time_s = float(d.time)
