@@ -272,6 +272,7 @@ class CuttingModel:
             planes[k], geometry[k] = cut.strips, cut.geometry
             cut.strips, cut.geometry = planes[k], geometry[k]
         self._planes, self._geometry, self._n_planes = planes, geometry, n
+        self._publish()
 
     def _adopt_row(self, x_m: float, section: Section) -> None:
         """Keep row n of the compiled state (filled by `try_new_cut`) as a new cut, with a spare row
@@ -283,6 +284,13 @@ class CuttingModel:
         self._n_planes = k + 1
         if self._n_planes == self._planes.shape[0]:
             self._store_cuts(2 * self._planes.shape[0])
+        else:
+            self._publish()
+
+    def _publish(self) -> None:
+        """Refresh what `compiled_state` returns (after the rows moved or the number of cuts changed)."""
+        self._compiled_args = (self._planes, self._geometry, self._n_planes, self._bounds, self._params,
+                               self._out, self._totals)
 
     def compiled_state(self) -> tuple:
         """The model's arguments of `sim.tasks.cutting.strips.advance_cuts`: (planes, geometry,
@@ -290,8 +298,7 @@ class CuttingModel:
         kernel that runs the step inside its own compiled call (then `advance_new_cut` on NEW_CUT)."""
         if self._n_planes != len(self.cuts):  # the list was changed from outside (e.g. cleared)
             self._store_cuts()
-        return (self._planes, self._geometry, self._n_planes, self._bounds, self._params, self._out,
-                self._totals)
+        return self._compiled_args
 
     def step(
         self,

@@ -103,9 +103,8 @@ class CuttingHook:
                 self._applying = False
             return
         c = self.cutting
-        planes, geometry, n_cuts, bounds, params, out, totals = c.compiled_state()
-        status = hook_step(self._mj, self._work, self._jac, planes, geometry, n_cuts, bounds, params, out,
-                           totals)
+        state = c.compiled_state()
+        status = hook_step(self._mj, self._work, self._jac, *state)
         if status == NONFINITE:
             raise ValueError("CuttingModel.step: blade pose/velocity contains NaN or inf")
         self._applying = self._stepped_once = True
@@ -120,7 +119,7 @@ class CuttingHook:
         if status == CONTACT:
             self.force_max_N = max(self.force_max_N, float(self._work[WORK["force_N"]]))
             # the front moves only in a step that fractures, and only then can the cut have gone through
-            if self.cut_through_time_s is None and out[_CUT_THROUGH] > 0.0:
+            if self.cut_through_time_s is None and state[5][_CUT_THROUGH] > 0.0:  # the model's output
                 self.cut_through_time_s = float(d.time)
 
     @property
