@@ -16,8 +16,8 @@ restraint. When every strip's front has reached the bottom of the section the ob
 through; below that the blade meets the board, which is the rigid-body simulator's job.
 
 The step over the cut planes and their strips (`sim.tasks.cutting.strips`) is compiled with numba: a
-step costs a few microseconds, so the model can run at the physics rate. Only trying a new cut plane
-(the blade reaching uncut tissue away from every cut) is Python.
+step costs a few microseconds, so the model can run at the physics rate. Only looking up the section
+of a new cut plane (the blade reaching uncut tissue away from every cut) is Python.
 
 Frames. Everything is expressed in the object frame (see `sim.tasks.cutting.shapes`): x along the
 object's long axis, z up, origin on the board. The blade's edge site frame has its origin at the
