@@ -219,7 +219,8 @@ def hook_step(mj, work, jac, planes, geometry, n_cuts, bounds, params, out, tota
     The same operations as the Python composition: mj_kinematics, mj_comPos (poses and motion axes
     of the current state, as mj_step will use them), mj_jacSite, `edge_in_object`, the apparent
     mass 1 / (u^T J M^-1 J^T u) with the mass matrix factor of the last step (mj_solveM; the sum in
-    index order, as numpy's dot of short vectors), `advance_cuts`, `apply_wrench`.
+    index order, which is numpy's BLAS dot for fewer than 16 joints, the arm's 7 here: longer
+    vectors are summed in blocks there), `advance_cuts`, `apply_wrench`.
     """
     m, d = mj[0], mj[1]
     nv = jac.shape[1]
