@@ -89,7 +89,7 @@ if intrinsic is not None:
         return types.CPointer(types.float64)(address), codegen
 
     @intrinsic
-    def _call_md(typingctx, fn, m, d):
+    def _mj_call(typingctx, fn, m, d):
         """void fn(const mjModel* m, mjData* d) at address fn."""
 
         def codegen(context, builder, signature, args):
@@ -102,7 +102,7 @@ if intrinsic is not None:
         return types.none(fn, m, d), codegen
 
     @intrinsic
-    def _call_mdppi(typingctx, fn, m, d, a, b, n):
+    def _mj_call_arrays(typingctx, fn, m, d, a, b, n):
         """void fn(const mjModel* m, mjData* d, mjtNum* a, mjtNum* b, int n) at address fn."""
 
         def codegen(context, builder, signature, args):
@@ -125,10 +125,10 @@ else:  # pragma: no cover - plain Python: the same C calls through ctypes
     def _carray(pointer, shape):
         return np.ctypeslib.as_array(pointer, shape)
 
-    def _call_md(fn, m, d):
+    def _mj_call(fn, m, d):
         ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p)(int(fn))(int(m), int(d))
 
-    def _call_mdppi(fn, m, d, a, b, n):
+    def _mj_call_arrays(fn, m, d, a, b, n):
         signature = ctypes.CFUNCTYPE(None, *[ctypes.c_void_p] * 4, ctypes.c_int)
         signature(int(fn))(int(m), int(d), int(a), int(b), int(n))
 
@@ -231,14 +231,14 @@ def hook_step(mj, work, jac, planes, geometry, n_cuts, bounds, params, out, tota
     p, e, v, w = work[_P:_P + 3], work[_E:_E + 3], work[_V:_V + 3], work[_W:_W + 3]
     E = work[_EDGE_FRAME:_EDGE_FRAME + 9].reshape((3, 3))
     applied, no_wrench = work[_APPLIED:_APPLIED + 6], work[_ZEROS:_ZEROS + 6]
-    _call_md(mj[2], m, d)
-    _call_md(mj[3], m, d)
+    _mj_call(mj[2], m, d)  # mj_kinematics
+    _mj_call(mj[3], m, d)  # mj_comPos
     jacp, jacr, jt_u, minv_jt_u = jac[0:3], jac[3:6], jac[6:7], jac[7:8]
-    _call_mdppi(mj[4], m, d, jacp.ctypes.data, jacr.ctypes.data, mj[6])
+    _mj_call_arrays(mj[4], m, d, jacp.ctypes.data, jacr.ctypes.data, mj[6])  # mj_jacSite at the site
     finite = edge_in_object(site_pos, site_mat, jacp, jacr, qvel, R, origin, p, E, v, w, jt_u, e)
     if not math.isfinite(finite):
         return NONFINITE
-    _call_mdppi(mj[5], m, d, minv_jt_u.ctypes.data, jt_u.ctypes.data, 1)
+    _mj_call_arrays(mj[5], m, d, minv_jt_u.ctypes.data, jt_u.ctypes.data, 1)  # mj_solveM, one row
     inverse_mass = 0.0
     for k in range(nv):
         inverse_mass += jt_u[0, k] * minv_jt_u[0, k]
