@@ -4,7 +4,8 @@ Each step, before `mj_step`, the hook reads the knife's edge frame (the tool's `
 the edge, x along the edge, z from the spine towards the edge) and its velocity from the current
 joint state, expresses them in the object frame, steps the `CuttingModel` and applies the resulting
 wrench to the tool body through `data.xfrc_applied` (force at the body's centre of mass, torque moved
-there from the edge). The frame arithmetic is compiled (`sim.tasks.cutting.hook_kernels`). The wrist
+there from the edge). All of it is one compiled call (`sim.tasks.cutting.hook_kernels.hook_step`);
+only a step that may start a new cut plane goes back to the model's Python. The wrist
 force/torque sensor then measures the cutting forces like any other load. The vegetable itself must
 not collide with the knife (the model supplies those forces); it may collide with everything else,
 and the board stops the blade once the cut is through.
@@ -19,17 +20,16 @@ only, never for skills or monitors).
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import mujoco
 import numpy as np
 
-from sim.tasks.cutting.hook_kernels import apply_wrench, edge_in_object
+from sim.tasks.cutting.hook_kernels import NONFINITE, WORK, WORK_SIZE, MujocoCalls, apply_wrench, hook_step
 from sim.tasks.cutting.materials import Material, material
 from sim.tasks.cutting.model import Blade, CuttingModel, CuttingNumerics, CuttingStep
-from sim.tasks.cutting.strips import OUT
+from sim.tasks.cutting.strips import CONTACT, NEW_CUT, NO_CONTACT, OUT
 from skills.control.robot import Tool, get_tool
 
 _CUT_THROUGH = OUT.index("cut_through")
@@ -65,30 +65,24 @@ class CuttingHook:
     tcp_site: str = "tcp"
     force_max_N: float = 0.0
     cut_through_time_s: float | None = None
-    _applied: np.ndarray = field(default_factory=lambda: np.zeros(6))
 
     def __post_init__(self) -> None:
         m, d = self.model, self.data
         self._body = m.body(self.tool_body).id
         self._site = m.site(self.tcp_site).id
-        self._jacp = np.zeros((3, m.nv))
-        self._jacr = np.zeros((3, m.nv))
-        self._minv_jt_u = np.zeros((1, m.nv))
-        self._jt_u = np.zeros((1, m.nv))
-        self._minv_jt_u_row, self._jt_u_row = self._minv_jt_u[0], self._jt_u[0]
-        self._p_obj, self._v_obj, self._w_obj = np.zeros(3), np.zeros(3), np.zeros(3)
-        self._E_obj = np.zeros((3, 3))
-        self._e_obj = np.zeros(3)
-        self._no_wrench = np.zeros(6)
+        self._mj = MujocoCalls.of(m, d, self._site, self._body)
+        self._jac = np.zeros((8, m.nv))  # J_p, J_r of the site, J_p^T u, M^-1 J_p^T u (`hook_step`)
+        self._work = work = np.zeros(WORK_SIZE)  # the hook's numbers (`hook_kernels.WORK`)
+        self._R, self._p = work[WORK["R"]].reshape(3, 3), work[WORK["origin"]]
+        self._R[:], self._p[:] = self.object_rotation, self.object_position_m
+        self._p_obj, self._e_obj, self._v_obj, self._w_obj = (work[WORK[k]] for k in "pevw")
+        self._applied, self._no_wrench = work[WORK["applied"]], work[WORK["no_wrench"]]
+        work[WORK["dt_s"]] = self._dt = float(m.opt.timestep)
         self._applying = False  # a wrench may be applied (cleared far from the object)
         self._stepped_once = False
-        self._dt = float(m.opt.timestep)
-        self._R = np.asarray(self.object_rotation, dtype=float)
-        self._p = np.asarray(self.object_position_m, dtype=float)
         self._p_list = self._p.tolist()
         # views of the data's fixed buffers, read every step (an attribute read makes a new array)
-        self._site_pos, self._site_mat = d.site_xpos[self._site], d.site_xmat[self._site]
-        self._qvel, self._com = d.qvel, d.xipos[self._body]
+        self._site_pos, self._com = d.site_xpos[self._site], d.xipos[self._body]
         self._xfrc = d.xfrc_applied[self._body]
         shape = self.cutting.material.shape
         self._reach_m = (
@@ -108,27 +102,24 @@ class CuttingHook:
                 self._applied[:] = 0.0
                 self._applying = False
             return
-        mujoco.mj_kinematics(m, d)  # poses of the current state, as mj_step will use them
-        mujoco.mj_comPos(m, d)
-        mujoco.mj_jacSite(m, d, self._jacp, self._jacr, self._site)
-        p, E, v, w, jt_u = self._p_obj, self._E_obj, self._v_obj, self._w_obj, self._jt_u
-        finite = edge_in_object(self._site_pos, self._site_mat, self._jacp, self._jacr, self._qvel, self._R,
-                                self._p, p, E, v, w, jt_u, self._e_obj)
-        if not math.isfinite(finite):
+        c = self.cutting
+        state = c.compiled_state()
+        status = hook_step(self._mj, self._work, self._jac, *state)
+        if status == NONFINITE:
             raise ValueError("CuttingModel.step: blade pose/velocity contains NaN or inf")
-        # the knife's apparent mass along its edge, 1 / (u^T J M^-1 J^T u), with the mass matrix
-        # factor of the last step (the slice force is applied implicitly against it)
-        mujoco.mj_solveM(m, d, self._minv_jt_u, jt_u)
-        inverse_mass = float(self._jt_u_row @ self._minv_jt_u_row)
-        edge_mass_kg = 1.0 / inverse_mass if inverse_mass > 0.0 else math.inf
-        out = self.cutting.advance_wrench(p, self._e_obj, v, w, self._dt, edge_mass_kg)
         self._applying = self._stepped_once = True
-        force_N = apply_wrench(self._R, self._no_wrench if out is None else out, self._site_pos, self._com,
-                               self._applied, self._xfrc)
-        if out is not None:
-            self.force_max_N = max(self.force_max_N, force_N)
+        if status == NEW_CUT:
+            p, e, v, w = self._p_obj, self._e_obj, self._v_obj, self._w_obj
+            edge_mass_kg = self._work[WORK["edge_mass_kg"]]
+            wrench = c.advance_new_cut(p, e, v, w, self._dt, edge_mass_kg)
+            status = NO_CONTACT if wrench is None else CONTACT
+            force_N = apply_wrench(self._R, self._no_wrench if wrench is None else wrench, self._site_pos,
+                                   self._com, self._applied, self._xfrc)
+            self._work[WORK["force_N"]] = force_N
+        if status == CONTACT:
+            self.force_max_N = max(self.force_max_N, float(self._work[WORK["force_N"]]))
             # the front moves only in a step that fractures, and only then can the cut have gone through
-            if self.cut_through_time_s is None and out[_CUT_THROUGH] > 0.0:
+            if self.cut_through_time_s is None and state[5][_CUT_THROUGH] > 0.0:  # the model's output
                 self.cut_through_time_s = float(d.time)
 
     @property
