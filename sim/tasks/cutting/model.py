@@ -292,6 +292,11 @@ class CuttingModel:
         self._compiled_args = (self._planes, self._geometry, self._n_planes, self._bounds, self._params,
                                self._out, self._totals)
 
+    @property
+    def output(self) -> np.ndarray:
+        """The last step's output array (`sim.tasks.cutting.strips.OUT`), written in place by each step."""
+        return self._out
+
     def compiled_state(self) -> tuple:
         """The model's arguments of `sim.tasks.cutting.strips.advance_cuts`: (planes, geometry,
         n_cuts, bounds, params) before the blade motion, (out, totals) after it; for a simulator's

@@ -119,7 +119,7 @@ class CuttingHook:
         if status == CONTACT:
             self.force_max_N = max(self.force_max_N, float(self._work[WORK["force_N"]]))
             # the front moves only in a step that fractures, and only then can the cut have gone through
-            if self.cut_through_time_s is None and state[5][_CUT_THROUGH] > 0.0:  # the model's output
+            if self.cut_through_time_s is None and c.output[_CUT_THROUGH] > 0.0:
                 self.cut_through_time_s = float(d.time)
 
     @property
