@@ -26,13 +26,13 @@ class CriticalDamping:
 
     def __init__(self, n: int, floor_rad_s: float = 0.0) -> None:
         self.n = n
-        self._floor_sq = floor_rad_s * floor_rad_s
+        self.floor_sq = floor_rad_s * floor_rad_s
 
     def __call__(self, K: np.ndarray, Lambda: np.ndarray, zeta: float,
                  out: np.ndarray | None = None) -> np.ndarray:
         """D for K, Lambda and zeta, into `out` where given (e.g. a block of a larger damping matrix)."""
         D = np.empty((self.n, self.n)) if out is None else out
-        if not kernels.critical_damping(K, Lambda, float(zeta), self._floor_sq, D):
+        if not kernels.critical_damping(K, Lambda, float(zeta), self.floor_sq, D):
             D[:] = np.nan  # non-finite state: NaN torques, which the torque limiter replaces
         return D
 

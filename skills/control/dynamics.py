@@ -22,7 +22,7 @@ from skills.control import kernels
 from skills.control.rigid_body import SerialChain
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-_SINGULAR_GUARD = 1e-6
+SINGULAR_GUARD = 1e-6
 """Added to J M^-1 J^T before inversion: bounds Lambda near singular configurations."""
 
 
@@ -69,6 +69,9 @@ class ArmDynamics:
         self.chain = SerialChain.from_model(arm.model, arm.tcp_frame_id)
         """The compiled rigid-body terms, or None where pinocchio's algorithms are used."""
         self._chain_terms = None if self.chain is None else self.chain.bound_terms()
+        self.chain_packed = None if self.chain is None else self.chain.packed()
+        """The chain's constants in one array, for law steps compiled with the terms
+        (`skills.control.law_steps`); None where pinocchio computes the terms."""
 
     def update(self, q: np.ndarray, dq: np.ndarray, *, task_inertia: bool = True) -> None:
         """All terms at (q, dq); `task_inertia=False` keeps the previous M^-1 J^T and Lambda."""
@@ -98,7 +101,7 @@ class ArmDynamics:
     def update_task_inertia(self) -> None:
         """M^-1 J^T and Lambda from the current M and J (in place, compiled; a mass matrix that is not
         positive definite, which a rigid arm's never is, keeps the previous values)."""
-        kernels.task_inertia(self.M, self.J, _SINGULAR_GUARD, self.MinvJt, self.Lambda)
+        kernels.task_inertia(self.M, self.J, SINGULAR_GUARD, self.MinvJt, self.Lambda)
 
     @property
     def position(self) -> np.ndarray:

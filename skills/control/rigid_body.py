@@ -28,6 +28,9 @@ import numpy as np
 
 from skills.control.kernels import jit
 
+_PACKED_FIELDS = ("placement_R", "placement_p", "axis", "mass_kg", "com_m", "inertia_com", "armature",
+                  "gravity_m_s2", "tcp_R", "tcp_p")
+"""`SerialChain.packed`'s order; `unpack` slices the same order."""
 _AXES = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
 
 
@@ -102,9 +105,14 @@ class SerialChain:
                     q, dq, M, nle, H, J, drift)
 
     def bound_terms(self):
-        """`terms` with the chain's constants bound (one call less per control step)."""
-        return partial(chain_terms, self.placement_R, self.placement_p, self.axis, self.mass_kg, self.com_m,
-                       self.inertia_com, self.armature, self.gravity_m_s2, self.tcp_R, self.tcp_p)
+        """`terms` with the chain's constants bound, packed (one call and nine arguments less per
+        control step: each argument of a compiled call costs about 0.1 us to dispatch)."""
+        return partial(chain_terms_packed, self.packed())
+
+    def packed(self) -> np.ndarray:
+        """The constants in one flat array, in field order (`chain_terms_packed` and
+        `chain_kinematics_packed` read it; `unpack` slices it back)."""
+        return np.concatenate([np.ravel(getattr(self, name)) for name in _PACKED_FIELDS])
 
     def kinematics(self, q: np.ndarray, H: np.ndarray, J: np.ndarray) -> None:
         """The TCP pose H (4x4) and Jacobian J (6 x n, base frame at the TCP) at q, in place."""
@@ -283,3 +291,42 @@ def chain_terms(placement_R, placement_p, axis, mass, com, inertia_com, armature
     drift[1] = A_drift[1] + b1 + u1
     drift[2] = A_drift[2] + b2 + u2
     drift[3], drift[4], drift[5] = A_drift[3], A_drift[4], A_drift[5]
+
+
+@jit
+def unpack(packed, n):
+    """`SerialChain.packed()` of an n-joint chain back into its fields (views, in field order)."""
+    placement_R = packed[0:9 * n].reshape((n, 3, 3))
+    o = 9 * n
+    placement_p = packed[o:o + 3 * n].reshape((n, 3))
+    o += 3 * n
+    axis = packed[o:o + 3 * n].reshape((n, 3))
+    o += 3 * n
+    mass = packed[o:o + n]
+    o += n
+    com = packed[o:o + 3 * n].reshape((n, 3))
+    o += 3 * n
+    inertia_com = packed[o:o + 9 * n].reshape((n, 3, 3))
+    o += 9 * n
+    armature = packed[o:o + n]
+    o += n
+    gravity = packed[o:o + 3]
+    tcp_R = packed[o + 3:o + 12].reshape((3, 3))
+    tcp_p = packed[o + 12:o + 15]
+    return placement_R, placement_p, axis, mass, com, inertia_com, armature, gravity, tcp_R, tcp_p
+
+
+@jit
+def chain_terms_packed(packed, q, dq, M, nle, H, J, drift):
+    """`chain_terms` with the chain's constants as one `SerialChain.packed()` array."""
+    placement_R, placement_p, axis, mass, com, inertia_com, armature, gravity, tcp_R, tcp_p = \
+        unpack(packed, q.shape[0])
+    chain_terms(placement_R, placement_p, axis, mass, com, inertia_com, armature, gravity, tcp_R, tcp_p,
+                q, dq, M, nle, H, J, drift)
+
+
+@jit
+def chain_kinematics_packed(packed, q, H, J):
+    """`chain_kinematics` with the chain's constants as one `SerialChain.packed()` array."""
+    placement_R, placement_p, axis, _, _, _, _, _, tcp_R, tcp_p = unpack(packed, q.shape[0])
+    chain_kinematics(placement_R, placement_p, axis, tcp_R, tcp_p, q, H, J)

@@ -13,8 +13,9 @@ D = diag(100, 100, 150) N s/m) replaces the translational block of that design (
 terms), the rotational block staying designed. Zero stiffness along an axis (collaboration) leaves
 that axis to the damping alone.
 Lambda (with M^-1 J^T) and D vary slowly with q and are refreshed on alternate steps (500 Hz each);
-everything else, including M, C dq, g, J and the pose, is computed every step. The arithmetic
-after the pinocchio terms is one compiled call (`skills.control.kernels.cartesian_step`). The null-space
+everything else, including M, C dq, g, J and the pose, is computed every step. For a serial chain
+the whole step, rigid-body terms included, is one compiled call (`skills.control.law_steps`);
+otherwise the arithmetic after the pinocchio terms is (`skills.control.kernels.cartesian_step`). The null-space
 posture gain K_o is w_n^2 (q_max - q_min)^2 per joint, i.e. a posture spring of natural frequency
 w_n. Settings: `controller: {cartesian: {nullspace_frequency_rad_s: 5.0}}`.
 """
@@ -26,7 +27,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from skills.control.damping import CriticalDamping
+from skills.control.dynamics import SINGULAR_GUARD
 from skills.control.kernels import cartesian_step
+from skills.control.law_steps import (
+    CART_FLOOR_SQ,
+    EXPLICIT_DAMPING,
+    GUARD,
+    NULL_DAMPING,
+    REFRESH_DAMPING,
+    REFRESH_INERTIA,
+    cartesian_law_step,
+)
 from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
 from skills.control.settings import Settings, number
@@ -53,33 +64,70 @@ class CartesianImpedance(ControlLaw):
         self._posture_gain = self.K_o * inv_range_sq  # K_o dQ/dq = gain (q_post - q)
         self._null_damping = 2.0 * w_n
         self._KD_K: np.ndarray | None = None
-        self._D: np.ndarray | None = None
+        self._D = np.zeros((6, 6))
+        """The damping, refreshed in place."""
+        self._fresh = True
+        """No damping since the last reset: the next step computes it and the task inertia."""
         self._phase = 0
         self.n = n
+        self._params = np.zeros(3)
+        self._params[GUARD] = SINGULAR_GUARD
+        self._params[CART_FLOOR_SQ] = self._damping6.floor_sq
+        self._params[NULL_DAMPING] = self._null_damping
+        self._no_damping = np.zeros((3, 3))
+        """Stands for the explicit translational damping where the reference gives none."""
+        self._chain = context.dynamics.chain_packed
+        """The arm's chain constants for the compiled step, None where pinocchio computes the terms."""
 
     def reset(self, q: np.ndarray) -> None:
-        self._D = None
+        self._fresh = True
         self._phase = 0
 
+    def _refresh(self, K: np.ndarray) -> int:
+        """What this step recomputes: Lambda (with M^-1 J^T) and the damping designed on it change
+        slowly with q, so each is refreshed on alternate steps (500 Hz), which halves the cost of the
+        two per step; both after a reset, and the damping whenever the stiffness K changes."""
+        self._phase ^= 1
+        first, self._fresh = self._fresh, False
+        refresh = REFRESH_INERTIA if first or self._phase == 1 else 0
+        if first or self._phase == 0 or K is not self._KD_K:
+            refresh |= REFRESH_DAMPING
+            if self.context.targets.damping_translational is not None:
+                refresh |= EXPLICIT_DAMPING
+            self._KD_K = K
+        return refresh
+
     def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        if self._chain is None:
+            return self.compute_composed(q, dq)
+        ctx = self.context
+        dyn, sm, targets = ctx.dynamics, ctx.reference, ctx.targets
+        K = sm.K
+        refresh = self._refresh(K)
+        D_t = targets.damping_translational if refresh & EXPLICIT_DAMPING else self._no_damping
+        tau = np.empty(self.n)  # a new array: the caller may keep it
+        # the whole step in one compiled call (`skills.control.law_steps`)
+        cartesian_law_step(self._chain, q, dq, dyn.M, dyn.nle, dyn.homogeneous, dyn.J, dyn.drift, dyn.MinvJt,
+                           dyn.Lambda, refresh, K, targets.damping_ratio, D_t, self._D, sm.desired, sm.a_ff,
+                           sm.F, sm.F_active, targets.posture_q, self._posture_gain, self._params, tau)
+        return tau
+
+    def compute_composed(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        """`compute` as one call per building block (pinocchio's terms where the arm is not a serial
+        chain of revolute joints); the compiled step equals it bit for bit."""
         ctx = self.context
         dyn, sm = ctx.dynamics, ctx.reference
         dyn.update_terms(q, dq)
-        # Lambda (with M^-1 J^T) and the damping designed on it change slowly with q: each is
-        # refreshed on alternate steps (500 Hz), which halves the cost of the two per step
-        self._phase ^= 1
-        first = self._D is None
-        if first or self._phase == 1:
-            dyn.update_task_inertia()
         K = sm.K
-        if first or self._phase == 0 or K is not self._KD_K:
-            self._D = D = self._damping6(K, dyn.Lambda, ctx.targets.damping_ratio)
-            D_t = ctx.targets.damping_translational
-            if D_t is not None:  # explicit translational damping (e.g. paper 001's D), see the doc
-                D[:3, :3] = D_t
+        refresh = self._refresh(K)
+        if refresh & REFRESH_INERTIA:
+            dyn.update_task_inertia()
+        if refresh & REFRESH_DAMPING:
+            D = self._damping6(K, dyn.Lambda, ctx.targets.damping_ratio, out=self._D)
+            if refresh & EXPLICIT_DAMPING:  # explicit translational damping (e.g. paper 001's D), see the doc
+                D[:3, :3] = ctx.targets.damping_translational
                 D[:3, 3:] = 0.0
                 D[3:, :3] = 0.0
-            self._KD_K = K
         tau = np.empty(self.n)
         # null-space posture (Eq. 12-13) folded into the task wrench:
         # N^T tau_n = tau_n - J^T Lambda J M^-1 tau_n

@@ -24,18 +24,16 @@ class JointReference:
         self.nullspace_frequency_rad_s = float(nullspace_frequency_rad_s)
         n = context.arm.model.nv
         self._n = n
-        self._ik_damping = 1e-4
-        self._ddq_alpha = min(1.0, context.dt_s / 0.01)
-        self.q_d = np.zeros(n)
-        self.dq_d = np.zeros(n)
-        self.ddq_ff = np.zeros(n)
-        self._z_null = np.zeros(n)
+        self.ik_damping = 1e-4
+        self.ddq_alpha = min(1.0, context.dt_s / 0.01)
+        self.state = np.zeros((4, n))
+        """Rows q_d, dq_d, ddq_ff and the posture velocity, updated in place (a compiled law step
+        takes the four as one argument)."""
+        self.q_d, self.dq_d, self.ddq_ff, self._z_null = self.state
 
     def reset(self, q: np.ndarray) -> None:
-        self.q_d = np.array(q, dtype=float)
-        self.dq_d = np.zeros(self._n)
-        self.ddq_ff = np.zeros(self._n)
-        self._z_null = np.zeros(self._n)
+        self.state[:] = 0.0
+        self.q_d[:] = q
 
     def advance(self) -> np.ndarray:
         """One control period of Eq. 24 (compiled, `kernels.joint_reference_step`): updates q_d,
@@ -43,7 +41,7 @@ class JointReference:
         ctx = self.context
         dyn, sm = ctx.dynamics, ctx.reference
         H, Jd = dyn.kinematics_at(self.q_d)
-        joint_reference_step(H, Jd, sm.desired, self.ik_gain_1_s, self._ik_damping,
-                             ctx.targets.posture_q, self.nullspace_frequency_rad_s, ctx.dt_s, self._ddq_alpha,
+        joint_reference_step(H, Jd, sm.desired, self.ik_gain_1_s, self.ik_damping,
+                             ctx.targets.posture_q, self.nullspace_frequency_rad_s, ctx.dt_s, self.ddq_alpha,
                              ctx.arm.q_min, ctx.arm.q_max, self._z_null, self.q_d, self.dq_d, self.ddq_ff)
         return self.dq_d

@@ -1,0 +1,136 @@
+"""Whole control steps of the joint variable stiffness and Cartesian impedance laws in one compiled call.
+
+A law's step is the chain's rigid-body terms (`skills.control.rigid_body`), the slowly varying
+matrices it refreshes on alternate steps, and its torque (`skills.control.kernels`). Called one by
+one from Python, those kernels cost more in dispatch (about 0.1 us per argument, a microsecond per
+call) and glue (attribute reads, new arrays, the alternate-step bookkeeping) than in arithmetic; here
+each law's step is one call on buffers the law allocates once. The arithmetic is the same kernels
+called in the same order, so the torques equal the step-by-step composition bit for bit
+(tests/control/test_law_steps.py), which the laws keep for arms that are not such a chain.
+
+`refresh` says which of the alternate-step matrices to recompute this step (bits below); the law
+decides (it knows its phase and whether the stiffness changed).
+"""
+
+from __future__ import annotations
+
+import math
+
+from skills.control.kernels import (
+    cartesian_step,
+    critical_damping,
+    jit,
+    joint_reference_step,
+    joint_torque,
+    stiffness_assemble,
+    stiffness_eigen,
+    task_inertia,
+)
+from skills.control.rigid_body import chain_kinematics_packed, chain_terms_packed
+
+REFRESH_STIFFNESS = 1
+"""joint_vs: recompute K_j (Eq. 22)."""
+REFRESH_INERTIA = 1
+"""cartesian: recompute M^-1 J^T and Lambda."""
+REFRESH_DAMPING = 2
+"""Recompute the critical damping (joint_vs: for K_j and M; cartesian: for K and Lambda)."""
+EXPLICIT_DAMPING = 4
+"""cartesian: the translational block of D is the reference's explicit damping `D_t`."""
+
+# joint_vs `params` slots (then q_min (n), q_max (n))
+K_MIN, K_MAX, IK_GAIN, IK_DAMPING, NULL_FREQUENCY, DT, DDQ_ALPHA, FLOOR_SQ, HANDOVER_GAIN = range(9)
+JOINT_PARAMS = 9
+# `NormalisationHandover` state slots
+HANDOVER_VALUE, HANDOVER_SET = 0, 1
+# cartesian `params` slots
+GUARD, CART_FLOOR_SQ, NULL_DAMPING = range(3)
+
+
+@jit
+def handover_step(state, gain, factor):
+    """One step of Eq. 22's normalisation low-pass (`NormalisationHandover`): the first value after a
+    reset passes unchanged, then value += gain (factor - value). Returns the value."""
+    if state[HANDOVER_SET] == 0.0:
+        state[HANDOVER_VALUE] = factor
+        state[HANDOVER_SET] = 1.0
+    else:
+        state[HANDOVER_VALUE] += gain * (factor - state[HANDOVER_VALUE])
+    return state[HANDOVER_VALUE]
+
+
+@jit
+def operating_max(level, peak_ratio, k_min, k_max):
+    """`JointStiffnessMap.operating_max` for a given peak ratio: min(k_max, max(level / peak_ratio,
+    k_min (1 + 1e-9))), with Python's min/max (the first argument wins ties)."""
+    x = level / peak_ratio
+    lo = k_min * (1.0 + 1e-9)
+    x = lo if lo > x else x
+    return x if x < k_max else k_max
+
+
+@jit
+def joint_stiffness(J, K_g, peak_ratio, handover, params, w, V, K_j):
+    """K_j of Eq. 22 into `K_j` (`JointStiffnessMap` with the law's hand-over filter); `peak_ratio`
+    NaN: none given (the filter is reset, K_max is the robot's)."""
+    stiffness_eigen(J, K_g, w, V)
+    level = w[w.shape[0] - 1]
+    k_min, k_max = params[K_MIN], params[K_MAX]
+    if math.isnan(peak_ratio):
+        handover[HANDOVER_SET] = 0.0
+        top = k_max
+    else:
+        filtered = 1.0 / handover_step(handover, params[HANDOVER_GAIN], 1.0 / peak_ratio)
+        top = operating_max(level, filtered, k_min, k_max)
+    stiffness_assemble(w, V, k_min, top, K_j)
+
+
+@jit
+def damping_into(K, Lambda, zeta, floor_sq, D):
+    """`CriticalDamping`: D critical for K and Lambda, NaN where Lambda is not positive definite."""
+    if not critical_damping(K, Lambda, zeta, floor_sq, D):
+        D[:, :] = math.nan
+
+
+@jit
+def joint_vs_step(chain, q, dq, M, nle, H, J, drift, K_g, peak_ratio, zeta, desired, posture, F, F_active,
+                  refresh, joints, matrices, w, handover, H_d, J_d, params, tau):
+    """One step of `skills.control.laws.joint_vs` into `tau`: the rigid-body terms at (q, dq) into
+    M, nle, H, J, drift; K_j (`matrices[0]`) and D_j (`matrices[1]`, `matrices[2]` the eigenvector
+    scratch) where `refresh` says; Eq. 24 on `joints` (rows q_d, dq_d, ddq_ff, z_null, with the pose
+    H_d and Jacobian J_d at q_d as scratch); Eq. 23."""
+    n = q.shape[0]
+    chain_terms_packed(chain, q, dq, M, nle, H, J, drift)
+    K_j, D_j = matrices[0], matrices[1]
+    if refresh & REFRESH_STIFFNESS:
+        joint_stiffness(J, K_g, peak_ratio, handover, params, w, matrices[2], K_j)
+    if refresh & REFRESH_DAMPING:
+        damping_into(K_j, M, zeta, params[FLOOR_SQ], D_j)
+    q_d, dq_d, ddq_ff, z_null = joints[0], joints[1], joints[2], joints[3]
+    chain_kinematics_packed(chain, q_d, H_d, J_d)
+    q_min = params[JOINT_PARAMS:JOINT_PARAMS + n]
+    q_max = params[JOINT_PARAMS + n:JOINT_PARAMS + 2 * n]
+    joint_reference_step(H_d, J_d, desired, params[IK_GAIN], params[IK_DAMPING], posture,
+                         params[NULL_FREQUENCY], params[DT], params[DDQ_ALPHA], q_min, q_max,
+                         z_null, q_d, dq_d, ddq_ff)
+    joint_torque(K_j, D_j, M, nle, J, q_d, dq_d, ddq_ff, q, dq, F, F_active, tau)
+
+
+@jit
+def cartesian_law_step(chain, q, dq, M, nle, H, J, drift, MinvJt, Lambda, refresh, K, zeta, D_t, D,
+                       desired, a_ff, F, F_active, posture, posture_gain, params, tau):
+    """One step of `skills.control.laws.cartesian` into `tau`: the rigid-body terms at (q, dq);
+    M^-1 J^T and Lambda, and D (critical for K and Lambda, its translational block `D_t` where
+    `refresh` has EXPLICIT_DAMPING), where `refresh` says; `kernels.cartesian_step`."""
+    chain_terms_packed(chain, q, dq, M, nle, H, J, drift)
+    if refresh & REFRESH_INERTIA:
+        task_inertia(M, J, params[GUARD], MinvJt, Lambda)
+    if refresh & REFRESH_DAMPING:
+        damping_into(K, Lambda, zeta, params[CART_FLOOR_SQ], D)
+        if refresh & EXPLICIT_DAMPING:
+            for i in range(3):
+                for j in range(3):
+                    D[i, j] = D_t[i, j]
+                    D[i, 3 + j] = 0.0
+                    D[3 + i, j] = 0.0
+    cartesian_step(M, nle, J, drift, H, q, dq, desired, a_ff, K, F, F_active, D, MinvJt, Lambda, posture,
+                   posture_gain, params[NULL_DAMPING], tau)
