@@ -15,9 +15,9 @@ that axis to the damping alone.
 Lambda (with M^-1 J^T) and D vary slowly with q and are refreshed on alternate steps (500 Hz each);
 everything else, including M, C dq, g, J and the pose, is computed every step. For a serial chain
 the whole step, rigid-body terms included, is one compiled call (`skills.control.law_steps`);
-otherwise the arithmetic after the pinocchio terms is (`skills.control.kernels.cartesian_step`). The null-space
-posture gain K_o is w_n^2 (q_max - q_min)^2 per joint, i.e. a posture spring of natural frequency
-w_n. Settings: `controller: {cartesian: {nullspace_frequency_rad_s: 5.0}}`.
+otherwise the arithmetic after the pinocchio terms is (`skills.control.kernels.cartesian_step`).
+The null-space posture gain K_o is w_n^2 (q_max - q_min)^2 per joint, i.e. a posture spring of
+natural frequency w_n. Settings: `controller: {cartesian: {nullspace_frequency_rad_s: 5.0}}`.
 """
 
 from __future__ import annotations

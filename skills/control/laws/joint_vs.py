@@ -28,7 +28,6 @@ import numpy as np
 
 from skills.control.damping import CriticalDamping
 from skills.control.kernels import applied_stiffness, joint_torque
-from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.law_steps import (
     DDQ_ALPHA,
     DT,
@@ -47,6 +46,7 @@ from skills.control.law_steps import (
     handover_step,
     joint_vs_step,
 )
+from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.laws.joint_reference import JointReference
 from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
 from skills.control.limits import MAX_GAIN_1_S as _MAX_GAIN_1_S
