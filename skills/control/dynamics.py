@@ -26,6 +26,31 @@ SINGULAR_GUARD = 1e-6
 """Added to J M^-1 J^T before inversion: bounds Lambda near singular configurations."""
 
 
+def terms_size(n: int) -> int:
+    """Length of `ArmDynamics.terms` for n joints."""
+    return n * n + n + 16 + 6 * n + 6 + 6 * n + 36
+
+
+@kernels.jit
+def terms_views(terms, n):
+    """M (n, n), nle (n), the TCP pose H (4, 4), J (6, n), drift (6), M^-1 J^T (n, 6) and Lambda
+    (6, 6): views of the flat `ArmDynamics.terms` (the one layout, for Python and compiled code)."""
+    M = terms[0:n * n].reshape((n, n))
+    o = n * n
+    nle = terms[o:o + n]
+    o += n
+    H = terms[o:o + 16].reshape((4, 4))
+    o += 16
+    J = terms[o:o + 6 * n].reshape((6, n))
+    o += 6 * n
+    drift = terms[o:o + 6]
+    o += 6
+    MinvJt = terms[o:o + 6 * n].reshape((n, 6))
+    o += 6 * n
+    Lambda = terms[o:o + 36].reshape((6, 6))
+    return M, nle, H, J, drift, MinvJt, Lambda
+
+
 @dataclass
 class ArmModel:
     """A torque-controlled arm: pinocchio model, TCP frame id, joint limits, torque and torque-rate
@@ -55,16 +80,17 @@ class ArmDynamics:
         n = arm.model.nv
         self.n = n
         self._zero = np.zeros(n)
-        self.M = np.eye(n)
-        self.nle = np.zeros(n)
-        self.J = np.zeros((6, n))
-        self.MinvJt = np.zeros((n, 6))
-        self.Lambda = np.eye(6)
-        self.homogeneous = np.eye(4)
-        """TCP pose as a 4x4 homogeneous matrix (base frame)."""
+        self.terms = np.zeros(terms_size(n))
+        """M, nle, the TCP pose, J, drift, M^-1 J^T and Lambda in one buffer (`terms_views`), so that a
+        compiled law step takes them as one argument (`skills.control.law_steps`)."""
+        views = terms_views(self.terms, n)
+        self.M, self.nle, self.homogeneous, self.J, self.drift, self.MinvJt, self.Lambda = views
+        """(`homogeneous`: the TCP pose as a 4x4 homogeneous matrix, base frame.)"""
+        self.M[:] = np.eye(n)
+        self.Lambda[:] = np.eye(6)
+        self.homogeneous[:] = np.eye(4)
         self.homogeneous_rows: list[list[float]] = self.homogeneous.tolist()
         self.twist = np.zeros(6)
-        self.drift = np.zeros(6)
         self._kin_data = arm.model.createData()
         self.chain = SerialChain.from_model(arm.model, arm.tcp_frame_id)
         """The compiled rigid-body terms, or None where pinocchio's algorithms are used."""

@@ -16,6 +16,9 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
+from skills.control.dynamics import terms_views
 from skills.control.kernels import (
     cartesian_step,
     critical_damping,
@@ -37,13 +40,33 @@ REFRESH_DAMPING = 2
 EXPLICIT_DAMPING = 4
 """cartesian: the translational block of D is the reference's explicit damping `D_t`."""
 
-# joint_vs `params` slots (then q_min (n), q_max (n))
+# joint_vs `params` slots (then q_min (n), q_max (n)); `joint_vs_params` fills them
 K_MIN, K_MAX, IK_GAIN, IK_DAMPING, NULL_FREQUENCY, DT, DDQ_ALPHA, FLOOR_SQ, HANDOVER_GAIN = range(9)
 JOINT_PARAMS = 9
 # `NormalisationHandover` state slots
 HANDOVER_VALUE, HANDOVER_SET = 0, 1
-# cartesian `params` slots
+# cartesian `params` slots (then the posture gain (n)); `cartesian_params` fills them
 GUARD, CART_FLOOR_SQ, NULL_DAMPING = range(3)
+CARTESIAN_PARAMS = 3
+
+
+def joint_vs_params(k_min: float, k_max: float, ik_gain: float, ik_damping: float, null_frequency: float,
+                    dt: float, ddq_alpha: float, floor_sq: float, handover_gain: float, q_min: np.ndarray,
+                    q_max: np.ndarray) -> np.ndarray:
+    """The joint_vs law's constants as `joint_vs_step`'s `params` array."""
+    scalars = np.empty(JOINT_PARAMS)
+    scalars[K_MIN], scalars[K_MAX], scalars[IK_GAIN], scalars[IK_DAMPING] = k_min, k_max, ik_gain, ik_damping
+    scalars[NULL_FREQUENCY], scalars[DT], scalars[DDQ_ALPHA] = null_frequency, dt, ddq_alpha
+    scalars[FLOOR_SQ], scalars[HANDOVER_GAIN] = floor_sq, handover_gain
+    return np.concatenate([scalars, np.asarray(q_min, dtype=float), np.asarray(q_max, dtype=float)])
+
+
+def cartesian_params(guard: float, floor_sq: float, null_damping: float,
+                     posture_gain: np.ndarray) -> np.ndarray:
+    """The Cartesian law's constants as `cartesian_law_step`'s `params` array."""
+    scalars = np.empty(CARTESIAN_PARAMS)
+    scalars[GUARD], scalars[CART_FLOOR_SQ], scalars[NULL_DAMPING] = guard, floor_sq, null_damping
+    return np.concatenate([scalars, np.asarray(posture_gain, dtype=float)])
 
 
 @jit
@@ -92,13 +115,14 @@ def damping_into(K, Lambda, zeta, floor_sq, D):
 
 
 @jit
-def joint_vs_step(chain, q, dq, M, nle, H, J, drift, K_g, peak_ratio, zeta, desired, posture, F, F_active,
-                  refresh, joints, matrices, w, handover, H_d, J_d, params, tau):
+def joint_vs_step(chain, terms, q, dq, K_g, peak_ratio, zeta, desired, posture, F, F_active, refresh, joints,
+                  matrices, w, handover, params, tau):
     """One step of `skills.control.laws.joint_vs` into `tau`: the rigid-body terms at (q, dq) into
-    M, nle, H, J, drift; K_j (`matrices[0]`) and D_j (`matrices[1]`, `matrices[2]` the eigenvector
-    scratch) where `refresh` says; Eq. 24 on `joints` (rows q_d, dq_d, ddq_ff, z_null, with the pose
-    H_d and Jacobian J_d at q_d as scratch); Eq. 23."""
+    `terms` (`ArmDynamics.terms`); K_j (`matrices[0]`) and D_j (`matrices[1]`, `matrices[2]` the
+    eigenvector scratch) where `refresh` says; Eq. 24 on `joints` (rows q_d, dq_d, ddq_ff, z_null);
+    Eq. 23."""
     n = q.shape[0]
+    M, nle, H, J, drift, _, _ = terms_views(terms, n)
     chain_terms_packed(chain, q, dq, M, nle, H, J, drift)
     K_j, D_j = matrices[0], matrices[1]
     if refresh & REFRESH_STIFFNESS:
@@ -106,6 +130,7 @@ def joint_vs_step(chain, q, dq, M, nle, H, J, drift, K_g, peak_ratio, zeta, desi
     if refresh & REFRESH_DAMPING:
         damping_into(K_j, M, zeta, params[FLOOR_SQ], D_j)
     q_d, dq_d, ddq_ff, z_null = joints[0], joints[1], joints[2], joints[3]
+    H_d, J_d = np.empty((4, 4)), np.empty((6, n))  # the TCP pose and Jacobian at q_d
     chain_kinematics_packed(chain, q_d, H_d, J_d)
     q_min = params[JOINT_PARAMS:JOINT_PARAMS + n]
     q_max = params[JOINT_PARAMS + n:JOINT_PARAMS + 2 * n]
@@ -116,11 +141,14 @@ def joint_vs_step(chain, q, dq, M, nle, H, J, drift, K_g, peak_ratio, zeta, desi
 
 
 @jit
-def cartesian_law_step(chain, q, dq, M, nle, H, J, drift, MinvJt, Lambda, refresh, K, zeta, D_t, D,
-                       desired, a_ff, F, F_active, posture, posture_gain, params, tau):
-    """One step of `skills.control.laws.cartesian` into `tau`: the rigid-body terms at (q, dq);
-    M^-1 J^T and Lambda, and D (critical for K and Lambda, its translational block `D_t` where
-    `refresh` has EXPLICIT_DAMPING), where `refresh` says; `kernels.cartesian_step`."""
+def cartesian_law_step(chain, terms, q, dq, refresh, K, zeta, D_t, D, desired, a_ff, F, F_active, posture,
+                       params, tau):
+    """One step of `skills.control.laws.cartesian` into `tau`: the rigid-body terms at (q, dq) into
+    `terms` (`ArmDynamics.terms`); M^-1 J^T and Lambda, and D (critical for K and Lambda, its
+    translational block `D_t` where `refresh` has EXPLICIT_DAMPING), where `refresh` says;
+    `kernels.cartesian_step` (`params`: the scalars, then the posture gain per joint)."""
+    n = q.shape[0]
+    M, nle, H, J, drift, MinvJt, Lambda = terms_views(terms, n)
     chain_terms_packed(chain, q, dq, M, nle, H, J, drift)
     if refresh & REFRESH_INERTIA:
         task_inertia(M, J, params[GUARD], MinvJt, Lambda)
@@ -133,4 +161,4 @@ def cartesian_law_step(chain, q, dq, M, nle, H, J, drift, MinvJt, Lambda, refres
                     D[i, 3 + j] = 0.0
                     D[3 + i, j] = 0.0
     cartesian_step(M, nle, J, drift, H, q, dq, desired, a_ff, K, F, F_active, D, MinvJt, Lambda, posture,
-                   posture_gain, params[NULL_DAMPING], tau)
+                   params[CARTESIAN_PARAMS:CARTESIAN_PARAMS + n], params[NULL_DAMPING], tau)

@@ -202,6 +202,8 @@ def chain_terms(placement_R, placement_p, axis, mass, com, inertia_com, armature
     F = np.empty((n, 6))
     inertia = np.empty((n, 6, 6))
     R_new = np.empty((3, 3))
+    h = np.empty(6)  # I_i V_i
+    f = np.empty(6)  # I_i A_i
     for i in range(n):
         z0, z1, z2 = _advance(R, p, placement_R[i], placement_p[i], axis[i], q[i], R_new)
         l0, l1, l2 = _cross(p[0], p[1], p[2], z0, z1, z2)
@@ -240,8 +242,6 @@ def chain_terms(placement_R, placement_p, axis, mass, com, inertia_com, armature
                 Ii[3 + r, c] = mc
                 Ii[3 + r, 3 + c] -= m * (C[r][0] * C[0][c] + C[r][1] * C[1][c] + C[r][2] * C[2][c])
         # body force F_i = I_i A_i + V_i x* (I_i V_i)
-        h = np.zeros(6)
-        f = np.zeros(6)
         for r in range(6):
             sh = 0.0
             sf = 0.0

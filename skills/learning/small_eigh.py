@@ -105,8 +105,20 @@ results to the bit)."""
 
 
 def _jacobi_eigh(A, w, V):
-    """w (n) ascending and V (n, n) of the symmetric A (n, n) (lower triangle read)."""
-    jacobi_eigh_into(A, w, V, np.empty(A.shape))
+    """w (n) ascending and V (n, n) of the symmetric A (n, n) (lower triangle read). The sizes the
+    controller uses (3, 6, 7) run with the size a constant, which lets the compiler unroll and
+    schedule the loops (about 1.3x faster at 7x7); the arithmetic, and so every bit of the result,
+    is that of any other size."""
+    S = np.empty(A.shape)
+    n = A.shape[0]
+    if n == 3:
+        _sized(A, w, V, S, 3)
+    elif n == 6:
+        _sized(A, w, V, S, 6)
+    elif n == 7:
+        _sized(A, w, V, S, 7)
+    else:
+        _sized(A, w, V, S, n)
 
 
 jacobi_eigh = njit(cache=True, nogil=True)(_jacobi_eigh) if COMPILED else _jacobi_eigh

@@ -73,8 +73,8 @@ def test_the_compiled_step_equals_the_composed_step_after_step(mode):
         q = q + 0.001 * dq
         a, b = compiled.compute(0.001 * step, q, dq), composed.compute(0.001 * step, q, dq)
         assert a.tobytes() == b.tobytes(), step
-        for ours, theirs in zip(_kept(compiled), _kept(composed), strict=True):
-            assert ours.tobytes() == theirs.tobytes(), step
+        for i, (ours, theirs) in enumerate(zip(_kept(compiled), _kept(composed), strict=True)):
+            assert ours.tobytes() == theirs.tobytes(), (step, i)
     assert np.isfinite(a).all() and np.abs(a).max() > 0.0
 
 

@@ -44,3 +44,24 @@ def test_unrolled_3x3_routine_gives_the_generic_routine_s_bits():
         if name == "jacobi_eigh_into":
             expected = w.tobytes() + V.tobytes()
     assert w.tobytes() + V.tobytes() == expected
+
+
+@pytest.mark.parametrize("n", [3, 6, 7])
+def test_jacobi_eigh_at_a_constant_size_gives_the_generic_routine_s_bits(n):
+    """`jacobi_eigh` runs 3x3, 6x6 and 7x7 matrices with the size a compile-time constant: the same
+    bits as the size read from the array (`jacobi_eigh_into`), on SPD, indefinite, rank-deficient
+    and badly scaled matrices."""
+    if not small_eigh.COMPILED:
+        pytest.skip("numba is not installed")
+    rng = np.random.default_rng(20 + n)
+    A = rng.normal(size=(300, n, n))
+    A[:100] = A[:100] @ np.swapaxes(A[:100], -1, -2) + 1e-3 * np.eye(n)
+    A[100:200] = A[100:200] + np.swapaxes(A[100:200], -1, -2)
+    J = rng.normal(size=(100, n - 1, n))
+    A[200:] = np.swapaxes(J, -1, -2) @ (np.logspace(-3, 4, n - 1)[None, :, None] * J)
+    ours, generic, S = np.empty(n), np.empty(n), np.empty((n, n))
+    V_ours, V_generic = np.empty((n, n)), np.empty((n, n))
+    for b in range(300):
+        small_eigh.jacobi_eigh(A[b], ours, V_ours)
+        small_eigh.jacobi_eigh_into(A[b], generic, V_generic, S)
+        assert ours.tobytes() + V_ours.tobytes() == generic.tobytes() + V_generic.tobytes(), b

@@ -30,13 +30,11 @@ from skills.control.damping import CriticalDamping
 from skills.control.dynamics import SINGULAR_GUARD
 from skills.control.kernels import cartesian_step
 from skills.control.law_steps import (
-    CART_FLOOR_SQ,
     EXPLICIT_DAMPING,
-    GUARD,
-    NULL_DAMPING,
     REFRESH_DAMPING,
     REFRESH_INERTIA,
     cartesian_law_step,
+    cartesian_params,
 )
 from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
@@ -70,10 +68,8 @@ class CartesianImpedance(ControlLaw):
         """No damping since the last reset: the next step computes it and the task inertia."""
         self._phase = 0
         self.n = n
-        self._params = np.zeros(3)
-        self._params[GUARD] = SINGULAR_GUARD
-        self._params[CART_FLOOR_SQ] = self._damping6.floor_sq
-        self._params[NULL_DAMPING] = self._null_damping
+        self._params = cartesian_params(SINGULAR_GUARD, self._damping6.floor_sq, self._null_damping,
+                                        self._posture_gain)
         self._no_damping = np.zeros((3, 3))
         """Stands for the explicit translational damping where the reference gives none."""
         self._chain = context.dynamics.chain_packed
@@ -107,9 +103,8 @@ class CartesianImpedance(ControlLaw):
         D_t = targets.damping_translational if refresh & EXPLICIT_DAMPING else self._no_damping
         tau = np.empty(self.n)  # a new array: the caller may keep it
         # the whole step in one compiled call (`skills.control.law_steps`)
-        cartesian_law_step(self._chain, q, dq, dyn.M, dyn.nle, dyn.homogeneous, dyn.J, dyn.drift, dyn.MinvJt,
-                           dyn.Lambda, refresh, K, targets.damping_ratio, D_t, self._D, sm.desired, sm.a_ff,
-                           sm.F, sm.F_active, targets.posture_q, self._posture_gain, self._params, tau)
+        cartesian_law_step(self._chain, dyn.terms, q, dq, refresh, K, targets.damping_ratio, D_t, self._D,
+                           sm.desired, sm.a_ff, sm.F, sm.F_active, targets.posture_q, self._params, tau)
         return tau
 
     def compute_composed(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:

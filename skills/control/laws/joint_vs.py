@@ -29,21 +29,12 @@ import numpy as np
 from skills.control.damping import CriticalDamping
 from skills.control.kernels import applied_stiffness, joint_torque
 from skills.control.law_steps import (
-    DDQ_ALPHA,
-    DT,
-    FLOOR_SQ,
-    HANDOVER_GAIN,
     HANDOVER_SET,
     HANDOVER_VALUE,
-    IK_DAMPING,
-    IK_GAIN,
-    JOINT_PARAMS,
-    K_MAX,
-    K_MIN,
-    NULL_FREQUENCY,
     REFRESH_DAMPING,
     REFRESH_STIFFNESS,
     handover_step,
+    joint_vs_params,
     joint_vs_step,
 )
 from skills.control.laws.base import ControlLaw, LawContext
@@ -121,16 +112,12 @@ class JointVariableStiffness(ControlLaw):
         """K_j, D_j and the eigenvectors of K_jr (scratch), refreshed in place."""
         self._K_j, self._D_j = self._matrices[0], self._matrices[1]
         self._eigenvalues = np.zeros(n)
-        self._H_d, self._J_d = np.zeros((4, 4)), np.zeros((6, n))
-        """Scratch of the compiled step: the TCP pose and Jacobian at q_d."""
-        self._params = np.concatenate([
-            [0.0] * JOINT_PARAMS, arm.q_min, arm.q_max]).astype(float)
-        p = self._params
-        p[K_MIN], p[K_MAX] = self.stiffness_map.k_min, self.stiffness_map.k_max
-        p[IK_GAIN], p[IK_DAMPING] = self.joints.ik_gain_1_s, self.joints.ik_damping
-        p[NULL_FREQUENCY], p[DT], p[DDQ_ALPHA] = self.joints.nullspace_frequency_rad_s, context.dt_s, \
-            self.joints.ddq_alpha
-        p[FLOOR_SQ], p[HANDOVER_GAIN] = self._damping_n.floor_sq, self.handover.gain
+        """Of K_jr (scratch)."""
+        joints = self.joints
+        self._params = joint_vs_params(self.stiffness_map.k_min, self.stiffness_map.k_max, joints.ik_gain_1_s,
+                                       joints.ik_damping, joints.nullspace_frequency_rad_s, context.dt_s,
+                                       joints.ddq_alpha, self._damping_n.floor_sq, self.handover.gain,
+                                       arm.q_min, arm.q_max)
         self._chain = context.dynamics.chain_packed
         """The arm's chain constants for the compiled step, None where pinocchio computes the terms."""
         self._fresh = True
@@ -167,11 +154,10 @@ class JointVariableStiffness(ControlLaw):
         peak_ratio = targets.stiffness_peak_ratio
         tau = np.empty(self._n)  # a new array: the caller may keep it
         # the whole step, Eq. 22-24, in one compiled call (`skills.control.law_steps`)
-        joint_vs_step(self._chain, q, dq, dyn.M, dyn.nle, dyn.homogeneous, dyn.J, dyn.drift, sm.K,
-                      math.nan if peak_ratio is None else peak_ratio, targets.damping_ratio, sm.desired,
-                      targets.posture_q, sm.F, sm.F_active, self._refresh(), self.joints.state,
-                      self._matrices, self._eigenvalues, self.handover.state, self._H_d, self._J_d,
-                      self._params, tau)
+        joint_vs_step(self._chain, dyn.terms, q, dq, sm.K, math.nan if peak_ratio is None else peak_ratio,
+                      targets.damping_ratio, sm.desired, targets.posture_q, sm.F, sm.F_active,
+                      self._refresh(), self.joints.state, self._matrices, self._eigenvalues,
+                      self.handover.state, self._params, tau)
         return tau
 
     def compute_composed(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
