@@ -1,4 +1,5 @@
-"""Whole control steps of the joint variable stiffness and Cartesian impedance laws in one compiled call.
+"""Whole control steps of the joint variable stiffness, Cartesian impedance and joint position laws
+in one compiled call each.
 
 A law's step is the chain's rigid-body terms (`skills.control.rigid_body`), the slowly varying
 matrices it refreshes on alternate steps, and its torque (`skills.control.kernels`). Called one by
@@ -25,6 +26,7 @@ from skills.control.kernels import (
     jit,
     joint_reference_step,
     joint_torque,
+    position_torque,
     stiffness_assemble,
     stiffness_eigen,
     task_inertia,
@@ -40,9 +42,11 @@ REFRESH_DAMPING = 2
 EXPLICIT_DAMPING = 4
 """cartesian: the translational block of D is the reference's explicit damping `D_t`."""
 
-# joint_vs `params` slots (then q_min (n), q_max (n)); `joint_vs_params` fills them
-K_MIN, K_MAX, IK_GAIN, IK_DAMPING, NULL_FREQUENCY, DT, DDQ_ALPHA, FLOOR_SQ, HANDOVER_GAIN = range(9)
-JOINT_PARAMS = 9
+# `JointReference.params` slots (then q_min (n), q_max (n)); `joint_reference_params` fills them
+IK_GAIN, IK_DAMPING, NULL_FREQUENCY, DT, DDQ_ALPHA = range(5)
+JOINT_REFERENCE_PARAMS = 5
+# joint_vs `params` slots; `joint_vs_params` fills them
+K_MIN, K_MAX, FLOOR_SQ, HANDOVER_GAIN = range(4)
 # `NormalisationHandover` state slots
 HANDOVER_VALUE, HANDOVER_SET = 0, 1
 # cartesian `params` slots (then the posture gain (n)); `cartesian_params` fills them
@@ -50,15 +54,21 @@ GUARD, CART_FLOOR_SQ, NULL_DAMPING = range(3)
 CARTESIAN_PARAMS = 3
 
 
-def joint_vs_params(k_min: float, k_max: float, ik_gain: float, ik_damping: float, null_frequency: float,
-                    dt: float, ddq_alpha: float, floor_sq: float, handover_gain: float, q_min: np.ndarray,
-                    q_max: np.ndarray) -> np.ndarray:
-    """The joint_vs law's constants as `joint_vs_step`'s `params` array."""
-    scalars = np.empty(JOINT_PARAMS)
-    scalars[K_MIN], scalars[K_MAX], scalars[IK_GAIN], scalars[IK_DAMPING] = k_min, k_max, ik_gain, ik_damping
-    scalars[NULL_FREQUENCY], scalars[DT], scalars[DDQ_ALPHA] = null_frequency, dt, ddq_alpha
-    scalars[FLOOR_SQ], scalars[HANDOVER_GAIN] = floor_sq, handover_gain
+def joint_reference_params(ik_gain: float, ik_damping: float, null_frequency: float, dt: float,
+                           ddq_alpha: float, q_min: np.ndarray, q_max: np.ndarray) -> np.ndarray:
+    """Eq. 24's constants (`JointReference`) as `advance_joints`'s `params` array."""
+    scalars = np.empty(JOINT_REFERENCE_PARAMS)
+    scalars[IK_GAIN], scalars[IK_DAMPING], scalars[NULL_FREQUENCY] = ik_gain, ik_damping, null_frequency
+    scalars[DT], scalars[DDQ_ALPHA] = dt, ddq_alpha
     return np.concatenate([scalars, np.asarray(q_min, dtype=float), np.asarray(q_max, dtype=float)])
+
+
+def joint_vs_params(k_min: float, k_max: float, floor_sq: float, handover_gain: float) -> np.ndarray:
+    """The joint_vs law's own constants as `joint_vs_step`'s `params` array."""
+    params = np.empty(4)
+    params[K_MIN], params[K_MAX] = k_min, k_max
+    params[FLOOR_SQ], params[HANDOVER_GAIN] = floor_sq, handover_gain
+    return params
 
 
 def cartesian_params(guard: float, floor_sq: float, null_damping: float,
@@ -115,29 +125,45 @@ def damping_into(K, Lambda, zeta, floor_sq, D):
 
 
 @jit
+def advance_joints(chain, joints, params, desired, posture):
+    """One period of Eq. 24 (`JointReference.advance`) on `joints` (rows q_d, dq_d, ddq_ff and the
+    posture velocity): the TCP pose and Jacobian at q_d, then `kernels.joint_reference_step`."""
+    n = joints.shape[1]
+    q_d = joints[0]
+    H_d, J_d = np.empty((4, 4)), np.empty((6, n))
+    chain_kinematics_packed(chain, q_d, H_d, J_d)
+    q_min = params[JOINT_REFERENCE_PARAMS:JOINT_REFERENCE_PARAMS + n]
+    q_max = params[JOINT_REFERENCE_PARAMS + n:JOINT_REFERENCE_PARAMS + 2 * n]
+    joint_reference_step(H_d, J_d, desired, params[IK_GAIN], params[IK_DAMPING], posture,
+                         params[NULL_FREQUENCY], params[DT], params[DDQ_ALPHA], q_min, q_max,
+                         joints[3], q_d, joints[1], joints[2])
+
+
+@jit
 def joint_vs_step(chain, terms, q, dq, K_g, peak_ratio, zeta, desired, posture, F, F_active, refresh, joints,
-                  matrices, w, handover, params, tau):
+                  joint_params, matrices, w, handover, params, tau):
     """One step of `skills.control.laws.joint_vs` into `tau`: the rigid-body terms at (q, dq) into
     `terms` (`ArmDynamics.terms`); K_j (`matrices[0]`) and D_j (`matrices[1]`, `matrices[2]` the
-    eigenvector scratch) where `refresh` says; Eq. 24 on `joints` (rows q_d, dq_d, ddq_ff, z_null);
-    Eq. 23."""
-    n = q.shape[0]
-    M, nle, H, J, drift, _, _ = terms_views(terms, n)
+    eigenvector scratch) where `refresh` says; Eq. 24 (`advance_joints`); Eq. 23."""
+    M, nle, H, J, drift, _, _ = terms_views(terms, q.shape[0])
     chain_terms_packed(chain, q, dq, M, nle, H, J, drift)
     K_j, D_j = matrices[0], matrices[1]
     if refresh & REFRESH_STIFFNESS:
         joint_stiffness(J, K_g, peak_ratio, handover, params, w, matrices[2], K_j)
     if refresh & REFRESH_DAMPING:
         damping_into(K_j, M, zeta, params[FLOOR_SQ], D_j)
-    q_d, dq_d, ddq_ff, z_null = joints[0], joints[1], joints[2], joints[3]
-    H_d, J_d = np.empty((4, 4)), np.empty((6, n))  # the TCP pose and Jacobian at q_d
-    chain_kinematics_packed(chain, q_d, H_d, J_d)
-    q_min = params[JOINT_PARAMS:JOINT_PARAMS + n]
-    q_max = params[JOINT_PARAMS + n:JOINT_PARAMS + 2 * n]
-    joint_reference_step(H_d, J_d, desired, params[IK_GAIN], params[IK_DAMPING], posture,
-                         params[NULL_FREQUENCY], params[DT], params[DDQ_ALPHA], q_min, q_max,
-                         z_null, q_d, dq_d, ddq_ff)
-    joint_torque(K_j, D_j, M, nle, J, q_d, dq_d, ddq_ff, q, dq, F, F_active, tau)
+    advance_joints(chain, joints, joint_params, desired, posture)
+    joint_torque(K_j, D_j, M, nle, J, joints[0], joints[1], joints[2], q, dq, F, F_active, tau)
+
+
+@jit
+def position_law_step(chain, terms, q, dq, desired, posture, joints, joint_params, frequency, tau):
+    """One step of `skills.control.laws.position` into `tau`: the rigid-body terms at (q, dq) into
+    `terms`; Eq. 24 (`advance_joints`); `kernels.position_torque` at `frequency` (rad/s)."""
+    M, nle, H, J, drift, _, _ = terms_views(terms, q.shape[0])
+    chain_terms_packed(chain, q, dq, M, nle, H, J, drift)
+    advance_joints(chain, joints, joint_params, desired, posture)
+    position_torque(M, nle, joints[0], joints[1], joints[2], q, dq, frequency, tau)
 
 
 @jit

@@ -1,8 +1,8 @@
-"""The compiled whole-step kernels (`skills.control.law_steps`) give the joint_vs and cartesian laws'
-torques, and every quantity the laws keep, bit for bit equal to the step-by-step composition of the
-same kernels (`compute_composed`), step after step through reference changes: stiffness levels,
-peak ratio given and not (the normalisation hand-over), explicit damping, posture, feed-forward
-wrench and a reset."""
+"""The compiled whole-step kernels (`skills.control.law_steps`) give the joint_vs, cartesian and
+position laws' torques, and every quantity the laws keep, bit for bit equal to the step-by-step
+composition of the same kernels (`compute_composed`), step after step through reference changes:
+stiffness levels, peak ratio given and not (the normalisation hand-over), explicit damping,
+posture, feed-forward wrench and a reset."""
 
 from __future__ import annotations
 
@@ -24,7 +24,7 @@ def _pair(mode: str) -> tuple[ImpedanceController, ImpedanceController]:
     second its `compute_composed`."""
     config = ControllerConfig.from_mapping({"mode": mode})
     compiled, composed = (ImpedanceController(build_pinocchio(get_tool("knife")), config) for _ in range(2))
-    assert compiled.law._chain is not None  # the knife arm is a serial chain: the compiled step runs
+    assert compiled.dyn.chain_packed is not None  # the knife arm is a serial chain: the compiled step runs
     composed._law_compute = composed.law.compute_composed
     return compiled, composed
 
@@ -48,12 +48,14 @@ def _kept(ctrl: ImpedanceController) -> list[np.ndarray]:
               law.applied_stiffness_N_m()]
     if ctrl.mode == "joint_vs":
         arrays += [law._K_j, law._D_j, law.joints.state, law.handover.state]
+    elif ctrl.mode == "position":
+        arrays += [law.joints.state]
     else:
         arrays += [law._D]
     return arrays
 
 
-@pytest.mark.parametrize("mode", ["joint_vs", "cartesian"])
+@pytest.mark.parametrize("mode", ["joint_vs", "cartesian", "position"])
 def test_the_compiled_step_equals_the_composed_step_after_step(mode):
     compiled, composed = _pair(mode)
     rng_ref, rng_q = np.random.default_rng(3), np.random.default_rng(4)

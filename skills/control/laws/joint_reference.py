@@ -4,7 +4,8 @@ q_d integrates the damped pseudo-inverse J^T (J J^T + l I)^-1 of (v_d + k_ik e),
 plus the pose error at q_d (closed-loop inverse kinematics), plus a posture velocity projected into
 J's null space. The posture velocity is low-passed at w_n (a second-order pull), so it starts from
 zero instead of jumping to w_n (q_post - q_d) when the law starts or the posture changes. The
-inertial feed-forward ddq_d is dq_d differentiated and filtered over 10 ms.
+inertial feed-forward ddq_d is dq_d differentiated and filtered over 10 ms. The compiled law steps
+run the same period inside their one call (`skills.control.law_steps.advance_joints`).
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from skills.control.kernels import joint_reference_step
+from skills.control.law_steps import joint_reference_params
 from skills.control.laws.base import LawContext
 
 
@@ -30,6 +32,10 @@ class JointReference:
         """Rows q_d, dq_d, ddq_ff and the posture velocity, updated in place (a compiled law step
         takes the four as one argument)."""
         self.q_d, self.dq_d, self.ddq_ff, self._z_null = self.state
+        self.params = joint_reference_params(self.ik_gain_1_s, self.ik_damping,
+                                             self.nullspace_frequency_rad_s, context.dt_s, self.ddq_alpha,
+                                             context.arm.q_min, context.arm.q_max)
+        """The constants above as one array, for the compiled law steps (`law_steps.advance_joints`)."""
 
     def reset(self, q: np.ndarray) -> None:
         self.state[:] = 0.0

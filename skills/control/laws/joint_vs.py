@@ -101,7 +101,7 @@ class JointVariableStiffness(ControlLaw):
 
     def __init__(self, context: LawContext, config: Config) -> None:
         super().__init__(context, config)
-        arm, n = context.arm, context.arm.model.nv
+        n = context.arm.model.nv
         self.joints = JointReference(context, config.ik_gain_1_s, config.nullspace_frequency_rad_s)
         self.stiffness_map = JointStiffnessMap(n, config.stiffness_min_Nm_rad, config.stiffness_max_Nm_rad)
         self._damping_n = CriticalDamping(n, floor_rad_s=1.0)
@@ -113,11 +113,8 @@ class JointVariableStiffness(ControlLaw):
         self._K_j, self._D_j = self._matrices[0], self._matrices[1]
         self._eigenvalues = np.zeros(n)
         """Of K_jr (scratch)."""
-        joints = self.joints
-        self._params = joint_vs_params(self.stiffness_map.k_min, self.stiffness_map.k_max, joints.ik_gain_1_s,
-                                       joints.ik_damping, joints.nullspace_frequency_rad_s, context.dt_s,
-                                       joints.ddq_alpha, self._damping_n.floor_sq, self.handover.gain,
-                                       arm.q_min, arm.q_max)
+        self._params = joint_vs_params(self.stiffness_map.k_min, self.stiffness_map.k_max,
+                                       self._damping_n.floor_sq, self.handover.gain)
         self._chain = context.dynamics.chain_packed
         """The arm's chain constants for the compiled step, None where pinocchio computes the terms."""
         self._fresh = True
@@ -156,8 +153,8 @@ class JointVariableStiffness(ControlLaw):
         # the whole step, Eq. 22-24, in one compiled call (`skills.control.law_steps`)
         joint_vs_step(self._chain, dyn.terms, q, dq, sm.K, math.nan if peak_ratio is None else peak_ratio,
                       targets.damping_ratio, sm.desired, targets.posture_q, sm.F, sm.F_active,
-                      self._refresh(), self.joints.state, self._matrices, self._eigenvalues,
-                      self.handover.state, self._params, tau)
+                      self._refresh(), self.joints.state, self.joints.params, self._matrices,
+                      self._eigenvalues, self.handover.state, self._params, tau)
         return tau
 
     def compute_composed(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
