@@ -96,3 +96,29 @@ def test_the_packed_chain_gives_the_chain_terms_bit_for_bit():
         H, J = np.empty((4, 4)), np.empty((6, 7))
         chain_kinematics_packed(packed, q, H, J)
         assert H.tobytes() == theirs[2].tobytes() and J.tobytes() == theirs[3].tobytes()
+
+
+@pytest.mark.parametrize("mode", ["joint_vs", "cartesian", "position"])
+def test_without_a_chain_the_law_steps_on_pinocchio_s_terms(mode):
+    """An arm that is not a serial chain keeps pinocchio's terms and the composed step: the torques
+    then equal the compiled step's to rounding (pinocchio sums in another order)."""
+    compiled, fallback = _pair(mode)
+    fallback._law_compute = fallback.law.compute
+    dyn = fallback.dyn
+    dyn.chain = dyn.chain_packed = dyn._chain_terms = None  # as `SerialChain.from_model` gives for such arms
+    if hasattr(fallback.law, "_chain"):
+        fallback.law._chain = None
+    rng = np.random.default_rng(6)
+    q, dq = Q0.copy(), np.zeros(7)
+    for ctrl in (compiled, fallback):
+        ctrl.reset(0.0, q, dq)
+    x0, quat = compiled.dyn.position.copy(), wxyz_from_rotation(compiled.dyn.rotation)
+    for step in range(1, 201):
+        if step % 10 == 1:
+            reference = _reference(rng, x0, quat, 300)
+            for ctrl in (compiled, fallback):
+                ctrl.set_reference(reference)
+        dq = 0.95 * dq + rng.normal(0.0, 0.02, 7)
+        q = q + 0.001 * dq
+        a, b = compiled.compute(0.001 * step, q, dq), fallback.compute(0.001 * step, q, dq)
+        np.testing.assert_allclose(a, b, rtol=1e-7, atol=1e-7)
