@@ -6,7 +6,8 @@ its arithmetic, so each law does its whole step after the pinocchio terms in one
 What is here (the numpy formulation each one equals, checked in tests/control/test_kernels.py):
 - `cholesky`, `cholesky_solve`: A = L L^T and A^-1 B for small SPD matrices;
 - `symmetric_eigen`: cyclic Jacobi eigendecomposition A = V diag(w) V^T, ascending w (accurate to
-  a few ulps for the 3x3 to 7x7 matrices the laws use, and cheaper than LAPACK's call at that size);
+  a few ulps for the 3x3 to 7x7 matrices the laws use, and cheaper than LAPACK's call at that size;
+  compiled with the size a constant at 3, 6 and 7);
 - `task_inertia`: M^-1 J^T and Lambda = (J M^-1 J^T + guard I)^-1;
 - `critical_damping`: D = 2 zeta Lambda V diag(sqrt(w)) V^T Lambda of K v = w Lambda v
   (`skills.control.damping`);
@@ -14,7 +15,8 @@ What is here (the numpy formulation each one equals, checked in tests/control/te
   (`skills.control.stiffness_mapping`); the operating K_max between them is the caller's;
 - `applied_stiffness`: (J_v K_j^-1 J_v^T)^-1, a joint stiffness seen at the tool;
 - `pose_error`: (p_d - p, log(R_d R^T)) with the smoother's quaternion arithmetic;
-- `cartesian_step`, `joint_reference_step`, `joint_torque`, `position_torque`: one step of each law;
+- `cartesian_step`, `joint_reference_step`, `joint_torque`, `position_torque`: one step of each law
+  after the rigid-body terms (`skills.control.law_steps` runs them with the terms in one call);
 - `bound_stiffness`: a reference stiffness's blocks saturated at the robot's bounds;
 - `limit_torque`: the torque saturation and torque-rate limit (`skills.control.safety`);
 - `reference_target`, `bound_feedforward`: a reference's checked pose, twist and acceleration
