@@ -22,8 +22,33 @@ from skills.control import kernels
 from skills.control.rigid_body import SerialChain
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-_SINGULAR_GUARD = 1e-6
+SINGULAR_GUARD = 1e-6
 """Added to J M^-1 J^T before inversion: bounds Lambda near singular configurations."""
+
+
+def terms_size(n: int) -> int:
+    """Length of `ArmDynamics.terms` for n joints."""
+    return n * n + n + 16 + 6 * n + 6 + 6 * n + 36
+
+
+@kernels.jit
+def terms_views(terms, n):
+    """M (n, n), nle (n), the TCP pose H (4, 4), J (6, n), drift (6), M^-1 J^T (n, 6) and Lambda
+    (6, 6): views of the flat `ArmDynamics.terms` (the one layout, for Python and compiled code)."""
+    M = terms[0:n * n].reshape((n, n))
+    o = n * n
+    nle = terms[o:o + n]
+    o += n
+    H = terms[o:o + 16].reshape((4, 4))
+    o += 16
+    J = terms[o:o + 6 * n].reshape((6, n))
+    o += 6 * n
+    drift = terms[o:o + 6]
+    o += 6
+    MinvJt = terms[o:o + 6 * n].reshape((n, 6))
+    o += 6 * n
+    Lambda = terms[o:o + 36].reshape((6, 6))
+    return M, nle, H, J, drift, MinvJt, Lambda
 
 
 @dataclass
@@ -55,20 +80,24 @@ class ArmDynamics:
         n = arm.model.nv
         self.n = n
         self._zero = np.zeros(n)
-        self.M = np.eye(n)
-        self.nle = np.zeros(n)
-        self.J = np.zeros((6, n))
-        self.MinvJt = np.zeros((n, 6))
-        self.Lambda = np.eye(6)
-        self.homogeneous = np.eye(4)
-        """TCP pose as a 4x4 homogeneous matrix (base frame)."""
+        self.terms = np.zeros(terms_size(n))
+        """M, nle, the TCP pose, J, drift, M^-1 J^T and Lambda in one buffer (`terms_views`), so that a
+        compiled law step takes them as one argument (`skills.control.law_steps`)."""
+        views = terms_views(self.terms, n)
+        self.M, self.nle, self.homogeneous, self.J, self.drift, self.MinvJt, self.Lambda = views
+        """(`homogeneous`: the TCP pose as a 4x4 homogeneous matrix, base frame.)"""
+        self.M[:] = np.eye(n)
+        self.Lambda[:] = np.eye(6)
+        self.homogeneous[:] = np.eye(4)
         self.homogeneous_rows: list[list[float]] = self.homogeneous.tolist()
         self.twist = np.zeros(6)
-        self.drift = np.zeros(6)
         self._kin_data = arm.model.createData()
         self.chain = SerialChain.from_model(arm.model, arm.tcp_frame_id)
         """The compiled rigid-body terms, or None where pinocchio's algorithms are used."""
         self._chain_terms = None if self.chain is None else self.chain.bound_terms()
+        self.chain_packed = None if self.chain is None else self.chain.packed()
+        """The chain's constants in one array, for law steps compiled with the terms
+        (`skills.control.law_steps`); None where pinocchio computes the terms."""
 
     def update(self, q: np.ndarray, dq: np.ndarray, *, task_inertia: bool = True) -> None:
         """All terms at (q, dq); `task_inertia=False` keeps the previous M^-1 J^T and Lambda."""
@@ -98,7 +127,7 @@ class ArmDynamics:
     def update_task_inertia(self) -> None:
         """M^-1 J^T and Lambda from the current M and J (in place, compiled; a mass matrix that is not
         positive definite, which a rigid arm's never is, keeps the previous values)."""
-        kernels.task_inertia(self.M, self.J, _SINGULAR_GUARD, self.MinvJt, self.Lambda)
+        kernels.task_inertia(self.M, self.J, SINGULAR_GUARD, self.MinvJt, self.Lambda)
 
     @property
     def position(self) -> np.ndarray:
