@@ -32,9 +32,16 @@ class CriticalDamping:
                  out: np.ndarray | None = None) -> np.ndarray:
         """D for K, Lambda and zeta, into `out` where given (e.g. a block of a larger damping matrix)."""
         D = np.empty((self.n, self.n)) if out is None else out
-        if not kernels.critical_damping(K, Lambda, float(zeta), self.floor_sq, D):
-            D[:] = np.nan  # non-finite state: NaN torques, which the torque limiter replaces
+        damping_into(K, Lambda, float(zeta), self.floor_sq, D)
         return D
+
+
+@kernels.jit
+def damping_into(K, Lambda, zeta, floor_sq, D):
+    """D critical for K and Lambda into `D`; NaN where the state is not finite or Lambda not positive
+    definite (NaN torques, which the torque limiter replaces). Compiled law steps call it too."""
+    if not kernels.critical_damping(K, Lambda, zeta, floor_sq, D):
+        D[:, :] = np.nan
 
 
 def critical_damping(K: np.ndarray, Lambda: np.ndarray, zeta: float = 1.0) -> np.ndarray:

@@ -19,10 +19,10 @@ import math
 
 import numpy as np
 
+from skills.control.damping import damping_into
 from skills.control.dynamics import terms_views
 from skills.control.kernels import (
     cartesian_step,
-    critical_damping,
     jit,
     joint_reference_step,
     joint_torque,
@@ -32,6 +32,7 @@ from skills.control.kernels import (
     task_inertia,
 )
 from skills.control.rigid_body import chain_kinematics_packed, chain_terms_packed
+from skills.control.stiffness_mapping import operating_max
 
 REFRESH_STIFFNESS = 1
 """joint_vs: recompute K_j (Eq. 22)."""
@@ -92,16 +93,6 @@ def handover_step(state, gain, factor):
 
 
 @jit
-def operating_max(level, peak_ratio, k_min, k_max):
-    """`JointStiffnessMap.operating_max` for a given peak ratio: min(k_max, max(level / peak_ratio,
-    k_min (1 + 1e-9))), with Python's min/max (the first argument wins ties)."""
-    x = level / peak_ratio
-    lo = k_min * (1.0 + 1e-9)
-    x = lo if lo > x else x
-    return x if x < k_max else k_max
-
-
-@jit
 def joint_stiffness(J, K_g, peak_ratio, handover, params, w, V, K_j):
     """K_j of Eq. 22 into `K_j` (`JointStiffnessMap` with the law's hand-over filter); `peak_ratio`
     NaN: none given (the filter is reset, K_max is the robot's)."""
@@ -115,13 +106,6 @@ def joint_stiffness(J, K_g, peak_ratio, handover, params, w, V, K_j):
         filtered = 1.0 / handover_step(handover, params[HANDOVER_GAIN], 1.0 / peak_ratio)
         top = operating_max(level, filtered, k_min, k_max)
     stiffness_assemble(w, V, k_min, top, K_j)
-
-
-@jit
-def damping_into(K, Lambda, zeta, floor_sq, D):
-    """`CriticalDamping`: D critical for K and Lambda, NaN where Lambda is not positive definite."""
-    if not critical_damping(K, Lambda, zeta, floor_sq, D):
-        D[:, :] = math.nan
 
 
 @jit

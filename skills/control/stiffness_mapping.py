@@ -49,7 +49,7 @@ class JointStiffnessMap:
         """K_max of Eq. 22 for this level: the peak's joint level, within the robot's range."""
         if peak_ratio is None:
             return self.k_max
-        return min(self.k_max, max(level / peak_ratio, self.k_min * (1.0 + 1e-9)))
+        return float(operating_max(level, peak_ratio, self.k_min, self.k_max))
 
     def __call__(self, J: np.ndarray, K_g: np.ndarray, peak_ratio: float | None = None,
                  handover: Callable[[float], float] | None = None) -> np.ndarray:
@@ -67,3 +67,14 @@ class JointStiffnessMap:
         K_j = np.empty_like(V)
         kernels.stiffness_assemble(w, V, self.k_min, self.operating_max(level, peak_ratio), K_j)
         return K_j
+
+
+@kernels.jit
+def operating_max(level, peak_ratio, k_min, k_max):
+    """K_max of Eq. 22 for a stiffness level and a peak ratio: min(k_max, max(level / peak_ratio,
+    k_min (1 + 1e-9))), as Python's min and max take them (the first argument wins ties; compiled law
+    steps call it too)."""
+    x = level / peak_ratio
+    lo = k_min * (1.0 + 1e-9)
+    x = lo if lo > x else x
+    return x if x < k_max else k_max
