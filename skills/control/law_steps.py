@@ -80,6 +80,36 @@ def cartesian_params(guard: float, floor_sq: float, null_damping: float,
     return np.concatenate([scalars, np.asarray(posture_gain, dtype=float)])
 
 
+class TaskSpaceRefresh:
+    """Which of Lambda (with M^-1 J^T) and the damping designed on it a task-space law (cartesian,
+    hybrid) recomputes this step: they change slowly with q, so each is refreshed on alternate steps
+    (500 Hz), which halves the cost of the two per step; both after a reset, and the damping whenever
+    the stiffness it is designed for changes (a new array: the smoother gives a changed K anew)."""
+
+    def __init__(self) -> None:
+        self.fresh = True
+        """Nothing computed since the last reset: the next step computes both."""
+        self.phase = 0
+        self._K: np.ndarray | None = None
+
+    def reset(self) -> None:
+        self.fresh = True
+        self.phase = 0
+
+    def __call__(self, K: np.ndarray, explicit_damping: bool) -> int:
+        """The REFRESH_* and EXPLICIT_DAMPING bits of this step for stiffness K; `explicit_damping`:
+        the reference gives the translational damping."""
+        self.phase ^= 1
+        first, self.fresh = self.fresh, False
+        refresh = REFRESH_INERTIA if first or self.phase == 1 else 0
+        if first or self.phase == 0 or K is not self._K:
+            refresh |= REFRESH_DAMPING
+            if explicit_damping:
+                refresh |= EXPLICIT_DAMPING
+            self._K = K
+        return refresh
+
+
 @jit
 def handover_step(state, gain, factor):
     """One step of Eq. 22's normalisation low-pass (`NormalisationHandover`): the first value after a
@@ -151,12 +181,13 @@ def position_law_step(chain, terms, q, dq, desired, posture, joints, joint_param
 
 
 @jit
-def cartesian_law_step(chain, terms, q, dq, refresh, K, zeta, D_t, D, desired, a_ff, F, F_active, posture,
-                       params, tau):
-    """One step of `skills.control.laws.cartesian` into `tau`: the rigid-body terms at (q, dq) into
-    `terms` (`ArmDynamics.terms`); M^-1 J^T and Lambda, and D (critical for K and Lambda, its
-    translational block `D_t` where `refresh` has EXPLICIT_DAMPING), where `refresh` says;
-    `kernels.cartesian_step` (`params`: the scalars, then the posture gain per joint)."""
+def cartesian_law_step(chain, terms, q, dq, refresh, K, K_w, zeta, D_t, D, desired, a_ff, F, F_active,
+                       posture, params, tau):
+    """One step of `skills.control.laws.cartesian` (and of `hybrid`) into `tau`: the rigid-body terms
+    at (q, dq) into `terms` (`ArmDynamics.terms`); M^-1 J^T and Lambda, and D (critical for K and
+    Lambda, its translational block `D_t` where `refresh` has EXPLICIT_DAMPING), where `refresh`
+    says; `kernels.cartesian_step` with the stiffness `K_w` (K itself, or hybrid's weighted K)
+    (`params`: the scalars, then the posture gain per joint)."""
     n = q.shape[0]
     M, nle, H, J, drift, MinvJt, Lambda = terms_views(terms, n)
     chain_terms_packed(chain, q, dq, M, nle, H, J, drift)
@@ -170,5 +201,5 @@ def cartesian_law_step(chain, terms, q, dq, refresh, K, zeta, D_t, D, desired, a
                     D[i, j] = D_t[i, j]
                     D[i, 3 + j] = 0.0
                     D[3 + i, j] = 0.0
-    cartesian_step(M, nle, J, drift, H, q, dq, desired, a_ff, K, F, F_active, D, MinvJt, Lambda, posture,
+    cartesian_step(M, nle, J, drift, H, q, dq, desired, a_ff, K_w, F, F_active, D, MinvJt, Lambda, posture,
                    params[CARTESIAN_PARAMS:CARTESIAN_PARAMS + n], params[NULL_DAMPING], tau)

@@ -1,8 +1,8 @@
-"""The compiled whole-step kernels (`skills.control.law_steps`) give the joint_vs, cartesian and
-position laws' torques, and every quantity the laws keep, bit for bit equal to the step-by-step
-composition of the same kernels (`compute_composed`), step after step through reference changes:
-stiffness levels, peak ratio given and not (the normalisation hand-over), explicit damping,
-posture, feed-forward wrench and a reset."""
+"""The compiled whole-step kernels (`skills.control.law_steps`) give the joint_vs, cartesian, position
+and hybrid (mode amp) laws' torques, and every quantity the laws keep, bit for bit equal to the
+step-by-step composition of the same kernels (`compute_composed`), step after step through reference
+changes: stiffness levels, peak ratio given and not (the normalisation hand-over), explicit damping,
+posture, feed-forward wrench, selection weights, frame and desired force, and a reset."""
 
 from __future__ import annotations
 
@@ -39,7 +39,15 @@ def _reference(rng, x0, quat, step: int) -> ImpedanceReference:
         damping_translational_N_s_m=np.diag([100.0, 100.0, 150.0]) if phase == 2 else None,
         nullspace_posture_q=Q0 + rng.normal(0.0, 0.1, 7) if phase >= 2 else None,
         feedforward_wrench=np.array([0.0, 0.0, -3.0, 0.0, 0.0, 0.0]) if phase == 3 else np.zeros(6),
-        damping_ratio=0.8 if phase == 1 else 1.0)
+        damping_ratio=0.8 if phase == 1 else 1.0,
+        selection_lambda=np.array([1.0, 1.0, 0.0]) if phase in (1, 2) else None,
+        selection_frame_R=_rotation_about_z(0.3) if phase == 2 else None,
+        desired_force_N=np.array([0.0, 0.0, 5.0 + step % 7]) if phase >= 1 else None)
+
+
+def _rotation_about_z(angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def _kept(ctrl: ImpedanceController) -> list[np.ndarray]:
@@ -50,12 +58,14 @@ def _kept(ctrl: ImpedanceController) -> list[np.ndarray]:
         arrays += [law._K_j, law._D_j, law.joints.state, law.handover.state]
     elif ctrl.mode == "position":
         arrays += [law.joints.state]
+    elif ctrl.mode == "amp":
+        arrays += [law._D, law._K_w, law._F, law._lambda, law._force]
     else:
         arrays += [law._D]
     return arrays
 
 
-@pytest.mark.parametrize("mode", ["joint_vs", "cartesian", "position"])
+@pytest.mark.parametrize("mode", ["joint_vs", "cartesian", "position", "amp"])
 def test_the_compiled_step_equals_the_composed_step_after_step(mode):
     compiled, composed = _pair(mode)
     rng_ref, rng_q = np.random.default_rng(3), np.random.default_rng(4)
@@ -98,7 +108,7 @@ def test_the_packed_chain_gives_the_chain_terms_bit_for_bit():
         assert H.tobytes() == theirs[2].tobytes() and J.tobytes() == theirs[3].tobytes()
 
 
-@pytest.mark.parametrize("mode", ["joint_vs", "cartesian", "position"])
+@pytest.mark.parametrize("mode", ["joint_vs", "cartesian", "position", "amp"])
 def test_without_a_chain_the_law_steps_on_pinocchio_s_terms(mode):
     """An arm that is not a serial chain keeps pinocchio's terms and the composed step: the torques
     then equal the compiled step's to rounding (pinocchio sums in another order)."""

@@ -33,6 +33,7 @@ from skills.control.law_steps import (
     EXPLICIT_DAMPING,
     REFRESH_DAMPING,
     REFRESH_INERTIA,
+    TaskSpaceRefresh,
     cartesian_law_step,
     cartesian_params,
 )
@@ -61,12 +62,9 @@ class CartesianImpedance(ControlLaw):
         self.K_o = (w_n * w_n) * q_range * q_range
         self._posture_gain = self.K_o * inv_range_sq  # K_o dQ/dq = gain (q_post - q)
         self._null_damping = 2.0 * w_n
-        self._KD_K: np.ndarray | None = None
         self._D = np.zeros((6, 6))
         """The damping, refreshed in place."""
-        self._fresh = True
-        """No damping since the last reset: the next step computes it and the task inertia."""
-        self._phase = 0
+        self._refresh = TaskSpaceRefresh()
         self.n = n
         self._params = cartesian_params(SINGULAR_GUARD, self._damping6.floor_sq, self._null_damping,
                                         self._posture_gain)
@@ -76,22 +74,7 @@ class CartesianImpedance(ControlLaw):
         """The arm's chain constants for the compiled step, None where pinocchio computes the terms."""
 
     def reset(self, q: np.ndarray) -> None:
-        self._fresh = True
-        self._phase = 0
-
-    def _refresh(self, K: np.ndarray) -> int:
-        """What this step recomputes: Lambda (with M^-1 J^T) and the damping designed on it change
-        slowly with q, so each is refreshed on alternate steps (500 Hz), which halves the cost of the
-        two per step; both after a reset, and the damping whenever the stiffness K changes."""
-        self._phase ^= 1
-        first, self._fresh = self._fresh, False
-        refresh = REFRESH_INERTIA if first or self._phase == 1 else 0
-        if first or self._phase == 0 or K is not self._KD_K:
-            refresh |= REFRESH_DAMPING
-            if self.context.targets.damping_translational is not None:
-                refresh |= EXPLICIT_DAMPING
-            self._KD_K = K
-        return refresh
+        self._refresh.reset()
 
     def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         if self._chain is None:
@@ -99,11 +82,11 @@ class CartesianImpedance(ControlLaw):
         ctx = self.context
         dyn, sm, targets = ctx.dynamics, ctx.reference, ctx.targets
         K = sm.K
-        refresh = self._refresh(K)
+        refresh = self._refresh(K, targets.damping_translational is not None)
         D_t = targets.damping_translational if refresh & EXPLICIT_DAMPING else self._no_damping
         tau = np.empty(self.n)  # a new array: the caller may keep it
         # the whole step in one compiled call (`skills.control.law_steps`)
-        cartesian_law_step(self._chain, dyn.terms, q, dq, refresh, K, targets.damping_ratio, D_t, self._D,
+        cartesian_law_step(self._chain, dyn.terms, q, dq, refresh, K, K, targets.damping_ratio, D_t, self._D,
                            sm.desired, sm.a_ff, sm.F, sm.F_active, targets.posture_q, self._params, tau)
         return tau
 
@@ -114,7 +97,7 @@ class CartesianImpedance(ControlLaw):
         dyn, sm = ctx.dynamics, ctx.reference
         dyn.update_terms(q, dq)
         K = sm.K
-        refresh = self._refresh(K)
+        refresh = self._refresh(K, ctx.targets.damping_translational is not None)
         if refresh & REFRESH_INERTIA:
             dyn.update_task_inertia()
         if refresh & REFRESH_DAMPING:

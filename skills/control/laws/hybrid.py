@@ -13,7 +13,10 @@ designed critical for the actual task-space inertia Lambda on the unweighted sti
 force-controlled axis keeps the damping of its impedance: no effect at rest, stable in contact),
 gravity and Coriolis compensation, null-space posture, feed-forward wrench and inertia shaping by
 feed-forward; the host enforces the torque and torque-rate limits. lambda and F are low-passed
-(`transition_time_s`) so a new state's weights do not step the torques.
+(`transition_time_s`) so a new state's weights do not step the torques. For a serial chain the
+step (rigid-body terms, the alternate-step refresh of Lambda and D, the torque) is the Cartesian
+law's one compiled call (`skills.control.law_steps.cartesian_law_step`) with the weighted
+stiffness; `compute_composed` is the same step one building block at a time (other arms).
 Settings: `controller: {hybrid: {nullspace_frequency_rad_s: 5.0, transition_time_s: 0.05}}`.
 """
 
@@ -25,7 +28,16 @@ from typing import ClassVar
 import numpy as np
 
 from skills.control.damping import CriticalDamping
+from skills.control.dynamics import SINGULAR_GUARD
 from skills.control.kernels import cartesian_step
+from skills.control.law_steps import (
+    EXPLICIT_DAMPING,
+    REFRESH_DAMPING,
+    REFRESH_INERTIA,
+    TaskSpaceRefresh,
+    cartesian_law_step,
+    cartesian_params,
+)
 from skills.control.laws.base import ControlLaw, LawContext
 from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
 from skills.control.limits import ROBOT_LIMITS
@@ -59,15 +71,21 @@ class HybridImpedance(ControlLaw):
         self._K_w = np.zeros((6, 6))
         """The weighted stiffness K_lambda (translational block S K S, cross blocks weighted once)."""
         self._F = np.zeros(6)
-        self._D: np.ndarray | None = None
-        self._D_K: np.ndarray | None = None
+        self._D = np.zeros((6, 6))
+        """The damping (designed on the unweighted K), refreshed in place."""
         self._K_key: tuple = ()
         self._settled: tuple | None = None
-        self._phase = 0
+        self._refresh = TaskSpaceRefresh()
+        self._n = arm.model.nv
+        self._params = cartesian_params(SINGULAR_GUARD, self._damping6.floor_sq, self._null_damping,
+                                        self._posture_gain)
+        self._no_damping = np.zeros((3, 3))
+        """Stands for the explicit translational damping where the reference gives none."""
+        self._chain = context.dynamics.chain_packed
+        """The arm's chain constants for the compiled step, None where pinocchio computes the terms."""
 
     def reset(self, q: np.ndarray) -> None:
-        self._D = None
-        self._phase = 0
+        self._refresh.reset()
         self._K_key = ()
         self._settled = None
         self._lambda[:] = 1.0
@@ -96,27 +114,11 @@ class HybridImpedance(ControlLaw):
         self._settled = sources if settled else None
         return self._lambda, self._force
 
-    def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-        ctx = self.context
-        dyn, sm = ctx.dynamics, ctx.reference
-        dyn.update_terms(q, dq)
-        # as the cartesian law: Lambda (with M^-1 J^T) and the damping designed on it change slowly
-        # with q, each is refreshed on alternate steps (500 Hz)
-        self._phase ^= 1
-        first = self._D is None
-        if first or self._phase == 1:
-            dyn.update_task_inertia()
-        K6 = sm.K
-        if first or self._phase == 0 or K6 is not self._D_K:
-            self._D = self._damping6(K6, dyn.Lambda, ctx.targets.damping_ratio)
-            self._D_K = K6
-            D_t = ctx.targets.damping_translational
-            if D_t is not None:
-                self._D[:3, :3] = D_t
-                self._D[:3, 3:] = 0.0
-                self._D[3:, :3] = 0.0
+    def _weighted(self, K6: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(K_lambda, F): the weighted stiffness (recomputed when K, R or lambda changed) and the
+        wrench the law pushes with (the smoothed feed-forward plus the low-passed pushing force)."""
         lam, force = self._targets()
-        R = ctx.targets.selection_frame_R
+        R = self.context.targets.selection_frame_R
         lam_list = lam.tolist()
         k_K, k_R, k_lam = self._K_key or (None, None, None)
         if K6 is not k_K or R is not k_R or lam_list != k_lam:  # the weighted stiffness changed
@@ -129,16 +131,50 @@ class HybridImpedance(ControlLaw):
             K_w[3:, :3] = K6[3:, :3] @ S
             self._K_w = K_w
             self._K_applied = K_w[:3, :3].copy()
-        F = self._F
+        sm, F = self.context.reference, self._F
         if sm.F_active:
             F[:] = sm.F
         else:
             F[:] = 0.0
         F[:3] += force
-        # the Cartesian law's step with the weighted stiffness and the pushing force as feed-forward
+        return self._K_w, F
+
+    def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        if self._chain is None:
+            return self.compute_composed(q, dq)
+        ctx = self.context
+        dyn, sm, targets = ctx.dynamics, ctx.reference, ctx.targets
+        K6 = sm.K
+        refresh = self._refresh(K6, targets.damping_translational is not None)
+        D_t = targets.damping_translational if refresh & EXPLICIT_DAMPING else self._no_damping
+        K_w, F = self._weighted(K6)
+        tau = np.empty(self._n)  # a new array: the caller may keep it
+        # the Cartesian law's whole step (`skills.control.law_steps`): the damping designed on K, the
+        # torque with the weighted stiffness and the pushing force as feed-forward
+        cartesian_law_step(self._chain, dyn.terms, q, dq, refresh, K6, K_w, targets.damping_ratio, D_t,
+                           self._D, sm.desired, sm.a_ff, F, True, targets.posture_q, self._params, tau)
+        return tau
+
+    def compute_composed(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        """`compute` as one call per building block (pinocchio's terms where the arm is not a serial
+        chain of revolute joints); the compiled step equals it bit for bit."""
+        ctx = self.context
+        dyn, sm = ctx.dynamics, ctx.reference
+        dyn.update_terms(q, dq)
+        K6 = sm.K
+        refresh = self._refresh(K6, ctx.targets.damping_translational is not None)
+        if refresh & REFRESH_INERTIA:
+            dyn.update_task_inertia()
+        if refresh & REFRESH_DAMPING:
+            D = self._damping6(K6, dyn.Lambda, ctx.targets.damping_ratio, out=self._D)
+            if refresh & EXPLICIT_DAMPING:
+                D[:3, :3] = ctx.targets.damping_translational
+                D[:3, 3:] = 0.0
+                D[3:, :3] = 0.0
+        K_w, F = self._weighted(K6)
         tau = np.empty(q.shape[0])
         cartesian_step(dyn.M, dyn.nle, dyn.J, dyn.drift, dyn.homogeneous, q, dq, sm.desired, sm.a_ff,
-                       self._K_w, F, True, self._D, dyn.MinvJt, dyn.Lambda, ctx.targets.posture_q,
+                       K_w, F, True, self._D, dyn.MinvJt, dyn.Lambda, ctx.targets.posture_q,
                        self._posture_gain, self._null_damping, tau)
         return tau
 
