@@ -209,7 +209,8 @@ class ImpedanceController:
         """IK of a TCP pose within joint limits (used for workspace checks)."""
         R = rotation_from_wxyz(np.asarray(orientation_wxyz, dtype=float))
         start = self._q if q0 is None else np.asarray(q0, dtype=float)
-        return solve_ik(self.arm, np.asarray(position_m, dtype=float), R, start, **kwargs)
+        return solve_ik(self.arm, np.asarray(position_m, dtype=float), R, start, chain=self.dyn.chain_packed,
+                        **kwargs)
 
     # ----------------------------------------------------------------- backend-facing API
     def reset(self, t_s: float, q: np.ndarray, dq: np.ndarray) -> None:
