@@ -13,8 +13,10 @@ In one process, on the simulated Panda (scene `table`, no rendering):
     minimal Lambda-weighted operational-space law on the same pinocchio terms (`MinimalOsc`, solves
     in eigenpy): the floor a law's cost is compared with.
 Reported as median and p99 in microseconds, with the ratios to the bare physics step and to the
-minimal law. Targets on a 2-core machine: controller median <= 40 us and p99 <= 100 us, within
-1.3x of the minimal law (median), control step p99 <= 500 us, reach >= 10x real time, 100 force monitors slow
+minimal law, and each mode's bare `mj_step` timed in the same loop (the last column): on a host whose
+speed changes from one mode's measurement to the next, it says how fast the host was for that mode.
+Targets on a 2-core machine: controller median <= 40 us and p99 <= 100 us, within 1.3x of the
+minimal law (median), control step p99 <= 500 us, reach >= 10x real time, 100 force monitors slow
 it by <= 1.5x, a condition costs <= 10 us per tick.
 A mode whose law needs a desired force (qp) gets one in every reference (5 N along z, with a 5 N
 external push on the tool so that the force is reachable), and the law's own optimisation (the
@@ -142,7 +144,11 @@ def qp_replay(law, times: list[float]):
 
 
 def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
-    """Controller and full-step cost while tracking a 5 cm circle at 0.5 Hz (references at 100 Hz)."""
+    """Controller and full-step cost while tracking a 5 cm circle at 0.5 Hz (references at 100 Hz),
+    and every tenth step a bare mj_step on data of its own (`floor`: the host's speed during the
+    mode's measurement, which on a shared host changes between modes)."""
+    import mujoco
+
     from sim.session import open_session
     from skills.control.reference import ImpedanceReference
 
@@ -186,12 +192,24 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
             aside.append(replay())
         return tau
 
+    floor_data, floor_times = mujoco.MjData(session.model), []
+    start = (session.data.qpos.copy(), session.data.qvel.copy())
+
+    def timed_floor() -> None:
+        """One bare mj_step from the start state on data of its own: the host's speed now."""
+        floor_data.qpos[:], floor_data.qvel[:] = start
+        t0 = time.perf_counter()
+        mujoco.mj_step(session.model, floor_data)
+        floor_times.append(time.perf_counter() - t0)
+
     def timed_step():
         n_aside = len(aside)
         t0 = time.perf_counter()
         step()
         elapsed = time.perf_counter() - t0
         step_times.append(elapsed - sum(aside[n_aside:]))  # without the reference law's and the replay's time
+        if len(step_times) % 10 == 0:
+            timed_floor()
 
     ctrl.compute = timed
     robot.step = timed_step  # advance() calls it once per control period
@@ -208,7 +226,8 @@ def measure_mode(mode: str, steps: int) -> dict[str, tuple[float, float]]:
         robot.advance(0.01)
     session.close()
     out = {"controller": _stats_us(wall[warmup:]), "controller_cpu": _stats_us(cpu[warmup:]),
-           "step": _stats_us(step_times[warmup:]), "minimal_osc": _stats_us(osc_times[warmup:])}
+           "step": _stats_us(step_times[warmup:]), "minimal_osc": _stats_us(osc_times[warmup:]),
+           "floor": _stats_us(floor_times[warmup // 10:])}
     if qp_times:
         out["qp_solve"] = _stats_us(qp_times[warmup:])
     return out
@@ -361,9 +380,10 @@ def main(argv: list[str]) -> int:
         print(f"baseline {name:16s} median {median:7.1f} us   p99 {p99:7.1f} us")
     print()
     print(f"{'mode':10s} {'controller (wall) us':>22s} {'controller (CPU) us':>22s} {'control step us':>22s} "
-          f"{'step / mj_step':>15s} {'minimal OSC law us':>22s} {'controller / OSC':>17s}")
+          f"{'step / mj_step':>15s} {'minimal OSC law us':>22s} {'controller / OSC':>17s} "
+          f"{'mj_step us':>11s}")
     print(f"{'':10s}" + f"{'median':>11s}{'p99':>11s}" * 3 + f"{'':15s}" + f"{'median':>12s}{'p99':>11s}"
-          + f"{'median':>10s}{'p99':>8s}")
+          + f"{'median':>10s}{'p99':>8s}" + f"{'same loop':>12s}")
     p99_ctrl, p99_step, p99_qp, ctrl_median, osc_ratio = {}, {}, {}, {}, {}
     for mode in args.modes:
         r = measure_mode(mode, args.steps)
@@ -374,7 +394,7 @@ def main(argv: list[str]) -> int:
         p99_ctrl[mode], p99_step[mode], ctrl_median[mode], osc_ratio[mode] = cp, sp, cm, (cm / om, cp / op)
         row = "".join(f"{v:11.1f}" for v in (cm, cp, um, up, sm, sp))
         print(f"{mode:10s}{row}{sm / physics_median:14.1f}x {om:11.1f}{op:11.1f}"
-              f"{cm / om:9.2f}x{cp / op:7.2f}x")
+              f"{cm / om:9.2f}x{cp / op:7.2f}x{r['floor'][0]:12.1f}")
     for mode, (median, p99) in p99_qp.items():
         print(f"{mode:10s} stiffness QP solve alone: median {median:7.1f} us   p99 {p99:7.1f} us")
     qp_rows: dict[str, list[float]] = {}
