@@ -14,6 +14,7 @@ from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 from py_trees.decorators import Decorator
 
+from executive.condition_list import ConditionList
 from executive.conditions import Condition
 from executive.events import Events
 from skills.base import SkillContext
@@ -135,6 +136,10 @@ class Monitor(PreCheckDecorator):
     ) -> None:
         super().__init__(name, child, ctx, events, path)
         self.abort_if, self.succeed_if = abort_if, succeed_if
+        self._checks = (
+            ("abort", ConditionList(abort_if), Status.FAILURE),
+            ("succeed", ConditionList(succeed_if), Status.SUCCESS),
+        )
         self.last_verdict = ""
 
     def initialise(self) -> None:
@@ -142,18 +147,15 @@ class Monitor(PreCheckDecorator):
             condition.reset()
 
     def verdict(self) -> Status | None:
-        for verdict, conditions, status in (
-            ("abort", self.abort_if, Status.FAILURE),
-            ("succeed", self.succeed_if, Status.SUCCESS),
-        ):
-            for condition in conditions:
-                if condition.holds(self.ctx):
-                    reason = condition.reason(self.ctx)
-                    self.last_verdict = f"{verdict}: {reason}"
-                    self.events.emit(
-                        "monitor", self.path, verdict=verdict, condition=condition.describe(), reason=reason
-                    )
-                    return status
+        for verdict, conditions, status in self._checks:
+            condition = conditions.first_holding(self.ctx)
+            if condition is not None:
+                reason = condition.reason(self.ctx)
+                self.last_verdict = f"{verdict}: {reason}"
+                self.events.emit(
+                    "monitor", self.path, verdict=verdict, condition=condition.describe(), reason=reason
+                )
+                return status
         return None
 
     def on_verdict(self, verdict: Status) -> None:

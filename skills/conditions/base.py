@@ -8,11 +8,16 @@ class with the values as keyword arguments. Nothing is ever `eval`-ed.
 
 Lifecycle: `reset()` when the node that checks it starts; `holds(ctx)` at every check; `reason(ctx)`
 when it holds (for the trace). `ctx` is the run's `skills.base.SkillContext`.
+
+A kind whose check is one quantity of the instant against a fixed limit (`{force_above: 60}`) says so
+with `threshold()`, so that a node checking a list of conditions reads that quantity once per check
+for a run of such conditions instead of once per condition.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Hashable, Mapping
+from dataclasses import dataclass
 from typing import Any
 
 from skills.params import Param, ParamProblem, Ref, is_number, resolve
@@ -20,6 +25,7 @@ from skills.params import Param, ParamProblem, Ref, is_number, resolve
 __all__ = [
     "Condition",
     "ConditionError",
+    "Threshold",
     "condition_types",
     "register_condition",
     "robot_state",
@@ -28,6 +34,21 @@ __all__ = [
 
 class ConditionError(RuntimeError):
     """A condition could not be evaluated at run time (e.g. no robot to read a force from)."""
+
+
+@dataclass(frozen=True)
+class Threshold:
+    """A condition's check as a fixed limit on one quantity of the instant: it holds when
+    `read(ctx) > limit` (`above`) or `read(ctx) < limit` (not `above`), exactly as its `holds`.
+
+    quantity: names what `read` returns; conditions with equal quantities read the same value at an
+    instant (e.g. ("force", "norm")), so a list of them needs one read per check.
+    """
+
+    quantity: Hashable
+    read: Callable[[Any], float]
+    above: bool
+    limit: float
 
 
 class Condition:
@@ -61,6 +82,11 @@ class Condition:
     def holds(self, ctx: Any) -> bool:
         """True when the condition is met."""
         raise NotImplementedError
+
+    def threshold(self) -> Threshold | None:
+        """This condition as a fixed limit on one quantity of the instant, or None (the default: the
+        check is something else, or its limit is read at run time)."""
+        return None
 
     def reset(self) -> None:
         """Forget any state kept between checks (e.g. a dwell timer). Called when the node that checks

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from skills.conditions.base import Condition, ConditionError, register_condition, robot_state
+from skills.conditions.base import Condition, ConditionError, Threshold, register_condition, robot_state
 from skills.control.limits import ROBOT_LIMITS
 from skills.params import Param, ParamProblem, Ref, is_number
 
@@ -87,6 +87,14 @@ class _ForceThreshold(Condition):
     def holds(self, ctx: Any) -> bool:
         return self.compare(self.force_N(ctx), self._threshold(ctx))
 
+    def threshold(self) -> Threshold | None:
+        """A fixed limit on the force (not one read from the blackboard), if `holds` is this class's."""
+        if (isinstance(self.threshold_N, Ref) or type(self).holds is not _ForceThreshold.holds
+                or self.compare not in (operator.gt, operator.lt)):
+            return None
+        return Threshold((type(self).force_N, self.axis), self.force_N, self.compare is operator.gt,
+                         self.threshold_N)
+
     def reason(self, ctx: Any) -> str:
         return f"force ({self.axis}) {self.force_N(ctx):.1f} N {self.symbol} {self._threshold(ctx):g} N"
 
@@ -148,6 +156,12 @@ class TorqueAbove(Condition):
 
     def holds(self, ctx: Any) -> bool:
         return self.torque_Nm(ctx) > self._threshold(ctx)
+
+    def threshold(self) -> Threshold | None:
+        """A fixed limit on the torque (not one read from the blackboard), if `holds` is this class's."""
+        if isinstance(self.threshold_Nm, Ref) or type(self).holds is not TorqueAbove.holds:
+            return None
+        return Threshold((type(self).torque_Nm,), self.torque_Nm, True, self.threshold_Nm)
 
     def reason(self, ctx: Any) -> str:
         return f"torque {self.torque_Nm(ctx):.2f} N m > {self._threshold(ctx):g} N m"
