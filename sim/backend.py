@@ -186,6 +186,8 @@ class MujocoRobotBackend(RobotBackend):
         self.steps = 0
         self._state: RobotState | None = None
         self._state_step = -1
+        self._wrench: np.ndarray | None = None
+        self._wrench_step = -1
         mujoco.mj_forward(model, data)
         controller.reset(self.now_s(), self._read_q(), self._read_dq())
         self._ctrl[self._motors] = controller.tau
@@ -242,7 +244,7 @@ class MujocoRobotBackend(RobotBackend):
         quat = np.empty(4)
         mujoco.mju_mat2Quat(quat, H[:3, :3].flatten())
         # one buffer for every vector of the instant, read-only: shared by every reader of it
-        values = np.concatenate((q, dq, c.tau, H[:3, 3], quat, J @ dq, self.wrench_estimate()))
+        values = np.concatenate((q, dq, c.tau, H[:3, 3], quat, J @ dq, self.external_wrench()))
         values.setflags(write=False)
         state = RobotState(
             t_s=float(d.time),
@@ -256,6 +258,17 @@ class MujocoRobotBackend(RobotBackend):
         )
         self._state, self._state_step = state, self.steps
         return state
+
+    def external_wrench(self) -> np.ndarray:
+        """The estimated external wrench at this control instant (read-only): the sample `state()` of
+        the instant holds, drawn once per instant at its first read by either (the same noise
+        sequence however the readers ask), without computing the rest of the state."""
+        if self._wrench is not None and self._wrench_step == self.steps:
+            return self._wrench
+        wrench = self.wrench_estimate()
+        wrench.setflags(write=False)
+        self._wrench, self._wrench_step = wrench, self.steps
+        return wrench
 
     def timeseries(self) -> dict[str, np.ndarray]:
         """t, q, dq, tau, x, x_d, K (applied translational stiffness), F_contact; F_d (NaN where the

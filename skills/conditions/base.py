@@ -29,6 +29,7 @@ __all__ = [
     "condition_types",
     "register_condition",
     "robot_state",
+    "robot_wrench",
 ]
 
 
@@ -157,6 +158,14 @@ def robot_state(ctx: Any, kind: str) -> Any:
             "(in tick tests use executive.testing.Harness, which provides a ScriptedRobot)"
         )
     return ctx.robot.state()
+
+
+def robot_wrench(ctx: Any, kind: str) -> Any:
+    """The robot state's `wrench_external` for condition `kind`, read without the rest of the state
+    where the backend can; a ConditionError when the run has no robot."""
+    if ctx.robot is None:
+        robot_state(ctx, kind)
+    return ctx.robot.external_wrench()
 
 
 _CONDITIONS: dict[str, type[Condition]] = {}

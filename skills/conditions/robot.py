@@ -1,7 +1,8 @@
 """Conditions on the robot's measured state: external force and torque at the tool, the workspace box.
 
 They read `ctx.robot.state()` (a `skills.control.backend.RobotState`): `wrench_external` (the estimated
-external wrench at the tool, base frame) and `tool_position_m`.
+external wrench at the tool, base frame; through `ctx.robot.external_wrench()`, the same sample without
+the rest of the state) and `tool_position_m`.
 """
 
 from __future__ import annotations
@@ -13,7 +14,14 @@ from typing import Any
 
 import numpy as np
 
-from skills.conditions.base import Condition, ConditionError, Threshold, register_condition, robot_state
+from skills.conditions.base import (
+    Condition,
+    ConditionError,
+    Threshold,
+    register_condition,
+    robot_state,
+    robot_wrench,
+)
 from skills.control.limits import ROBOT_LIMITS
 from skills.params import Param, ParamProblem, Ref, is_number
 
@@ -75,7 +83,7 @@ class _ForceThreshold(Condition):
         self.axis = axis
 
     def force_N(self, ctx: Any) -> float:
-        wrench = robot_state(ctx, self.kind).wrench_external
+        wrench = robot_wrench(ctx, self.kind)
         # on Python floats: a monitor evaluates this every tick, and numpy's norm costs 2x more here
         values = wrench.tolist() if isinstance(wrench, np.ndarray) else [float(v) for v in wrench]
         fx, fy, fz = values[:3]
@@ -149,7 +157,7 @@ class TorqueAbove(Condition):
         return self.number("threshold_Nm", self.threshold_Nm, ctx)
 
     def torque_Nm(self, ctx: Any) -> float:
-        wrench = robot_state(ctx, self.kind).wrench_external
+        wrench = robot_wrench(ctx, self.kind)
         values = wrench.tolist() if isinstance(wrench, np.ndarray) else [float(v) for v in wrench]
         tx, ty, tz = values[3:6]
         return math.sqrt(tx * tx + ty * ty + tz * tz)

@@ -45,6 +45,11 @@ class RobotBackend(ABC):
     def state(self) -> RobotState:
         """Latest robot state."""
 
+    def external_wrench(self) -> np.ndarray:
+        """`state().wrench_external`: the same sample; a backend may give it without the rest of the
+        state (a force limit checked at every tick needs only this)."""
+        return self.state().wrench_external
+
     @abstractmethod
     def now_s(self) -> float:
         """The backend's clock (simulated time in simulation)."""

@@ -95,3 +95,22 @@ def test_unknown_scene_and_bad_controller_are_clear_errors():
         open_session("kitchen")
     with pytest.raises(ValueError, match="unknown controller mode"):
         open_session("table", controller={"mode": "wobbly"})
+
+
+@pytest.mark.slow
+def test_the_wrench_read_alone_is_the_sample_of_the_instant_state_gives():
+    by_state, by_wrench = open_session("cutting_board", seed=5), open_session("cutting_board", seed=5)
+    for instant in range(40):
+        expected = by_state.robot.state().wrench_external
+        wrench = by_wrench.robot.external_wrench()
+        assert not wrench.flags.writeable and by_wrench.robot.external_wrench() is wrench
+        np.testing.assert_array_equal(wrench, expected)  # the same noise sequence, bit for bit
+        if instant % 3 == 0:  # the state read after the wrench holds the same sample
+            state = by_wrench.robot.state()
+            np.testing.assert_array_equal(state.wrench_external, wrench)
+            np.testing.assert_array_equal(state.q, by_state.robot.state().q)
+        for session in (by_state, by_wrench):
+            session.robot.advance(0.002)
+    assert not np.array_equal(by_wrench.robot.external_wrench(), wrench)  # a new instant, a new sample
+    by_state.close()
+    by_wrench.close()
