@@ -96,12 +96,14 @@ class _ForceThreshold(Condition):
         return self.compare(self.force_N(ctx), self._threshold(ctx))
 
     def threshold(self) -> Threshold | None:
-        """A fixed limit on the force (not one read from the blackboard), if `holds` is this class's."""
-        if (isinstance(self.threshold_N, Ref) or type(self).holds is not _ForceThreshold.holds
+        """A fixed limit on the force (not one read from the blackboard), if the check is this class's
+        (a kind that changes `holds` or `force_N` checks something else)."""
+        kind = type(self)
+        if (isinstance(self.threshold_N, Ref) or kind.holds is not _ForceThreshold.holds
+                or kind.force_N is not _ForceThreshold.force_N
                 or self.compare not in (operator.gt, operator.lt)):
             return None
-        return Threshold((type(self).force_N, self.axis), self.force_N, self.compare is operator.gt,
-                         self.threshold_N)
+        return Threshold(("force", self.axis), self.force_N, self.compare is operator.gt, self.threshold_N)
 
     def reason(self, ctx: Any) -> str:
         return f"force ({self.axis}) {self.force_N(ctx):.1f} N {self.symbol} {self._threshold(ctx):g} N"
@@ -166,10 +168,12 @@ class TorqueAbove(Condition):
         return self.torque_Nm(ctx) > self._threshold(ctx)
 
     def threshold(self) -> Threshold | None:
-        """A fixed limit on the torque (not one read from the blackboard), if `holds` is this class's."""
-        if isinstance(self.threshold_Nm, Ref) or type(self).holds is not TorqueAbove.holds:
+        """A fixed limit on the torque (not one read from the blackboard), if the check is this class's."""
+        kind = type(self)
+        if isinstance(self.threshold_Nm, Ref) or kind.holds is not TorqueAbove.holds \
+                or kind.torque_Nm is not TorqueAbove.torque_Nm:
             return None
-        return Threshold((type(self).torque_Nm,), self.torque_Nm, True, self.threshold_Nm)
+        return Threshold(("torque",), self.torque_Nm, True, self.threshold_Nm)
 
     def reason(self, ctx: Any) -> str:
         return f"torque {self.torque_Nm(ctx):.2f} N m > {self._threshold(ctx):g} N m"

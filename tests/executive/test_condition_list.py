@@ -120,4 +120,9 @@ def test_limits_read_at_run_time_and_changed_checks_are_not_fixed_limits():
         def holds(self, ctx):
             return self.force_N(ctx) > 2 * self.threshold_N
 
+    class ForceAboveFiltered(ForceAbove):  # test double: a kind that reads the force otherwise
+        def force_N(self, ctx):
+            return 0.5 * super().force_N(ctx)
+
     assert ForceAboveTwice(60.0).threshold() is None
+    assert ForceAboveFiltered(60.0).threshold() is None
