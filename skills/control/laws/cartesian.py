@@ -98,14 +98,7 @@ class CartesianImpedance(ControlLaw):
         dyn.update_terms(q, dq)
         K = sm.K
         refresh = self._refresh(K, ctx.targets.damping_translational is not None)
-        if refresh & REFRESH_INERTIA:
-            dyn.update_task_inertia()
-        if refresh & REFRESH_DAMPING:
-            D = self._damping6(K, dyn.Lambda, ctx.targets.damping_ratio, out=self._D)
-            if refresh & EXPLICIT_DAMPING:  # explicit translational damping (e.g. paper 001's D), see the doc
-                D[:3, :3] = ctx.targets.damping_translational
-                D[:3, 3:] = 0.0
-                D[3:, :3] = 0.0
+        refresh_composed(refresh, dyn, self._damping6, K, ctx.targets, self._D)
         tau = np.empty(self.n)
         # null-space posture (Eq. 12-13) folded into the task wrench:
         # N^T tau_n = tau_n - J^T Lambda J M^-1 tau_n
@@ -113,3 +106,18 @@ class CartesianImpedance(ControlLaw):
                        sm.a_ff, K, sm.F, sm.F_active, self._D, dyn.MinvJt, dyn.Lambda, ctx.targets.posture_q,
                        self._posture_gain, self._null_damping, tau)
         return tau
+
+
+def refresh_composed(refresh: int, dyn, damping: CriticalDamping, K: np.ndarray, targets,
+                     D: np.ndarray) -> None:
+    """`cartesian_law_step`'s alternate-step refresh one building block at a time (the composed
+    steps): Lambda with M^-1 J^T, and D critical for K and Lambda in place, its translational block
+    the reference's explicit damping (e.g. paper 001's D, see the module doc) where `refresh` says."""
+    if refresh & REFRESH_INERTIA:
+        dyn.update_task_inertia()
+    if refresh & REFRESH_DAMPING:
+        damping(K, dyn.Lambda, targets.damping_ratio, out=D)
+        if refresh & EXPLICIT_DAMPING:
+            D[:3, :3] = targets.damping_translational
+            D[:3, 3:] = 0.0
+            D[3:, :3] = 0.0

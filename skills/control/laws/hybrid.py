@@ -30,15 +30,9 @@ import numpy as np
 from skills.control.damping import CriticalDamping
 from skills.control.dynamics import SINGULAR_GUARD
 from skills.control.kernels import cartesian_step
-from skills.control.law_steps import (
-    EXPLICIT_DAMPING,
-    REFRESH_DAMPING,
-    REFRESH_INERTIA,
-    TaskSpaceRefresh,
-    cartesian_law_step,
-    cartesian_params,
-)
+from skills.control.law_steps import EXPLICIT_DAMPING, TaskSpaceRefresh, cartesian_law_step, cartesian_params
 from skills.control.laws.base import ControlLaw, LawContext
+from skills.control.laws.cartesian import refresh_composed
 from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
 from skills.control.limits import ROBOT_LIMITS
 from skills.control.settings import Settings, number
@@ -163,14 +157,7 @@ class HybridImpedance(ControlLaw):
         dyn.update_terms(q, dq)
         K6 = sm.K
         refresh = self._refresh(K6, ctx.targets.damping_translational is not None)
-        if refresh & REFRESH_INERTIA:
-            dyn.update_task_inertia()
-        if refresh & REFRESH_DAMPING:
-            D = self._damping6(K6, dyn.Lambda, ctx.targets.damping_ratio, out=self._D)
-            if refresh & EXPLICIT_DAMPING:
-                D[:3, :3] = ctx.targets.damping_translational
-                D[:3, 3:] = 0.0
-                D[3:, :3] = 0.0
+        refresh_composed(refresh, dyn, self._damping6, K6, ctx.targets, self._D)
         K_w, F = self._weighted(K6)
         tau = np.empty(q.shape[0])
         cartesian_step(dyn.M, dyn.nle, dyn.J, dyn.drift, dyn.homogeneous, q, dq, sm.desired, sm.a_ff,
