@@ -12,7 +12,7 @@ from typing import Any
 from executive.errors import Location, Problems, did_you_mean
 from executive.parameters import STRUCTURES, Collected, ParamParser, show, value_location
 from executive.parameters import owner as owner_of
-from executive.source import SourceMap, location_of
+from executive.source import SourceMap
 from skills.conditions.base import Condition, ConditionError, condition_types, register_condition
 from skills.params import Ref
 
@@ -33,8 +33,8 @@ def parse_condition(
 ) -> Condition | None:
     """Parse `{KIND: BODY}` (or a bare KIND for kinds without required parameters); None on problems."""
     parser = parser or ParamParser(problems)
-    loc = location_of(data, loc)
-    kinds = parser.condition_kinds()
+    loc = getattr(data, "loc", loc)  # `location_of`
+    kinds = parser._condition_kinds or parser.condition_kinds()
     if isinstance(data, str):
         cls = kinds.get(data)
         if cls is None:
@@ -61,13 +61,15 @@ def parse_condition(
             "known conditions: " + ", ".join(sorted(kinds)),
         )
         return None
-    fields = _fields(cls, body, body_loc, problems)
+    shorthand, templated = _declaration(cls)
+    fields = _fields(cls, body, body_loc, problems, shorthand)
     if fields is None:
         return None
-    content = _content(cls, fields)
-    template = parser.condition_templates.get(content) if content is not None else None
-    if template is not None:
-        return template.instance(loc, fields, body_loc)
+    content = _content(cls, fields) if templated else None
+    if content is not None:
+        template = parser.condition_templates.get(content)
+        if template is not None:
+            return template.instance(loc, fields, body_loc)
     owner = owner_of("condition", cls.kind, cls.syntax)
     collected = Collected()
     values = parser.fields(owner, cls.params, fields, body_loc, _key_location(data, kind, loc), collected)
@@ -91,7 +93,7 @@ def _key_location(data: Any, kind: Any, loc: Location) -> Location:
     return data.where_key(kind) if isinstance(data, SourceMap) else loc
 
 
-_SCALARS = (str, int, float, bool, type(None))
+_SCALARS = frozenset((str, int, float, bool, type(None)))
 _UNTEMPLATED = frozenset(("condition", "conditions", "model", *STRUCTURES))
 """Parameter types whose parse holds other conditions or nodes, or reads files: not reused."""
 _BODY = object()
@@ -115,16 +117,14 @@ def _declaration(cls: type[Condition]) -> tuple[Any, bool]:
 def _content(cls: type[Condition], fields: dict) -> tuple | None:
     """What the parse of a condition depends on besides locations, when it may be reused: a body of
     plain scalars (each with its type, and a float's text so that -0.0 is not 0.0) of a kind whose
-    parameters hold no conditions and name no files; else None."""
-    if not _declaration(cls)[1]:
-        return None
+    parameters hold no conditions and name no files (`_declaration`); else None."""
     items = []
     for key, value in fields.items():
-        kind = type(value)
+        kind = value.__class__
         if kind not in _SCALARS:
             return None
         items.append((key, kind, value, repr(value)) if kind is float else (key, kind, value))
-    return cls, type(fields), tuple(items)
+    return cls, fields.__class__, tuple(items)
 
 
 class _Template:
@@ -134,7 +134,20 @@ class _Template:
     def __init__(self, cls: type[Condition], values: dict[str, Any], reads: list, number_reads: list,
                  checked_reads: list) -> None:
         self.cls, self.values = cls, values
-        self.reads, self.number_reads, self.checked_reads = reads, number_reads, checked_reads
+        self.refs = tuple(name for name, value in values.items() if type(value) is Ref)
+        """The values that are references: each condition gets its own `Ref`s."""
+        places: list[Any] = []
+        """The distinct places the locations of the reads come from, in order of first use."""
+        lists = []
+        for found in (reads, number_reads, checked_reads):
+            entries = []
+            for key, place, *rest in found:
+                if place not in places:
+                    places.append(place)
+                entries.append((key, places.index(place), tuple(rest)))
+            lists.append(tuple(entries))
+        self.places = tuple(places)
+        self.reads, self.number_reads, self.checked_reads = lists
 
     @classmethod
     def of(cls, kind: type[Condition], values: dict[str, Any], collected: Collected, fields: dict,
@@ -160,23 +173,29 @@ class _Template:
 
     def instance(self, loc: Location, fields: dict, body_loc: Location) -> Condition:
         """The condition as `parse_condition` makes it from `fields` at `loc`."""
-        def where(place: Any) -> Location:
-            return body_loc if place is _BODY else value_location(fields, place, body_loc)
-
-        condition = self.cls(**{name: Ref(value.key) if type(value) is Ref else value
-                                for name, value in self.values.items()})
+        values = self.values
+        if self.refs:
+            values = dict(values)
+            for name in self.refs:
+                values[name] = Ref(values[name].key)
+        condition = self.cls(**values)
         condition.loc = loc
-        condition.read_keys = [(key, where(place), *rest) for key, place, *rest in self.reads]
-        condition.number_keys = [(key, where(place), *rest) for key, place, *rest in self.number_reads]
-        condition.checked_keys = [(key, where(place), *rest) for key, place, *rest in self.checked_reads]
+        located = isinstance(fields, SourceMap)
+        locs = [body_loc if place is _BODY or not located or place not in fields else fields.where(place)
+                for place in self.places]  # `value_location`
+        condition.read_keys = [(key, locs[at], *rest) for key, at, rest in self.reads]
+        condition.number_keys = [(key, locs[at], *rest) for key, at, rest in self.number_reads]
+        condition.checked_keys = [(key, locs[at], *rest) for key, at, rest in self.checked_reads]
         return condition
 
 
-def _fields(cls: type[Condition], body: Any, loc: Location, problems: Problems) -> dict | None:
-    """The body as a mapping of parameters: a shorthand body fills the shorthand parameter."""
+def _fields(
+    cls: type[Condition], body: Any, loc: Location, problems: Problems, shorthand: Any
+) -> dict | None:
+    """The body as a mapping of parameters: a shorthand body fills the shorthand parameter (the kind's,
+    from `_declaration`)."""
     if body is None:
         return SourceMap()
-    shorthand = _declaration(cls)[0]
     if shorthand is not None and (not isinstance(body, dict) or shorthand.type in _MAPPING_TYPES):
         return {shorthand.name: body}
     if isinstance(body, dict):

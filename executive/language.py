@@ -40,6 +40,8 @@ __all__ = [
 
 _NAME_PATTERN = r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$"
 _NAME = re.compile(_NAME_PATTERN)
+_NAME_FIELD = ("name",)
+"""The field every node type has besides its declared ones."""
 
 
 @dataclass
@@ -106,6 +108,8 @@ UseResolver = Callable[[dict, Location, str], "NodeSpec | None"]
 
 _STATEFUL = ("{c} holds only after several checks (it keeps state, e.g. a dwell time), but {what} needs "
              "it to hold at its first check after (re)starting, so it could never hold")
+_CHECKED_ONCE = {"guard": "if", "condition": "check"}
+"""The node types whose condition is checked once after each start, and its field."""
 _STATEFUL_HINT = "check it in a monitor's abort_if / succeed_if or an FSM state's `if:` transition"
 
 
@@ -125,6 +129,10 @@ class TreeParser:
         self.params = ParamParser(problems, stored_models, self._structure)
         """Parses every declared field (built-in, skill, condition) against its `Param`."""
         self.skills = registered_skills()
+        self.depth = 0
+        """How deep the node being parsed is (`MAX_DEPTH`)."""
+        self._names: set[str] = set()
+        """Node names already found to be words (`_name`): names recur across a tree."""
 
     # -- nodes -------------------------------------------------------------------------------------------
     MAX_DEPTH = 100
@@ -140,21 +148,21 @@ class TreeParser:
 
     def node(self, data: Any, loc: Location, default_name: str | None = None) -> NodeSpec | None:
         """The node (`valid` False when it had problems), or None if it could not be parsed at all."""
-        self.depth = getattr(self, "depth", 0) + 1
+        if self.depth >= self.MAX_DEPTH:
+            self.problems.add(
+                location_of(data, loc),
+                f"tree nested deeper than {self.MAX_DEPTH} levels",
+                "flatten it or split it into included subtrees",
+            )
+            return None
+        self.depth += 1
         try:
-            if self.depth > self.MAX_DEPTH:
-                self.problems.add(
-                    location_of(data, loc),
-                    f"tree nested deeper than {self.MAX_DEPTH} levels",
-                    "flatten it or split it into included subtrees",
-                )
-                return None
             return self._node(data, loc, default_name)
         finally:
             self.depth -= 1
 
     def _node(self, data: Any, loc: Location, default_name: str | None = None) -> NodeSpec | None:
-        loc = location_of(data, loc)
+        loc = getattr(data, "loc", loc)  # `location_of`
         if isinstance(data, str) and (data in NODE_TYPES or data in self.skills):
             data = {data: None}  # a bare type name, e.g. `- succeed`
         if not isinstance(data, dict) or len(data) != 1:
@@ -167,12 +175,16 @@ class TreeParser:
             self.problems.add(loc, f"expected a node (one-key mapping TYPE: BODY), got {_show(data)}", hint)
             return None
         ((type_name, body),) = data.items()
-        type_loc = data.where_key(type_name) if isinstance(data, SourceMap) else loc
-        body_loc = data.where(type_name) if isinstance(data, SourceMap) else loc
-        if type_name in NODE_TYPES:
-            return self._builtin(NODE_TYPES[type_name], body, type_loc, body_loc, default_name)
-        if type_name in self.skills:
-            return self._skill(self.skills[type_name], body, type_loc, body_loc, default_name)
+        if isinstance(data, SourceMap):
+            type_loc, body_loc = data.where_key(type_name), data.where(type_name)
+        else:
+            type_loc = body_loc = loc
+        node_type = NODE_TYPES.get(type_name)
+        if node_type is not None:
+            return self._builtin(node_type, body, type_loc, body_loc, default_name)
+        skill = self.skills.get(type_name)
+        if skill is not None:
+            return self._skill(skill, body, type_loc, body_loc, default_name)
         self.problems.add(
             type_loc,
             f"unknown node type '{type_name}'",
@@ -204,6 +216,8 @@ class TreeParser:
 
     def _name(self, body: dict, loc: Location, default: str) -> str:
         name = body.get("name", default)
+        if name.__class__ is str and name in self._names:
+            return name
         if not isinstance(name, str) or not _NAME.match(name):
             self.problems.add(
                 _where(body, "name", loc),
@@ -211,6 +225,8 @@ class TreeParser:
                 "e.g. name: approach_board",
             )
             return default
+        if name.__class__ is str:
+            self._names.add(name)
         return name
 
     def _builtin(
@@ -219,20 +235,20 @@ class TreeParser:
         fields = self._body_mapping(node_type, body, body_loc)
         if fields is None:
             return None
-        body_loc = location_of(fields, body_loc) if fields else type_loc
-        spec = NodeSpec(
-            node_type.name, self._name(fields, body_loc, default_name or node_type.name), type_loc
-        )
+        body_loc = getattr(fields, "loc", body_loc) if fields else type_loc  # `location_of`
+        type_name = node_type.name
+        spec = NodeSpec(type_name, self._name(fields, body_loc, default_name or type_name), type_loc)
         spec.explicit_name = "name" in fields
-        if node_type.name == "include":
+        if type_name == "include":
             return self._include(fields, spec, body_loc)
-        if node_type.name == "use":
+        if type_name == "use":
             return self._use(fields, spec, body_loc)
-        values = self.params.fields(owner_of("node", node_type.name), node_type.fields, fields, body_loc,
-                                    type_loc, spec, extra=("name",))
+        values = self.params.fields(owner_of("node", type_name), node_type.fields, fields, body_loc,
+                                    type_loc, spec, extra=_NAME_FIELD)
         ok = values is not None
-        spec.values.update(values or {})
-        if node_type.name == "fsm" and not self._initial_state_check(fields, body_loc):
+        if ok:
+            spec.values = values  # made for this node alone
+        if type_name == "fsm" and not self._initial_state_check(fields, body_loc):
             ok = False
         if not ok:
             spec.valid = False
@@ -273,7 +289,8 @@ class TreeParser:
     # -- built-in specifics ------------------------------------------------------------------------------
     def _finish_builtin(self, spec: NodeSpec, loc: Location) -> NodeSpec | None:
         v = spec.values
-        if spec.type == "parallel":
+        node_type = spec.type
+        if node_type == "parallel":
             if v["policy"] == "selected":
                 if not v["selected"]:
                     self.problems.add(loc, "parallel policy 'selected' needs `selected: [child names]`")
@@ -286,25 +303,27 @@ class TreeParser:
             if v["synchronise"] and v["policy"] == "one":
                 self.problems.add(loc, "synchronise only applies to the policies all and selected")
                 return _invalid(spec)
-        if spec.type == "monitor" and not v["abort_if"] and not v["succeed_if"]:
+        elif node_type == "monitor" and not v["abort_if"] and not v["succeed_if"]:
             self.problems.add(
                 loc,
                 "monitor has neither abort_if nor succeed_if conditions",
                 "add e.g. abort_if: [{force_above: 60}]",
             )
             return _invalid(spec)
-        if spec.type == "set":
+        elif node_type == "set":
             spec.writes.append(v["key"])
-        if spec.type == "strategy_selector":
+        elif node_type == "strategy_selector":
             decision_strategy_check(spec, self.problems)
-        for f in ("if", "check"):  # checked once after each start (guard, condition leaf)
-            condition = v.get(f)
+        once = _CHECKED_ONCE.get(node_type)  # checked once after each start (guard, condition leaf)
+        if once is not None:
+            condition = v.get(once)
             if condition is not None and condition.keeps_state:
-                message = _STATEFUL.format(what=f"a {spec.type}", c=condition.describe())
+                message = _STATEFUL.format(what=f"a {node_type}", c=condition.describe())
                 self.problems.add(condition.loc, message, _STATEFUL_HINT)
                 return _invalid(spec)
-        self._unique_child_names(spec)
-        if spec.type == "parallel" and v["policy"] == "selected":
+        if len(spec.children) > 1:
+            self._unique_child_names(spec)
+        if node_type == "parallel" and v["policy"] == "selected":
             names = {c.name for c in spec.children}
             for name in v["selected"]:
                 if name not in names:

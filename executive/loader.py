@@ -378,8 +378,7 @@ def _load_tree(path: str, object_name: str | None) -> TreeDoc:
     if object_name is not None:
         _merge_object(doc, object_name, data, problems, loader.sources)
         _check_object_kind(doc, object_name, problems)
-    _assign_paths(root, root.name)
-    nodes = doc.nodes()  # one walk of the tree for all the checks
+    nodes = _assign_paths(root)  # one walk of the tree for the paths and all the checks
     _check_keys(doc, nodes, problems)
     _check_numbers(doc, nodes, problems, loader.sources)
     _check_skill_values(doc, nodes, problems)
@@ -580,10 +579,22 @@ def _unparsed_texts(nodes: list[NodeSpec]) -> set[str]:
     return {text for node in nodes for text in node.unparsed_texts}
 
 
-def _assign_paths(node: NodeSpec, path: str) -> None:
-    node.path = path
-    for child in node.children:
-        _assign_paths(child, f"{path}/{child.name}")
+def _assign_paths(root: NodeSpec) -> list[NodeSpec]:
+    """Each node's path (`sequence/selector/approach`); returns the nodes in the order of
+    `TreeDoc.nodes` (parents before their children, in order)."""
+    root.path = root.name
+    nodes = []
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        nodes.append(node)
+        children = node.children
+        if children:
+            prefix = node.path + "/"
+            for child in children:
+                child.path = prefix + child.name
+            stack.extend(reversed(children))
+    return nodes
 
 
 def _check_numbers(doc: TreeDoc, nodes: list[NodeSpec], problems: Problems,

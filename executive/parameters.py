@@ -31,6 +31,8 @@ __all__ = ["INVALID", "STRUCTURES", "Collected", "Owner", "ParamParser", "is_num
 
 STRUCTURES = ("node", "nodes", "decision", "strategies", "states")
 """Types the tree parser handles (they hold nodes)."""
+_STRUCTURE_TYPES = frozenset(STRUCTURES)
+_CONDITION_TYPES = frozenset(("condition", "conditions"))
 
 
 def show(value: Any) -> str:
@@ -176,8 +178,10 @@ class ParamParser:
             body, allowed, body_loc, self.problems, **owner.unknown()
         )
         values: dict[str, Any] = {}
+        located = isinstance(body, SourceMap)
         for param in params:
-            if param.name not in body:
+            name = param.name
+            if name not in body:
                 if param.required:
                     message, hint = owner.missing(param)
                     self.problems.add(type_loc, message, hint)
@@ -190,12 +194,12 @@ class ParamParser:
                 if param.type == "read" and param.default is not None:
                     collected.reads.append((param.default, body_loc))
                 continue
-            where = value_location(body, param.name, body_loc)
-            value = self.value(owner, param, body[param.name], where, collected)
+            where = body.where(name) if located else body_loc  # `value_location`
+            value = self.value(owner, param, body[name], where, collected)
             if value is INVALID:
                 ok = False
             else:
-                values[param.name] = value
+                values[name] = value
         return values if ok else None
 
     def report(self, owner: Owner, found: list[ParamProblem], body: Any, loc: Location) -> bool:
@@ -207,9 +211,9 @@ class ParamParser:
     def value(self, owner: Owner, param: Param, value: Any, where: Location, collected: Collected) -> Any:
         """One value checked against its declaration; INVALID (reported) if it does not fit."""
         kind = param.type
-        if kind in STRUCTURES:
+        if kind in _STRUCTURE_TYPES:
             return self.structure(owner, param, value, where, collected)
-        if kind in ("condition", "conditions"):
+        if kind in _CONDITION_TYPES:
             return self._conditions(owner, param, value, where, collected)
         what = owner.what(param)
         if param.ref:

@@ -93,10 +93,22 @@ class SourceMap(dict):
 
     def where(self, key: Any) -> Location:
         """Location of the value at `key` (or of the mapping itself if absent)."""
-        return _located(self._value_loc, key, self.loc.file) if key in self._value_loc else self.loc
+        table = self._value_loc
+        at = table.get(key)  # `_located`, inline: this runs for most values of a tree
+        if at is None:
+            return self.loc
+        if at.__class__ is _EVENT_MARK:
+            at = table[key] = Location(self.loc.file, at.line + 1, at.column + 1)
+        return at
 
     def where_key(self, key: Any) -> Location:
-        return _located(self._key_loc, key, self.loc.file) if key in self._key_loc else self.loc
+        table = self._key_loc
+        at = table.get(key)
+        if at is None:
+            return self.loc
+        if at.__class__ is _EVENT_MARK:
+            at = table[key] = Location(self.loc.file, at.line + 1, at.column + 1)
+        return at
 
     def _locate_all(self) -> None:
         """Every event position of the tables made a `Location`."""
