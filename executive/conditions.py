@@ -46,7 +46,7 @@ def parse_condition(
         kind, body, body_loc = data, None, loc
     elif isinstance(data, dict) and len(data) == 1:
         ((kind, body),) = data.items()
-        body_loc = data.where(kind) if isinstance(data, SourceMap) else loc
+        body_loc = None  # `_body_location`, made where it is used
         cls = kinds.get(kind)
         if cls is None:
             problems.add(
@@ -62,14 +62,21 @@ def parse_condition(
         )
         return None
     shorthand, templated = _declaration(cls)
-    fields = _fields(cls, body, body_loc, problems, shorthand)
-    if fields is None:
-        return None
+    if shorthand is None and isinstance(body, dict):
+        fields = body  # what `_fields` gives, in the common case
+    else:
+        if body_loc is None:
+            body_loc = _body_location(data, kind, loc)
+        fields = _fields(cls, body, body_loc, problems, shorthand)
+        if fields is None:
+            return None
     content = _content(cls, fields) if templated else None
     if content is not None:
         template = parser.condition_templates.get(content)
         if template is not None:
-            return template.instance(loc, fields, body_loc)
+            return template.instance(loc, fields, body_loc, data, kind)
+    if body_loc is None:
+        body_loc = _body_location(data, kind, loc)
     owner = owner_of("condition", cls.kind, cls.syntax)
     collected = Collected()
     values = parser.fields(owner, cls.params, fields, body_loc, _key_location(data, kind, loc), collected)
@@ -85,6 +92,11 @@ def parse_condition(
         if template is not None:
             parser.condition_templates[content] = template
     return condition
+
+
+def _body_location(data: Any, kind: Any, loc: Location) -> Location:
+    """Where the body of condition `{kind: BODY}` is written."""
+    return data.where(kind) if isinstance(data, SourceMap) else loc
 
 
 def _key_location(data: Any, kind: Any, loc: Location) -> Location:
@@ -107,11 +119,12 @@ def _declaration(cls: type[Condition]) -> tuple[Any, bool]:
     """(the shorthand parameter or None, whether a parse may be reused) of condition kind `cls`,
     computed once per kind (and again if its parameters are replaced)."""
     found = _DECLARATIONS.get(cls)
-    if found is None or found[0] is not cls.params or found[1] is not cls.shorthand:
-        shorthand = next((p for p in cls.params if p.name == cls.shorthand), None)
-        templated = not any(p.type in _UNTEMPLATED for p in cls.params)
-        found = _DECLARATIONS[cls] = (cls.params, cls.shorthand, (shorthand, templated))
-    return found[2]
+    if found is not None and found[0] is cls.params and found[1] is cls.shorthand:
+        return found[2]
+    shorthand = next((p for p in cls.params if p.name == cls.shorthand), None)
+    templated = not any(p.type in _UNTEMPLATED for p in cls.params)
+    _DECLARATIONS[cls] = (cls.params, cls.shorthand, (shorthand, templated))
+    return shorthand, templated
 
 
 def _content(cls: type[Condition], fields: dict) -> tuple | None:
@@ -171,8 +184,11 @@ class _Template:
             lists.append(entries)
         return cls(kind, values, *lists)
 
-    def instance(self, loc: Location, fields: dict, body_loc: Location) -> Condition:
-        """The condition as `parse_condition` makes it from `fields` at `loc`."""
+    def instance(
+        self, loc: Location, fields: dict, body_loc: Location | None, data: Any, kind: Any
+    ) -> Condition:
+        """The condition as `parse_condition` makes it from `fields` at `loc` (written as `data`, whose
+        body is at `body_loc`; None: not asked for yet, `_body_location`)."""
         values = self.values
         if self.refs:
             values = dict(values)
@@ -181,11 +197,20 @@ class _Template:
         condition = self.cls(**values)
         condition.loc = loc
         located = isinstance(fields, SourceMap)
-        locs = [body_loc if place is _BODY or not located or place not in fields else fields.where(place)
-                for place in self.places]  # `value_location`
-        condition.read_keys = [(key, locs[at], *rest) for key, at, rest in self.reads]
-        condition.number_keys = [(key, locs[at], *rest) for key, at, rest in self.number_reads]
-        condition.checked_keys = [(key, locs[at], *rest) for key, at, rest in self.checked_reads]
+        locs = []
+        for place in self.places:  # `value_location`
+            if place is not _BODY and located and place in fields:
+                locs.append(fields.where(place))
+                continue
+            if body_loc is None:
+                body_loc = _body_location(data, kind, loc)
+            locs.append(body_loc)
+        reads, number_reads, checked_reads = self.reads, self.number_reads, self.checked_reads
+        condition.read_keys = [(key, locs[at], *rest) for key, at, rest in reads] if reads else []
+        condition.number_keys = (
+            [(key, locs[at], *rest) for key, at, rest in number_reads] if number_reads else [])
+        condition.checked_keys = (
+            [(key, locs[at], *rest) for key, at, rest in checked_reads] if checked_reads else [])
         return condition
 
 

@@ -24,7 +24,7 @@ from executive.parameters import INVALID as _INVALID
 from executive.parameters import Collected, Owner, ParamParser
 from executive.parameters import owner as owner_of
 from executive.parameters import show as _show
-from executive.source import SourceMap, location_of, report_unknown_keys
+from executive.source import SourceList, SourceMap, location_of, report_unknown_keys
 from skills.base import Skill, registered_skills
 from skills.params import Param
 
@@ -162,22 +162,25 @@ class TreeParser:
             self.depth -= 1
 
     def _node(self, data: Any, loc: Location, default_name: str | None = None) -> NodeSpec | None:
-        loc = getattr(data, "loc", loc)  # `location_of`
-        if isinstance(data, str) and (data in NODE_TYPES or data in self.skills):
-            data = {data: None}  # a bare type name, e.g. `- succeed`
-        if not isinstance(data, dict) or len(data) != 1:
-            keys = list(data) if isinstance(data, dict) else None
-            hint = (
-                "a node is a one-key mapping {TYPE: {fields}}; this one has keys " + ", ".join(map(str, keys))
-                if keys
-                else "write e.g. `sequence: {children: [...]}` or `approach: {to: target.cut_point}`"
-            )
-            self.problems.add(loc, f"expected a node (one-key mapping TYPE: BODY), got {_show(data)}", hint)
-            return None
-        ((type_name, body),) = data.items()
-        if isinstance(data, SourceMap):
+        if isinstance(data, SourceMap) and len(data) == 1:  # as written in a file: located within
+            ((type_name, body),) = data.items()
             type_loc, body_loc = data.where_key(type_name), data.where(type_name)
         else:
+            loc = location_of(data, loc)
+            if isinstance(data, str) and (data in NODE_TYPES or data in self.skills):
+                data = {data: None}  # a bare type name, e.g. `- succeed`
+            if not isinstance(data, dict) or len(data) != 1:
+                keys = list(data) if isinstance(data, dict) else None
+                hint = (
+                    "a node is a one-key mapping {TYPE: {fields}}; this one has keys "
+                    + ", ".join(map(str, keys))
+                    if keys
+                    else "write e.g. `sequence: {children: [...]}` or `approach: {to: target.cut_point}`"
+                )
+                self.problems.add(loc, f"expected a node (one-key mapping TYPE: BODY), got {_show(data)}",
+                                  hint)
+                return None
+            ((type_name, body),) = data.items()
             type_loc = body_loc = loc
         node_type = NODE_TYPES.get(type_name)
         if node_type is not None:
@@ -273,8 +276,9 @@ class TreeParser:
             if not value:
                 self.problems.add(where, f"'{owner.name}' has no children", "add at least one child node")
                 return _INVALID
-            children = [
-                self.child(item, value.where(i) if hasattr(value, "where") else where)
+            located = hasattr(value, "where")
+            children = [  # a mapping from a file is located itself: its place in the list is not asked for
+                self.child(item, value.where(i) if located and not _located_itself(item) else where)
                 for i, item in enumerate(value)
             ]
             spec.children.extend(children)
@@ -593,6 +597,11 @@ def _texts(value: Any):
     elif isinstance(value, list):
         for item in value:
             yield from _texts(item)
+
+
+def _located_itself(value: Any) -> bool:
+    """A mapping or list with its own location (`location_of` gives it whatever the default)."""
+    return (value.__class__ is SourceMap or value.__class__ is SourceList) and hasattr(value, "_loc")
 
 
 def _where(mapping: Any, key: str, default: Location) -> Location:

@@ -612,15 +612,17 @@ def _check_numbers(doc: TreeDoc, nodes: list[NodeSpec], problems: Problems,
     bounded: dict[tuple[str, Any], list[Location]] = {}
     checked: dict[tuple[str, str], list[Location]] = {}
     for node in nodes:
-        for key, loc, *declared in node.number_reads:
-            if key not in numbers:
-                numbers[key] = _is_number(known.get(key)) if known.exists(key) else None
-            if numbers[key] is None:
+        for read in node.number_reads:  # (key, location[, the parameter whose bounds it keeps])
+            key = read[0]
+            number = numbers.get(key, numbers)
+            if number is numbers:  # not seen yet
+                number = numbers[key] = _is_number(known.get(key)) if known.exists(key) else None
+            if number is None:
                 continue
-            if not numbers[key]:
-                uses.setdefault(key, []).append(loc)
-            elif declared and declared[0] is not None:
-                bounded.setdefault((key, declared[0]), []).append(loc)
+            if not number:
+                uses.setdefault(key, []).append(read[1])
+            elif len(read) > 2 and read[2] is not None:
+                bounded.setdefault((key, read[2]), []).append(read[1])
         for key, loc, param in node.checked_reads:
             wrong = param.check(known.get(key)) if known.exists(key) else None
             if wrong:
@@ -755,39 +757,46 @@ def _check_keys(doc: TreeDoc, nodes: list[NodeSpec], problems: Problems) -> None
         if node.writes:
             written.update(key.split(".")[0] for key in node.writes)
     records = _record_fields(doc, nodes, unparsed)
+    found: dict[str, tuple[str, str] | None] = {}
+    """The problem of each key read so far (the same wherever it is read), or None."""
     for node in nodes:
         for key, loc in node.reads:
-            head, _, rest = key.partition(".")
-            if head in records and rest and rest.split(".")[0] not in records[head][0]:
-                fields, writers = records[head]
-                name = rest.split(".")[0]
-                problems.add(
-                    loc,
-                    f"blackboard key '{key}' is read here, but the record '{head}' written by "
-                    f"{' and '.join(sorted(writers))} has no field '{name}'",
-                    did_you_mean(name, fields),
-                )
-            elif head == "params":
-                param = rest.split(".")[0]
-                if param not in doc.params:
-                    problems.add(
-                        loc,
-                        f"'{key}' reads tree parameter '{param}', which is not declared",
-                        did_you_mean(param, doc.params) if doc.params else "declare it under `params:`",
-                    )
-            elif head not in written and head not in unparsed:
-                close = did_you_mean(head, written - {"params"})
-                hint = (
-                    close
-                    if close.startswith("did you mean")
-                    else (
-                        "written keys: " + ", ".join(sorted(written - {"params"})) if len(written) > 1 else ""
-                    )
-                )
-                hint = (
-                    hint + "; or " if hint else ""
-                ) + f"list '{head}' under `inputs:` if it comes from outside"
-                problems.add(loc, f"blackboard key '{key}' is read here but no node writes it", hint)
+            problem = found.get(key, found)
+            if problem is found:  # not seen yet
+                problem = found[key] = _read_problem(key, doc, written, unparsed, records)
+            if problem is not None:
+                problems.add(loc, *problem)
 
+
+def _read_problem(key: str, doc: TreeDoc, written: set[str], unparsed: set[str],
+                  records: dict[str, tuple[set[str], set[str]]]) -> tuple[str, str] | None:
+    """(message, hint) of a read of blackboard key `key` that no writer, record or parameter gives
+    (`_check_keys`), or None."""
+    head, _, rest = key.partition(".")
+    if head in records and rest and rest.split(".")[0] not in records[head][0]:
+        fields, writers = records[head]
+        name = rest.split(".")[0]
+        return (f"blackboard key '{key}' is read here, but the record '{head}' written by "
+                f"{' and '.join(sorted(writers))} has no field '{name}'", did_you_mean(name, fields))
+    if head == "params":
+        param = rest.split(".")[0]
+        if param not in doc.params:
+            return (f"'{key}' reads tree parameter '{param}', which is not declared",
+                    did_you_mean(param, doc.params) if doc.params else "declare it under `params:`")
+        return None
+    if head not in written and head not in unparsed:
+        close = did_you_mean(head, written - {"params"})
+        hint = (
+            close
+            if close.startswith("did you mean")
+            else (
+                "written keys: " + ", ".join(sorted(written - {"params"})) if len(written) > 1 else ""
+            )
+        )
+        hint = (
+            hint + "; or " if hint else ""
+        ) + f"list '{head}' under `inputs:` if it comes from outside"
+        return f"blackboard key '{key}' is read here but no node writes it", hint
+    return None
 
 __all__ = ["TreeDoc", "ValidationError", "load_tree", "object_file"]

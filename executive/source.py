@@ -50,11 +50,33 @@ except ImportError:  # PyYAML without libyaml: no event reading (`_read_events`)
 
 
 def _located(table: Any, key: Any, file: str) -> Location:
-    """`table[key]`, made a `Location` (and kept in the table) where it is still an event position."""
+    """`table[key]`, made a `Location` (and kept in the table) where it is still an event position or
+    the collection written there (whose own `loc` it is)."""
     at = table[key]
-    if at.__class__ is _EVENT_MARK:
+    kind = at.__class__
+    if kind is _EVENT_MARK:
         at = table[key] = Location(file, at.line + 1, at.column + 1)
+    elif kind is SourceMap or kind is SourceList:
+        at = table[key] = at.loc
     return at
+
+
+class _Located:
+    """The `loc` of a `SourceMap` or `SourceList`: read from a file, it is kept as the event position of
+    the collection's start (with `_file`) and made a `Location` when first asked for."""
+
+    __slots__ = ()
+
+    @property
+    def loc(self) -> Location:
+        at = self._loc
+        if at.__class__ is _EVENT_MARK:
+            at = self._loc = Location(self._file, at.line + 1, at.column + 1)
+        return at
+
+    @loc.setter
+    def loc(self, loc: Location) -> None:
+        self._loc, self._file = loc, loc.file
 
 
 class _LocationTable:
@@ -78,16 +100,16 @@ class _LocationTable:
         mapping._positions = False
 
 
-class SourceMap(dict):
+class SourceMap(_Located, dict):
     """A YAML mapping with locations: `loc`, `key_loc[key]`, `value_loc[key]`.
 
-    Read from a file, the locations of keys and of values that are not collections are kept as
-    libyaml's event positions and made `Location`s when first asked for (`where`, `where_key`, or the tables
-    `key_loc` / `value_loc`, which are then made whole): a tree reads a few of them, a file has tens
-    of thousands. Each is made once, so asking twice gives the same object."""
+    Read from a file, the locations of keys and of values are kept as libyaml's event positions (a
+    collection's as the collection, whose own `loc` is one) and made `Location`s when first asked
+    for (`loc`, `where`, `where_key`, or the tables `key_loc` / `value_loc`, which are then made
+    whole): a tree reads a few of them, a file has tens of thousands. Each is made once, so asking
+    twice gives the same object, and a collection's location in its parent is its own `loc`."""
 
-    __slots__ = ("loc", "_key_loc", "_value_loc", "_positions")
-    loc: Location
+    __slots__ = ("_loc", "_file", "_key_loc", "_value_loc", "_positions")
     key_loc = _LocationTable()
     value_loc = _LocationTable()
 
@@ -97,8 +119,11 @@ class SourceMap(dict):
         at = table.get(key)  # `_located`, inline: this runs for most values of a tree
         if at is None:
             return self.loc
-        if at.__class__ is _EVENT_MARK:
-            at = table[key] = Location(self.loc.file, at.line + 1, at.column + 1)
+        kind = at.__class__
+        if kind is _EVENT_MARK:
+            at = table[key] = Location(self._file, at.line + 1, at.column + 1)
+        elif kind is SourceMap or kind is SourceList:
+            at = table[key] = at.loc
         return at
 
     def where_key(self, key: Any) -> Location:
@@ -107,29 +132,28 @@ class SourceMap(dict):
         if at is None:
             return self.loc
         if at.__class__ is _EVENT_MARK:
-            at = table[key] = Location(self.loc.file, at.line + 1, at.column + 1)
+            at = table[key] = Location(self._file, at.line + 1, at.column + 1)
         return at
 
     def _locate_all(self) -> None:
         """Every event position of the tables made a `Location`."""
-        file = self.loc.file
+        file = self._file
         for table in (self._key_loc, self._value_loc):
             for key in table:
                 _located(table, key, file)
         self._positions = False
 
 
-class SourceList(list):
+class SourceList(_Located, list):
     """A YAML sequence with locations: `loc`, `item_loc[i]` (kept as event positions until asked
     for, as in `SourceMap`)."""
 
-    __slots__ = ("loc", "_item_loc", "_positions")
-    loc: Location
+    __slots__ = ("_loc", "_file", "_item_loc", "_positions")
 
     @property
     def item_loc(self) -> list[Location]:
         if self._positions:
-            file, table = self.loc.file, self._item_loc
+            file, table = self._file, self._item_loc
             for index in range(len(table)):
                 _located(table, index, file)
             self._positions = False
@@ -141,7 +165,7 @@ class SourceList(list):
 
     def where(self, index: int) -> Location:
         table = self._item_loc
-        return _located(table, index, self.loc.file) if 0 <= index < len(table) else self.loc
+        return _located(table, index, self._file) if 0 <= index < len(table) else self.loc
 
 
 def location_of(value: Any, default: Location) -> Location:
@@ -534,7 +558,6 @@ def _read_events(text: str, file: str) -> Any:
     parser = yaml.cyaml.CParser(text)
     try:
         next_event = parser.get_event
-        where = Location
         tagged = "&" in text or "!" in text
         """Anchors (`&`) or tags (`!`) may occur: every event is checked for them."""
         values = 1  # the document's value
@@ -560,8 +583,7 @@ def _read_events(text: str, file: str) -> Any:
             if tagged and (start.anchor is not None or start.tag is not None):
                 raise _Unusual
             result = SourceMap()
-            mark = start.start_mark
-            result.loc = where(file, mark.line + 1, mark.column + 1)
+            result._loc, result._file = start.start_mark, file
             result._key_loc, result._value_loc = key_loc, value_loc = {}, {}
             result._positions = True
             depth += 1
@@ -605,20 +627,18 @@ def _read_events(text: str, file: str) -> Any:
                     value_loc[key] = event.start_mark
                     continue
                 if kind is _MAPPING_START:
-                    result[key] = value = mapping(event, depth)
+                    result[key] = value_loc[key] = mapping(event, depth)
                 elif kind is _SEQUENCE_START:
-                    result[key] = value = sequence(event, depth)
+                    result[key] = value_loc[key] = sequence(event, depth)
                 else:
                     raise _Unusual  # an alias
-                value_loc[key] = value.loc
 
         def sequence(start: Any, depth: int) -> SourceList:
             nonlocal values
             if tagged and (start.anchor is not None or start.tag is not None):
                 raise _Unusual
             result = SourceList()
-            mark = start.start_mark
-            result.loc = where(file, mark.line + 1, mark.column + 1)
+            result._loc, result._file = start.start_mark, file
             result._item_loc = item_loc = []
             result._positions = True
             depth += 1
@@ -645,12 +665,13 @@ def _read_events(text: str, file: str) -> Any:
                 if depth > MAX_DEPTH:
                     raise _Unusual
                 if kind is _MAPPING_START:
-                    result.append(value := mapping(event, depth))
+                    value = mapping(event, depth)
                 elif kind is _SEQUENCE_START:
-                    result.append(value := sequence(event, depth))
+                    value = sequence(event, depth)
                 else:
                     raise _Unusual  # an alias
-                item_loc.append(value.loc)
+                result.append(value)
+                item_loc.append(value)
 
         try:
             next_event()  # the stream's start
