@@ -41,6 +41,8 @@ __all__ = [
 _NAME_PATTERN = r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$"
 _NAME = re.compile(_NAME_PATTERN)
 _NAME_FIELD = ("name",)
+_USES_BODY_LOCATION = frozenset(("include", "use", "fsm", "parallel", "monitor"))
+"""The built-in types whose parse asks for the body's location besides reporting a field's problem."""
 """The field every node type has besides its declared ones."""
 
 
@@ -164,7 +166,9 @@ class TreeParser:
     def _node(self, data: Any, loc: Location, default_name: str | None = None) -> NodeSpec | None:
         if isinstance(data, SourceMap) and len(data) == 1:  # as written in a file: located within
             ((type_name, body),) = data.items()
-            type_loc, body_loc = data.where_key(type_name), data.where(type_name)
+            type_loc = data.where_key(type_name)
+            # None: the body is a mapping or list located itself, its location made where it is used
+            body_loc = None if _located_itself(body) else data.where(type_name)
         else:
             loc = location_of(data, loc)
             if isinstance(data, str) and (data in NODE_TYPES or data in self.skills):
@@ -195,7 +199,7 @@ class TreeParser:
         )
         return None
 
-    def _body_mapping(self, node_type: NodeType, body: Any, body_loc: Location) -> dict | None:
+    def _body_mapping(self, node_type: NodeType, body: Any, body_loc: Location | None) -> dict | None:
         if body is None:
             return SourceMap()
         if isinstance(body, dict):
@@ -209,7 +213,7 @@ class TreeParser:
         if node_type.shorthand is not None:
             return {node_type.shorthand: body}
         self.problems.add(
-            body_loc,
+            location_of(body, body_loc),
             f"'{node_type.name}' needs a mapping of fields, got {_show(body)}",
             "fields: " + ", ".join(f.name for f in node_type.fields)
             if node_type.fields
@@ -217,13 +221,14 @@ class TreeParser:
         )
         return None
 
-    def _name(self, body: dict, loc: Location, default: str) -> str:
+    def _name(self, body: dict, loc: Location | None, default: str) -> str:
+        """The node's name (`loc`: where the body is, None: the body's own location)."""
         name = body.get("name", default)
         if name.__class__ is str and name in self._names:
             return name
         if not isinstance(name, str) or not _NAME.match(name):
             self.problems.add(
-                _where(body, "name", loc),
+                _where(body, "name", location_of(body, loc)),
                 f"node name must be a word (letters, digits, _ - .), got {_show(name)}",
                 "e.g. name: approach_board",
             )
@@ -233,15 +238,27 @@ class TreeParser:
         return name
 
     def _builtin(
-        self, node_type: NodeType, body: Any, type_loc: Location, body_loc: Location, default_name: str | None
+        self,
+        node_type: NodeType,
+        body: Any,
+        type_loc: Location,
+        body_loc: Location | None,
+        default_name: str | None,
     ) -> NodeSpec | None:
+        """A built-in node; `body_loc` None: the body is located itself (`_located_itself`)."""
         fields = self._body_mapping(node_type, body, body_loc)
         if fields is None:
             return None
-        body_loc = getattr(fields, "loc", body_loc) if fields else type_loc  # `location_of`
+        if not fields:
+            body_loc = type_loc
+        elif fields is not body or body_loc is not None:
+            body_loc = location_of(fields, location_of(body, body_loc))
+        # else None: the body's own location, made where it is used (`ParamParser.fields`)
         type_name = node_type.name
         spec = NodeSpec(type_name, self._name(fields, body_loc, default_name or type_name), type_loc)
         spec.explicit_name = "name" in fields
+        if body_loc is None and type_name in _USES_BODY_LOCATION:
+            body_loc = fields.loc
         if type_name == "include":
             return self._include(fields, spec, body_loc)
         if type_name == "use":

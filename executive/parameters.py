@@ -165,17 +165,18 @@ class ParamParser:
         owner: Owner,
         params: Sequence[Param],
         body: Mapping[str, Any],
-        body_loc: Location,
+        body_loc: Location | None,
         type_loc: Location,
         collected: Collected,
         extra: Sequence[str] = (),
     ) -> dict[str, Any] | None:
         """The values of `body` by parameter name, defaults filled in; None if any had a problem.
 
-        extra: keys the caller handles itself (e.g. `name`)."""
+        body_loc: where the body is (None: `body` is a `SourceMap` and its own location is made where
+        it is used); extra: keys the caller handles itself (e.g. `name`)."""
         allowed = self._allowed(params, extra)
         ok = allowed.issuperset(body) or report_unknown_keys(
-            body, allowed, body_loc, self.problems, **owner.unknown()
+            body, allowed, body.loc if body_loc is None else body_loc, self.problems, **owner.unknown()
         )
         values: dict[str, Any] = {}
         located = isinstance(body, SourceMap)
@@ -192,7 +193,7 @@ class ParamParser:
                     if self._model(owner.what(param), param, param.default, type_loc) is INVALID:
                         ok = False
                 if param.type == "read" and param.default is not None:
-                    collected.reads.append((param.default, body_loc))
+                    collected.reads.append((param.default, body.loc if body_loc is None else body_loc))
                 continue
             where = body.where(name) if located else body_loc  # `value_location`
             value = self.value(owner, param, body[name], where, collected)
