@@ -41,9 +41,9 @@ __all__ = [
 _NAME_PATTERN = r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$"
 _NAME = re.compile(_NAME_PATTERN)
 _NAME_FIELD = ("name",)
+"""The field every node type has besides its declared ones."""
 _USES_BODY_LOCATION = frozenset(("include", "use", "fsm", "parallel", "monitor"))
 """The built-in types whose parse asks for the body's location besides reporting a field's problem."""
-"""The field every node type has besides its declared ones."""
 
 
 @dataclass
@@ -228,7 +228,7 @@ class TreeParser:
             return name
         if not isinstance(name, str) or not _NAME.match(name):
             self.problems.add(
-                _where(body, "name", location_of(body, loc)),
+                _where(body, "name", body.loc if loc is None else loc),
                 f"node name must be a word (letters, digits, _ - .), got {_show(name)}",
                 "e.g. name: approach_board",
             )
