@@ -24,7 +24,7 @@ from executive.parameters import INVALID as _INVALID
 from executive.parameters import Collected, Owner, ParamParser
 from executive.parameters import owner as owner_of
 from executive.parameters import show as _show
-from executive.source import SourceMap, location_of, report_unknown_keys
+from executive.source import SourceList, SourceMap, location_of, report_unknown_keys
 from skills.base import Skill, registered_skills
 from skills.params import Param
 
@@ -40,6 +40,10 @@ __all__ = [
 
 _NAME_PATTERN = r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$"
 _NAME = re.compile(_NAME_PATTERN)
+_NAME_FIELD = ("name",)
+"""The field every node type has besides its declared ones."""
+_USES_BODY_LOCATION = frozenset(("include", "use", "fsm", "parallel", "monitor"))
+"""The built-in types whose parse asks for the body's location besides reporting a field's problem."""
 
 
 @dataclass
@@ -106,6 +110,8 @@ UseResolver = Callable[[dict, Location, str], "NodeSpec | None"]
 
 _STATEFUL = ("{c} holds only after several checks (it keeps state, e.g. a dwell time), but {what} needs "
              "it to hold at its first check after (re)starting, so it could never hold")
+_CHECKED_ONCE = {"guard": "if", "condition": "check"}
+"""The node types whose condition is checked once after each start, and its field."""
 _STATEFUL_HINT = "check it in a monitor's abort_if / succeed_if or an FSM state's `if:` transition"
 
 
@@ -125,6 +131,10 @@ class TreeParser:
         self.params = ParamParser(problems, stored_models, self._structure)
         """Parses every declared field (built-in, skill, condition) against its `Param`."""
         self.skills = registered_skills()
+        self.depth = 0
+        """How deep the node being parsed is (`MAX_DEPTH`)."""
+        self._names: set[str] = set()
+        """Node names already found to be words (`_name`): names recur across a tree."""
 
     # -- nodes -------------------------------------------------------------------------------------------
     MAX_DEPTH = 100
@@ -140,39 +150,48 @@ class TreeParser:
 
     def node(self, data: Any, loc: Location, default_name: str | None = None) -> NodeSpec | None:
         """The node (`valid` False when it had problems), or None if it could not be parsed at all."""
-        self.depth = getattr(self, "depth", 0) + 1
+        if self.depth >= self.MAX_DEPTH:
+            self.problems.add(
+                location_of(data, loc),
+                f"tree nested deeper than {self.MAX_DEPTH} levels",
+                "flatten it or split it into included subtrees",
+            )
+            return None
+        self.depth += 1
         try:
-            if self.depth > self.MAX_DEPTH:
-                self.problems.add(
-                    location_of(data, loc),
-                    f"tree nested deeper than {self.MAX_DEPTH} levels",
-                    "flatten it or split it into included subtrees",
-                )
-                return None
             return self._node(data, loc, default_name)
         finally:
             self.depth -= 1
 
     def _node(self, data: Any, loc: Location, default_name: str | None = None) -> NodeSpec | None:
-        loc = location_of(data, loc)
-        if isinstance(data, str) and (data in NODE_TYPES or data in self.skills):
-            data = {data: None}  # a bare type name, e.g. `- succeed`
-        if not isinstance(data, dict) or len(data) != 1:
-            keys = list(data) if isinstance(data, dict) else None
-            hint = (
-                "a node is a one-key mapping {TYPE: {fields}}; this one has keys " + ", ".join(map(str, keys))
-                if keys
-                else "write e.g. `sequence: {children: [...]}` or `approach: {to: target.cut_point}`"
-            )
-            self.problems.add(loc, f"expected a node (one-key mapping TYPE: BODY), got {_show(data)}", hint)
-            return None
-        ((type_name, body),) = data.items()
-        type_loc = data.where_key(type_name) if isinstance(data, SourceMap) else loc
-        body_loc = data.where(type_name) if isinstance(data, SourceMap) else loc
-        if type_name in NODE_TYPES:
-            return self._builtin(NODE_TYPES[type_name], body, type_loc, body_loc, default_name)
-        if type_name in self.skills:
-            return self._skill(self.skills[type_name], body, type_loc, body_loc, default_name)
+        if isinstance(data, SourceMap) and len(data) == 1:  # as written in a file: located within
+            ((type_name, body),) = data.items()
+            type_loc = data.where_key(type_name)
+            # None: the body is a mapping or list located itself, its location made where it is used
+            body_loc = None if _located_itself(body) else data.where(type_name)
+        else:
+            loc = location_of(data, loc)
+            if isinstance(data, str) and (data in NODE_TYPES or data in self.skills):
+                data = {data: None}  # a bare type name, e.g. `- succeed`
+            if not isinstance(data, dict) or len(data) != 1:
+                keys = list(data) if isinstance(data, dict) else None
+                hint = (
+                    "a node is a one-key mapping {TYPE: {fields}}; this one has keys "
+                    + ", ".join(map(str, keys))
+                    if keys
+                    else "write e.g. `sequence: {children: [...]}` or `approach: {to: target.cut_point}`"
+                )
+                self.problems.add(loc, f"expected a node (one-key mapping TYPE: BODY), got {_show(data)}",
+                                  hint)
+                return None
+            ((type_name, body),) = data.items()
+            type_loc = body_loc = loc
+        node_type = NODE_TYPES.get(type_name)
+        if node_type is not None:
+            return self._builtin(node_type, body, type_loc, body_loc, default_name)
+        skill = self.skills.get(type_name)
+        if skill is not None:
+            return self._skill(skill, body, type_loc, body_loc, default_name)
         self.problems.add(
             type_loc,
             f"unknown node type '{type_name}'",
@@ -180,7 +199,7 @@ class TreeParser:
         )
         return None
 
-    def _body_mapping(self, node_type: NodeType, body: Any, body_loc: Location) -> dict | None:
+    def _body_mapping(self, node_type: NodeType, body: Any, body_loc: Location | None) -> dict | None:
         if body is None:
             return SourceMap()
         if isinstance(body, dict):
@@ -194,7 +213,7 @@ class TreeParser:
         if node_type.shorthand is not None:
             return {node_type.shorthand: body}
         self.problems.add(
-            body_loc,
+            location_of(body, body_loc),
             f"'{node_type.name}' needs a mapping of fields, got {_show(body)}",
             "fields: " + ", ".join(f.name for f in node_type.fields)
             if node_type.fields
@@ -202,37 +221,54 @@ class TreeParser:
         )
         return None
 
-    def _name(self, body: dict, loc: Location, default: str) -> str:
+    def _name(self, body: dict, loc: Location | None, default: str) -> str:
+        """The node's name (`loc`: where the body is, None: the body's own location)."""
         name = body.get("name", default)
+        if name.__class__ is str and name in self._names:
+            return name
         if not isinstance(name, str) or not _NAME.match(name):
             self.problems.add(
-                _where(body, "name", loc),
+                _where(body, "name", body.loc if loc is None else loc),
                 f"node name must be a word (letters, digits, _ - .), got {_show(name)}",
                 "e.g. name: approach_board",
             )
             return default
+        if name.__class__ is str:
+            self._names.add(name)
         return name
 
     def _builtin(
-        self, node_type: NodeType, body: Any, type_loc: Location, body_loc: Location, default_name: str | None
+        self,
+        node_type: NodeType,
+        body: Any,
+        type_loc: Location,
+        body_loc: Location | None,
+        default_name: str | None,
     ) -> NodeSpec | None:
+        """A built-in node; `body_loc` None: the body is located itself (`_located_itself`)."""
         fields = self._body_mapping(node_type, body, body_loc)
         if fields is None:
             return None
-        body_loc = location_of(fields, body_loc) if fields else type_loc
-        spec = NodeSpec(
-            node_type.name, self._name(fields, body_loc, default_name or node_type.name), type_loc
-        )
+        if not fields:
+            body_loc = type_loc
+        elif fields is not body or body_loc is not None:
+            body_loc = location_of(fields, location_of(body, body_loc))
+        # else None: the body's own location, made where it is used (`ParamParser.fields`)
+        type_name = node_type.name
+        spec = NodeSpec(type_name, self._name(fields, body_loc, default_name or type_name), type_loc)
         spec.explicit_name = "name" in fields
-        if node_type.name == "include":
+        if body_loc is None and type_name in _USES_BODY_LOCATION:
+            body_loc = fields.loc
+        if type_name == "include":
             return self._include(fields, spec, body_loc)
-        if node_type.name == "use":
+        if type_name == "use":
             return self._use(fields, spec, body_loc)
-        values = self.params.fields(owner_of("node", node_type.name), node_type.fields, fields, body_loc,
-                                    type_loc, spec, extra=("name",))
+        values = self.params.fields(owner_of("node", type_name), node_type.fields, fields, body_loc,
+                                    type_loc, spec, extra=_NAME_FIELD)
         ok = values is not None
-        spec.values.update(values or {})
-        if node_type.name == "fsm" and not self._initial_state_check(fields, body_loc):
+        if ok:
+            spec.values = values  # made for this node alone
+        if type_name == "fsm" and not self._initial_state_check(fields, body_loc):
             ok = False
         if not ok:
             spec.valid = False
@@ -257,8 +293,9 @@ class TreeParser:
             if not value:
                 self.problems.add(where, f"'{owner.name}' has no children", "add at least one child node")
                 return _INVALID
-            children = [
-                self.child(item, value.where(i) if hasattr(value, "where") else where)
+            located = hasattr(value, "where")
+            children = [  # a mapping from a file is located itself: its place in the list is not asked for
+                self.child(item, value.where(i) if located and not _located_itself(item) else where)
                 for i, item in enumerate(value)
             ]
             spec.children.extend(children)
@@ -273,7 +310,8 @@ class TreeParser:
     # -- built-in specifics ------------------------------------------------------------------------------
     def _finish_builtin(self, spec: NodeSpec, loc: Location) -> NodeSpec | None:
         v = spec.values
-        if spec.type == "parallel":
+        node_type = spec.type
+        if node_type == "parallel":
             if v["policy"] == "selected":
                 if not v["selected"]:
                     self.problems.add(loc, "parallel policy 'selected' needs `selected: [child names]`")
@@ -286,25 +324,27 @@ class TreeParser:
             if v["synchronise"] and v["policy"] == "one":
                 self.problems.add(loc, "synchronise only applies to the policies all and selected")
                 return _invalid(spec)
-        if spec.type == "monitor" and not v["abort_if"] and not v["succeed_if"]:
+        elif node_type == "monitor" and not v["abort_if"] and not v["succeed_if"]:
             self.problems.add(
                 loc,
                 "monitor has neither abort_if nor succeed_if conditions",
                 "add e.g. abort_if: [{force_above: 60}]",
             )
             return _invalid(spec)
-        if spec.type == "set":
+        elif node_type == "set":
             spec.writes.append(v["key"])
-        if spec.type == "strategy_selector":
+        elif node_type == "strategy_selector":
             decision_strategy_check(spec, self.problems)
-        for f in ("if", "check"):  # checked once after each start (guard, condition leaf)
-            condition = v.get(f)
+        once = _CHECKED_ONCE.get(node_type)  # checked once after each start (guard, condition leaf)
+        if once is not None:
+            condition = v.get(once)
             if condition is not None and condition.keeps_state:
-                message = _STATEFUL.format(what=f"a {spec.type}", c=condition.describe())
+                message = _STATEFUL.format(what=f"a {node_type}", c=condition.describe())
                 self.problems.add(condition.loc, message, _STATEFUL_HINT)
                 return _invalid(spec)
-        self._unique_child_names(spec)
-        if spec.type == "parallel" and v["policy"] == "selected":
+        if len(spec.children) > 1:
+            self._unique_child_names(spec)
+        if node_type == "parallel" and v["policy"] == "selected":
             names = {c.name for c in spec.children}
             for name in v["selected"]:
                 if name not in names:
@@ -574,6 +614,11 @@ def _texts(value: Any):
     elif isinstance(value, list):
         for item in value:
             yield from _texts(item)
+
+
+def _located_itself(value: Any) -> bool:
+    """A mapping or list with its own location (`location_of` gives it whatever the default)."""
+    return (value.__class__ is SourceMap or value.__class__ is SourceList) and hasattr(value, "_loc")
 
 
 def _where(mapping: Any, key: str, default: Location) -> Location:

@@ -31,6 +31,8 @@ __all__ = ["INVALID", "STRUCTURES", "Collected", "Owner", "ParamParser", "is_num
 
 STRUCTURES = ("node", "nodes", "decision", "strategies", "states")
 """Types the tree parser handles (they hold nodes)."""
+_STRUCTURE_TYPES = frozenset(STRUCTURES)
+_CONDITION_TYPES = frozenset(("condition", "conditions"))
 
 
 def show(value: Any) -> str:
@@ -163,21 +165,24 @@ class ParamParser:
         owner: Owner,
         params: Sequence[Param],
         body: Mapping[str, Any],
-        body_loc: Location,
+        body_loc: Location | None,
         type_loc: Location,
         collected: Collected,
         extra: Sequence[str] = (),
     ) -> dict[str, Any] | None:
         """The values of `body` by parameter name, defaults filled in; None if any had a problem.
 
-        extra: keys the caller handles itself (e.g. `name`)."""
+        body_loc: where the body is (None: `body` is a `SourceMap` and its own location is made where
+        it is used); extra: keys the caller handles itself (e.g. `name`)."""
         allowed = self._allowed(params, extra)
         ok = allowed.issuperset(body) or report_unknown_keys(
-            body, allowed, body_loc, self.problems, **owner.unknown()
+            body, allowed, body.loc if body_loc is None else body_loc, self.problems, **owner.unknown()
         )
         values: dict[str, Any] = {}
+        located = isinstance(body, SourceMap)
         for param in params:
-            if param.name not in body:
+            name = param.name
+            if name not in body:
                 if param.required:
                     message, hint = owner.missing(param)
                     self.problems.add(type_loc, message, hint)
@@ -188,14 +193,14 @@ class ParamParser:
                     if self._model(owner.what(param), param, param.default, type_loc) is INVALID:
                         ok = False
                 if param.type == "read" and param.default is not None:
-                    collected.reads.append((param.default, body_loc))
+                    collected.reads.append((param.default, body.loc if body_loc is None else body_loc))
                 continue
-            where = value_location(body, param.name, body_loc)
-            value = self.value(owner, param, body[param.name], where, collected)
+            where = body.where(name) if located else body_loc  # `value_location`
+            value = self.value(owner, param, body[name], where, collected)
             if value is INVALID:
                 ok = False
             else:
-                values[param.name] = value
+                values[name] = value
         return values if ok else None
 
     def report(self, owner: Owner, found: list[ParamProblem], body: Any, loc: Location) -> bool:
@@ -207,9 +212,9 @@ class ParamParser:
     def value(self, owner: Owner, param: Param, value: Any, where: Location, collected: Collected) -> Any:
         """One value checked against its declaration; INVALID (reported) if it does not fit."""
         kind = param.type
-        if kind in STRUCTURES:
+        if kind in _STRUCTURE_TYPES:
             return self.structure(owner, param, value, where, collected)
-        if kind in ("condition", "conditions"):
+        if kind in _CONDITION_TYPES:
             return self._conditions(owner, param, value, where, collected)
         what = owner.what(param)
         if param.ref:
