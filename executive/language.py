@@ -564,13 +564,15 @@ class TreeParser:
 
     # -- skills ------------------------------------------------------------------------------------------
     def _skill(
-        self, skill: type[Skill], body: Any, type_loc: Location, body_loc: Location, default_name: str | None
+        self, skill: type[Skill], body: Any, type_loc: Location, body_loc: Location | None,
+        default_name: str | None
     ) -> NodeSpec | None:
+        """A skill leaf; `body_loc` None: the body is located itself (`_located_itself`)."""
         if body is None:
             body = SourceMap()
         if not isinstance(body, dict):
             self.problems.add(
-                body_loc,
+                location_of(body, body_loc),
                 f"skill '{skill.name}' needs a mapping of parameters, got {_show(body)}",
                 "parameters: " + ", ".join(p.name for p in skill.params)
                 if skill.params

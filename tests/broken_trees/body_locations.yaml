@@ -27,3 +27,7 @@ root:
     - succeed: {bogus: 1}
     - wait: {}
     - include: {file: 3}
+    - fake_cut: []
+    - fake_cut: 5
+# expect: 30:17 skill 'fake_cut' needs a mapping of parameters, got []
+# expect: 31:17 skill 'fake_cut' needs a mapping of parameters, got 5
