@@ -232,7 +232,7 @@ class ImpedanceController:
         self.t_s = t_s
         self._q = q
         self.smoother.step(t_s)
-        self.tau = self.limiter(self._law_compute(q, dq))
+        self.tau = self.limiter.limit_in_place(self._law_compute(q, dq))  # the law's new array
         return self.tau
 
     # ----------------------------------------------------------------- diagnostics

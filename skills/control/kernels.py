@@ -423,7 +423,7 @@ def position_torque(M, nle, q_des, dq_des, ddq_ff, q, dq, w, tau):
 @jit
 def limit_torque(tau, prev, limits, step, out):
     """out_i = clip(tau_i, max(prev_i - step, -limit_i), min(prev_i + step, limit_i)); a non-finite
-    tau_i is replaced by prev_i first. Returns True if any was non-finite. `prev` may be `out`."""
+    tau_i is replaced by prev_i first. Returns True if any was non-finite. `prev` or `tau` may be `out`."""
     bad = False
     for i in range(tau.shape[0]):
         t, p, lim = tau[i], prev[i], limits[i]

@@ -17,6 +17,8 @@ import numpy as np
 from skills.control.kernels import filter_impedance, limit_torque, same_values, smooth_pose
 from skills.control.rotations import wxyz_from_rotation
 
+_FLOAT64 = np.dtype(np.float64)
+
 
 class TorqueLimiter:
     """|tau_i| <= limit_i and |tau_i(k) - tau_i(k-1)| <= rate_limit * dt, every step.
@@ -42,6 +44,20 @@ class TorqueLimiter:
             self.nonfinite_count += 1
         self.previous = result
         return result
+
+    def limit_in_place(self, tau_Nm: np.ndarray) -> np.ndarray:
+        """`__call__` on a torque the caller hands over (a law's new array of the step): limited in
+        place and kept as the last command, without a new array (in the control loop that allocation
+        cost about 2 us a step). Anything but a writable float64 vector of the right size goes through
+        `__call__`."""
+        if (tau_Nm.__class__ is not np.ndarray or tau_Nm.dtype is not _FLOAT64
+                or tau_Nm.shape != self.limits_Nm.shape or not tau_Nm.flags.writeable):
+            return self(tau_Nm)
+        if limit_torque(tau_Nm, self.previous, self.limits_Nm, self.step_Nm, tau_Nm):
+            self.nonfinite_count += 1
+        self.previous = tau_Nm
+        return tau_Nm
+
 
 
 def _quat_mul(a, b):

@@ -105,6 +105,29 @@ def test_limiter_replaces_non_finite_torques_and_respects_both_limits():
     np.testing.assert_allclose(out - out2, np.ones(7))  # one step of 1 N m
 
 
+def test_limiting_in_place_equals_the_limiter_step_after_step():
+    """`limit_in_place` (the control loop's path: the law's new array limited where it is) gives the
+    same commands and counts as `__call__`, and hands anything but a float64 vector to it."""
+    copying, in_place = (TorqueLimiter(TORQUE_LIMITS_NM, RATE_LIMIT_NM_S, DT_S) for _ in range(2))
+    rng = np.random.default_rng(8)
+    for limiter in (copying, in_place):
+        limiter.reset(np.zeros(7))
+    for step in range(500):
+        tau = rng.normal(0.0, 30.0, 7) * (1.0 if step % 50 else 100.0)
+        if step % 37 == 0:
+            tau[rng.integers(7)] = rng.choice([np.nan, np.inf, -np.inf])
+        expected = copying(tau)
+        handed = tau.copy()
+        got = in_place.limit_in_place(handed)
+        assert got is handed and in_place.previous is handed
+        assert got.tobytes() == expected.tobytes(), step
+    assert in_place.nonfinite_count == copying.nonfinite_count > 0
+    as_list = [1e6] * 7
+    assert in_place.limit_in_place(as_list) is not as_list and as_list == [1e6] * 7
+    integers = np.full(7, 10**6)
+    assert in_place.limit_in_place(integers).dtype == np.float64 and integers[0] == 10**6
+
+
 @pytest.mark.slow
 def test_reference_step_produces_no_torque_step():
     """With the rate limiter opened wide, smoothing alone keeps torque steps small after a 10 cm step."""

@@ -100,7 +100,8 @@ class ControlLaw(ABC):
 
     @abstractmethod
     def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-        """Joint torques (N m) for this control period, before saturation and rate limiting."""
+        """Joint torques (N m) for this control period, before saturation and rate limiting: a new
+        array each call, which the host limits in place and keeps as the command."""
 
     def record(self, rows: dict[str, np.ndarray], i: int) -> None:
         """Write row `i` of each of `channels` (called after `compute` when the backend records)."""
