@@ -42,32 +42,23 @@ from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
 from skills.control.settings import Settings, number
 
 
-class CartesianImpedance(ControlLaw):
-    """Cartesian impedance with null-space posture (see module doc)."""
+class TaskSpaceLaw(ControlLaw):
+    """The step the Cartesian and hybrid laws share: the rigid-body terms, the alternate-step refresh
+    of Lambda and of D (critical for the reference's K), and the torque of
+    `kernels.cartesian_step`, compiled whole for a serial chain (`compute`) or one building block at
+    a time (`compute_composed`). A subclass gives its posture gain (`_setup`) and the stiffness and
+    wrench the torque uses (`_torque_terms`)."""
 
-    name = "cartesian"
-
-    @dataclass(frozen=True)
-    class Config(Settings):
-        nullspace_frequency_rad_s: float = number(5.0, gt=0.0, le=_MAX_FREQUENCY_RAD_S,
-                                                  doc="natural frequency w_n of the posture")
-
-    def __init__(self, context: LawContext, config: Config) -> None:
-        super().__init__(context, config)
-        arm, n = context.arm, context.arm.model.nv
+    def _setup(self, posture_gain: np.ndarray, null_damping: float) -> None:
+        context = self.context
         self._damping6 = CriticalDamping(6, floor_rad_s=1.0)
-        q_range = arm.q_max - arm.q_min
-        inv_range_sq = 1.0 / (q_range * q_range)
-        w_n = config.nullspace_frequency_rad_s
-        self.K_o = (w_n * w_n) * q_range * q_range
-        self._posture_gain = self.K_o * inv_range_sq  # K_o dQ/dq = gain (q_post - q)
-        self._null_damping = 2.0 * w_n
+        self._posture_gain = posture_gain
+        self._null_damping = null_damping
         self._D = np.zeros((6, 6))
         """The damping, refreshed in place."""
         self._refresh = TaskSpaceRefresh()
-        self.n = n
-        self._params = cartesian_params(SINGULAR_GUARD, self._damping6.floor_sq, self._null_damping,
-                                        self._posture_gain)
+        self.n = context.arm.model.nv
+        self._params = cartesian_params(SINGULAR_GUARD, self._damping6.floor_sq, null_damping, posture_gain)
         self._no_damping = np.zeros((3, 3))
         """Stands for the explicit translational damping where the reference gives none."""
         self._chain = context.dynamics.chain_packed
@@ -75,6 +66,11 @@ class CartesianImpedance(ControlLaw):
 
     def reset(self, q: np.ndarray) -> None:
         self._refresh.reset()
+
+    def _torque_terms(self, K: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:
+        """(stiffness, feed-forward wrench, whether it is active) of the torque, for the reference's K."""
+        sm = self.context.reference
+        return K, sm.F, sm.F_active
 
     def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         if self._chain is None:
@@ -84,10 +80,11 @@ class CartesianImpedance(ControlLaw):
         K = sm.K
         refresh = self._refresh(K, targets.damping_translational is not None)
         D_t = targets.damping_translational if refresh & EXPLICIT_DAMPING else self._no_damping
+        K_w, F, F_active = self._torque_terms(K)
         tau = np.empty(self.n)  # a new array: the caller may keep it
         # the whole step in one compiled call (`skills.control.law_steps`)
-        cartesian_law_step(self._chain, dyn.terms, q, dq, refresh, K, K, targets.damping_ratio, D_t, self._D,
-                           sm.desired, sm.a_ff, sm.F, sm.F_active, targets.posture_q, self._params, tau)
+        cartesian_law_step(self._chain, dyn.terms, q, dq, refresh, K, K_w, targets.damping_ratio, D_t,
+                           self._D, sm.desired, sm.a_ff, F, F_active, targets.posture_q, self._params, tau)
         return tau
 
     def compute_composed(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
@@ -99,13 +96,34 @@ class CartesianImpedance(ControlLaw):
         K = sm.K
         refresh = self._refresh(K, ctx.targets.damping_translational is not None)
         refresh_composed(refresh, dyn, self._damping6, K, ctx.targets, self._D)
+        K_w, F, F_active = self._torque_terms(K)
         tau = np.empty(self.n)
         # null-space posture (Eq. 12-13) folded into the task wrench:
         # N^T tau_n = tau_n - J^T Lambda J M^-1 tau_n
         cartesian_step(dyn.M, dyn.nle, dyn.J, dyn.drift, dyn.homogeneous, q, dq, sm.desired,
-                       sm.a_ff, K, sm.F, sm.F_active, self._D, dyn.MinvJt, dyn.Lambda, ctx.targets.posture_q,
+                       sm.a_ff, K_w, F, F_active, self._D, dyn.MinvJt, dyn.Lambda, ctx.targets.posture_q,
                        self._posture_gain, self._null_damping, tau)
         return tau
+
+
+class CartesianImpedance(TaskSpaceLaw):
+    """Cartesian impedance with null-space posture (see module doc)."""
+
+    name = "cartesian"
+
+    @dataclass(frozen=True)
+    class Config(Settings):
+        nullspace_frequency_rad_s: float = number(5.0, gt=0.0, le=_MAX_FREQUENCY_RAD_S,
+                                                  doc="natural frequency w_n of the posture")
+
+    def __init__(self, context: LawContext, config: Config) -> None:
+        super().__init__(context, config)
+        arm = context.arm
+        q_range = arm.q_max - arm.q_min
+        inv_range_sq = 1.0 / (q_range * q_range)
+        w_n = config.nullspace_frequency_rad_s
+        self.K_o = (w_n * w_n) * q_range * q_range
+        self._setup(self.K_o * inv_range_sq, 2.0 * w_n)  # K_o dQ/dq = gain (q_post - q)
 
 
 def refresh_composed(refresh: int, dyn, damping: CriticalDamping, K: np.ndarray, targets,

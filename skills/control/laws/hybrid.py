@@ -27,18 +27,14 @@ from typing import ClassVar
 
 import numpy as np
 
-from skills.control.damping import CriticalDamping
-from skills.control.dynamics import SINGULAR_GUARD
-from skills.control.kernels import cartesian_step
-from skills.control.law_steps import EXPLICIT_DAMPING, TaskSpaceRefresh, cartesian_law_step, cartesian_params
-from skills.control.laws.base import ControlLaw, LawContext
-from skills.control.laws.cartesian import refresh_composed
+from skills.control.laws.base import LawContext
+from skills.control.laws.cartesian import TaskSpaceLaw
 from skills.control.limits import MAX_FREQUENCY_RAD_S as _MAX_FREQUENCY_RAD_S
 from skills.control.limits import ROBOT_LIMITS
 from skills.control.settings import Settings, number
 
 
-class HybridImpedance(ControlLaw):
+class HybridImpedance(TaskSpaceLaw):
     """Paper 003 Eq. 7 (see module doc)."""
 
     name = "hybrid"
@@ -53,11 +49,8 @@ class HybridImpedance(ControlLaw):
 
     def __init__(self, context: LawContext, config: Config) -> None:
         super().__init__(context, config)
-        arm = context.arm
-        self._damping6 = CriticalDamping(6, floor_rad_s=1.0)
         w_n = config.nullspace_frequency_rad_s
-        self._posture_gain = (w_n * w_n) * np.ones(arm.model.nv)  # K_o dQ/dq = w_n^2 (q_post - q)
-        self._null_damping = 2.0 * w_n
+        self._setup((w_n * w_n) * np.ones(context.arm.model.nv), 2.0 * w_n)  # K_o dQ/dq = w_n^2 (q_post - q)
         self._alpha = min(1.0, context.dt_s / config.transition_time_s)
         self._lambda = np.ones(3)
         self._force = np.zeros(3)
@@ -65,21 +58,11 @@ class HybridImpedance(ControlLaw):
         self._K_w = np.zeros((6, 6))
         """The weighted stiffness K_lambda (translational block S K S, cross blocks weighted once)."""
         self._F = np.zeros(6)
-        self._D = np.zeros((6, 6))
-        """The damping (designed on the unweighted K), refreshed in place."""
         self._K_key: tuple = ()
         self._settled: tuple | None = None
-        self._refresh = TaskSpaceRefresh()
-        self._n = arm.model.nv
-        self._params = cartesian_params(SINGULAR_GUARD, self._damping6.floor_sq, self._null_damping,
-                                        self._posture_gain)
-        self._no_damping = np.zeros((3, 3))
-        """Stands for the explicit translational damping where the reference gives none."""
-        self._chain = context.dynamics.chain_packed
-        """The arm's chain constants for the compiled step, None where pinocchio computes the terms."""
 
     def reset(self, q: np.ndarray) -> None:
-        self._refresh.reset()
+        super().reset(q)
         self._K_key = ()
         self._settled = None
         self._lambda[:] = 1.0
@@ -108,9 +91,10 @@ class HybridImpedance(ControlLaw):
         self._settled = sources if settled else None
         return self._lambda, self._force
 
-    def _weighted(self, K6: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(K_lambda, F): the weighted stiffness (recomputed when K, R or lambda changed) and the
-        wrench the law pushes with (the smoothed feed-forward plus the low-passed pushing force)."""
+    def _torque_terms(self, K6: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:
+        """(K_lambda, F, True): the weighted stiffness (recomputed when K, R or lambda changed) and the
+        wrench the law pushes with (the smoothed feed-forward plus the low-passed pushing force); the
+        damping stays designed on the unweighted K."""
         lam, force = self._targets()
         R = self.context.targets.selection_frame_R
         lam_list = lam.tolist()
@@ -131,39 +115,7 @@ class HybridImpedance(ControlLaw):
         else:
             F[:] = 0.0
         F[:3] += force
-        return self._K_w, F
-
-    def compute(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-        if self._chain is None:
-            return self.compute_composed(q, dq)
-        ctx = self.context
-        dyn, sm, targets = ctx.dynamics, ctx.reference, ctx.targets
-        K6 = sm.K
-        refresh = self._refresh(K6, targets.damping_translational is not None)
-        D_t = targets.damping_translational if refresh & EXPLICIT_DAMPING else self._no_damping
-        K_w, F = self._weighted(K6)
-        tau = np.empty(self._n)  # a new array: the caller may keep it
-        # the Cartesian law's whole step (`skills.control.law_steps`): the damping designed on K, the
-        # torque with the weighted stiffness and the pushing force as feed-forward
-        cartesian_law_step(self._chain, dyn.terms, q, dq, refresh, K6, K_w, targets.damping_ratio, D_t,
-                           self._D, sm.desired, sm.a_ff, F, True, targets.posture_q, self._params, tau)
-        return tau
-
-    def compute_composed(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-        """`compute` as one call per building block (pinocchio's terms where the arm is not a serial
-        chain of revolute joints); the compiled step equals it bit for bit."""
-        ctx = self.context
-        dyn, sm = ctx.dynamics, ctx.reference
-        dyn.update_terms(q, dq)
-        K6 = sm.K
-        refresh = self._refresh(K6, ctx.targets.damping_translational is not None)
-        refresh_composed(refresh, dyn, self._damping6, K6, ctx.targets, self._D)
-        K_w, F = self._weighted(K6)
-        tau = np.empty(q.shape[0])
-        cartesian_step(dyn.M, dyn.nle, dyn.J, dyn.drift, dyn.homogeneous, q, dq, sm.desired, sm.a_ff,
-                       K_w, F, True, self._D, dyn.MinvJt, dyn.Lambda, ctx.targets.posture_q,
-                       self._posture_gain, self._null_damping, tau)
-        return tau
+        return self._K_w, F, True
 
     def record(self, rows: dict[str, np.ndarray], i: int) -> None:
         rows["lambda"][i] = self._lambda
